@@ -1,0 +1,71 @@
+/* crossdyn: case files (INI with units) -> xd_params in SI.
+ *
+ * A case is read from a file or from a string (the embedded default), may be
+ * changed by overrides "section.key=value", and is then resolved: every key is
+ * checked for known name, unit dimension and range, converted to SI, and
+ * defaults are filled in. Any failure returns XD_ERR_INPUT with a message that
+ * names the file, the section and the key, the value given and what was
+ * expected. Keys and their meaning: docs/cases.md. */
+#ifndef CROSSDYN_CASE_H
+#define CROSSDYN_CASE_H
+
+#include <stdio.h>
+
+#include "crossdyn/error.h"
+#include "crossdyn/params.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct xd_case xd_case;
+
+/* Read and parse (syntax only) a case file. */
+int xd_case_load_file(const char *path, xd_case **out, xd_error *err);
+
+/* Parse a case from text; name is used in messages and as the case name,
+ * base_dir resolves relative file names (geometry.table). */
+int xd_case_load_string(const char *name, const char *text,
+                        const char *base_dir, xd_case **out, xd_error *err);
+
+/* The built-in default case (cases/paper-consistent.ini, embedded). */
+int xd_case_load_default(xd_case **out, xd_error *err);
+
+void xd_case_destroy(xd_case **c);
+
+/* Override one key: "section.key=value". Unknown keys are errors. */
+int xd_case_set(xd_case *c, const char *assignment, xd_error *err);
+
+/* Check everything and convert to SI. Warnings (for instance a speed at or
+ * above the critical speed) are written to warn (may be NULL). */
+int xd_case_resolve(const xd_case *c, xd_params *out, FILE *warn,
+                    xd_error *err);
+
+/* The case text verbatim; after any override, a "; overrides" comment line
+ * and one comment line "; --set section.key=value" per override (so the text
+ * still parses, to the case without them). Owned by the case. */
+const char *xd_case_text(const xd_case *c);
+
+/* Where the case came from (file path, or "<embedded default>"). */
+const char *xd_case_source(const xd_case *c);
+
+/* Print the resolved parameters in SI, one "section.key = value unit" a line. */
+void xd_params_print(FILE *f, const xd_params *p);
+
+/* Visit every resolved parameter (for output): section, key, value as SI
+ * number (is_number != 0) or text, SI unit string ("" for dimensionless). */
+typedef void (*xd_param_visitor)(void *ctx, const char *section,
+                                 const char *key, int is_number, double value,
+                                 const char *text, const char *units);
+void xd_params_visit(const xd_params *p, xd_param_visitor fn, void *ctx);
+
+/* Print docs/cases.md-style Markdown for every known key. */
+void xd_case_keys_markdown(FILE *f);
+
+/* Critical speed of the bed, (4 k EI / m^2)^(1/4) (m/s). */
+double xd_critical_speed(const xd_track_params *t);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

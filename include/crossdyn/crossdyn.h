@@ -1,0 +1,16 @@
+/* crossdyn: reference solutions for the dynamic loading and the ballast
+ * settlement under a railway common crossing. One header per concept. */
+#ifndef CROSSDYN_CROSSDYN_H
+#define CROSSDYN_CROSSDYN_H
+
+#include "crossdyn/beam.h"
+#include "crossdyn/case.h"
+#include "crossdyn/error.h"
+#include "crossdyn/geometry.h"
+#include "crossdyn/output.h"
+#include "crossdyn/params.h"
+#include "crossdyn/pass.h"
+#include "crossdyn/vehicle.h"
+#include "crossdyn/version.h"
+
+#endif

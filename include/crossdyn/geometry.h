@@ -1,0 +1,54 @@
+/* crossdyn: the track geometry error z_E(x) along the wheel path
+ * (section 2.3; model-notes G1-G4). Positive downward (a dip is > 0). */
+#ifndef CROSSDYN_GEOMETRY_H
+#define CROSSDYN_GEOMETRY_H
+
+#include <stddef.h>
+
+#include "crossdyn/error.h"
+#include "crossdyn/params.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct xd_geometry xd_geometry;
+
+/* Build from [geometry]; reads and checks the table when one is named
+ * (two columns x, z_E; units from a "# units: m mm" header, else m m;
+ * strictly increasing x). case_file and section name the origin in
+ * messages. */
+int xd_geometry_create(const xd_geometry_params *g, const char *case_file,
+                       xd_geometry **out, xd_error *err);
+void xd_geometry_destroy(xd_geometry **g);
+
+/* Set the load-cycle count n that sets the wear depth, G3: zhat_EW = f_EW n. */
+void xd_geometry_set_cycles(xd_geometry *g, double n);
+double xd_geometry_cycles(const xd_geometry *g);
+
+/* z_E(x) (m) = design dip (31, G1) + wear bump (32, G2) + table (G4). */
+double xd_geometry_eval(const xd_geometry *g, double x);
+
+/* z_E and its x-derivatives at x (one-sided from the right at the kink). */
+void xd_geometry_eval_d(const xd_geometry *g, double x, double *z, double *dz,
+                        double *d2z);
+
+/* The same with the side of the nose kink chosen: side < 0 gives the left
+ * limit of the slope at x = x_ED exactly, side >= 0 the right limit. */
+void xd_geometry_eval_side(const xd_geometry *g, double x, int side,
+                           double *z, double *dz, double *d2z);
+
+/* 1 when the geometry has the sharp kink of G1 (dip_depth > 0 and no nose
+ * smoothing): a known event for adaptive solvers at x = *x_kink, where the
+ * slope of z_E jumps by *slope_jump (right minus left, 1/1). */
+int xd_geometry_kink(const xd_geometry *g, double *x_kink, double *slope_jump);
+
+/* Parts, for tests and output. */
+double xd_geometry_design_dip(const xd_geometry_params *g, double x); /* G1 */
+double xd_geometry_wear(const xd_geometry_params *g, double zhat_EW,
+                        double x); /* G2 */
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,111 @@
+/* crossdyn: the resolved parameters of a case, all in SI units.
+ *
+ * A case file (INI with units, see docs/cases.md) is parsed and checked by
+ * io/case; the result is this plain struct. Everything downstream (beam,
+ * geometry, vehicle, solvers, output) reads only this struct. */
+#ifndef CROSSDYN_PARAMS_H
+#define CROSSDYN_PARAMS_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define XD_PATH_MAX 4096
+#define XD_NAME_MAX 256
+
+typedef enum {
+  XD_BOUNDARY_SIMPLY_SUPPORTED = 0, /* z = 0, z_xx = 0 at both ends */
+  XD_BOUNDARY_CLAMPED = 1           /* z = 0, z_x = 0 at both ends */
+} xd_boundary;
+
+typedef enum {
+  XD_METHOD_NEWMARK_PAPER = 0, /* the paper's fixed-step scheme, S5-S7 */
+  XD_METHOD_IDA = 1,           /* reserved: IDA + KLU reference solver */
+  XD_METHOD_CVODE = 2          /* reserved: CVODE cross-check */
+} xd_method;
+
+typedef enum {
+  XD_CONTACT_RIGID = 0, /* wheel follows rail + geometry error */
+  XD_CONTACT_HERTZ = 1  /* reserved: Hertzian spring with loss of contact */
+} xd_contact;
+
+typedef enum {
+  XD_INIT_STATIC = 0, /* static deflection under the wheel at x_start */
+  XD_INIT_REST = 1    /* z = z_t = z_tt = 0, eq. (29) */
+} xd_initial_state;
+
+/* [track] */
+typedef struct {
+  double length;            /* beam length L (m) */
+  double dx;                /* grid spacing (m), eq. (4) */
+  double bending_stiffness; /* EI_T (N m^2) */
+  double mass_per_length;   /* m_T (kg/m) */
+  double bed_stiffness;     /* k_T (N/m^2) */
+  double bed_viscosity;     /* eta_T (N s/m^2) */
+  xd_boundary boundary;
+} xd_track_params;
+
+/* [vehicle] */
+typedef struct {
+  double wheel_load;               /* static wheel force F_0 (N) */
+  double unsprung_mass;            /* m_U (kg), >= 0 */
+  double speed;                    /* v (m/s) */
+  double x_start;                  /* contact point at t = 0 (m from beam start) */
+  double x_end;                    /* contact point at the end of the pass (m) */
+  double suspension_frequency;     /* f_S (Hz); 0 = constant load F_0 */
+  double suspension_damping_ratio; /* zeta_S (-) */
+  double gravity;                  /* g (m/s^2) */
+  double hertz_stiffness; /* linearised Hertz stiffness at F_0 (N/m),
+                             k_H = 1.5 C_H^(2/3) F_0^(1/3); 0 = from
+                             wheel_radius */
+  double wheel_radius;    /* R (m), for C_H = G^(-3/2), G = 3.86e-8
+                             R^(-0.115) m/N^(2/3) (Jenkins et al. 1974) */
+} xd_vehicle_params;
+
+/* [geometry] */
+typedef struct {
+  double nose_position; /* x_ED (m) */
+  double dip_depth;     /* zhat_ED (m), G1 */
+  double dip_length;    /* lambda_ED (m), G1 */
+  double wear_length;   /* lambda_EW (m), G2 */
+  double wear_offset;   /* dx_EW (m), G2 */
+  double wear_rate;     /* f_EW (m per load cycle), G3 */
+  double wear_cycles;   /* n, load cycles for the wear depth (-), G3 */
+  double nose_smoothing_length; /* rounds the kink of G1 over this length
+                                   (m), C2; 0 = the paper's sharp kink */
+  char table[XD_PATH_MAX]; /* measured geometry (x, z_E) file; "" = none, G4 */
+} xd_geometry_params;
+
+/* [solver] */
+typedef struct {
+  xd_method method;
+  double dt;   /* time step (s) for fixed-step schemes; resolved (dx/v default) */
+  double rtol; /* relative tolerance (adaptive solvers) */
+  double atol; /* absolute tolerance of displacements (m) */
+  double atol_velocity; /* absolute tolerance of velocities (m/s) */
+  long max_order;       /* maximum BDF order (1..5; default 2, A-stable) */
+  double output_interval; /* sampling of /pass (s); 0 = dx/v (node
+                             crossings) */
+  xd_contact contact;
+  xd_initial_state initial_state;
+} xd_solver_params;
+
+/* [output] */
+typedef struct {
+  char file[XD_PATH_MAX]; /* HDF5 output file (may be overridden by -o) */
+  long every;             /* record every n-th time step in /pass (>= 1) */
+} xd_output_params;
+
+typedef struct {
+  char name[XD_NAME_MAX]; /* case name (file stem) */
+  xd_track_params track;
+  xd_vehicle_params vehicle;
+  xd_geometry_params geometry;
+  xd_solver_params solver;
+  xd_output_params output;
+} xd_params;
+
+#ifdef __cplusplus
+}
+#endif
+#endif

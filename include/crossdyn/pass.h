@@ -1,0 +1,78 @@
+/* crossdyn: one wheel passage and its results.
+ *
+ * A pass takes the bed (the beam's per-node fields), the geometry and the
+ * parameters, runs the chosen solver and returns the time series at the
+ * contact and the per-node envelopes, among them the support load (44)
+ * that drives the long-term settlement. */
+#ifndef CROSSDYN_PASS_H
+#define CROSSDYN_PASS_H
+
+#include <stddef.h>
+
+#include "crossdyn/beam.h"
+#include "crossdyn/error.h"
+#include "crossdyn/geometry.h"
+#include "crossdyn/params.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Integrator statistics (adaptive solvers; the fixed-step scheme fills
+ * steps only). */
+typedef struct {
+  long steps, res_evals, jac_evals, lin_setups, nonlin_iters, nonlin_fails,
+      err_test_fails, restarts;
+  double last_step; /* s */
+  int last_order;
+} xd_solver_stats;
+
+typedef struct {
+  /* time series (n_t samples) */
+  size_t n_t, cap_t;
+  double *t;                  /* time (s) */
+  double *x_contact;          /* contact point x_c (m) */
+  double *contact_force;      /* F_C (N), positive in compression */
+  double *wheel_displacement; /* z_U (m), downward */
+  double *rail_displacement;  /* z_T at the contact (m), downward */
+  double *sprung_displacement; /* z_S (m), downward (0 without suspension) */
+  /* per-node envelopes (n_nodes), over the whole pass */
+  size_t n_nodes;
+  double *support_load_max; /* max_t (k z + eta z_t) (N/m), eq. (44) */
+  double *deflection_max;   /* max_t z (m) */
+  double *deflection_min;   /* min_t z (m) */
+  /* statistics */
+  long n_steps;       /* time steps taken */
+  double wall_time;   /* seconds spent in the solver */
+  xd_solver_stats stats;
+  /* the impulse of the rigid wheel at the nose kink (N s; 0 if none) and
+   * where it acted (m) */
+  double nose_impulse, nose_x;
+} xd_pass;
+
+int xd_pass_create(size_t n_nodes, xd_pass **out, xd_error *err);
+void xd_pass_destroy(xd_pass **p);
+/* Forget samples and reset envelopes (max = -inf, min = +inf). */
+void xd_pass_reset(xd_pass *p);
+int xd_pass_append(xd_pass *p, double t, double x_c, double F_C, double z_U,
+                   double z_R, double z_S, xd_error *err);
+/* Fold one state z, zd (N + 1 nodes) into the envelopes. */
+void xd_pass_update_envelopes(xd_pass *p, const double *k, const double *eta,
+                              const double *z, const double *zd);
+
+/* Run one pass with params->solver.method on the given bed. */
+int xd_pass_run(const xd_params *params, const xd_beam *beam,
+                const xd_geometry *geom, xd_pass *out, xd_error *err);
+
+/* The reference solver: IDA + KLU, moving contact DOF (src/solver/ida). */
+int xd_ida_run(const xd_params *params, const xd_beam *beam,
+               const xd_geometry *geom, xd_pass *out, xd_error *err);
+
+/* The paper's fixed-step scheme, S5-S7 (src/solver/newmark). */
+int xd_newmark_run(const xd_params *params, const xd_beam *beam,
+                   const xd_geometry *geom, xd_pass *out, xd_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

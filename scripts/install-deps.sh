@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Install the Debian 12 packages crossdyn needs, when they are missing.
+# Idempotent; runs `apt-get update` first when something must be installed.
+set -euo pipefail
+pkgs=(build-essential cmake pkg-config git
+      libsundials-dev libsuitesparse-dev liblapack-dev libhdf5-dev
+      libcmocka-dev libinih-dev libudunits2-dev
+      python3 python3-h5py python3-numpy python3-matplotlib)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#pkgs[@]} packages present"
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}"
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+$SUDO apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,179 @@
+/* crossdyn: the finite-difference beam on a viscoelastic bed, eq. (1)-(13). */
+#include <math.h>
+#include <stdlib.h>
+
+#include "beam/band_impl.h"
+#include "crossdyn/beam.h"
+
+struct xd_beam {
+  size_t n_cells; /* N */
+  double dx;
+  xd_boundary bc;
+  double *m, *k, *eta, *EI; /* N + 1 each */
+};
+
+int xd_beam_create(size_t n_cells, double dx, xd_boundary bc, xd_beam **out,
+                   xd_error *err) {
+  *out = NULL;
+  if (n_cells < 4)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "the beam needs at least 4 cells, got %zu", n_cells);
+  if (!(dx > 0.0))
+    return xd_error_set(err, XD_ERR_INPUT, "dx must be positive, got %g", dx);
+  xd_beam *b = xd_calloc(1, sizeof *b, err);
+  if (!b) return XD_ERR_NOMEM;
+  b->n_cells = n_cells;
+  b->dx = dx;
+  b->bc = bc;
+  size_t n = n_cells + 1;
+  b->m = xd_calloc(4 * n, sizeof(double), err);
+  if (!b->m) {
+    free(b);
+    return XD_ERR_NOMEM;
+  }
+  b->k = b->m + n;
+  b->eta = b->k + n;
+  b->EI = b->eta + n;
+  *out = b;
+  return XD_OK;
+}
+
+int xd_beam_create_from_params(const xd_track_params *t, xd_beam **out,
+                               xd_error *err) {
+  *out = NULL;
+  double cells = t->length / t->dx;
+  double n = floor(cells + 0.5);
+  if (!(t->dx > 0.0) || fabs(cells - n) > 1e-9 * cells)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "[track] dx = %g m does not divide length = %g m into "
+                        "whole cells (%.6f cells)",
+                        t->dx, t->length, cells);
+  XD_TRY(xd_beam_create((size_t)n, t->length / n, t->boundary, out, err));
+  xd_beam_set_uniform(*out, t->mass_per_length, t->bed_stiffness,
+                      t->bed_viscosity, t->bending_stiffness);
+  return XD_OK;
+}
+
+void xd_beam_destroy(xd_beam **b) {
+  if (!b || !*b) return;
+  free((*b)->m);
+  free(*b);
+  *b = NULL;
+}
+
+size_t xd_beam_num_nodes(const xd_beam *b) { return b->n_cells + 1; }
+double xd_beam_dx(const xd_beam *b) { return b->dx; }
+xd_boundary xd_beam_boundary(const xd_beam *b) { return b->bc; }
+double xd_beam_x(const xd_beam *b, size_t p) { return (double)p * b->dx; }
+double *xd_beam_mass(xd_beam *b) { return b->m; }
+double *xd_beam_stiffness(xd_beam *b) { return b->k; }
+double *xd_beam_viscosity(xd_beam *b) { return b->eta; }
+double *xd_beam_ei(xd_beam *b) { return b->EI; }
+const double *xd_beam_mass_c(const xd_beam *b) { return b->m; }
+const double *xd_beam_stiffness_c(const xd_beam *b) { return b->k; }
+const double *xd_beam_viscosity_c(const xd_beam *b) { return b->eta; }
+const double *xd_beam_ei_c(const xd_beam *b) { return b->EI; }
+
+void xd_beam_set_uniform(xd_beam *b, double m, double k, double eta,
+                         double EI) {
+  for (size_t p = 0; p <= b->n_cells; ++p) {
+    b->m[p] = m;
+    b->k[p] = k;
+    b->eta[p] = eta;
+    b->EI[p] = EI;
+  }
+}
+
+/* Ghost-node sign at the ends (S2): z_{-1} = g z_1. */
+static double ghost_sign(const xd_beam *b) {
+  return b->bc == XD_BOUNDARY_CLAMPED ? 1.0 : -1.0;
+}
+
+/* The bending operator as moments at the nodes, S1 and eq. (3):
+ * kappa_q = z_{q-1} - 2 z_q + z_{q+1} (ghosts at the ends), weight w_q = 1
+ * inside and 1/2 at the two end nodes (trapezoidal bending energy), and
+ * row p = sum_q w_q EI_q kappa_q d(kappa_q)/d(z_p) / dx^4. Constant EI gives
+ * exactly the 5-point stencil (3); the ends give 5 (simply supported) or 7
+ * (clamped) on the first diagonal. The operator is symmetric. */
+void xd_beam_apply_bending(const xd_beam *b, const double *z, double *out) {
+  const size_t N = b->n_cells;
+  const double g = ghost_sign(b), s = 1.0 / pow(b->dx, 4);
+  /* moments w_q EI_q kappa_q, recomputed per row to avoid scratch memory */
+#define XD_KAPPA(q)                                                          \
+  ((q) == 0    ? 0.5 * b->EI[0] * (g * z[1] - 2.0 * z[0] + z[1])             \
+   : (q) == N  ? 0.5 * b->EI[N] * (z[N - 1] - 2.0 * z[N] + g * z[N - 1])     \
+               : b->EI[q] * (z[(q)-1] - 2.0 * z[q] + z[(q) + 1]))
+  out[0] = out[N] = 0.0;
+  for (size_t p = 1; p < N; ++p) {
+    double left = p == 1 ? (1.0 + g) : 1.0; /* d kappa_{p-1} / d z_p */
+    double right = p == N - 1 ? (1.0 + g) : 1.0;
+    out[p] = s * (left * XD_KAPPA(p - 1) - 2.0 * XD_KAPPA(p) +
+                  right * XD_KAPPA(p + 1));
+  }
+#undef XD_KAPPA
+}
+
+int xd_beam_stiffness_diagonals(const xd_beam *b, double *d0, double *d1,
+                                double *d2, xd_error *err) {
+  (void)err;
+  const size_t N = b->n_cells, n = N - 1;
+  const double g = ghost_sign(b), s = 1.0 / pow(b->dx, 4);
+  for (size_t i = 0; i < n; ++i) d0[i] = d1[i] = d2[i] = 0.0;
+  /* add w_q EI_q a_q a_q^T for each curvature stencil a_q over the unknowns */
+  for (size_t q = 0; q <= N; ++q) {
+    double a[3];
+    long p0; /* node of a[0] */
+    double w = (q == 0 || q == N) ? 0.5 : 1.0;
+    if (q == 0) {
+      a[0] = 1.0 + g, a[1] = a[2] = 0.0, p0 = 1;
+    } else if (q == N) {
+      a[0] = 1.0 + g, a[1] = a[2] = 0.0, p0 = (long)N - 1;
+    } else {
+      a[0] = 1.0, a[1] = -2.0, a[2] = 1.0, p0 = (long)q - 1;
+    }
+    for (int r = 0; r < 3; ++r) {
+      long pr = p0 + r;
+      if (pr < 1 || pr > (long)N - 1 || a[r] == 0.0) continue;
+      for (int c = r; c < 3; ++c) {
+        long pc = p0 + c;
+        if (pc < 1 || pc > (long)N - 1 || a[c] == 0.0) continue;
+        double v = s * w * b->EI[q] * a[r] * a[c];
+        size_t i = (size_t)(pr - 1);
+        if (c == r) d0[i] += v;
+        else if (c == r + 1) d1[i] += v;
+        else d2[i] += v;
+      }
+    }
+  }
+  for (size_t i = 0; i < n; ++i) d0[i] += b->k[i + 1];
+  return XD_OK;
+}
+
+size_t xd_beam_nearest_node(const xd_beam *b, double x) {
+  double r = floor(x / b->dx + 0.5);
+  if (r < 1.0) r = 1.0;
+  if (r > (double)(b->n_cells - 1)) r = (double)(b->n_cells - 1);
+  return (size_t)r;
+}
+
+int xd_beam_static(const xd_beam *b, size_t n_load, const size_t *nodes,
+                   const double *w, double P, double *z, xd_error *err) {
+  const size_t N = b->n_cells, n = N - 1;
+  double *d = xd_calloc(3 * n, sizeof *d, err);
+  if (!d) return XD_ERR_NOMEM;
+  xd_band *band = NULL;
+  int rc = xd_beam_stiffness_diagonals(b, d, d + n, d + 2 * n, err);
+  if (rc == XD_OK) rc = xd_band_create(n, d, d + n, d + 2 * n, &band, err);
+  if (rc == XD_OK) {
+    for (size_t p = 0; p <= N; ++p) z[p] = 0.0;
+    for (size_t l = 0; l < n_load; ++l) {
+      if (nodes[l] < 1 || nodes[l] > N - 1) continue; /* ends carry no load */
+      z[nodes[l]] += P * w[l] / b->dx;                /* line load, eq. (5) */
+    }
+    rc = xd_band_solve(band, z + 1, err);
+    z[0] = z[N] = 0.0;
+  }
+  xd_band_destroy(&band);
+  free(d);
+  return rc;
+}

@@ -1,0 +1,32 @@
+/* crossdyn: the error context. */
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "crossdyn/error.h"
+
+void xd_error_clear(xd_error *err) {
+  if (!err) return;
+  err->code = XD_OK;
+  err->msg[0] = '\0';
+}
+
+int xd_error_set(xd_error *err, int code, const char *fmt, ...) {
+  if (!err) return code;
+  /* keep the first, innermost failure: it names the cause */
+  if (err->code != XD_OK) return code;
+  err->code = code;
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(err->msg, sizeof err->msg, fmt, ap);
+  va_end(ap);
+  return code;
+}
+
+void *xd_calloc(size_t n, size_t sz, xd_error *err) {
+  void *p = calloc(n ? n : 1, sz ? sz : 1);
+  if (!p)
+    xd_error_set(err, XD_ERR_NOMEM, "out of memory allocating %zu x %zu bytes",
+                 n, sz);
+  return p;
+}

@@ -1,0 +1,23 @@
+/* crossdyn (private): a measured geometry table (x, z_E), G4, interpolated by
+ * a natural cubic spline (C2). Outside its x range the end values hold. */
+#ifndef CROSSDYN_TABLE_IMPL_H
+#define CROSSDYN_TABLE_IMPL_H
+
+#include "crossdyn/error.h"
+
+typedef struct xd_table xd_table;
+
+/* Read a two-column text file "x z" (blank lines and lines starting with
+ * '#' skipped). An optional header line "# units: XU ZU" gives the units of
+ * both columns (m, cm, mm, um); default m m. x must increase strictly and
+ * have at least 4 points. case_file names the origin in messages. */
+int xd_table_read(const char *path, const char *case_file, xd_table **out,
+                  xd_error *err);
+/* Build from arrays in SI (copied). */
+int xd_table_create(size_t n, const double *x, const double *z,
+                    xd_table **out, xd_error *err);
+void xd_table_destroy(xd_table **t);
+void xd_table_eval(const xd_table *t, double x, double *z, double *dz,
+                   double *d2z);
+
+#endif

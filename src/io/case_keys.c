@@ -1,0 +1,185 @@
+/* crossdyn io/case: the key table. Every key a case file may hold, its unit,
+ * default, range, target field, meaning and origin in the paper. */
+#include <stddef.h>
+#include <string.h>
+
+#include "io/case_impl.h"
+
+_Static_assert(sizeof(xd_boundary) == sizeof(int), "enums are stored as int");
+_Static_assert(sizeof(xd_method) == sizeof(int), "enums are stored as int");
+_Static_assert(sizeof(xd_contact) == sizeof(int), "enums are stored as int");
+_Static_assert(sizeof(xd_initial_state) == sizeof(int),
+               "enums are stored as int");
+
+/* Word lists: the index is the enum value (params.h). */
+static const char *const boundary_words[] = {"simply-supported", "clamped",
+                                             NULL};
+static const char *const method_words[] = {"newmark-paper", "ida", "cvode",
+                                           NULL};
+static const char *const contact_words[] = {"rigid", "hertz", NULL};
+static const char *const initial_words[] = {"static", "rest", NULL};
+
+const char *const xd_case_sections[] = {"track",  "vehicle", "geometry",
+                                        "solver", "output",  NULL};
+
+#define OFF(member) offsetof(xd_params, member)
+#define SZ(member) sizeof(((xd_params *)0)->member)
+
+/* Shorthands: Q = quantity, field order as in xd_key. */
+#define Q(sec, key, unit, def, range, lo, member, meaning, ref)               \
+  {sec, key, XD_KIND_QUANTITY, unit, def, 0, range, lo, 0.0, OFF(member), 0,   \
+   NULL, meaning, ref}
+#define E(sec, key, words, def, member, meaning, ref)                         \
+  {sec, key, XD_KIND_ENUM, "", def, 0, XD_RANGE_ANY, 0.0, 0.0, OFF(member), 0, \
+   words, meaning, ref}
+
+const xd_key xd_case_keys[] = {
+    /* [track] */
+    Q("track", "length", "m", NULL, XD_RANGE_POSITIVE, 0.0, track.length,
+      "beam length L; the beam runs from x = 0 to x = L",
+      "model-notes S2 (not in the paper)"),
+    Q("track", "dx", "m", NULL, XD_RANGE_POSITIVE, 0.0, track.dx,
+      "grid spacing; must divide length into whole cells",
+      "eq. (3)-(4)"),
+    Q("track", "bending_stiffness", "N*m^2", NULL, XD_RANGE_POSITIVE, 0.0,
+      track.bending_stiffness, "rail bending stiffness EI_T",
+      "eq. (1), Table 1"),
+    Q("track", "mass_per_length", "kg/m", NULL, XD_RANGE_POSITIVE, 0.0,
+      track.mass_per_length, "track mass per length m_T",
+      "eq. (1), Table 1"),
+    Q("track", "bed_stiffness", "N/m^2", NULL, XD_RANGE_POSITIVE, 0.0,
+      track.bed_stiffness, "bed (support) stiffness per length k_T",
+      "eq. (1), Table 1; model-notes K6"),
+    Q("track", "bed_viscosity", "N*s/m^2", NULL, XD_RANGE_NONNEG, 0.0,
+      track.bed_viscosity, "bed viscosity per length eta_T (0 = undamped)",
+      "eq. (1), Table 1"),
+    E("track", "boundary", boundary_words, "simply-supported", track.boundary,
+      "beam end condition (ghost nodes)", "model-notes S2"),
+    /* [vehicle] */
+    Q("vehicle", "wheel_load", "N", NULL, XD_RANGE_POSITIVE, 0.0,
+      vehicle.wheel_load, "static wheel force F_0", "Table 1; model-notes S3"),
+    Q("vehicle", "unsprung_mass", "kg", NULL, XD_RANGE_NONNEG, 0.0,
+      vehicle.unsprung_mass, "unsprung (wheel) mass m_U (0 = massless load)",
+      "Table 1; eq. (15), model-notes S4"),
+    Q("vehicle", "speed", "m/s", NULL, XD_RANGE_POSITIVE, 0.0, vehicle.speed,
+      "constant vehicle speed v (warning at or above the critical speed)",
+      "eq. (6); not given in the paper"),
+    Q("vehicle", "x_start", "m", NULL, XD_RANGE_ANY, 0.0, vehicle.x_start,
+      "contact point at t = 0, in [0, length]", "eq. (6)"),
+    Q("vehicle", "x_end", "m", NULL, XD_RANGE_ANY, 0.0, vehicle.x_end,
+      "contact point at the end of the pass, in (x_start, length]",
+      "eq. (6)"),
+    Q("vehicle", "suspension_frequency", "Hz", "1.5 Hz", XD_RANGE_NONNEG, 0.0,
+      vehicle.suspension_frequency,
+      "natural frequency f_S of the sprung mass F_0/g - m_U "
+      "(0 = constant load)",
+      "model-notes S3"),
+    {"vehicle", "suspension_damping_ratio", XD_KIND_REAL, "", "0.1", 0,
+     XD_RANGE_NONNEG, 0.0, 0.0, OFF(vehicle.suspension_damping_ratio), 0, NULL,
+     "suspension damping ratio zeta_S", "model-notes S3"},
+    Q("vehicle", "gravity", "m/s^2", "9.81 m/s^2", XD_RANGE_POSITIVE, 0.0,
+      vehicle.gravity, "gravitational acceleration g (sprung mass F_0/g - m_U)",
+      "model-notes S3"),
+    Q("vehicle", "hertz_stiffness", "N/m", "0 N/m", XD_RANGE_NONNEG, 0.0,
+      vehicle.hertz_stiffness,
+      "hertz contact: linearised contact stiffness at F_0, 1.5 C_H^(2/3) "
+      "F_0^(1/3) (0 = from wheel_radius)",
+      "issue #3; validation-anchors 5"),
+    Q("vehicle", "wheel_radius", "m", "0.46 m", XD_RANGE_POSITIVE, 0.0,
+      vehicle.wheel_radius,
+      "hertz contact: wheel radius R for C_H = G^(-3/2), G = 3.86e-8 "
+      "R^(-0.115) m/N^(2/3)",
+      "Jenkins et al. (1974)"),
+    /* [geometry] */
+    Q("geometry", "nose_position", "m", NULL, XD_RANGE_ANY, 0.0,
+      geometry.nose_position, "crossing nose position x_ED (centre of the dip)",
+      "eq. (31), model-notes G1"),
+    Q("geometry", "dip_depth", "m", "0 m", XD_RANGE_ANY, 0.0,
+      geometry.dip_depth, "design dip depth zhat_ED (> 0 a dip, 0 = none)",
+      "eq. (31), Table 2, model-notes G1"),
+    Q("geometry", "dip_length", "m", "2 m", XD_RANGE_POSITIVE, 0.0,
+      geometry.dip_length, "design dip length lambda_ED",
+      "eq. (31), Table 2, model-notes G1"),
+    Q("geometry", "nose_smoothing_length", "m", "0 m", XD_RANGE_NONNEG, 0.0,
+      geometry.nose_smoothing_length,
+      "rounds the kink of the dip at the nose over this length (0 = the "
+      "paper's sharp kink)",
+      "eq. (31), model-notes G1 and pitfalls"),
+    Q("geometry", "wear_length", "m", "0.5 m", XD_RANGE_POSITIVE, 0.0,
+      geometry.wear_length, "total width lambda_EW of the wear bump",
+      "eq. (32), Table 2, model-notes G2"),
+    Q("geometry", "wear_offset", "m", "0.1 m", XD_RANGE_ANY, 0.0,
+      geometry.wear_offset, "offset dx_EW of the wear centre from the nose",
+      "eq. (32), Table 2, model-notes G2"),
+    Q("geometry", "wear_rate", "m", "1e-6 mm", XD_RANGE_NONNEG, 0.0,
+      geometry.wear_rate,
+      "wear depth per load cycle f_EW (give e.g. `1e-6 mm`)",
+      "eq. (33), Table 2, model-notes G3"),
+    {"geometry", "wear_cycles", XD_KIND_COUNT, "", "0", 0, XD_RANGE_NONNEG,
+     0.0, 0.0, OFF(geometry.wear_cycles), 0, NULL,
+     "load cycles n for the wear depth zhat_EW = f_EW n",
+     "eq. (33), model-notes G3"},
+    {"geometry", "table", XD_KIND_PATH, "", "", 0, XD_RANGE_ANY, 0.0, 0.0,
+     OFF(geometry.table), SZ(geometry.table), NULL,
+     "measured geometry file (x, z_E), relative to the case file; "
+     "empty = none",
+     "model-notes G4"},
+    /* [solver] */
+    E("solver", "method", method_words, "newmark-paper", solver.method,
+      "time integration: the paper's fixed-step scheme or the IDA reference "
+      "(cvode: not implemented yet)",
+      "eq. (25)-(28), model-notes S7"),
+    {"solver", "dt", XD_KIND_QUANTITY, "s", "auto", 1, XD_RANGE_POSITIVE, 0.0,
+     0.0, OFF(solver.dt), 0, NULL,
+     "time step of fixed-step schemes; auto = dx/v (one node per step)",
+     "eq. (25)-(28); not given in the paper"},
+    {"solver", "rtol", XD_KIND_REAL, "", "1e-6", 0, XD_RANGE_POSITIVE, 0.0,
+     0.0, OFF(solver.rtol), 0, NULL, "relative tolerance (adaptive solvers)",
+     "-"},
+    Q("solver", "atol", "m", "1e-9 m", XD_RANGE_POSITIVE, 0.0, solver.atol,
+      "absolute tolerance on displacements (adaptive solvers)", "-"),
+    Q("solver", "atol_velocity", "m/s", "1e-4 m/s", XD_RANGE_POSITIVE, 0.0,
+      solver.atol_velocity,
+      "absolute tolerance on velocities (adaptive solvers)", "-"),
+    {"solver", "max_order", XD_KIND_INT, "", "2", 0, XD_RANGE_CLOSED, 1.0, 5.0,
+     OFF(solver.max_order), 0, NULL,
+     "maximum BDF order of IDA (2: A-stable on the beam's grid modes)",
+     "docs/model.md"},
+    {"solver", "output_interval", XD_KIND_QUANTITY, "s", "auto", 1,
+     XD_RANGE_POSITIVE, 0.0, 0.0, OFF(solver.output_interval), 0, NULL,
+     "sampling interval of /pass for adaptive solvers; auto = dx/v (every "
+     "node crossing)",
+     "docs/output.md"},
+    E("solver", "contact", contact_words, "rigid", solver.contact,
+      "wheel-rail contact: rigid (the paper's) or a Hertz spring with loss of "
+      "contact (ida only)",
+      "model-notes S4, S5"),
+    E("solver", "initial_state", initial_words, "static", solver.initial_state,
+      "start from the static deflection at x_start, or from rest (29)",
+      "eq. (29), model-notes S7"),
+    /* [output] */
+    {"output", "file", XD_KIND_STRING, "", "", 0, XD_RANGE_ANY, 0.0, 0.0,
+     OFF(output.file), SZ(output.file), NULL,
+     "HDF5 output file, relative to the current directory; empty = "
+     "`<case name>.h5` (-o overrides)",
+     "docs/output.md"},
+    {"output", "every", XD_KIND_INT, "", "1", 0, XD_RANGE_AT_LEAST, 1.0, 0.0,
+     OFF(output.every), 0, NULL, "record every n-th time step in /pass",
+     "docs/output.md"},
+};
+
+const size_t xd_case_num_keys = sizeof xd_case_keys / sizeof xd_case_keys[0];
+
+const xd_key *xd_case_find_key(const char *section, const char *key) {
+  for (size_t i = 0; i < xd_case_num_keys; ++i)
+    if (strcmp(xd_case_keys[i].section, section) == 0 &&
+        strcmp(xd_case_keys[i].key, key) == 0)
+      return &xd_case_keys[i];
+  return NULL;
+}
+
+int xd_case_known_section(const char *section) {
+  for (size_t i = 0; xd_case_sections[i]; ++i)
+    if (strcmp(xd_case_sections[i], section) == 0) return 1;
+  return 0;
+}

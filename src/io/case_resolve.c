@@ -1,0 +1,302 @@
+/* crossdyn io/case: resolving a case, every key checked for unit dimension
+ * and range, converted to SI, defaults filled in; then the checks that
+ * involve several keys. */
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "io/case_impl.h"
+#include "io/units_impl.h"
+
+static const xd_case_entry *find_entry_c(const xd_case *c, const char *section,
+                                         const char *key) {
+  for (size_t i = 0; i < c->n_entries; ++i)
+    if (strcmp(c->entries[i].section, section) == 0 &&
+        strcmp(c->entries[i].key, key) == 0)
+      return &c->entries[i];
+  return NULL;
+}
+
+/* Where a value came from, for messages: "file:12: [track] dx = '7 mm'"
+ * or "<file>: [track] dx (default '...')". */
+typedef struct {
+  char where[XD_PATH_MAX + 256];
+} xd_where;
+
+static void where_of(const xd_case *c, const xd_key *k, const xd_case_entry *e,
+                     const char *value, xd_where *w) {
+  char origin[XD_PATH_MAX + 32];
+  if (e)
+    xd_case_origin(c, e, origin, sizeof origin);
+  else
+    snprintf(origin, sizeof origin, "%s", c->source);
+  snprintf(w->where, sizeof w->where, "%s: [%s] %s = '%s'%s", origin,
+           k->section, k->key, value, e ? "" : " (default)");
+}
+
+static int check_range(const xd_key *k, double v, const xd_where *w,
+                       xd_error *err) {
+  const char *u = k->unit[0] ? k->unit : "";
+  const char *sp = k->unit[0] ? " " : "";
+  int ok = 1;
+  char expect[128];
+  switch (k->range) {
+  case XD_RANGE_ANY: break;
+  case XD_RANGE_POSITIVE:
+    ok = v > 0.0;
+    snprintf(expect, sizeof expect, "a value > 0");
+    break;
+  case XD_RANGE_NONNEG:
+    ok = v >= 0.0;
+    snprintf(expect, sizeof expect, "a value >= 0");
+    break;
+  case XD_RANGE_AT_LEAST:
+    ok = v >= k->lo;
+    snprintf(expect, sizeof expect, "a value >= %g", k->lo);
+    break;
+  case XD_RANGE_CLOSED:
+    ok = v >= k->lo && v <= k->hi;
+    snprintf(expect, sizeof expect, "a value in [%g, %g]", k->lo, k->hi);
+    break;
+  }
+  if (ok) return XD_OK;
+  return xd_error_set(err, XD_ERR_INPUT, "%s: is %.6g%s%s; expected %s (%s)",
+                      w->where, v, sp, u, expect, k->meaning);
+}
+
+static int enum_word(const xd_key *k, const char *value, const xd_where *w,
+                     int *out, xd_error *err) {
+  for (int i = 0; k->words[i]; ++i)
+    if (strcmp(k->words[i], value) == 0) {
+      *out = i;
+      return XD_OK;
+    }
+  char allowed[256];
+  size_t len = 0;
+  allowed[0] = '\0';
+  for (size_t i = 0; k->words[i] && len < sizeof allowed; ++i)
+    len += (size_t)snprintf(allowed + len, sizeof allowed - len, "%s'%s'",
+                            i ? ", " : "", k->words[i]);
+  return xd_error_set(err, XD_ERR_INPUT, "%s: unknown word; expected one of %s",
+                      w->where, allowed);
+}
+
+static void unquote(const char *value, char *buf, size_t n) {
+  size_t len = strlen(value);
+  if (len >= 2 && value[0] == '"' && value[len - 1] == '"')
+    snprintf(buf, n, "%.*s", (int)(len - 2), value + 1);
+  else
+    snprintf(buf, n, "%s", value);
+}
+
+static int store_text(const xd_case *c, const xd_key *k, const char *value,
+                      const xd_where *w, char *dst, xd_error *err) {
+  char v[XD_PATH_MAX];
+  unquote(value, v, sizeof v);
+  int n;
+  if (k->kind == XD_KIND_PATH && v[0] && v[0] != '/')
+    n = snprintf(dst, k->size, "%s/%s", c->base_dir, v);
+  else
+    n = snprintf(dst, k->size, "%s", v);
+  if (n < 0 || (size_t)n >= k->size)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: file name too long (at most %zu characters)",
+                        w->where, k->size - 1);
+  return XD_OK;
+}
+
+static int parse_number(xd_units *u, const xd_key *k, const char *value,
+                        const xd_where *w, double *out, xd_error *err) {
+  char why[512];
+  int rc = xd_units_parse_quantity(u, value, k->unit, out, why, sizeof why);
+  if (rc == XD_OK) return XD_OK;
+  return xd_error_set(err, rc, "%s: %s", w->where, why);
+}
+
+static int resolve_key(const xd_case *c, xd_units *u, const xd_key *k,
+                       xd_params *p, xd_error *err) {
+  const xd_case_entry *e = find_entry_c(c, k->section, k->key);
+  if (!e && !k->def) {
+    char unit[160] = "";
+    if (k->unit[0])
+      snprintf(unit, sizeof unit, ", a %s such as '1 %s'",
+               xd_units_describe(k->unit), k->unit);
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [%s] missing required key '%s' (%s%s)", c->source,
+                        k->section, k->key, k->meaning, unit);
+  }
+  const char *value = e ? e->value : k->def;
+  xd_where w;
+  where_of(c, k, e, value, &w);
+  char *dst = (char *)p + k->offset;
+  switch (k->kind) {
+  case XD_KIND_QUANTITY:
+  case XD_KIND_REAL:
+  case XD_KIND_COUNT: {
+    double v = NAN; /* "auto" resolves later (solver.dt) */
+    if (!(k->allow_auto && strcmp(value, "auto") == 0)) {
+      XD_TRY(parse_number(u, k, value, &w, &v, err));
+      XD_TRY(check_range(k, v, &w, err));
+    }
+    memcpy(dst, &v, sizeof v);
+    return XD_OK;
+  }
+  case XD_KIND_INT: {
+    char *end = NULL;
+    errno = 0;
+    long v = strtol(value, &end, 10);
+    while (end && isspace((unsigned char)*end)) ++end;
+    if (end == value || *end || errno)
+      return xd_error_set(err, XD_ERR_INPUT,
+                          "%s: not an integer; expected a whole number (%s)",
+                          w.where, k->meaning);
+    XD_TRY(check_range(k, (double)v, &w, err));
+    memcpy(dst, &v, sizeof v);
+    return XD_OK;
+  }
+  case XD_KIND_ENUM: {
+    int v = 0;
+    XD_TRY(enum_word(k, value, &w, &v, err));
+    memcpy(dst, &v, sizeof v);
+    return XD_OK;
+  }
+  case XD_KIND_PATH:
+  case XD_KIND_STRING:
+    return store_text(c, k, value, &w, dst, err);
+  }
+  return XD_OK;
+}
+
+/* The origin of a key for cross-key messages. */
+static void origin_of(const xd_case *c, const char *section, const char *key,
+                      char *buf, size_t n) {
+  const xd_case_entry *e = find_entry_c(c, section, key);
+  if (e)
+    xd_case_origin(c, e, buf, n);
+  else
+    snprintf(buf, n, "%s", c->source);
+}
+
+static int check_grid(const xd_case *c, const xd_params *p, xd_error *err) {
+  char o[XD_PATH_MAX + 32];
+  const xd_track_params *t = &p->track;
+  double cells = t->length / t->dx, whole = round(cells);
+  if (fabs(cells - whole) > 1e-9 * cells || whole < 2.0) {
+    origin_of(c, "track", "dx", o, sizeof o);
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [track] dx = %.10g m does not divide length = "
+                        "%.10g m into whole cells (%.10g cells); expected "
+                        "length/dx to be a whole number >= 2",
+                        o, t->dx, t->length, cells);
+  }
+  return XD_OK;
+}
+
+static int check_path(const xd_case *c, const xd_params *p, xd_error *err) {
+  char o[XD_PATH_MAX + 32];
+  const xd_vehicle_params *v = &p->vehicle;
+  double L = p->track.length;
+  if (v->x_start < 0.0 || v->x_start > L) {
+    origin_of(c, "vehicle", "x_start", o, sizeof o);
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [vehicle] x_start = %.6g m lies outside the beam; "
+                        "expected a value in [0, length = %.6g m]",
+                        o, v->x_start, L);
+  }
+  if (v->x_end < 0.0 || v->x_end > L) {
+    origin_of(c, "vehicle", "x_end", o, sizeof o);
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [vehicle] x_end = %.6g m lies outside the beam; "
+                        "expected a value in [0, length = %.6g m]",
+                        o, v->x_end, L);
+  }
+  if (v->x_end <= v->x_start) {
+    origin_of(c, "vehicle", "x_end", o, sizeof o);
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [vehicle] x_end = %.6g m is not beyond x_start = "
+                        "%.6g m; expected x_end > x_start (the wheel runs in "
+                        "+x)",
+                        o, v->x_end, v->x_start);
+  }
+  return XD_OK;
+}
+
+static int check_vehicle(const xd_case *c, const xd_params *p, xd_error *err) {
+  char o[XD_PATH_MAX + 32];
+  const xd_vehicle_params *v = &p->vehicle;
+  double m_S = v->wheel_load / v->gravity - v->unsprung_mass; /* S3 */
+  if (v->suspension_frequency > 0.0 && m_S <= 0.0) {
+    origin_of(c, "vehicle", "unsprung_mass", o, sizeof o);
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [vehicle] unsprung_mass = %.6g kg leaves no "
+                        "sprung mass: wheel_load/gravity - unsprung_mass = "
+                        "%.6g kg; expected > 0 when suspension_frequency = "
+                        "%.6g Hz > 0 (or set suspension_frequency = 0 Hz for "
+                        "a constant load)",
+                        o, v->unsprung_mass, m_S, v->suspension_frequency);
+  }
+  return XD_OK;
+}
+
+static int check_solver(const xd_case *c, xd_params *p, xd_error *err) {
+  char o[XD_PATH_MAX + 32];
+  if (p->solver.method == XD_METHOD_CVODE) {
+    origin_of(c, "solver", "method", o, sizeof o);
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [solver] method = 'cvode' is not implemented "
+                        "yet; expected 'newmark-paper' or 'ida'",
+                        o);
+  }
+  if (p->solver.contact == XD_CONTACT_HERTZ &&
+      p->solver.method != XD_METHOD_IDA) {
+    origin_of(c, "solver", "contact", o, sizeof o);
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [solver] contact = 'hertz' needs method = 'ida' "
+                        "(the paper's scheme is rigid by construction)",
+                        o);
+  }
+  if (isnan(p->solver.dt)) p->solver.dt = p->track.dx / p->vehicle.speed;
+  if (isnan(p->solver.output_interval)) p->solver.output_interval = 0.0;
+  return XD_OK;
+}
+
+int xd_case_resolve(const xd_case *c, xd_params *out, FILE *warn,
+                    xd_error *err) {
+  if (!c || !out)
+    return xd_error_set(err, XD_ERR_INPUT, "case: nothing to resolve");
+  xd_params p;
+  memset(&p, 0, sizeof p);
+  snprintf(p.name, sizeof p.name, "%s", c->name);
+  xd_units *u = NULL;
+  XD_TRY(xd_units_create(&u, err));
+  int rc = XD_OK;
+  for (size_t i = 0; i < xd_case_num_keys && rc == XD_OK; ++i)
+    rc = resolve_key(c, u, &xd_case_keys[i], &p, err);
+  xd_units_destroy(&u);
+  if (rc != XD_OK) return rc;
+  XD_TRY(check_grid(c, &p, err));
+  XD_TRY(check_path(c, &p, err));
+  XD_TRY(check_vehicle(c, &p, err));
+  XD_TRY(check_solver(c, &p, err));
+  if (!p.output.file[0]) {
+    int n = snprintf(p.output.file, sizeof p.output.file, "%s.h5", p.name);
+    if (n < 0 || (size_t)n >= sizeof p.output.file)
+      return xd_error_set(err, XD_ERR_INPUT, "%s: case name too long",
+                          c->source);
+  }
+  double v_cr = xd_critical_speed(&p.track);
+  if (warn && p.vehicle.speed >= v_cr) {
+    char o[XD_PATH_MAX + 32];
+    origin_of(c, "vehicle", "speed", o, sizeof o);
+    fprintf(warn,
+            "crossdyn: warning: %s: [vehicle] speed = %.6g m/s is at or above "
+            "the critical speed (4 k EI / m^2)^(1/4) = %.6g m/s of the bed; "
+            "the response is resonant\n",
+            o, p.vehicle.speed, v_cr);
+  }
+  *out = p;
+  return XD_OK;
+}

@@ -1,0 +1,262 @@
+/* crossdyn: small HDF5 helpers for io/output. */
+#include <stdio.h>
+#include <string.h>
+
+#include <hdf5.h>
+#include <hdf5_hl.h>
+
+#include "io/h5util_impl.h"
+
+#define XD_H5_CHUNK_MAX 4096
+
+void xd_h5_quiet_begin(xd_h5_quiet *q) {
+  q->saved = H5Eget_auto2(H5E_DEFAULT, &q->func, &q->data) >= 0;
+  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+}
+
+void xd_h5_quiet_end(const xd_h5_quiet *q) {
+  if (q->saved)
+    H5Eset_auto2(H5E_DEFAULT, q->func, q->data);
+}
+
+/* H5Ewalk2 callback: keep the innermost description (upward walk, n == 0). */
+static herr_t innermost_cb(unsigned n, const H5E_error2_t *e, void *data) {
+  char *buf = data;
+  if (n == 0 && e && e->desc)
+    snprintf(buf, 256, "%s", e->desc);
+  return 0;
+}
+
+/* HDF5's reason for the last failure; the system's message when HDF5 quotes
+ * one ("error message = '...'"). */
+static void last_reason(char *buf, size_t n) {
+  char raw[256] = "";
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, innermost_cb, raw);
+  const char *key = "error message = '";
+  const char *s = strstr(raw, key);
+  if (s) {
+    s += strlen(key);
+    const char *e = strchr(s, '\'');
+    size_t len = e ? (size_t)(e - s) : strlen(s);
+    snprintf(buf, n, "%.*s", (int)len, s);
+  } else {
+    snprintf(buf, n, "%s", raw[0] ? raw : "HDF5 reported an error");
+  }
+}
+
+void xd_h5_join(char *buf, size_t n, const char *loc, const char *name) {
+  if (!loc)
+    loc = "";
+  size_t len = strlen(loc);
+  if (!name || !name[0])
+    snprintf(buf, n, "%s", len ? loc : "/");
+  else if (len == 0)
+    snprintf(buf, n, "/%s", name);
+  else
+    snprintf(buf, n, "%s%s%s", loc, loc[len - 1] == '/' ? "" : "/", name);
+}
+
+int xd_h5_fail(const xd_h5_ctx *c, int code, const char *what, const char *loc,
+               const char *name) {
+  char reason[256], obj[1024];
+  last_reason(reason, sizeof reason);
+  if (!loc && !name)
+    return xd_error_set(c->err, code, "HDF5 output: cannot %s '%s': %s", what,
+                        c->file, reason);
+  xd_h5_join(obj, sizeof obj, loc, name);
+  return xd_error_set(c->err, code, "HDF5 output: cannot %s '%s' in '%s': %s",
+                      what, obj, c->file, reason);
+}
+
+/* Variable-length UTF-8 string type (caller closes); negative on failure. */
+static hid_t vlen_utf8(void) {
+  hid_t t = H5Tcopy(H5T_C_S1);
+  if (t < 0)
+    return t;
+  if (H5Tset_size(t, H5T_VARIABLE) < 0 || H5Tset_cset(t, H5T_CSET_UTF8) < 0) {
+    H5Tclose(t);
+    return -1;
+  }
+  return t;
+}
+
+/* Write one scalar attribute of file type ftype from *buf (memory type mtype).
+ */
+static int attr_write(const xd_h5_ctx *c, hid_t obj, const char *obj_path,
+                      const char *name, hid_t ftype, hid_t mtype,
+                      const void *buf) {
+  char what[320];
+  snprintf(what, sizeof what, "write attribute '%s' on", name);
+  htri_t ex = H5Aexists(obj, name);
+  if (ex < 0)
+    return xd_h5_fail(c, XD_ERR_IO, what, obj_path, NULL);
+  if (ex > 0 && H5Adelete(obj, name) < 0)
+    return xd_h5_fail(c, XD_ERR_IO, what, obj_path, NULL);
+  hid_t sp = H5Screate(H5S_SCALAR);
+  if (sp < 0)
+    return xd_h5_fail(c, XD_ERR_LIB, what, obj_path, NULL);
+  int rc = XD_OK;
+  hid_t a = H5Acreate2(obj, name, ftype, sp, H5P_DEFAULT, H5P_DEFAULT);
+  if (a < 0 || H5Awrite(a, mtype, buf) < 0)
+    rc = xd_h5_fail(c, XD_ERR_IO, what, obj_path, NULL);
+  if (a >= 0)
+    H5Aclose(a);
+  H5Sclose(sp);
+  return rc;
+}
+
+int xd_h5_attr_string(const xd_h5_ctx *c, hid_t obj, const char *obj_path,
+                      const char *name, const char *value) {
+  hid_t t = vlen_utf8();
+  if (t < 0)
+    return xd_h5_fail(c, XD_ERR_LIB, "make a string type for", obj_path, name);
+  const char *v = value ? value : "";
+  int rc = attr_write(c, obj, obj_path, name, t, t, &v);
+  H5Tclose(t);
+  return rc;
+}
+
+int xd_h5_attr_double(const xd_h5_ctx *c, hid_t obj, const char *obj_path,
+                      const char *name, double value) {
+  return attr_write(c, obj, obj_path, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                    &value);
+}
+
+int xd_h5_attr_int64(const xd_h5_ctx *c, hid_t obj, const char *obj_path,
+                     const char *name, long long value) {
+  return attr_write(c, obj, obj_path, name, H5T_STD_I64LE, H5T_NATIVE_LLONG,
+                    &value);
+}
+
+int xd_h5_attr_units(const xd_h5_ctx *c, hid_t obj, const char *obj_path,
+                     const char *units, const char *long_name) {
+  XD_TRY(xd_h5_attr_string(c, obj, obj_path, "units", units));
+  return xd_h5_attr_string(c, obj, obj_path, "long_name", long_name);
+}
+
+hid_t xd_h5_group(const xd_h5_ctx *c, hid_t file, const char *path) {
+  hid_t g = H5Gopen2(file, path, H5P_DEFAULT);
+  if (g >= 0)
+    return g;
+  hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+  if (lcpl < 0 || H5Pset_create_intermediate_group(lcpl, 1) < 0) {
+    xd_h5_fail(c, XD_ERR_LIB, "make a link property list for", path, NULL);
+    if (lcpl >= 0)
+      H5Pclose(lcpl);
+    return -1;
+  }
+  g = H5Gcreate2(file, path, lcpl, H5P_DEFAULT, H5P_DEFAULT);
+  if (g < 0)
+    xd_h5_fail(c, XD_ERR_IO, "create group", path, NULL);
+  H5Pclose(lcpl);
+  return g;
+}
+
+/* Create a scalar dataset of ftype, write *buf, add units and long_name. */
+static int scalar_dataset(const xd_h5_ctx *c, hid_t loc, const char *loc_path,
+                          const char *name, hid_t ftype, hid_t mtype,
+                          const void *buf, const char *units,
+                          const char *long_name) {
+  char path[1024];
+  xd_h5_join(path, sizeof path, loc_path, name);
+  hid_t sp = H5Screate(H5S_SCALAR);
+  if (sp < 0)
+    return xd_h5_fail(c, XD_ERR_LIB, "make a dataspace for", path, NULL);
+  int rc = XD_OK;
+  hid_t d =
+      H5Dcreate2(loc, name, ftype, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (d < 0 || H5Dwrite(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0)
+    rc = xd_h5_fail(c, XD_ERR_IO, "write dataset", path, NULL);
+  if (rc == XD_OK)
+    rc = xd_h5_attr_units(c, d, path, units, long_name);
+  if (d >= 0)
+    H5Dclose(d);
+  H5Sclose(sp);
+  return rc;
+}
+
+int xd_h5_dataset_string(const xd_h5_ctx *c, hid_t loc, const char *loc_path,
+                         const char *name, const char *text,
+                         const char *long_name) {
+  hid_t t = vlen_utf8();
+  if (t < 0)
+    return xd_h5_fail(c, XD_ERR_LIB, "make a string type for", loc_path, name);
+  const char *v = text ? text : "";
+  int rc = scalar_dataset(c, loc, loc_path, name, t, t, &v, "", long_name);
+  H5Tclose(t);
+  return rc;
+}
+
+int xd_h5_dataset_scalar(const xd_h5_ctx *c, hid_t loc, const char *loc_path,
+                         const char *name, double value, const char *units,
+                         const char *long_name) {
+  return scalar_dataset(c, loc, loc_path, name, H5T_IEEE_F64LE,
+                        H5T_NATIVE_DOUBLE, &value, units, long_name);
+}
+
+/* Dataset creation properties: chunked + shuffle + deflate when extendible. */
+static hid_t dcpl_1d(size_t n, int extendible) {
+  hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  if (dcpl < 0 || !extendible)
+    return dcpl;
+  hsize_t chunk = n < 1 ? 1 : (n > XD_H5_CHUNK_MAX ? XD_H5_CHUNK_MAX : n);
+  if (H5Pset_chunk(dcpl, 1, &chunk) < 0 || H5Pset_shuffle(dcpl) < 0 ||
+      H5Pset_deflate(dcpl, 4) < 0) {
+    H5Pclose(dcpl);
+    return -1;
+  }
+  return dcpl;
+}
+
+hid_t xd_h5_dataset_1d(const xd_h5_ctx *c, hid_t loc, const char *loc_path,
+                       const xd_h5_var *v, size_t n, int extendible) {
+  char path[1024];
+  xd_h5_join(path, sizeof path, loc_path, v->name);
+  hsize_t dims = n, maxdims = extendible ? H5S_UNLIMITED : n;
+  hid_t sp = H5Screate_simple(1, &dims, &maxdims);
+  hid_t dcpl = dcpl_1d(n, extendible);
+  hid_t d = -1;
+  if (sp < 0 || dcpl < 0) {
+    xd_h5_fail(c, XD_ERR_LIB, "make the dataspace of", path, NULL);
+    goto done;
+  }
+  d = H5Dcreate2(loc, v->name, H5T_IEEE_F64LE, sp, H5P_DEFAULT, dcpl,
+                 H5P_DEFAULT);
+  if (d < 0) {
+    xd_h5_fail(c, XD_ERR_IO, "create dataset", path, NULL);
+    goto done;
+  }
+  if (n > 0 && H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                        v->values) < 0) {
+    xd_h5_fail(c, XD_ERR_IO, "write dataset", path, NULL);
+    H5Dclose(d);
+    d = -1;
+    goto done;
+  }
+  if (xd_h5_attr_units(c, d, path, v->units, v->long_name) != XD_OK) {
+    H5Dclose(d);
+    d = -1;
+  }
+done:
+  if (dcpl >= 0)
+    H5Pclose(dcpl);
+  if (sp >= 0)
+    H5Sclose(sp);
+  return d;
+}
+
+int xd_h5_set_scale(const xd_h5_ctx *c, hid_t ds, const char *ds_path,
+                    const char *name) {
+  if (H5DSset_scale(ds, name) < 0)
+    return xd_h5_fail(c, XD_ERR_LIB, "make a dimension scale of", ds_path,
+                      NULL);
+  return XD_OK;
+}
+
+int xd_h5_attach(const xd_h5_ctx *c, hid_t ds, const char *ds_path,
+                 hid_t scale) {
+  if (H5DSattach_scale(ds, scale, 0) < 0)
+    return xd_h5_fail(c, XD_ERR_LIB, "attach a dimension scale to", ds_path,
+                      NULL);
+  return XD_OK;
+}

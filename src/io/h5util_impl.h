@@ -1,0 +1,89 @@
+/* crossdyn: small HDF5 helpers for io/output (private).
+ *
+ * Every helper takes an xd_h5_ctx (the file name for messages and the error
+ * context), closes every handle it opens on every path, and on failure writes
+ * a sentence naming the file, the object and HDF5's innermost reason. The
+ * caller silences HDF5's automatic error printing with xd_h5_quiet_begin/end
+ * around its calls. */
+#ifndef CROSSDYN_IO_H5UTIL_IMPL_H
+#define CROSSDYN_IO_H5UTIL_IMPL_H
+
+#include <stddef.h>
+
+#include <hdf5.h>
+
+#include "crossdyn/error.h"
+
+typedef struct {
+  const char *file; /* file name, for messages */
+  xd_error *err;
+} xd_h5_ctx;
+
+/* The automatic error handler saved by xd_h5_quiet_begin. */
+typedef struct {
+  H5E_auto2_t func;
+  void *data;
+  int saved;
+} xd_h5_quiet;
+
+/* Turn HDF5's automatic error printing off; xd_h5_quiet_end restores it. */
+void xd_h5_quiet_begin(xd_h5_quiet *q);
+void xd_h5_quiet_end(const xd_h5_quiet *q);
+
+/* Record a failure "cannot <what> '<loc>/<name>' in <file>: <reason>";
+ * call it right after the failing HDF5 call (it reads the error stack).
+ * name may be NULL; loc and name both NULL: "cannot <what> '<file>'".
+ * Returns code. */
+int xd_h5_fail(const xd_h5_ctx *c, int code, const char *what, const char *loc,
+               const char *name);
+
+/* "<loc>/<name>" into buf (loc "/" or "" gives "/<name>"). */
+void xd_h5_join(char *buf, size_t n, const char *loc, const char *name);
+
+/* Scalar attributes on obj (path obj_path, for messages); an existing
+ * attribute of that name is replaced. Strings are variable-length UTF-8. */
+int xd_h5_attr_string(const xd_h5_ctx *c, hid_t obj, const char *obj_path,
+                      const char *name, const char *value);
+int xd_h5_attr_double(const xd_h5_ctx *c, hid_t obj, const char *obj_path,
+                      const char *name, double value);
+int xd_h5_attr_int64(const xd_h5_ctx *c, hid_t obj, const char *obj_path,
+                     const char *name, long long value);
+/* The two attributes every dataset carries: units and long_name. */
+int xd_h5_attr_units(const xd_h5_ctx *c, hid_t obj, const char *obj_path,
+                     const char *units, const char *long_name);
+
+/* Open the group at path, creating it (and missing parents) when absent.
+ * Returns the group id (caller closes) or a negative value with err set. */
+hid_t xd_h5_group(const xd_h5_ctx *c, hid_t file, const char *path);
+
+/* Scalar datasets loc/name with units and long_name. */
+int xd_h5_dataset_string(const xd_h5_ctx *c, hid_t loc, const char *loc_path,
+                         const char *name, const char *text,
+                         const char *long_name);
+int xd_h5_dataset_scalar(const xd_h5_ctx *c, hid_t loc, const char *loc_path,
+                         const char *name, double value, const char *units,
+                         const char *long_name);
+
+/* One 1-D double variable with its attributes. */
+typedef struct {
+  const char *name;
+  const double *values; /* n values (may be NULL when n == 0) */
+  const char *units;
+  const char *long_name;
+} xd_h5_var;
+
+/* Create and write loc/name (n values). extendible != 0: maxdims unlimited,
+ * chunked (chunk max(1, min(n, 4096))), shuffle + deflate; otherwise a
+ * fixed-size contiguous dataset. Returns the open dataset (caller closes)
+ * or a negative value with err set. */
+hid_t xd_h5_dataset_1d(const xd_h5_ctx *c, hid_t loc, const char *loc_path,
+                       const xd_h5_var *v, size_t n, int extendible);
+
+/* Make ds a dimension scale called name. */
+int xd_h5_set_scale(const xd_h5_ctx *c, hid_t ds, const char *ds_path,
+                    const char *name);
+/* Attach scale to dimension 0 of ds. */
+int xd_h5_attach(const xd_h5_ctx *c, hid_t ds, const char *ds_path,
+                 hid_t scale);
+
+#endif

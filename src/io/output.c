@@ -1,0 +1,432 @@
+/* crossdyn: HDF5 output. The layout is described in docs/output.md.
+ *
+ * Every public function silences HDF5's automatic error printing for the
+ * duration of the call (and restores it), turns failures into XD_ERR_IO /
+ * XD_ERR_LIB with a message naming the file and the object, closes every
+ * handle it opened and flushes the file before returning, so that an
+ * interrupted run leaves a readable file. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <hdf5.h>
+#include <sundials/sundials_config.h>
+
+#include "crossdyn/case.h"
+#include "crossdyn/output.h"
+#include "crossdyn/version.h"
+#include "io/h5util_impl.h"
+
+struct xd_output {
+  hid_t file;
+  size_t n_nodes; /* length of /mesh/x */
+  char path[XD_PATH_MAX];
+};
+
+#define XD_MESH_X "/mesh/x"
+
+static xd_h5_ctx ctx_of(const xd_output *o, xd_error *err) {
+  xd_h5_ctx c = {o->path, err};
+  return c;
+}
+
+static int flush(const xd_output *o, xd_error *err) {
+  if (H5Fflush(o->file, H5F_SCOPE_LOCAL) < 0) {
+    xd_h5_ctx c = ctx_of(o, err);
+    return xd_h5_fail(&c, XD_ERR_IO, "flush", NULL, NULL);
+  }
+  return XD_OK;
+}
+
+static int code_or(const xd_h5_ctx *c, int fallback) {
+  return c->err && c->err->code != XD_OK ? c->err->code : fallback;
+}
+
+/* ---- provenance --------------------------------------------------------- */
+
+static void utc_now(char *buf, size_t n) {
+  time_t now = time(NULL);
+  struct tm tm;
+  if (now == (time_t)-1 || !gmtime_r(&now, &tm) ||
+      strftime(buf, n, "%Y-%m-%dT%H:%M:%SZ", &tm) == 0)
+    snprintf(buf, n, "unknown");
+}
+
+static int write_root_attrs(const xd_h5_ctx *c, hid_t root,
+                            const xd_params *params, const char *cmd) {
+  unsigned maj = 0, min = 0, rel = 0;
+  char h5v[64], utc[32];
+  H5get_libversion(&maj, &min, &rel);
+  snprintf(h5v, sizeof h5v, "%u.%u.%u", maj, min, rel);
+  utc_now(utc, sizeof utc);
+  XD_TRY(xd_h5_attr_string(c, root, "/", "crossdyn_version", xd_version()));
+  XD_TRY(xd_h5_attr_string(c, root, "/", "git_commit", xd_git_commit()));
+  XD_TRY(xd_h5_attr_string(c, root, "/", "sundials_version", SUNDIALS_VERSION));
+  XD_TRY(xd_h5_attr_string(c, root, "/", "hdf5_version", h5v));
+  XD_TRY(xd_h5_attr_string(c, root, "/", "command_line", cmd ? cmd : ""));
+  XD_TRY(xd_h5_attr_string(c, root, "/", "created_utc", utc));
+  return xd_h5_attr_string(c, root, "/", "case_name",
+                           params ? params->name : "");
+}
+
+/* xd_params_visit context: the first failure stops further writes. */
+typedef struct {
+  const xd_h5_ctx *c;
+  hid_t file;
+  int rc;
+} param_visit;
+
+static void write_param(void *data, const char *section, const char *key,
+                        int is_number, double value, const char *text,
+                        const char *units) {
+  param_visit *pv = data;
+  if (pv->rc != XD_OK)
+    return;
+  char gpath[512], long_name[512];
+  snprintf(gpath, sizeof gpath, "/input/parameters/%s", section);
+  snprintf(long_name, sizeof long_name, "resolved parameter %s.%s (SI)",
+           section, key);
+  hid_t g = xd_h5_group(pv->c, pv->file, gpath);
+  if (g < 0) {
+    pv->rc = code_or(pv->c, XD_ERR_IO);
+    return;
+  }
+  if (is_number)
+    pv->rc = xd_h5_dataset_scalar(pv->c, g, gpath, key, value,
+                                  units ? units : "", long_name);
+  else
+    pv->rc = xd_h5_dataset_string(pv->c, g, gpath, key, text, long_name);
+  H5Gclose(g);
+}
+
+static int write_input(const xd_h5_ctx *c, hid_t file, const char *case_text,
+                       const xd_params *params) {
+  hid_t g = xd_h5_group(c, file, "/input");
+  if (g < 0)
+    return code_or(c, XD_ERR_IO);
+  int rc = xd_h5_dataset_string(c, g, "/input", "case", case_text,
+                                "case file as given (verbatim)");
+  H5Gclose(g);
+  if (rc != XD_OK || !params)
+    return rc;
+  param_visit pv = {c, file, XD_OK};
+  xd_params_visit(params, write_param, &pv);
+  return pv.rc;
+}
+
+static int write_mesh(const xd_h5_ctx *c, hid_t file, const xd_beam *beam,
+                      size_t n) {
+  double *x = xd_calloc(n, sizeof *x, c->err);
+  if (!x)
+    return XD_ERR_NOMEM;
+  for (size_t p = 0; p < n; ++p)
+    x[p] = xd_beam_x(beam, p);
+  int rc = XD_OK;
+  hid_t g = xd_h5_group(c, file, "/mesh");
+  if (g < 0) {
+    rc = code_or(c, XD_ERR_IO);
+  } else {
+    xd_h5_var v = {"x", x, "m", "node position x_p = p dx along the beam"};
+    hid_t d = xd_h5_dataset_1d(c, g, "/mesh", &v, n, 0);
+    if (d < 0)
+      rc = code_or(c, XD_ERR_IO);
+    else {
+      rc = xd_h5_set_scale(c, d, XD_MESH_X, "x");
+      H5Dclose(d);
+    }
+    H5Gclose(g);
+  }
+  free(x);
+  return rc;
+}
+
+static hid_t create_file(const xd_h5_ctx *c, const char *path) {
+  /* SEMI: closing fails while objects are open, so leaks show as errors */
+  hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  if (fapl < 0 || H5Pset_fclose_degree(fapl, H5F_CLOSE_SEMI) < 0) {
+    xd_h5_fail(c, XD_ERR_LIB, "make a file access property list for", NULL,
+               NULL);
+    if (fapl >= 0)
+      H5Pclose(fapl);
+    return -1;
+  }
+  hid_t f = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+  if (f < 0)
+    xd_h5_fail(c, XD_ERR_IO, "create the file", NULL, NULL);
+  H5Pclose(fapl);
+  return f;
+}
+
+int xd_output_create(const char *path, const char *case_text,
+                     const xd_params *params, const xd_beam *beam,
+                     const char *command_line, xd_output **out, xd_error *err) {
+  if (!out)
+    return xd_error_set(err, XD_ERR_INPUT, "xd_output_create: out is NULL");
+  *out = NULL;
+  if (!path || !path[0] || !beam)
+    return xd_error_set(err, XD_ERR_INPUT, "xd_output_create: %s is missing",
+                        !beam ? "the beam" : "the file name");
+  if (strlen(path) >= XD_PATH_MAX)
+    return xd_error_set(
+        err, XD_ERR_INPUT,
+        "HDF5 output: file name longer than %d bytes: '%.64s...'",
+        XD_PATH_MAX - 1, path);
+  xd_output *o = xd_calloc(1, sizeof *o, err);
+  if (!o)
+    return XD_ERR_NOMEM;
+  snprintf(o->path, sizeof o->path, "%s", path);
+  o->n_nodes = xd_beam_num_nodes(beam);
+
+  xd_h5_quiet q;
+  xd_h5_quiet_begin(&q);
+  xd_h5_ctx c = ctx_of(o, err);
+  int rc = XD_OK;
+  o->file = create_file(&c, path);
+  if (o->file < 0) {
+    rc = XD_ERR_IO;
+  } else {
+    hid_t root = H5Gopen2(o->file, "/", H5P_DEFAULT);
+    if (root < 0)
+      rc = xd_h5_fail(&c, XD_ERR_IO, "open group", "/", NULL);
+    else {
+      rc = write_root_attrs(&c, root, params, command_line);
+      H5Gclose(root);
+    }
+    if (rc == XD_OK)
+      rc = write_mesh(&c, o->file, beam, o->n_nodes);
+    if (rc == XD_OK)
+      rc = write_input(&c, o->file, case_text, params);
+    if (rc == XD_OK)
+      rc = flush(o, err);
+    if (rc != XD_OK)
+      H5Fclose(o->file);
+  }
+  xd_h5_quiet_end(&q);
+  if (rc != XD_OK) {
+    free(o);
+    return rc;
+  }
+  *out = o;
+  return XD_OK;
+}
+
+/* ---- results ------------------------------------------------------------ */
+
+/* Make the mesh scale visible in group g as "x" (a hard link to /mesh/x), so
+ * that netCDF-4 readers, which look dimensions up in the group and its
+ * parents, find the dimension of the per-node datasets. */
+static int link_mesh_x(const xd_h5_ctx *c, hid_t file, hid_t g,
+                       const char *gpath) {
+  htri_t ex = H5Lexists(g, "x", H5P_DEFAULT);
+  if (ex < 0)
+    return xd_h5_fail(c, XD_ERR_IO, "look up", gpath, "x");
+  if (ex > 0)
+    return XD_OK;
+  if (H5Lcreate_hard(file, XD_MESH_X, g, "x", H5P_DEFAULT, H5P_DEFAULT) < 0)
+    return xd_h5_fail(c, XD_ERR_IO, "link " XD_MESH_X " as", gpath, "x");
+  return XD_OK;
+}
+
+/* n_vars datasets of n values each, every one attached to scale. */
+typedef struct {
+  const xd_h5_var *vars;
+  size_t n_vars;
+  size_t n;
+  int extendible;
+  hid_t scale;
+} xd_h5var_list;
+
+static int write_vars(const xd_h5_ctx *c, hid_t g, const char *gpath,
+                      const xd_h5var_list *l) {
+  for (size_t i = 0; i < l->n_vars; ++i) {
+    char dpath[1024];
+    xd_h5_join(dpath, sizeof dpath, gpath, l->vars[i].name);
+    hid_t d = xd_h5_dataset_1d(c, g, gpath, &l->vars[i], l->n, l->extendible);
+    if (d < 0)
+      return code_or(c, XD_ERR_IO);
+    int rc = xd_h5_attach(c, d, dpath, l->scale);
+    H5Dclose(d);
+    XD_TRY(rc);
+  }
+  return XD_OK;
+}
+
+/* The time series over t: t is written first and made the scale. */
+static int write_series(const xd_h5_ctx *c, hid_t g, const char *gpath,
+                        const xd_pass *p) {
+  char tpath[1024];
+  xd_h5_join(tpath, sizeof tpath, gpath, "t");
+  xd_h5_var tv = {"t", p->t, "s", "time"};
+  hid_t t = xd_h5_dataset_1d(c, g, gpath, &tv, p->n_t, 1);
+  if (t < 0)
+    return code_or(c, XD_ERR_IO);
+  int rc = xd_h5_set_scale(c, t, tpath, "t");
+  const xd_h5_var vars[] = {
+      {"x_contact", p->x_contact, "m", "contact point position x_c"},
+      {"contact_force", p->contact_force, "N",
+       "wheel-rail contact force F_C (positive in compression)"},
+      {"wheel_displacement", p->wheel_displacement, "m",
+       "wheel displacement z_U (positive downward)"},
+      {"rail_displacement", p->rail_displacement, "m",
+       "rail displacement at the contact point z_T(x_c) (positive downward)"},
+      {"sprung_displacement", p->sprung_displacement, "m",
+       "sprung mass displacement z_S (positive downward)"},
+  };
+  xd_h5var_list l = {vars, sizeof vars / sizeof vars[0], p->n_t, 1, t};
+  if (rc == XD_OK)
+    rc = write_vars(c, g, gpath, &l);
+  H5Dclose(t);
+  return rc;
+}
+
+/* n values per node over /mesh/x (linked into g as x). */
+static int write_nodal(const xd_h5_ctx *c, hid_t file, hid_t g,
+                       const char *gpath, const xd_h5_var *vars, size_t n_vars,
+                       size_t n) {
+  XD_TRY(link_mesh_x(c, file, g, gpath));
+  hid_t x = H5Dopen2(file, XD_MESH_X, H5P_DEFAULT);
+  if (x < 0)
+    return xd_h5_fail(c, XD_ERR_IO, "open", XD_MESH_X, NULL);
+  xd_h5var_list l = {vars, n_vars, n, 0, x};
+  int rc = write_vars(c, g, gpath, &l);
+  H5Dclose(x);
+  return rc;
+}
+
+static int write_envelopes(const xd_h5_ctx *c, hid_t file, hid_t g,
+                           const char *gpath, const xd_pass *p) {
+  const xd_h5_var vars[] = {
+      {"support_load_max", p->support_load_max, "N/m",
+       "maximum support load max_t (k z + eta z_t), eq. (44)"},
+      {"deflection_max", p->deflection_max, "m",
+       "maximum rail deflection max_t z (positive downward)"},
+      {"deflection_min", p->deflection_min, "m",
+       "minimum rail deflection min_t z (positive downward)"},
+  };
+  return write_nodal(c, file, g, gpath, vars, sizeof vars / sizeof vars[0],
+                     p->n_nodes);
+}
+
+static int write_pass_group(const xd_h5_ctx *c, hid_t file, const char *group,
+                            const xd_pass *p) {
+  hid_t g = xd_h5_group(c, file, group);
+  if (g < 0)
+    return code_or(c, XD_ERR_IO);
+  int rc = write_series(c, g, group, p);
+  if (rc == XD_OK)
+    rc = write_envelopes(c, file, g, group, p);
+  if (rc == XD_OK)
+    rc = xd_h5_attr_int64(c, g, group, "n_steps", (long long)p->n_steps);
+  if (rc == XD_OK)
+    rc = xd_h5_attr_double(c, g, group, "wall_time", p->wall_time);
+  if (rc == XD_OK)
+    rc = xd_h5_attr_string(c, g, group, "wall_time_units", "s");
+  H5Gclose(g);
+  return rc;
+}
+
+static int check_handle(const xd_output *o, const char *group, const char *fn,
+                        xd_error *err) {
+  if (!o || o->file < 0 || !group || !group[0])
+    return xd_error_set(err, XD_ERR_INPUT, "%s: %s is missing", fn,
+                        (!o || o->file < 0) ? "the output handle"
+                                            : "the group");
+  return XD_OK;
+}
+
+int xd_output_write_pass(xd_output *o, const char *group, const xd_pass *p,
+                         xd_error *err) {
+  XD_TRY(check_handle(o, group, "xd_output_write_pass", err));
+  if (!p)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "xd_output_write_pass: pass is NULL");
+  if (p->n_nodes != o->n_nodes)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "HDF5 output: pass '%s' has %zu nodes but /mesh/x in "
+                        "'%s' has %zu",
+                        group, p->n_nodes, o->path, o->n_nodes);
+  xd_h5_quiet q;
+  xd_h5_quiet_begin(&q);
+  xd_h5_ctx c = ctx_of(o, err);
+  int rc = write_pass_group(&c, o->file, group, p);
+  if (rc == XD_OK)
+    rc = flush(o, err);
+  xd_h5_quiet_end(&q);
+  return rc;
+}
+
+int xd_output_write_field(xd_output *o, const char *group, const char *name,
+                          const double *values, const char *units,
+                          const char *long_name, xd_error *err) {
+  XD_TRY(check_handle(o, group, "xd_output_write_field", err));
+  if (!name || !name[0] || !values)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "xd_output_write_field: %s is missing in group '%s'",
+                        !values ? "values" : "the name", group);
+  xd_h5_quiet q;
+  xd_h5_quiet_begin(&q);
+  xd_h5_ctx c = ctx_of(o, err);
+  int rc = XD_OK;
+  hid_t g = xd_h5_group(&c, o->file, group);
+  if (g < 0) {
+    rc = code_or(&c, XD_ERR_IO);
+  } else {
+    xd_h5_var v = {name, values, units ? units : "",
+                   long_name ? long_name : name};
+    rc = write_nodal(&c, o->file, g, group, &v, 1, o->n_nodes);
+    H5Gclose(g);
+  }
+  if (rc == XD_OK)
+    rc = flush(o, err);
+  xd_h5_quiet_end(&q);
+  return rc;
+}
+
+int xd_output_write_scalar(xd_output *o, const char *group, const char *name,
+                           double value, const char *units, xd_error *err) {
+  XD_TRY(check_handle(o, group, "xd_output_write_scalar", err));
+  char uname[512];
+  if (!name || !name[0] || strlen(name) + sizeof "_units" > sizeof uname)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "xd_output_write_scalar: bad attribute name in '%s'",
+                        group);
+  snprintf(uname, sizeof uname, "%s_units", name);
+  xd_h5_quiet q;
+  xd_h5_quiet_begin(&q);
+  xd_h5_ctx c = ctx_of(o, err);
+  int rc = XD_OK;
+  hid_t g = xd_h5_group(&c, o->file, group);
+  if (g < 0) {
+    rc = code_or(&c, XD_ERR_IO);
+  } else {
+    rc = xd_h5_attr_double(&c, g, group, name, value);
+    if (rc == XD_OK)
+      rc = xd_h5_attr_string(&c, g, group, uname, units ? units : "");
+    H5Gclose(g);
+  }
+  if (rc == XD_OK)
+    rc = flush(o, err);
+  xd_h5_quiet_end(&q);
+  return rc;
+}
+
+int xd_output_close(xd_output **o, xd_error *err) {
+  if (!o || !*o)
+    return XD_OK;
+  xd_output *out = *o;
+  *o = NULL;
+  int rc = XD_OK;
+  if (out->file >= 0) {
+    xd_h5_quiet q;
+    xd_h5_quiet_begin(&q);
+    xd_h5_ctx c = ctx_of(out, err);
+    if (H5Fflush(out->file, H5F_SCOPE_LOCAL) < 0)
+      rc = xd_h5_fail(&c, XD_ERR_IO, "flush", NULL, NULL);
+    if (H5Fclose(out->file) < 0 && rc == XD_OK)
+      rc = xd_h5_fail(&c, XD_ERR_IO, "close", NULL, NULL);
+    xd_h5_quiet_end(&q);
+  }
+  free(out);
+  return rc;
+}

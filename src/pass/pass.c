@@ -1,0 +1,107 @@
+/* crossdyn: one wheel passage: results container and solver dispatch. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "crossdyn/pass.h"
+
+int xd_pass_create(size_t n_nodes, xd_pass **out, xd_error *err) {
+  *out = NULL;
+  xd_pass *p = xd_calloc(1, sizeof *p, err);
+  if (!p) return XD_ERR_NOMEM;
+  p->n_nodes = n_nodes;
+  p->support_load_max = xd_calloc(3 * n_nodes, sizeof(double), err);
+  if (!p->support_load_max) {
+    free(p);
+    return XD_ERR_NOMEM;
+  }
+  p->deflection_max = p->support_load_max + n_nodes;
+  p->deflection_min = p->deflection_max + n_nodes;
+  xd_pass_reset(p);
+  *out = p;
+  return XD_OK;
+}
+
+void xd_pass_destroy(xd_pass **p) {
+  if (!p || !*p) return;
+  free((*p)->t);
+  free((*p)->support_load_max);
+  free(*p);
+  *p = NULL;
+}
+
+void xd_pass_reset(xd_pass *p) {
+  p->n_t = 0;
+  p->n_steps = 0;
+  p->wall_time = 0.0;
+  memset(&p->stats, 0, sizeof p->stats);
+  p->nose_impulse = p->nose_x = 0.0;
+  for (size_t i = 0; i < p->n_nodes; ++i) {
+    p->support_load_max[i] = -INFINITY;
+    p->deflection_max[i] = -INFINITY;
+    p->deflection_min[i] = INFINITY;
+  }
+}
+
+enum { XD_PASS_SERIES = 6 };
+
+static int grow(xd_pass *p, xd_error *err) {
+  size_t cap = p->cap_t ? 2 * p->cap_t : 1024;
+  double *buf = realloc(p->t, XD_PASS_SERIES * cap * sizeof *buf);
+  if (!buf)
+    return xd_error_set(err, XD_ERR_NOMEM,
+                        "out of memory for %zu time samples", cap);
+  /* move the series apart to their new stride, last first */
+  for (size_t s = XD_PASS_SERIES; s-- > 1;)
+    for (size_t i = p->n_t; i-- > 0;) buf[s * cap + i] = buf[s * p->cap_t + i];
+  p->t = buf;
+  p->x_contact = buf + cap;
+  p->contact_force = buf + 2 * cap;
+  p->wheel_displacement = buf + 3 * cap;
+  p->rail_displacement = buf + 4 * cap;
+  p->sprung_displacement = buf + 5 * cap;
+  p->cap_t = cap;
+  return XD_OK;
+}
+
+int xd_pass_append(xd_pass *p, double t, double x_c, double F_C, double z_U,
+                   double z_R, double z_S, xd_error *err) {
+  if (p->n_t == p->cap_t) XD_TRY(grow(p, err));
+  size_t i = p->n_t++;
+  p->t[i] = t;
+  p->x_contact[i] = x_c;
+  p->contact_force[i] = F_C;
+  p->wheel_displacement[i] = z_U;
+  p->rail_displacement[i] = z_R;
+  p->sprung_displacement[i] = z_S;
+  return XD_OK;
+}
+
+/* eq. (44): the support load k z + eta z_t, maximised over the pass. */
+void xd_pass_update_envelopes(xd_pass *p, const double *k, const double *eta,
+                              const double *z, const double *zd) {
+  for (size_t i = 0; i < p->n_nodes; ++i) {
+    double q = k[i] * z[i] + eta[i] * zd[i];
+    if (q > p->support_load_max[i]) p->support_load_max[i] = q;
+    if (z[i] > p->deflection_max[i]) p->deflection_max[i] = z[i];
+    if (z[i] < p->deflection_min[i]) p->deflection_min[i] = z[i];
+  }
+}
+
+int xd_pass_run(const xd_params *params, const xd_beam *beam,
+                const xd_geometry *geom, xd_pass *out, xd_error *err) {
+  if (out->n_nodes != xd_beam_num_nodes(beam))
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "pass result has %zu nodes, the beam %zu",
+                        out->n_nodes, xd_beam_num_nodes(beam));
+  xd_pass_reset(out);
+  switch (params->solver.method) {
+  case XD_METHOD_NEWMARK_PAPER:
+    return xd_newmark_run(params, beam, geom, out, err);
+  case XD_METHOD_IDA:
+    return xd_ida_run(params, beam, geom, out, err);
+  default:
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "[solver] method: this solver is not implemented yet");
+  }
+}

@@ -1,0 +1,271 @@
+/* crossdyn: the reference solver. The residual system of ida_model.c is
+ * integrated by IDA (variable-order BDF, maximum order 2 by default: the
+ * FD beam's grid-scale modes lie next to the imaginary axis, where only
+ * BDF1-2 are stable) with the KLU sparse direct solver and the analytic
+ * Jacobian of ida_jac.c. The nose kink of a rigid wheel is a known event:
+ * IDA stops there, the impulse that makes the wheel follow the new slope is
+ * applied, and the integration restarts consistently (docs/model.md). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <ida/ida.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include "solver/ida/ida_impl.h"
+
+typedef struct {
+  xd_bsys sys;
+  SUNContext ctx;
+  void *mem;
+  N_Vector y, yp, atol, id;
+  SUNMatrix J;
+  SUNLinearSolver LS;
+  char msg[512]; /* last message of IDA */
+  double *z, *u; /* nodal state for the envelopes (N + 1) */
+} ida_run;
+
+static int res_fn(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r,
+                  void *data) {
+  ida_run *R = data;
+  xd_bsys_residual(&R->sys, t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp),
+                   N_VGetArrayPointer(r));
+  return 0;
+}
+
+static int jac_fn(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp,
+                  N_Vector r, SUNMatrix J, void *data, N_Vector t1,
+                  N_Vector t2, N_Vector t3) {
+  (void)r, (void)t1, (void)t2, (void)t3;
+  ida_run *R = data;
+  sunindextype *colptr = SUNSparseMatrix_IndexPointers(J);
+  sunindextype *rowind = SUNSparseMatrix_IndexValues(J);
+  xd_bsys_pattern(&R->sys, colptr, rowind);
+  xd_bsys_jacobian(&R->sys, t, cj, N_VGetArrayPointer(y),
+                   N_VGetArrayPointer(yp), colptr, rowind,
+                   SUNSparseMatrix_Data(J));
+  return 0;
+}
+
+static void err_fn(int code, const char *module, const char *function,
+                   char *msg, void *data) {
+  ida_run *R = data;
+  snprintf(R->msg, sizeof R->msg, "%s %s (%d): %s", module, function, code,
+           msg);
+}
+
+static double now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void ida_free(ida_run *R) {
+  if (R->mem) IDAFree(&R->mem);
+  if (R->LS) SUNLinSolFree(R->LS);
+  if (R->J) SUNMatDestroy(R->J);
+  if (R->y) N_VDestroy(R->y);
+  if (R->yp) N_VDestroy(R->yp);
+  if (R->atol) N_VDestroy(R->atol);
+  if (R->id) N_VDestroy(R->id);
+  if (R->ctx) SUNContext_Free(&R->ctx);
+  free(R->z);
+  xd_bsys_free(&R->sys);
+}
+
+static int check(ida_run *R, int flag, const char *what, xd_error *err) {
+  if (flag >= 0) return XD_OK;
+  return xd_error_set(err, XD_ERR_SOLVER, "IDA: %s failed (%s)%s%s", what,
+                      IDAGetReturnFlagName(flag), R->msg[0] ? ": " : "",
+                      R->msg);
+}
+
+/* Initial state: the static deflection under F_0 spread with the contact
+ * weights at x_start (default), or rest (29); velocities zero. */
+static int initial_state(ida_run *R, const xd_params *par,
+                         const xd_beam *beam, xd_error *err) {
+  xd_bsys *s = &R->sys;
+  double *y = N_VGetArrayPointer(R->y);
+  N_VConst(0.0, R->y);
+  N_VConst(0.0, R->yp);
+  if (par->solver.initial_state == XD_INIT_STATIC) {
+    size_t nodes[4];
+    double w[4];
+    size_t nl = xd_contact_load_nodes(beam, s->x0, nodes, w);
+    XD_TRY(xd_beam_static(beam, nl, nodes, w, s->veh.F_0, R->z, err));
+    for (size_t i = 0; i < s->n; ++i) y[i] = R->z[i + 1];
+    xd_contact_state c;
+    xd_bsys_contact(s, 0.0, y, &c);
+    double zU = c.w + c.zE;
+    if (s->hertz) zU += pow(s->veh.F_0 / s->C_H, 2.0 / 3.0);
+    y[XD_IZU(s)] = s->hertz ? zU : 0.0;
+    y[XD_IZS(s)] = s->veh.sprung ? zU : 0.0;
+  } else if (s->hertz) {
+    /* rest: the wheel just touches the rail */
+    xd_contact_state c;
+    xd_bsys_contact(s, 0.0, y, &c);
+    y[XD_IZU(s)] = c.zE;
+    y[XD_IZS(s)] = s->veh.sprung ? c.zE : 0.0;
+  }
+  return XD_OK;
+}
+
+static int setup(ida_run *R, const xd_params *par, xd_error *err) {
+  xd_bsys *s = &R->sys;
+  const sunindextype nv = s->nv;
+  if (SUNContext_Create(NULL, &R->ctx) != 0)
+    return xd_error_set(err, XD_ERR_LIB, "SUNContext_Create failed");
+  R->y = N_VNew_Serial(nv, R->ctx);
+  R->yp = N_VNew_Serial(nv, R->ctx);
+  R->atol = N_VNew_Serial(nv, R->ctx);
+  R->id = N_VNew_Serial(nv, R->ctx);
+  R->J = SUNSparseMatrix(nv, nv, xd_bsys_nnz(s), CSC_MAT, R->ctx);
+  R->mem = IDACreate(R->ctx);
+  if (!R->y || !R->yp || !R->atol || !R->id || !R->J || !R->mem)
+    return xd_error_set(err, XD_ERR_NOMEM, "IDA: out of memory (%ld unknowns)",
+                        (long)nv);
+  R->LS = SUNLinSol_KLU(R->y, R->J, R->ctx);
+  if (!R->LS) return xd_error_set(err, XD_ERR_LIB, "SUNLinSol_KLU failed");
+  double *a = N_VGetArrayPointer(R->atol);
+  const double az = par->solver.atol, av = par->solver.atol_velocity;
+  for (size_t i = 0; i < s->n; ++i) a[i] = az, a[s->n + i] = av;
+  a[XD_IZS(s)] = a[XD_IZU(s)] = az;
+  a[XD_IUS(s)] = a[XD_IUU(s)] = av;
+  N_VConst(1.0, R->id); /* every unknown is differential */
+  XD_TRY(check(R, IDASetErrHandlerFn(R->mem, err_fn, R), "set-up", err));
+  XD_TRY(check(R, IDAInit(R->mem, res_fn, 0.0, R->y, R->yp), "IDAInit", err));
+  XD_TRY(check(R, IDASetUserData(R->mem, R), "IDASetUserData", err));
+  XD_TRY(check(R, IDASVtolerances(R->mem, par->solver.rtol, R->atol),
+               "IDASVtolerances", err));
+  XD_TRY(check(R, IDASetLinearSolver(R->mem, R->LS, R->J),
+               "IDASetLinearSolver", err));
+  XD_TRY(check(R, IDASetJacFn(R->mem, jac_fn), "IDASetJacFn", err));
+  XD_TRY(check(R, IDASetMaxOrd(R->mem, (int)par->solver.max_order),
+               "IDASetMaxOrd", err));
+  XD_TRY(check(R, IDASetMaxNumSteps(R->mem, 1000000), "IDASetMaxNumSteps",
+               err));
+  XD_TRY(check(R, IDASetId(R->mem, R->id), "IDASetId", err));
+  return XD_OK;
+}
+
+/* (Re)start at t: consistent y' from y (all unknowns differential). */
+static int restart(ida_run *R, double t, double t_next, xd_error *err) {
+  XD_TRY(check(R, IDAReInit(R->mem, t, R->y, R->yp), "IDAReInit", err));
+  XD_TRY(check(R, IDACalcIC(R->mem, IDA_YA_YDP_INIT, t_next), "IDACalcIC",
+               err));
+  return check(R, IDAGetConsistentIC(R->mem, R->y, R->yp),
+               "IDAGetConsistentIC", err);
+}
+
+/* The rigid wheel at the kink: its vertical velocity must jump by
+ * v * slope_jump. Momentum balance over the impulse J (upward on the wheel,
+ * downward on the rail through the contact weights):
+ *   m_U dz_U' = -J,  m_p du_p = J B_p / dx,  dz_U' = sum B_p du_p + v jump,
+ * so J = -v jump / (1/m_U + sum B_p^2 / (dx m_p)). Returns J. */
+static double kink_impulse(ida_run *R, double t, double jump) {
+  xd_bsys *s = &R->sys;
+  if (s->hertz || !(s->veh.m_U > 0.0)) return 0.0;
+  double *y = N_VGetArrayPointer(R->y);
+  xd_contact_state c;
+  xd_bsys_contact(s, t, y, &c);
+  double flex = 1.0 / s->veh.m_U;
+  for (int k = 0; k < 4; ++k)
+    if (c.idx[k] >= 0) flex += c.B[k] * c.B[k] / (s->dx * s->m[c.idx[k] + 1]);
+  double J = -s->v * jump / flex;
+  for (int k = 0; k < 4; ++k)
+    if (c.idx[k] >= 0)
+      y[s->n + (size_t)c.idx[k]] += J * c.B[k] / (s->dx * s->m[c.idx[k] + 1]);
+  return J;
+}
+
+static int record(ida_run *R, xd_pass *out, double t, xd_error *err) {
+  xd_bsys *s = &R->sys;
+  const double *y = N_VGetArrayPointer(R->y), *yp = N_VGetArrayPointer(R->yp);
+  for (size_t i = 0; i < s->n; ++i) R->z[i + 1] = y[i], R->u[i + 1] = y[s->n + i];
+  xd_pass_update_envelopes(out, s->k, s->eta, R->z, R->u);
+  double zU, F = xd_bsys_contact_force(s, t, y, yp, &zU);
+  xd_contact_state c;
+  xd_bsys_contact(s, t, y, &c);
+  return xd_pass_append(out, t, c.x_c, F, zU, c.w,
+                        s->veh.sprung ? y[XD_IZS(s)] : 0.0, err);
+}
+
+static void stats(ida_run *R, xd_pass *out) {
+  xd_solver_stats *st = &out->stats;
+  long nli = 0, nst = 0, nre = 0, nje = 0, nls = 0, ncf = 0, net = 0;
+  IDAGetNumSteps(R->mem, &nst);
+  IDAGetNumResEvals(R->mem, &nre);
+  IDAGetNumJacEvals(R->mem, &nje);
+  IDAGetNumLinSolvSetups(R->mem, &nls);
+  IDAGetNumNonlinSolvIters(R->mem, &nli);
+  IDAGetNumNonlinSolvConvFails(R->mem, &ncf);
+  IDAGetNumErrTestFails(R->mem, &net);
+  /* counters restart with IDAReInit: accumulate */
+  st->steps += nst, st->res_evals += nre, st->jac_evals += nje;
+  st->lin_setups += nls, st->nonlin_iters += nli, st->nonlin_fails += ncf;
+  st->err_test_fails += net;
+  IDAGetLastStep(R->mem, &st->last_step);
+  IDAGetLastOrder(R->mem, &st->last_order);
+}
+
+int xd_ida_run(const xd_params *par, const xd_beam *beam,
+               const xd_geometry *geom, xd_pass *out, xd_error *err) {
+  double t_wall = now();
+  ida_run R;
+  memset(&R, 0, sizeof R);
+  int rc = xd_bsys_init(&R.sys, par, beam, geom, err);
+  xd_bsys *s = &R.sys;
+  if (rc == XD_OK && s->hertz && !(s->C_H > 0.0))
+    rc = xd_error_set(err, XD_ERR_INPUT,
+                      "[vehicle] hertz_stiffness or wheel_radius: must be "
+                      "> 0 for hertz contact");
+  if (rc == XD_OK) {
+    R.z = xd_calloc(2 * (s->N + 1), sizeof(double), err);
+    rc = R.z ? XD_OK : XD_ERR_NOMEM;
+    if (R.z) R.u = R.z + s->N + 1;
+  }
+  if (rc == XD_OK) rc = setup(&R, par, err);
+  const double v = s->v, t_end = (par->vehicle.x_end - par->vehicle.x_start) / v;
+  const double dt_out = par->solver.output_interval > 0.0
+                            ? par->solver.output_interval
+                            : xd_beam_dx(beam) / v;
+  const long n_out = (long)floor(t_end / dt_out + 1e-9);
+  double x_k = 0.0, jump = 0.0, t_k = -1.0;
+  if (xd_geometry_kink(geom, &x_k, &jump)) t_k = (x_k - s->x0) / v;
+  if (!(t_k > 0.0 && t_k < t_end)) t_k = -1.0;
+  s->side = -1;
+  if (rc == XD_OK) rc = initial_state(&R, par, beam, err);
+  if (rc == XD_OK) rc = restart(&R, 0.0, fmin(dt_out, t_end), err);
+  if (rc == XD_OK && t_k > 0.0)
+    rc = check(&R, IDASetStopTime(R.mem, t_k), "IDASetStopTime", err);
+  if (rc == XD_OK) rc = record(&R, out, 0.0, err);
+  for (long k = 1; rc == XD_OK && k <= n_out; ++k) {
+    double tout = (double)k * dt_out, tret = 0.0;
+    int flag = IDASolve(R.mem, tout, &tret, R.y, R.yp, IDA_NORMAL);
+    rc = check(&R, flag, "IDASolve", err);
+    if (rc == XD_OK && flag == IDA_TSTOP_RETURN && t_k > 0.0) {
+      /* at the kink: impulse, then the right-hand geometry, restart */
+      stats(&R, out);
+      s->side = +1;
+      out->nose_impulse = kink_impulse(&R, tret, jump);
+      out->nose_x = s->x0 + v * tret;
+      out->stats.restarts++;
+      rc = restart(&R, tret, tret + dt_out, err);
+      t_k = -1.0;
+      if (rc == XD_OK && tret < tout) --k; /* this output time again */
+      if (rc == XD_OK && tret >= tout) rc = record(&R, out, tret, err);
+      continue;
+    }
+    if (rc == XD_OK) rc = record(&R, out, tret, err);
+  }
+  if (R.mem) stats(&R, out);
+  out->n_steps = out->stats.steps;
+  ida_free(&R);
+  out->wall_time = now() - t_wall;
+  return rc;
+}

@@ -1,0 +1,75 @@
+/* crossdyn (private): the beam, wheel and sprung mass as one residual system
+ * F(t, y, y') = 0 for IDA (issue #3). Layout of y (n = N - 1 interior nodes):
+ *   y[0 .. n-1]    z_p   rail displacement, nodes p = 1..N-1
+ *   y[n .. 2n-1]   u_p   rail velocity
+ *   y[2n], y[2n+1] z_S, u_S  sprung mass (trivial rows without suspension)
+ *   y[2n+2], y[2n+3] z_U, u_U wheel (Hertz contact; trivial rows if rigid)
+ * The Jacobian dF/dy + c_j dF/dy' has one fixed sparsity pattern (CSC) for
+ * every contact position: rail rows couple within |i - j| <= 3 (bending: 2;
+ * the moving contact's four nodes: 3), the vehicle rows and columns are
+ * dense over the rail velocity rows. See docs/model.md. */
+#ifndef CROSSDYN_IDA_IMPL_H
+#define CROSSDYN_IDA_IMPL_H
+
+#include <sundials/sundials_types.h>
+
+#include "crossdyn/contact.h"
+#include "crossdyn/geometry.h"
+#include "crossdyn/params.h"
+#include "crossdyn/pass.h"
+#include "crossdyn/vehicle.h"
+
+typedef struct {
+  size_t N, n;           /* cells, interior nodes */
+  sunindextype nv;       /* 2n + 4 */
+  double dx, v, x0;
+  const double *m, *eta, *k; /* per node (N + 1) */
+  double *K0, *K1, *K2;  /* stiffness diagonals over the unknowns */
+  xd_vehicle veh;
+  const xd_geometry *geom;
+  int hertz;             /* 0 rigid, 1 Hertz */
+  double C_H;            /* Hertz constant (N/m^1.5) */
+  int side;              /* geometry at the kink: -1 left limit, +1 right */
+} xd_bsys;
+
+/* Indices of the vehicle unknowns. */
+#define XD_IZS(s) ((sunindextype)(2 * (s)->n))
+#define XD_IUS(s) ((sunindextype)(2 * (s)->n + 1))
+#define XD_IZU(s) ((sunindextype)(2 * (s)->n + 2))
+#define XD_IUU(s) ((sunindextype)(2 * (s)->n + 3))
+
+/* What the wheel sees at time t: contact weights (restricted to the
+ * unknowns), rail w, its total time derivative, geometry error and its
+ * time derivatives along the path. */
+typedef struct {
+  double x_c;
+  long idx[4];      /* unknown index of each weight's node, -1 if fixed */
+  double B[4], dB[4], d2B[4];
+  double w, wd;     /* rail at the contact and d/dt along the path */
+  double zE, zEd, zEdd;
+} xd_contact_state;
+
+int xd_bsys_init(xd_bsys *s, const xd_params *par, const xd_beam *beam,
+                 const xd_geometry *geom, xd_error *err);
+void xd_bsys_free(xd_bsys *s);
+
+void xd_bsys_contact(const xd_bsys *s, double t, const double *y,
+                     xd_contact_state *c);
+/* Contact force F_C (N) and the wheel's displacement from y, y' at t. */
+double xd_bsys_contact_force(const xd_bsys *s, double t, const double *y,
+                             const double *yp, double *z_U);
+
+/* F(t, y, y') into r (length nv). */
+void xd_bsys_residual(const xd_bsys *s, double t, const double *y,
+                      const double *yp, double *r);
+
+/* Number of nonzeros of the pattern, and the pattern itself. */
+sunindextype xd_bsys_nnz(const xd_bsys *s);
+void xd_bsys_pattern(const xd_bsys *s, sunindextype *colptr,
+                     sunindextype *rowind);
+/* Values of dF/dy + cj dF/dy' in the pattern (values zeroed first). */
+void xd_bsys_jacobian(const xd_bsys *s, double t, double cj, const double *y,
+                      const double *yp, const sunindextype *colptr,
+                      const sunindextype *rowind, double *values);
+
+#endif

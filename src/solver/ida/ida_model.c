@@ -1,0 +1,191 @@
+/* crossdyn: the residual system of the reference solver (issue #3).
+ *
+ * Rail, eq. (1) with (3):   z' = u,   m u' + eta u + K z = (B/dx) F_C,
+ * the contact force spread over the four B-spline nodes around x_c(t).
+ * Rigid contact (S4, convective terms kept): z_U = w(x_c, t) + z_E(x_c),
+ *   F_C = F_susp - m_U d2z_U/dt2,
+ *   d2z_U/dt2 = sum_k (B_k u'_k + 2 v B'_k u_k + v^2 B''_k z_k) + v^2 z_E'',
+ * substituted into the rail rows, so that the system is an implicit ODE
+ * (mass matrix M + m_U B B^T / dx) with no algebraic unknown.
+ * Hertz contact: the wheel is free, m_U u_U' = F_susp - F_C, with
+ *   F_C = C_H max(delta, 0)^(3/2), delta = z_U - w(x_c, t) - z_E(x_c).
+ * Sprung mass (S3): m_S u_S' + k_S (z_S - z_U) + c_S (u_S - z_U') = 0 and
+ *   F_susp = F_0 + k_S (z_S - z_U) + c_S (u_S - z_U'). */
+#include <math.h>
+#include <stdlib.h>
+
+#include "solver/ida/ida_impl.h"
+
+int xd_bsys_init(xd_bsys *s, const xd_params *par, const xd_beam *beam,
+                 const xd_geometry *geom, xd_error *err) {
+  s->N = xd_beam_num_nodes(beam) - 1;
+  s->n = s->N - 1;
+  s->nv = (sunindextype)(2 * s->n + 4);
+  s->dx = xd_beam_dx(beam);
+  s->v = par->vehicle.speed;
+  s->x0 = par->vehicle.x_start;
+  s->m = xd_beam_mass_c(beam);
+  s->eta = xd_beam_viscosity_c(beam);
+  s->k = xd_beam_stiffness_c(beam);
+  s->geom = geom;
+  s->hertz = par->solver.contact == XD_CONTACT_HERTZ;
+  s->C_H = xd_vehicle_hertz_constant(&par->vehicle);
+  s->side = -1;
+  XD_TRY(xd_vehicle_init(&par->vehicle, &s->veh, err));
+  s->K0 = xd_calloc(3 * s->n, sizeof(double), err);
+  if (!s->K0) return XD_ERR_NOMEM;
+  s->K1 = s->K0 + s->n;
+  s->K2 = s->K1 + s->n;
+  return xd_beam_stiffness_diagonals(beam, s->K0, s->K1, s->K2, err);
+}
+
+void xd_bsys_free(xd_bsys *s) {
+  free(s->K0);
+  s->K0 = NULL;
+}
+
+void xd_bsys_contact(const xd_bsys *s, double t, const double *y,
+                     xd_contact_state *c) {
+  const double *z = y, *u = y + s->n;
+  xd_contact_weights cw;
+  c->x_c = s->x0 + s->v * t;
+  xd_contact_weights_eval(s->dx, c->x_c, &cw);
+  c->w = c->wd = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    long p = cw.i0 + k; /* node; unknown index p - 1 */
+    int active = p >= 1 && p <= (long)s->N - 1;
+    c->idx[k] = active ? p - 1 : -1;
+    c->B[k] = active ? cw.B[k] : 0.0;
+    c->dB[k] = active ? cw.dB[k] : 0.0;
+    c->d2B[k] = active ? cw.d2B[k] : 0.0;
+    if (!active) continue;
+    c->w += c->B[k] * z[p - 1];
+    c->wd += c->B[k] * u[p - 1] + s->v * c->dB[k] * z[p - 1];
+  }
+  double dz, d2z;
+  xd_geometry_eval_side(s->geom, c->x_c, s->side, &c->zE, &dz, &d2z);
+  c->zEd = s->v * dz;
+  c->zEdd = s->v * s->v * d2z;
+}
+
+/* d2 w / dt2 along the path, from y and y'. */
+static double rail_accel(const xd_bsys *s, const xd_contact_state *c,
+                         const double *y, const double *yp) {
+  const double *z = y, *u = y + s->n, *up = yp + s->n;
+  double a = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    long i = c->idx[k];
+    if (i < 0) continue;
+    a += c->B[k] * up[i] + 2.0 * s->v * c->dB[k] * u[i] +
+         s->v * s->v * c->d2B[k] * z[i];
+  }
+  return a;
+}
+
+static double hertz_force(const xd_bsys *s, double delta, double *dF) {
+  if (delta <= 0.0) {
+    if (dF) *dF = 0.0;
+    return 0.0;
+  }
+  double r = sqrt(delta);
+  if (dF) *dF = 1.5 * s->C_H * r;
+  return s->C_H * delta * r;
+}
+
+/* Wheel kinematics: displacement and velocity. */
+static void wheel(const xd_bsys *s, const xd_contact_state *c, const double *y,
+                  double *z_U, double *zd_U) {
+  if (s->hertz) {
+    *z_U = y[XD_IZU(s)];
+    *zd_U = y[XD_IUU(s)];
+  } else {
+    *z_U = c->w + c->zE;
+    *zd_U = c->wd + c->zEd;
+  }
+}
+
+/* Rail row i without the contact: eta u + K z (line load, N/m). */
+static double rail_load(const xd_bsys *s, const double *y, size_t i) {
+  const size_t n = s->n;
+  const double *z = y, *u = y + n;
+  double Kz = s->K0[i] * z[i];
+  if (i >= 1) Kz += s->K1[i - 1] * z[i - 1];
+  if (i >= 2) Kz += s->K2[i - 2] * z[i - 2];
+  if (i + 1 < n) Kz += s->K1[i] * z[i + 1];
+  if (i + 2 < n) Kz += s->K2[i] * z[i + 2];
+  return s->eta[i + 1] * u[i] + Kz;
+}
+
+/* The rigid contact force from the state alone: the rail rows give
+ * u'_i = (B_i F_C / dx - eta u - K z)_i / m_i at the four contact nodes, and
+ * F_C = F_susp - m_U (sum B_i u'_i + convective + v^2 z_E''), a scalar
+ * equation in F_C (the Sherman-Morrison form of M + m_U B B^T / dx). This
+ * avoids the interpolated y' of the integrator, which is one order less
+ * accurate than y. */
+static double rigid_force(const xd_bsys *s, const xd_contact_state *c,
+                          const double *y, double Fs) {
+  const double *z = y, *u = y + s->n, v = s->v;
+  double flex = 0.0, a0 = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    long i = c->idx[k];
+    if (i < 0) continue;
+    double m = s->m[i + 1];
+    flex += c->B[k] * c->B[k] / (s->dx * m);
+    a0 += -c->B[k] * rail_load(s, y, (size_t)i) / m +
+          2.0 * v * c->dB[k] * u[i] + v * v * c->d2B[k] * z[i];
+  }
+  const double mU = s->veh.m_U;
+  return (Fs - mU * (a0 + c->zEdd)) / (1.0 + mU * flex);
+}
+
+double xd_bsys_contact_force(const xd_bsys *s, double t, const double *y,
+                             const double *yp, double *z_U) {
+  (void)yp;
+  xd_contact_state c;
+  xd_bsys_contact(s, t, y, &c);
+  double zU, zdU;
+  wheel(s, &c, y, &zU, &zdU);
+  if (z_U) *z_U = zU;
+  if (s->hertz) return hertz_force(s, zU - c.w - c.zE, NULL);
+  double Fs = xd_vehicle_suspension_force(&s->veh, y[XD_IZS(s)],
+                                          y[XD_IUS(s)], zU, zdU);
+  return rigid_force(s, &c, y, Fs);
+}
+
+void xd_bsys_residual(const xd_bsys *s, double t, const double *y,
+                      const double *yp, double *r) {
+  const size_t n = s->n;
+  const double *z = y, *u = y + n, *zp = yp, *up = yp + n;
+  double *rz = r, *ru = r + n;
+  for (size_t i = 0; i < n; ++i) {
+    size_t p = i + 1;
+    double Kz = s->K0[i] * z[i];
+    if (i >= 1) Kz += s->K1[i - 1] * z[i - 1];
+    if (i >= 2) Kz += s->K2[i - 2] * z[i - 2];
+    if (i + 1 < n) Kz += s->K1[i] * z[i + 1];
+    if (i + 2 < n) Kz += s->K2[i] * z[i + 2];
+    rz[i] = zp[i] - u[i];
+    ru[i] = s->m[p] * up[i] + s->eta[p] * u[i] + Kz;
+  }
+  xd_contact_state c;
+  xd_bsys_contact(s, t, y, &c);
+  double zU, zdU, F_C;
+  wheel(s, &c, y, &zU, &zdU);
+  const xd_vehicle *veh = &s->veh;
+  double zS = y[XD_IZS(s)], uS = y[XD_IUS(s)];
+  double Fs = xd_vehicle_suspension_force(veh, zS, uS, zU, zdU);
+  if (s->hertz) {
+    F_C = hertz_force(s, zU - c.w - c.zE, NULL);
+    r[XD_IZU(s)] = yp[XD_IZU(s)] - y[XD_IUU(s)];
+    r[XD_IUU(s)] = veh->m_U * yp[XD_IUU(s)] - Fs + F_C;
+  } else {
+    F_C = Fs - veh->m_U * (rail_accel(s, &c, y, yp) + c.zEdd);
+    r[XD_IZU(s)] = yp[XD_IZU(s)];
+    r[XD_IUU(s)] = yp[XD_IUU(s)];
+  }
+  for (int k = 0; k < 4; ++k)
+    if (c.idx[k] >= 0) ru[c.idx[k]] -= c.B[k] / s->dx * F_C;
+  r[XD_IZS(s)] = yp[XD_IZS(s)] - uS;
+  r[XD_IUS(s)] = veh->sprung ? veh->m_S * yp[XD_IUS(s)] + (Fs - veh->F_0)
+                             : yp[XD_IUS(s)];
+}

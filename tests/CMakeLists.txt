@@ -1,0 +1,29 @@
+# One cmocka executable per module: tests/test_<module>.c, label "unit".
+pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+file(GLOB XD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.c)
+foreach(src ${XD_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE ${XD_WARNINGS})
+  target_compile_definitions(${name} PRIVATE _POSIX_C_SOURCE=200809L
+    XD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    XD_CLI_PATH="$<TARGET_FILE:crossdyn_cli>"
+    XD_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}")
+  target_link_libraries(${name} PRIVATE crossdyn PkgConfig::CMOCKA m)
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS unit
+    ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")
+endforeach()
+
+# test_output reads its file back with the HDF5 C API (HL: dimension scales)
+# and leaves test_output.h5 for tests/check_output.py (h5py, optional xarray).
+if(TARGET test_output)
+  target_link_libraries(test_output PRIVATE PkgConfig::HDF5 ${HDF5_HL_LIB})
+  set_tests_properties(test_output PROPERTIES FIXTURES_SETUP xd_output_file)
+  add_test(NAME check_output
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_output.py
+                   ${CMAKE_CURRENT_BINARY_DIR}/test_output.h5)
+  set_tests_properties(check_output PROPERTIES LABELS unit
+                       FIXTURES_REQUIRED xd_output_file)
+endif()

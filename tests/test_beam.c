@@ -1,0 +1,154 @@
+/* Tests of the FD beam: the bending operator on polynomials, symmetry, and
+ * the static deflection against Hetenyi (validation-anchors 1). */
+#include <stdlib.h>
+#include <string.h>
+
+#include "xd_test_util.h"
+
+static xd_beam *make_beam(size_t n, double dx, xd_boundary bc, double k) {
+  xd_beam *b = NULL;
+  xd_error err;
+  xd_error_clear(&err);
+  assert_int_equal(xd_beam_create(n, dx, bc, &b, &err), XD_OK);
+  xd_beam_set_uniform(b, XD_T1_M, k, XD_T1_ETA, XD_T1_EI);
+  return b;
+}
+
+/* The 5-point stencil (3) annihilates cubics and gives EI*24a on a x^4. */
+static void test_bending_polynomials(void **state) {
+  (void)state;
+  const size_t n = 40;
+  const double dx = 0.05, a = 3.0;
+  xd_beam *b = make_beam(n, dx, XD_BOUNDARY_SIMPLY_SUPPORTED, 0.0);
+  double z[41], out[41];
+  for (size_t p = 0; p <= n; ++p) {
+    double x = (double)p * dx - 0.7;
+    z[p] = 2.0 - 1.5 * x + 0.7 * x * x - 4.0 * x * x * x;
+  }
+  xd_beam_apply_bending(b, z, out);
+  for (size_t p = 2; p <= n - 2; ++p)
+    XD_ASSERT_CLOSE(out[p] / XD_T1_EI, 0.0, 1e-6);
+  for (size_t p = 0; p <= n; ++p) {
+    double x = (double)p * dx - 0.7;
+    z[p] = a * x * x * x * x + x * x * x;
+  }
+  xd_beam_apply_bending(b, z, out);
+  for (size_t p = 2; p <= n - 2; ++p)
+    XD_ASSERT_REL(out[p] / XD_T1_EI, 24.0 * a, 1e-7);
+  xd_beam_destroy(&b);
+  assert_null(b);
+}
+
+/* The banded K equals the operator applied to unit vectors (both
+ * boundaries), is symmetric by construction, and has the ghost-node end
+ * values 5 (simply supported) and 7 (clamped) times EI/dx^4 in row 1. */
+static void test_stiffness_matches_operator(void **state) {
+  (void)state;
+  for (int bc = 0; bc < 2; ++bc) {
+    const size_t n = 12, nn = n - 1;
+    const double dx = 0.1, k = 2.0e6;
+    xd_beam *b = make_beam(n, dx, (xd_boundary)bc, k);
+    /* vary EI so that the variable-EI path is exercised */
+    double *EI = xd_beam_ei(b);
+    for (size_t p = 0; p <= n; ++p) EI[p] = XD_T1_EI * (1.0 + 0.1 * (double)p);
+    double d0[11], d1[11], d2[11], z[13], out[13];
+    assert_int_equal(xd_beam_stiffness_diagonals(b, d0, d1, d2, NULL), XD_OK);
+    for (size_t c = 0; c < nn; ++c) {
+      for (size_t p = 0; p <= n; ++p) z[p] = 0.0;
+      z[c + 1] = 1.0;
+      xd_beam_apply_bending(b, z, out);
+      for (size_t r = 0; r < nn; ++r) {
+        double kij = (r == c ? d0[r] - k : 0.0);
+        size_t lo = r < c ? r : c, dist = r > c ? r - c : c - r;
+        if (dist == 1) kij = d1[lo];
+        if (dist == 2) kij = d2[lo];
+        XD_ASSERT_CLOSE(out[r + 1], kij, 1e-6 * fabs(d0[0]));
+      }
+    }
+    xd_beam_set_uniform(b, XD_T1_M, 0.0, XD_T1_ETA, XD_T1_EI);
+    assert_int_equal(xd_beam_stiffness_diagonals(b, d0, d1, d2, NULL), XD_OK);
+    XD_ASSERT_REL(d0[0] * pow(dx, 4) / XD_T1_EI, bc ? 7.0 : 5.0, 1e-12);
+    XD_ASSERT_REL(d0[5] * pow(dx, 4) / XD_T1_EI, 6.0, 1e-12);
+    xd_beam_destroy(&b);
+  }
+}
+
+/* w0 under a nodal load on a long beam (beta L = 40) for three grids:
+ * relative error below 0.5 % at dx = 1/(10 beta), observed order 2 +/- 0.1. */
+static void test_static_hetenyi(void **state) {
+  (void)state;
+  const double beta = xd_hetenyi_beta(XD_T1_K, XD_T1_EI);
+  const double w0 = XD_T1_F0 * beta / (2.0 * XD_T1_K); /* closed form */
+  double e[3];
+  for (int g = 0; g < 3; ++g) {
+    const double dx = 1.0 / (10.0 * beta) / (double)(1 << g);
+    const size_t n = (size_t)(400 << g), mid = n / 2, one = 1;
+    xd_beam *b = make_beam(n, dx, XD_BOUNDARY_SIMPLY_SUPPORTED, XD_T1_K);
+    double *z = calloc(n + 1, sizeof *z), w = 1.0;
+    assert_non_null(z);
+    assert_int_equal(xd_beam_static(b, one, &mid, &w, XD_T1_F0, z, NULL),
+                     XD_OK);
+    e[g] = fabs(z[mid] - w0) / w0;
+    /* the profile: zero crossing at beta x = 3 pi / 4 (sign change there) */
+    size_t p0 = mid + (size_t)floor(0.75 * 3.14159265358979 / (beta * dx));
+    assert_true(z[p0 - 1] > 0.0 && z[p0 + 2] < 0.0);
+    print_message("dx = %.5f m: w0 = %.6f mm, closed form %.6f mm, "
+                  "relative error %.3e\n",
+                  dx, 1e3 * z[mid], 1e3 * w0, e[g]);
+    free(z);
+    xd_beam_destroy(&b);
+  }
+  assert_true(e[0] < 5e-3);
+  for (int g = 0; g < 2; ++g) {
+    double order = log(e[g] / e[g + 1]) / log(2.0);
+    print_message("observed order %.3f\n", order);
+    assert_true(fabs(order - 2.0) <= 0.1);
+  }
+}
+
+/* Clamped and simply supported ends give the same w0 on a long beam. */
+static void test_boundary_far_field(void **state) {
+  (void)state;
+  const double dx = 0.02;
+  const size_t n = 2000, mid = 1000;
+  double w = 1.0, z0 = 0.0;
+  for (int bc = 0; bc < 2; ++bc) {
+    xd_beam *b = make_beam(n, dx, (xd_boundary)bc, XD_T1_K);
+    double *z = calloc(n + 1, sizeof *z);
+    assert_non_null(z);
+    assert_int_equal(xd_beam_static(b, 1, &mid, &w, XD_T1_F0, z, NULL), XD_OK);
+    if (bc == 0) z0 = z[mid];
+    else XD_ASSERT_REL(z[mid], z0, 1e-9);
+    free(z);
+    xd_beam_destroy(&b);
+  }
+}
+
+static void test_grid_must_fit(void **state) {
+  (void)state;
+  xd_track_params t = {.length = 30.0, .dx = 0.007, .bending_stiffness = 1.0,
+                       .mass_per_length = 1.0, .bed_stiffness = 1.0,
+                       .bed_viscosity = 0.0};
+  xd_beam *b = NULL;
+  xd_error err;
+  xd_error_clear(&err);
+  assert_int_equal(xd_beam_create_from_params(&t, &b, &err), XD_ERR_INPUT);
+  assert_null(b);
+  assert_non_null(strstr(err.msg, "dx"));
+  t.dx = 0.01;
+  xd_error_clear(&err);
+  assert_int_equal(xd_beam_create_from_params(&t, &b, &err), XD_OK);
+  assert_int_equal(xd_beam_num_nodes(b), 3001);
+  xd_beam_destroy(&b);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_bending_polynomials),
+      cmocka_unit_test(test_stiffness_matches_operator),
+      cmocka_unit_test(test_static_hetenyi),
+      cmocka_unit_test(test_boundary_far_field),
+      cmocka_unit_test(test_grid_must_fit),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}

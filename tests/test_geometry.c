@@ -1,0 +1,130 @@
+/* Tests of the geometry error against hand values (G1-G4). */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "geometry/table_impl.h"
+#include "xd_test_util.h"
+
+/* Table 2 of the paper in SI, by hand. */
+static xd_geometry_params table2(void) {
+  xd_geometry_params g;
+  memset(&g, 0, sizeof g);
+  g.nose_position = 10.0;
+  g.dip_depth = 3e-3;
+  g.dip_length = 2.0;
+  g.wear_length = 0.5;
+  g.wear_offset = 0.1;
+  g.wear_rate = 1e-9;
+  return g;
+}
+
+/* G1: 3 mm at the nose, 0 at the ends and beyond, slope jump 12 mrad. */
+static void test_design_dip(void **state) {
+  (void)state;
+  xd_geometry_params p = table2();
+  xd_geometry *g = NULL;
+  assert_int_equal(xd_geometry_create(&p, "test", &g, NULL), XD_OK);
+  XD_ASSERT_REL(xd_geometry_eval(g, 10.0), 3e-3, 1e-12);
+  XD_ASSERT_CLOSE(xd_geometry_eval(g, 9.0), 0.0, 1e-15);
+  XD_ASSERT_CLOSE(xd_geometry_eval(g, 11.0), 0.0, 1e-15);
+  XD_ASSERT_CLOSE(xd_geometry_eval(g, 5.0), 0.0, 0.0);
+  /* a quarter of the way in: 4 zhat/lambda^2 (lambda/4)^2 = zhat/4 */
+  XD_ASSERT_REL(xd_geometry_eval(g, 9.5), 0.75e-3, 1e-12);
+  double zl, dl, zr, dr, d2;
+  xd_geometry_eval_d(g, 10.0 - 1e-9, &zl, &dl, &d2);
+  xd_geometry_eval_d(g, 10.0 + 1e-9, &zr, &dr, &d2);
+  XD_ASSERT_REL(dl - dr, 12e-3, 1e-6);
+  XD_ASSERT_REL(d2, 8.0 * 3e-3 / 4.0, 1e-12);
+  xd_geometry_destroy(&g);
+  assert_null(g);
+}
+
+/* G2/G3: raised cosine of height f_EW n centred at x_ED + dx_EW. */
+static void test_wear(void **state) {
+  (void)state;
+  xd_geometry_params p = table2();
+  p.dip_depth = 0.0;
+  xd_geometry *g = NULL;
+  assert_int_equal(xd_geometry_create(&p, "test", &g, NULL), XD_OK);
+  xd_geometry_set_cycles(g, 2e6);
+  XD_ASSERT_REL(xd_geometry_eval(g, 10.1), 2e-3, 1e-12);   /* centre */
+  XD_ASSERT_CLOSE(xd_geometry_eval(g, 9.85), 0.0, 1e-15);  /* ends */
+  XD_ASSERT_CLOSE(xd_geometry_eval(g, 10.35), 0.0, 1e-15);
+  XD_ASSERT_REL(xd_geometry_eval(g, 10.225), 1e-3, 1e-12); /* half height */
+  /* derivative against a central difference */
+  double z, dz, d2, zp = xd_geometry_eval(g, 10.2 + 1e-6),
+                    zm = xd_geometry_eval(g, 10.2 - 1e-6);
+  xd_geometry_eval_d(g, 10.2, &z, &dz, &d2);
+  XD_ASSERT_REL(dz, (zp - zm) / 2e-6, 1e-6);
+  xd_geometry_set_cycles(g, 0.0);
+  XD_ASSERT_CLOSE(xd_geometry_eval(g, 10.1), 0.0, 0.0);
+  xd_geometry_destroy(&g);
+}
+
+/* G4: a natural cubic spline reproduces a straight line exactly and a
+ * smooth profile to O(h^4); bad tables are refused with the key named. */
+static void test_table(void **state) {
+  (void)state;
+  const char *path = XD_TEST_TMPDIR "/geometry_table.txt";
+  FILE *f = fopen(path, "w");
+  assert_non_null(f);
+  fprintf(f, "# a measured crossing\n# units: m mm\n");
+  for (int i = 0; i <= 200; ++i) {
+    double x = 8.0 + 0.02 * i;
+    fprintf(f, "%.6f %.12f\n", x, 2.0 * sin(x)); /* mm */
+  }
+  fclose(f);
+  xd_geometry_params p = table2();
+  p.dip_depth = 0.0;
+  snprintf(p.table, sizeof p.table, "%s", path);
+  xd_geometry *g = NULL;
+  assert_int_equal(xd_geometry_create(&p, "case.ini", &g, NULL), XD_OK);
+  for (double x = 9.0; x < 11.0; x += 0.0137)
+    XD_ASSERT_CLOSE(xd_geometry_eval(g, x), 2e-3 * sin(x), 1e-9);
+  xd_geometry_destroy(&g);
+
+  f = fopen(path, "w");
+  assert_non_null(f);
+  fprintf(f, "0 0\n1 1\n0.5 2\n3 3\n4 4\n");
+  fclose(f);
+  xd_error err;
+  xd_error_clear(&err);
+  assert_int_equal(xd_geometry_create(&p, "case.ini", &g, &err), XD_ERR_INPUT);
+  assert_non_null(strstr(err.msg, "table"));
+  assert_non_null(strstr(err.msg, "monotonic"));
+  assert_non_null(strstr(err.msg, "case.ini"));
+
+  snprintf(p.table, sizeof p.table, "%s", XD_TEST_TMPDIR "/no-such-file.txt");
+  xd_error_clear(&err);
+  assert_int_equal(xd_geometry_create(&p, "case.ini", &g, &err), XD_ERR_INPUT);
+  assert_non_null(strstr(err.msg, "[geometry] table"));
+  assert_null(g);
+}
+
+/* Linear data is reproduced exactly by the spline. */
+static void test_spline_linear(void **state) {
+  (void)state;
+  double x[6] = {0, 0.3, 0.5, 1.2, 1.3, 2.0}, z[6];
+  for (int i = 0; i < 6; ++i) z[i] = 0.5 - 2.0 * x[i];
+  xd_table *t = NULL;
+  assert_int_equal(xd_table_create(6, x, z, &t, NULL), XD_OK);
+  for (double s = 0.01; s < 2.0; s += 0.05) {
+    double zz, d1, d2;
+    xd_table_eval(t, s, &zz, &d1, &d2);
+    XD_ASSERT_CLOSE(zz, 0.5 - 2.0 * s, 1e-13);
+    XD_ASSERT_CLOSE(d1, -2.0, 1e-12);
+    XD_ASSERT_CLOSE(d2, 0.0, 1e-11);
+  }
+  xd_table_destroy(&t);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_design_dip),
+      cmocka_unit_test(test_wear),
+      cmocka_unit_test(test_table),
+      cmocka_unit_test(test_spline_linear),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,1 @@
+# Validation studies (label "validation"); heavy ones also carry "slow".
