@@ -96,6 +96,10 @@ typedef struct {
   long every;             /* record every n-th time step in /pass (>= 1) */
 } xd_output_params;
 
+/* [settlement] and [longterm] (issue #4): defined below this line by the
+ * settlement module's owner; keep the struct members appended at the end
+ * of xd_params. */
+
 typedef struct {
   char name[XD_NAME_MAX]; /* case name (file stem) */
   xd_track_params track;

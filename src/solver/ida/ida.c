@@ -257,8 +257,9 @@ int xd_ida_run(const xd_params *par, const xd_beam *beam,
       out->stats.restarts++;
       rc = restart(&R, tret, tret + dt_out, err);
       t_k = -1.0;
-      if (rc == XD_OK && tret < tout) --k; /* this output time again */
-      if (rc == XD_OK && tret >= tout) rc = record(&R, out, tret, err);
+      /* this output time again, unless the kink is (nearly) on it */
+      if (rc == XD_OK && tout - tret > 1e-6 * dt_out) --k;
+      else if (rc == XD_OK) rc = record(&R, out, tret, err);
       continue;
     }
     if (rc == XD_OK) rc = record(&R, out, tret, err);
