@@ -48,6 +48,10 @@ typedef struct {
   /* the impulse of the rigid wheel at the nose kink (N s; 0 if none) and
    * where it acted (m) */
   double nose_impulse, nose_x;
+  /* Hertz contact: where contact was lost (kind -1) or regained (+1) */
+  size_t n_events, cap_events;
+  double *event_t, *event_x;
+  int *event_kind;
 } xd_pass;
 
 int xd_pass_create(size_t n_nodes, xd_pass **out, xd_error *err);
@@ -56,6 +60,9 @@ void xd_pass_destroy(xd_pass **p);
 void xd_pass_reset(xd_pass *p);
 int xd_pass_append(xd_pass *p, double t, double x_c, double F_C, double z_U,
                    double z_R, double z_S, xd_error *err);
+/* Record a loss (kind -1) or regain (+1) of contact at time t, place x. */
+int xd_pass_add_event(xd_pass *p, double t, double x, int kind,
+                      xd_error *err);
 /* Fold one state z, zd (N + 1 nodes) into the envelopes. */
 void xd_pass_update_envelopes(xd_pass *p, const double *k, const double *eta,
                               const double *z, const double *zd);

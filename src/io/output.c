@@ -308,6 +308,78 @@ static int write_envelopes(const xd_h5_ctx *c, hid_t file, hid_t g,
                      p->n_nodes);
 }
 
+/* group/solver_stats: integrator statistics as scalar datasets. */
+static int write_solver_stats(const xd_h5_ctx *c, hid_t file,
+                              const char *group, const xd_pass *p) {
+  char path[512];
+  xd_h5_join(path, sizeof path, group, "solver_stats");
+  hid_t g = xd_h5_group(c, file, path);
+  if (g < 0) return code_or(c, XD_ERR_IO);
+  const xd_solver_stats *st = &p->stats;
+  const struct {
+    const char *name;
+    double value;
+    const char *units, *long_name;
+  } rows[] = {
+      {"steps", (double)st->steps, "1", "time steps taken"},
+      {"res_evals", (double)st->res_evals, "1", "residual evaluations"},
+      {"jac_evals", (double)st->jac_evals, "1", "Jacobian evaluations"},
+      {"lin_setups", (double)st->lin_setups, "1",
+       "linear solver set-ups (KLU factorisations)"},
+      {"nonlin_iters", (double)st->nonlin_iters, "1",
+       "nonlinear (Newton) iterations"},
+      {"nonlin_fails", (double)st->nonlin_fails, "1",
+       "nonlinear convergence failures"},
+      {"err_test_fails", (double)st->err_test_fails, "1",
+       "local error test failures"},
+      {"restarts", (double)st->restarts, "1",
+       "restarts at known events (the nose kink)"},
+      {"last_step", st->last_step, "s", "last step size"},
+      {"last_order", (double)st->last_order, "1", "last BDF order"},
+      {"nose_impulse", p->nose_impulse, "N*s",
+       "impulse of the rigid wheel at the nose kink (0 if none)"},
+      {"nose_x", p->nose_x, "m", "where the nose impulse acted"},
+  };
+  int rc = XD_OK;
+  for (size_t i = 0; rc == XD_OK && i < sizeof rows / sizeof rows[0]; ++i)
+    rc = xd_h5_dataset_scalar(c, g, path, rows[i].name, rows[i].value,
+                              rows[i].units, rows[i].long_name);
+  H5Gclose(g);
+  return rc;
+}
+
+/* group/contact_loss_x, contact_regain_x: Hertz contact events. */
+static int write_events(const xd_h5_ctx *c, hid_t g, const char *gpath,
+                        const xd_pass *p) {
+  double *buf = p->n_events ? malloc(2 * p->n_events * sizeof *buf) : NULL;
+  if (p->n_events && !buf) return xd_error_set(c->err, XD_ERR_NOMEM, "events");
+  size_t nl = 0, nr = 0;
+  for (size_t i = 0; i < p->n_events; ++i) {
+    if (p->event_kind[i] < 0) buf[nl++] = p->event_x[i];
+    else buf[p->n_events + nr++] = p->event_x[i];
+  }
+  xd_h5_var v[2] = {
+      {"contact_loss_x", buf, "m", "positions where the wheel lost contact"},
+      {"contact_regain_x", buf ? buf + p->n_events : NULL, "m",
+       "positions where the wheel regained contact"}};
+  int rc = XD_OK;
+  size_t n[2] = {nl, nr};
+  for (int k = 0; rc == XD_OK && k < 2; ++k) {
+    /* each list is its own dimension (a netCDF coordinate variable) */
+    hid_t ds = xd_h5_dataset_1d(c, g, gpath, &v[k], n[k], 1);
+    if (ds < 0) {
+      rc = code_or(c, XD_ERR_IO);
+      break;
+    }
+    char dpath[512];
+    xd_h5_join(dpath, sizeof dpath, gpath, v[k].name);
+    rc = xd_h5_set_scale(c, ds, dpath, v[k].name);
+    H5Dclose(ds);
+  }
+  free(buf);
+  return rc;
+}
+
 static int write_pass_group(const xd_h5_ctx *c, hid_t file, const char *group,
                             const xd_pass *p) {
   hid_t g = xd_h5_group(c, file, group);
@@ -322,6 +394,8 @@ static int write_pass_group(const xd_h5_ctx *c, hid_t file, const char *group,
     rc = xd_h5_attr_double(c, g, group, "wall_time", p->wall_time);
   if (rc == XD_OK)
     rc = xd_h5_attr_string(c, g, group, "wall_time_units", "s");
+  if (rc == XD_OK) rc = write_solver_stats(c, file, group, p);
+  if (rc == XD_OK) rc = write_events(c, g, group, p);
   H5Gclose(g);
   return rc;
 }

@@ -26,6 +26,8 @@ void xd_pass_destroy(xd_pass **p) {
   if (!p || !*p) return;
   free((*p)->t);
   free((*p)->support_load_max);
+  free((*p)->event_t);
+  free((*p)->event_kind);
   free(*p);
   *p = NULL;
 }
@@ -36,6 +38,7 @@ void xd_pass_reset(xd_pass *p) {
   p->wall_time = 0.0;
   memset(&p->stats, 0, sizeof p->stats);
   p->nose_impulse = p->nose_x = 0.0;
+  p->n_events = 0;
   for (size_t i = 0; i < p->n_nodes; ++i) {
     p->support_load_max[i] = -INFINITY;
     p->deflection_max[i] = -INFINITY;
@@ -74,6 +77,27 @@ int xd_pass_append(xd_pass *p, double t, double x_c, double F_C, double z_U,
   p->wheel_displacement[i] = z_U;
   p->rail_displacement[i] = z_R;
   p->sprung_displacement[i] = z_S;
+  return XD_OK;
+}
+
+int xd_pass_add_event(xd_pass *p, double t, double x, int kind,
+                      xd_error *err) {
+  if (p->n_events == p->cap_events) {
+    size_t cap = p->cap_events ? 2 * p->cap_events : 16;
+    double *tx = realloc(p->event_t, 2 * cap * sizeof *tx);
+    if (!tx) return xd_error_set(err, XD_ERR_NOMEM, "out of memory (events)");
+    for (size_t i = p->n_events; i-- > 0;) tx[cap + i] = tx[p->cap_events + i];
+    int *k = realloc(p->event_kind, cap * sizeof *k);
+    p->event_t = tx;
+    p->event_x = tx + cap;
+    if (!k) return xd_error_set(err, XD_ERR_NOMEM, "out of memory (events)");
+    p->event_kind = k;
+    p->cap_events = cap;
+  }
+  p->event_t[p->n_events] = t;
+  p->event_x[p->n_events] = x;
+  p->event_kind[p->n_events] = kind;
+  p->n_events++;
   return XD_OK;
 }
 

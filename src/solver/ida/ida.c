@@ -52,6 +52,19 @@ static int jac_fn(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp,
   return 0;
 }
 
+/* Hertz contact: the penetration delta = z_U - w - z_E; its zeros are the
+ * loss and regain of contact. */
+static int root_fn(sunrealtype t, N_Vector y, N_Vector yp, sunrealtype *g,
+                   void *data) {
+  (void)yp;
+  ida_run *R = data;
+  const double *yy = N_VGetArrayPointer(y);
+  xd_contact_state c;
+  xd_bsys_contact(&R->sys, t, yy, &c);
+  g[0] = yy[XD_IZU(&R->sys)] - c.w - c.zE;
+  return 0;
+}
+
 static void err_fn(int code, const char *module, const char *function,
                    char *msg, void *data) {
   ida_run *R = data;
@@ -150,6 +163,8 @@ static int setup(ida_run *R, const xd_params *par, xd_error *err) {
   XD_TRY(check(R, IDASetMaxNumSteps(R->mem, 1000000), "IDASetMaxNumSteps",
                err));
   XD_TRY(check(R, IDASetId(R->mem, R->id), "IDASetId", err));
+  if (s->hertz)
+    XD_TRY(check(R, IDARootInit(R->mem, 1, root_fn), "IDARootInit", err));
   return XD_OK;
 }
 
@@ -258,6 +273,15 @@ int xd_ida_run(const xd_params *par, const xd_beam *beam,
       rc = restart(&R, tret, tret + dt_out, err);
       t_k = -1.0;
       /* this output time again, unless the kink is (nearly) on it */
+      if (rc == XD_OK && tout - tret > 1e-6 * dt_out) --k;
+      else if (rc == XD_OK) rc = record(&R, out, tret, err);
+      continue;
+    }
+    if (rc == XD_OK && flag == IDA_ROOT_RETURN) {
+      int dir = 0;
+      IDAGetRootInfo(R.mem, &dir);
+      rc = xd_pass_add_event(out, tret, s->x0 + v * tret, dir > 0 ? 1 : -1,
+                             err);
       if (rc == XD_OK && tout - tret > 1e-6 * dt_out) --k;
       else if (rc == XD_OK) rc = record(&R, out, tret, err);
       continue;
