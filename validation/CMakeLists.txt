@@ -1,1 +1,37 @@
 # Validation studies (label "validation"); heavy ones also carry "slow".
+# Each study is a C program that runs the solver(s), compares with a closed
+# form implemented in xdval.c (never inside the solver), writes
+# ${CMAKE_BINARY_DIR}/validation/<study>/report.md with CSV and PNG files, and
+# exits nonzero when a stated tolerance is missed. Copies of the reports are
+# committed in validation/reports/<study>/.
+add_library(xdval STATIC xdval.c)
+target_include_directories(xdval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(xdval PRIVATE ${XD_WARNINGS})
+target_compile_definitions(xdval PUBLIC _POSIX_C_SOURCE=200809L)
+target_link_libraries(xdval PUBLIC crossdyn m)
+
+# name  labels  timeout (s)
+set(XD_VALIDATION_STUDIES
+  "moving_force\;validation\;600"
+  "ss_beam\;validation\;300"
+  "hetenyi_ida\;validation\;300"
+  "ida_vs_newmark\;validation slow\;3600")
+foreach(entry ${XD_VALIDATION_STUDIES})
+  list(GET entry 0 name)
+  list(GET entry 1 labels)
+  list(GET entry 2 timeout)
+  separate_arguments(labels)
+  if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.c)
+    continue()
+  endif()
+  add_executable(${name} ${name}.c)
+  target_compile_options(${name} PRIVATE ${XD_WARNINGS})
+  target_compile_definitions(${name} PRIVATE
+    XD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    XD_VALIDATION_DIR="${CMAKE_BINARY_DIR}/validation/${name}")
+  target_link_libraries(${name} PRIVATE xdval)
+  add_test(NAME validation_${name}
+           COMMAND ${name} ${CMAKE_BINARY_DIR}/validation/${name})
+  set_tests_properties(validation_${name} PROPERTIES LABELS "${labels}"
+                       TIMEOUT ${timeout})
+endforeach()

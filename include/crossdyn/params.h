@@ -100,6 +100,41 @@ typedef struct {
  * settlement module's owner; keep the struct members appended at the end
  * of xd_params. */
 
+typedef enum {
+  XD_SETTLEMENT_GEOMETRY_OFF = 0, /* settlement changes the stiffness only */
+  XD_SETTLEMENT_GEOMETRY_ON = 1   /* ... and enters the wheel's path, L7 */
+} xd_settlement_geometry;
+
+typedef enum {
+  XD_CYCLE_JUMP_OFF = 0,     /* one pass per load cycle (brute force) */
+  XD_CYCLE_JUMP_ADAPTIVE = 1 /* extrapolate over cycles, tolerance-driven */
+} xd_cycle_jump;
+
+/* [settlement]: the long-term underlay model, eq. (34)-(50),
+ * model-notes K1-K8, L1-L7 (docs/settlement.md). */
+typedef struct {
+  double ballast_stiffness;     /* k_B0 (N/m^2), eq. (37), Table 3 */
+  double settlement_limit;      /* s_T0 (m), eq. (37), Table 3 */
+  double curvature_limit;       /* kappa_0 = s''_T0 (1/m), eq. (36), K4 */
+  double plastic_constant;      /* c_P1 (m^2/N), eq. (41), Table 4 */
+  double viscoplastic_constant; /* c_P2 (per load cycle, < 0), eq. (42) */
+  double curvature_length;      /* ell_kappa (m): half-width of the
+                                   curvature fit, K7 */
+  double window_margin;         /* evaluated window = wheel run shrunk by
+                                   this many influence lengths 1/beta at
+                                   each end, K8 (-) */
+  double axle_load;             /* mass per load cycle (kg), L6 */
+  xd_settlement_geometry settlement_in_geometry; /* L7 */
+} xd_settlement_params;
+
+/* [longterm]: the cycle loop (issue #4, later items). */
+typedef struct {
+  double cycles;          /* load cycles (axle passages) to simulate (-) */
+  xd_cycle_jump cycle_jump;
+  double tolerance;       /* cycle-jump tolerance (relative, -) */
+  long snapshots;         /* log-spaced snapshot cycles in 1..cycles */
+} xd_longterm_params;
+
 typedef struct {
   char name[XD_NAME_MAX]; /* case name (file stem) */
   xd_track_params track;
@@ -107,6 +142,8 @@ typedef struct {
   xd_geometry_params geometry;
   xd_solver_params solver;
   xd_output_params output;
+  xd_settlement_params settlement;
+  xd_longterm_params longterm;
 } xd_params;
 
 #ifdef __cplusplus

@@ -18,9 +18,12 @@ static const char *const method_words[] = {"newmark-paper", "ida", "cvode",
                                            NULL};
 static const char *const contact_words[] = {"rigid", "hertz", NULL};
 static const char *const initial_words[] = {"static", "rest", NULL};
+static const char *const onoff_words[] = {"off", "on", NULL};
+static const char *const jump_words[] = {"off", "adaptive", NULL};
 
-const char *const xd_case_sections[] = {"track",  "vehicle", "geometry",
-                                        "solver", "output",  NULL};
+const char *const xd_case_sections[] = {
+    "track", "vehicle", "geometry", "solver", "output", "settlement",
+    "longterm", NULL};
 
 #define OFF(member) offsetof(xd_params, member)
 #define SZ(member) sizeof(((xd_params *)0)->member)
@@ -166,6 +169,66 @@ const xd_key xd_case_keys[] = {
     {"output", "every", XD_KIND_INT, "", "1", 0, XD_RANGE_AT_LEAST, 1.0, 0.0,
      OFF(output.every), 0, NULL, "record every n-th time step in /pass",
      "docs/output.md"},
+    /* [settlement] (issue #4; docs/settlement.md) */
+    Q("settlement", "ballast_stiffness", "N/m^2", "0.048 kN/mm^2",
+      XD_RANGE_POSITIVE, 0.0, settlement.ballast_stiffness,
+      "ballast stiffness k_B0 of the new track; the new underlay has k_T = "
+      "k_B0/3 (paper-consistent 0.048, paper-literal 0.012 kN/mm^2)",
+      "eq. (37), (50), Table 3, model-notes K6"),
+    Q("settlement", "settlement_limit", "m", "15 mm", XD_RANGE_POSITIVE, 0.0,
+      settlement.settlement_limit,
+      "limit settlement s_T0 at which the ballast resilience is exhausted",
+      "eq. (37), Table 3, model-notes K2"),
+    Q("settlement", "curvature_limit", "1/m", "2e-6 1/mm", XD_RANGE_POSITIVE,
+      0.0, settlement.curvature_limit,
+      "limit curvature kappa_0 of the settlement line (void: k_T = 0); the "
+      "paper prints '2e-6 mm'",
+      "eq. (36), (49), Table 3, model-notes K3-K5"),
+    Q("settlement", "plastic_constant", "m^2/N", "0.16 mm^2/N",
+      XD_RANGE_POSITIVE, 0.0, settlement.plastic_constant,
+      "plastic constant c_P1: s_T1 = c_P1 max(q_0) over the load history",
+      "eq. (41), (45), Table 4, model-notes L2"),
+    {"settlement", "viscoplastic_constant", XD_KIND_REAL, "", "-3e-6", 0,
+     XD_RANGE_CLOSED, -1.0, 0.0, OFF(settlement.viscoplastic_constant), 0,
+     NULL,
+     "viscoplastic constant c_P2 per load cycle (plain number, no unit): "
+     "s_T2 = s_T1 (1 - exp(c_P2 c))/3",
+     "eq. (42), (46), Table 4, model-notes L3"},
+    Q("settlement", "curvature_length", "m", "0.6 m", XD_RANGE_POSITIVE, 0.0,
+      settlement.curvature_length,
+      "half-width ell_kappa of the weighted parabola fit that gives the "
+      "curvature (default: the sleeper spacing)",
+      "model-notes K7; docs/settlement.md"),
+    {"settlement", "window_margin", XD_KIND_REAL, "", "1", 0, XD_RANGE_NONNEG,
+     0.0, 0.0, OFF(settlement.window_margin), 0, NULL,
+     "evaluated window = [x_start + m/beta, x_end - m/beta], beta = "
+     "(k_B0/(12 EI))^(1/4); outside it k_T is held at the edge value",
+     "model-notes K8; docs/settlement.md"},
+    Q("settlement", "axle_load", "kg", "22.5 t", XD_RANGE_POSITIVE, 0.0,
+      settlement.axle_load,
+      "axle load as a mass: one load cycle carries this tonnage",
+      "model-notes L6"),
+    E("settlement", "settlement_in_geometry", onoff_words, "off",
+      settlement.settlement_in_geometry,
+      "off: settlement changes the stiffness only (the paper's reading); "
+      "on: it also enters the wheel's path",
+      "model-notes L7"),
+    /* [longterm] (issue #4) */
+    {"longterm", "cycles", XD_KIND_COUNT, "", "2e6", 0, XD_RANGE_AT_LEAST, 1.0,
+     0.0, OFF(longterm.cycles), 0, NULL,
+     "load cycles (axle passages) to simulate", "eq. (42), model-notes L6"},
+    E("longterm", "cycle_jump", jump_words, "adaptive", longterm.cycle_jump,
+      "off: one pass per cycle; adaptive: extrapolate the settlement over "
+      "many cycles within tolerance",
+      "validation-anchors 6"),
+    {"longterm", "tolerance", XD_KIND_REAL, "", "1e-3", 0, XD_RANGE_POSITIVE,
+     0.0, 0.0, OFF(longterm.tolerance), 0, NULL,
+     "cycle-jump tolerance on the settlement (relative)",
+     "validation-anchors 6"},
+    {"longterm", "snapshots", XD_KIND_INT, "", "40", 0, XD_RANGE_AT_LEAST, 1.0,
+     0.0, OFF(longterm.snapshots), 0, NULL,
+     "number of snapshot cycles, log-spaced from 1 to cycles",
+     "docs/settlement.md"},
 };
 
 const size_t xd_case_num_keys = sizeof xd_case_keys / sizeof xd_case_keys[0];

@@ -1,0 +1,125 @@
+/* crossdyn: the underlay's settlement and stiffness over many wheel passages,
+ * eq. (34)-(50) of the paper, model-notes K1-K8 and L1-L7.
+ *
+ * A settlement state holds, per beam node p = 0..N at x_p = p dx:
+ *   H      load history max over all passes of the support load q_0 (N/m)
+ *   s_T1   plastic settlement c_P1 H (m), eq. (41), (45)
+ *   s_T2   viscoplastic settlement (1 - exp(c_P2 c)) s_T1 / 3 (m), (42), (46)
+ *   s      total settlement s_T1 + s_T2 (m), (40), (47)
+ *   kappa  curvature of the settlement line, smoothed over ell_kappa (1/m);
+ *          kappa = -d2s/dx2 > 0 at a trough's centre (K3, K7)
+ *   k_T    underlay stiffness for the next pass (N/m^2), eq. (49), K4, K5
+ * Settlement is positive downward. Only the evaluated window [x_a, x_b]
+ * (K8: the wheel run shrunk by the influence length at each end) is
+ * meaningful: kappa is fitted from settlement inside it only, and outside
+ * it kappa and k_T are held at their values at the nearest window edge.
+ * The equations as implemented: docs/settlement.md. */
+#ifndef CROSSDYN_SETTLEMENT_H
+#define CROSSDYN_SETTLEMENT_H
+
+#include <stddef.h>
+
+#include "crossdyn/beam.h"
+#include "crossdyn/error.h"
+#include "crossdyn/params.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct xd_settlement xd_settlement;
+
+/* ---- pure functions --------------------------------------------------- */
+
+/* Settlement at a fixed support load q (N/m) after c load cycles, eq. (43):
+ * s(c) = c_P1 q (1 + (1 - exp(c_P2 c))/3) (m). q <= 0 gives 0. */
+double xd_settlement_closed_form(const xd_settlement_params *sp, double q,
+                                 double c);
+
+/* Underlay stiffness (N/m^2) for settlement s (m) and curvature kappa (1/m),
+ * eq. (49) with k_S = k_P = k_B0 (K4) and the clamps of K5:
+ * k_T = min(b k_B0 / (2 + a), k_B0/2), a = clamp(1 - s/s_T0, 0, 1),
+ * b = max(1 - kappa/kappa_0, 0). b = 0 is a void, k_T = 0. */
+double xd_settlement_stiffness_of(const xd_settlement_params *sp, double s,
+                                  double kappa);
+
+/* Tonnage (Mt) carried by `cycles` load cycles: one cycle is one axle
+ * passage (L6), cycles * axle_load / 1e9 with axle_load in kg. */
+double xd_settlement_tonnage(const xd_settlement_params *sp, double cycles);
+
+/* Influence length 1/beta (m) of the new track, beta = (k/(4 EI))^(1/4)
+ * with k = k_B0/3 (50) and EI = bending stiffness (N m^2). */
+double xd_settlement_influence_length(const xd_settlement_params *sp,
+                                      double EI);
+
+/* Smoothed curvature (K7) of the line s (n nodes, spacing dx) from the
+ * nodes i_a..i_b only: at each node of the window, a parabola fitted by
+ * least squares with the triweight (1 - u^2)^3, u = (x - x_c)/ell, over
+ * |x - x_c| < ell; kappa = -(its second derivative). x_c = x_p, except
+ * within ell of a window edge, where the fit window is shifted inward to
+ * lie in [x_a, x_b] (exact for any parabola up to the edge). Outside the
+ * window kappa takes the value at the nearest edge. Needs ell >= 2 dx and
+ * (i_b - i_a) dx >= 2 ell; kappa has n entries. */
+int xd_settlement_curvature_of(size_t n, double dx, const double *s,
+                               size_t i_a, size_t i_b, double ell,
+                               double *kappa, xd_error *err);
+
+/* ---- the state -------------------------------------------------------- */
+
+/* The evaluated window (K8) of a case: [x_start + m L_i, x_end - m L_i],
+ * m = settlement.window_margin, L_i = the influence length above. Fails
+ * (naming the keys) if it is shorter than 2 curvature_length. */
+int xd_settlement_window(const xd_params *p, double *x_a, double *x_b,
+                         xd_error *err);
+
+/* A new track (48), (50): H = s = kappa = 0, k_T = k_B0/3 everywhere.
+ * n_nodes = N + 1 nodes of spacing dx; the window [x_a, x_b] (m) snaps
+ * inward to nodes and must hold at least 2 ell_kappa. */
+int xd_settlement_create(const xd_settlement_params *sp, size_t n_nodes,
+                         double dx, double x_a, double x_b,
+                         xd_settlement **out, xd_error *err);
+/* The same from a resolved case: grid from [track], window from
+ * xd_settlement_window. */
+int xd_settlement_create_from_params(const xd_params *p, xd_settlement **out,
+                                     xd_error *err);
+void xd_settlement_destroy(xd_settlement **st);
+
+/* Copy the whole state of src into dst (same node count), so that a
+ * cycle-jump loop can save and restore it. */
+int xd_settlement_copy(xd_settlement *dst, const xd_settlement *src,
+                       xd_error *err);
+
+/* After pass c (c >= 0 load cycles so far, real-valued for cycle jumps):
+ * eq. (45) H = max(H, q_0), (41) s_T1 = c_P1 H, (46) s_T2, (47) s; then the
+ * smoothed curvature (K7, K8) and the stiffness for the next pass (49).
+ * q_0 has n_nodes entries (xd_pass.support_load_max, N/m); they must be
+ * finite. */
+int xd_settlement_update(xd_settlement *st, const double *q_0, size_t n,
+                         double c, xd_error *err);
+
+/* Write k_T into the beam's bed stiffness (xd_beam_stiffness). The beam
+ * must have the state's node count and dx. */
+int xd_settlement_apply(const xd_settlement *st, xd_beam *beam,
+                        xd_error *err);
+
+/* Read-only views of the per-node arrays (n_nodes entries each). */
+size_t xd_settlement_num_nodes(const xd_settlement *st);
+double xd_settlement_dx(const xd_settlement *st);
+double xd_settlement_cycles(const xd_settlement *st); /* c of last update */
+/* Window nodes i_a..i_b (inclusive). */
+void xd_settlement_window_nodes(const xd_settlement *st, size_t *i_a,
+                                size_t *i_b);
+const double *xd_settlement_history(const xd_settlement *st);      /* H */
+const double *xd_settlement_plastic(const xd_settlement *st);      /* s_T1 */
+const double *xd_settlement_viscoplastic(const xd_settlement *st); /* s_T2 */
+const double *xd_settlement_total(const xd_settlement *st);        /* s */
+/* The settlement line as the model uses it: s inside the window, held at
+ * the edge value outside (for the wheel's path under L7). */
+const double *xd_settlement_line(const xd_settlement *st);
+const double *xd_settlement_curvature(const xd_settlement *st); /* kappa */
+const double *xd_settlement_stiffness(const xd_settlement *st); /* k_T */
+
+#ifdef __cplusplus
+}
+#endif
+#endif

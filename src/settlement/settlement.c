@@ -1,0 +1,312 @@
+/* crossdyn settlement: the load history, the settlement and the underlay
+ * stiffness of the long-term model, eq. (40)-(50), model-notes K1-K8 and
+ * L1-L7. The equations as implemented: docs/settlement.md. */
+#include "crossdyn/settlement.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+_Static_assert(sizeof(xd_settlement_geometry) == sizeof(int),
+               "enums are stored as int by the case reader");
+_Static_assert(sizeof(xd_cycle_jump) == sizeof(int),
+               "enums are stored as int by the case reader");
+
+enum { XD_SETTLEMENT_FIELDS = 7 };
+
+struct xd_settlement {
+  xd_settlement_params sp;
+  size_t n;        /* nodes */
+  double dx;       /* m */
+  size_t i_a, i_b; /* evaluated window, K8 */
+  double c;        /* load cycles of the last update */
+  double *buf;     /* XD_SETTLEMENT_FIELDS * n */
+  double *H, *s_T1, *s_T2, *s, *line, *kappa, *k_T;
+};
+
+/* ---- pure functions --------------------------------------------------- */
+
+/* The viscoplastic factor (1 - exp(c_P2 c))/3 of eq. (42), (46). */
+static double viscoplastic_factor(double c_P2, double c) {
+  return -expm1(c_P2 * c) / 3.0;
+}
+
+/* eq. (43): s(c) = c_P1 q (1 + (1 - exp(c_P2 c))/3) at a fixed load */
+double xd_settlement_closed_form(const xd_settlement_params *sp, double q,
+                                 double c) {
+  if (!(q > 0.0)) return 0.0;
+  double s_T1 = sp->plastic_constant * q;
+  return s_T1 + viscoplastic_factor(sp->viscoplastic_constant, c) * s_T1;
+}
+
+/* eq. (49) with K4 (k_S = k_P = k_B0, limit kappa_0) and the clamps of K5:
+ * 1 - s/s_T0 in [0, 1], 1 - kappa/kappa_0 >= 0, k_T <= k_B0/2 by (35). */
+double xd_settlement_stiffness_of(const xd_settlement_params *sp, double s,
+                                  double kappa) {
+  double k_B0 = sp->ballast_stiffness;
+  double a = 1.0 - s / sp->settlement_limit;
+  double b = 1.0 - kappa / sp->curvature_limit;
+  if (a < 0.0) a = 0.0;
+  if (a > 1.0) a = 1.0;
+  if (b < 0.0) b = 0.0; /* a void: support lost */
+  double k_T = b * k_B0 / (2.0 + a);
+  return k_T < 0.5 * k_B0 ? k_T : 0.5 * k_B0;
+}
+
+/* L6: one load cycle is one axle passage; Mt = cycles * axle mass / 1e9 kg */
+double xd_settlement_tonnage(const xd_settlement_params *sp, double cycles) {
+  return cycles * sp->axle_load / 1e9;
+}
+
+double xd_settlement_influence_length(const xd_settlement_params *sp,
+                                      double EI) {
+  double k = sp->ballast_stiffness / 3.0; /* the new track, eq. (50) */
+  return pow(4.0 * EI / k, 0.25);
+}
+
+/* ---- checks ----------------------------------------------------------- */
+
+static int check_positive(double v, const char *key, const char *unit,
+                          xd_error *err) {
+  if (isfinite(v) && v > 0.0) return XD_OK;
+  return xd_error_set(err, XD_ERR_INPUT,
+                      "settlement: [settlement] %s = %.6g%s%s; expected a "
+                      "finite value > 0",
+                      key, v, unit[0] ? " " : "", unit);
+}
+
+static int check_params(const xd_settlement_params *sp, xd_error *err) {
+  if (!sp)
+    return xd_error_set(err, XD_ERR_INPUT, "settlement: no parameters");
+  XD_TRY(check_positive(sp->ballast_stiffness, "ballast_stiffness", "N/m^2",
+                        err));
+  XD_TRY(check_positive(sp->settlement_limit, "settlement_limit", "m", err));
+  XD_TRY(check_positive(sp->curvature_limit, "curvature_limit", "1/m", err));
+  XD_TRY(check_positive(sp->plastic_constant, "plastic_constant", "m^2/N",
+                        err));
+  XD_TRY(check_positive(sp->curvature_length, "curvature_length", "m", err));
+  XD_TRY(check_positive(sp->axle_load, "axle_load", "kg", err));
+  if (!(isfinite(sp->viscoplastic_constant) &&
+        sp->viscoplastic_constant <= 0.0))
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "settlement: [settlement] viscoplastic_constant = "
+                        "%.6g; expected a finite value <= 0 (the "
+                        "viscoplastic settlement saturates, eq. (42))",
+                        sp->viscoplastic_constant);
+  return XD_OK;
+}
+
+/* ---- the window (K8) -------------------------------------------------- */
+
+int xd_settlement_window(const xd_params *p, double *x_a, double *x_b,
+                         xd_error *err) {
+  if (!p || !x_a || !x_b)
+    return xd_error_set(err, XD_ERR_INPUT, "settlement window: no case");
+  const xd_settlement_params *sp = &p->settlement;
+  XD_TRY(check_params(sp, err));
+  double L_i = xd_settlement_influence_length(sp, p->track.bending_stiffness);
+  double margin = sp->window_margin * L_i;
+  double a = p->vehicle.x_start + margin, b = p->vehicle.x_end - margin;
+  if (!(b - a >= 2.0 * sp->curvature_length))
+    return xd_error_set(
+        err, XD_ERR_INPUT,
+        "%s: the evaluated settlement window [x_start + m/beta, x_end - "
+        "m/beta] = [%.6g m, %.6g m] ([vehicle] x_start = %.6g m, x_end = "
+        "%.6g m, [settlement] window_margin m = %.6g, 1/beta = %.6g m) is "
+        "shorter than 2 curvature_length = %.6g m; expected a longer wheel "
+        "run or a smaller window_margin",
+        p->name, a, b, p->vehicle.x_start, p->vehicle.x_end,
+        sp->window_margin, L_i, 2.0 * sp->curvature_length);
+  *x_a = a;
+  *x_b = b;
+  return XD_OK;
+}
+
+/* ---- the state -------------------------------------------------------- */
+
+int xd_settlement_create(const xd_settlement_params *sp, size_t n_nodes,
+                         double dx, double x_a, double x_b,
+                         xd_settlement **out, xd_error *err) {
+  if (!out) return xd_error_set(err, XD_ERR_INPUT, "settlement: no output");
+  *out = NULL;
+  XD_TRY(check_params(sp, err));
+  if (n_nodes < 3 || !(dx > 0.0) || !isfinite(dx))
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "settlement: grid of %zu nodes, dx = %.6g m; expected "
+                        "at least 3 nodes and dx > 0",
+                        n_nodes, dx);
+  double last = (double)(n_nodes - 1);
+  double fa = ceil(x_a / dx - 1e-9), fb = floor(x_b / dx + 1e-9);
+  if (!(fa >= 0.0)) fa = 0.0; /* also NaN */
+  if (!(fb <= last)) fb = last;
+  double ell = sp->curvature_length;
+  if (!(fb > fa) || (fb - fa) * dx < 2.0 * ell * (1.0 - 1e-12))
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "settlement: the evaluated window [%.6g m, %.6g m] "
+                        "on the beam [0, %.6g m] is shorter than 2 "
+                        "curvature_length = %.6g m",
+                        x_a, x_b, last * dx, 2.0 * ell);
+  if (ell < 2.0 * dx * (1.0 - 1e-12))
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "settlement: [settlement] curvature_length = %.6g m "
+                        "is shorter than 2 dx = %.6g m; expected a fit over "
+                        "at least 4 cells",
+                        ell, 2.0 * dx);
+  xd_settlement *st = xd_calloc(1, sizeof *st, err);
+  if (!st) return XD_ERR_NOMEM;
+  st->buf = xd_calloc(XD_SETTLEMENT_FIELDS * n_nodes, sizeof(double), err);
+  if (!st->buf) {
+    free(st);
+    return XD_ERR_NOMEM;
+  }
+  st->sp = *sp;
+  st->n = n_nodes;
+  st->dx = dx;
+  st->i_a = (size_t)fa;
+  st->i_b = (size_t)fb;
+  double *f = st->buf;
+  st->H = f;
+  st->s_T1 = f + n_nodes;
+  st->s_T2 = f + 2 * n_nodes;
+  st->s = f + 3 * n_nodes;
+  st->line = f + 4 * n_nodes;
+  st->kappa = f + 5 * n_nodes;
+  st->k_T = f + 6 * n_nodes;
+  /* (48): s = s'' = 0; (50): k_T = k_B0/3 */
+  for (size_t p = 0; p < n_nodes; ++p)
+    st->k_T[p] = xd_settlement_stiffness_of(sp, 0.0, 0.0);
+  *out = st;
+  return XD_OK;
+}
+
+int xd_settlement_create_from_params(const xd_params *p, xd_settlement **out,
+                                     xd_error *err) {
+  if (!p) return xd_error_set(err, XD_ERR_INPUT, "settlement: no case");
+  double x_a, x_b, dx = p->track.dx;
+  XD_TRY(xd_settlement_window(p, &x_a, &x_b, err));
+  double cells = round(p->track.length / dx);
+  if (!(cells >= 2.0))
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "settlement: [track] length = %.6g m, dx = %.6g m "
+                        "give no grid",
+                        p->track.length, dx);
+  return xd_settlement_create(&p->settlement, (size_t)cells + 1, dx, x_a, x_b,
+                              out, err);
+}
+
+void xd_settlement_destroy(xd_settlement **st) {
+  if (!st || !*st) return;
+  free((*st)->buf);
+  free(*st);
+  *st = NULL;
+}
+
+int xd_settlement_copy(xd_settlement *dst, const xd_settlement *src,
+                       xd_error *err) {
+  if (!dst || !src || dst->n != src->n)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "settlement copy: states of different sizes");
+  double *buf = dst->buf;
+  memcpy(buf, src->buf, XD_SETTLEMENT_FIELDS * src->n * sizeof(double));
+  *dst = *src;
+  dst->buf = buf;
+  double *f = buf;
+  size_t n = src->n;
+  dst->H = f;
+  dst->s_T1 = f + n;
+  dst->s_T2 = f + 2 * n;
+  dst->s = f + 3 * n;
+  dst->line = f + 4 * n;
+  dst->kappa = f + 5 * n;
+  dst->k_T = f + 6 * n;
+  return XD_OK;
+}
+
+/* The settlement after c cycles from the load history:
+ * eq. (45) ratchet, (41) plastic, (46) viscoplastic, (47) total. */
+static void settle(xd_settlement *st, const double *q_0, double c) {
+  double c_P1 = st->sp.plastic_constant;
+  double f2 = viscoplastic_factor(st->sp.viscoplastic_constant, c);
+  for (size_t p = 0; p < st->n; ++p) {
+    if (q_0[p] > st->H[p]) st->H[p] = q_0[p]; /* (45): H never decreases */
+    st->s_T1[p] = c_P1 * st->H[p];             /* (41) */
+    st->s_T2[p] = f2 * st->s_T1[p];            /* (46) */
+    st->s[p] = st->s_T1[p] + st->s_T2[p];      /* (47) */
+  }
+}
+
+int xd_settlement_update(xd_settlement *st, const double *q_0, size_t n,
+                         double c, xd_error *err) {
+  if (!st || !q_0)
+    return xd_error_set(err, XD_ERR_INPUT, "settlement update: no state");
+  if (n != st->n)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "settlement update: %zu support loads for %zu nodes",
+                        n, st->n);
+  if (!(isfinite(c) && c >= 0.0))
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "settlement update: cycle count %.6g; expected a "
+                        "finite value >= 0",
+                        c);
+  for (size_t p = 0; p < n; ++p)
+    if (!isfinite(q_0[p]))
+      return xd_error_set(err, XD_ERR_INPUT,
+                          "settlement update: support load q_0 at node %zu "
+                          "(x = %.6g m) is %g; expected a finite value",
+                          p, (double)p * st->dx, q_0[p]);
+  settle(st, q_0, c);
+  st->c = c;
+  /* K8: the line the model uses, held at the window edges outside */
+  for (size_t p = 0; p < n; ++p) {
+    size_t q = p < st->i_a ? st->i_a : (p > st->i_b ? st->i_b : p);
+    st->line[p] = st->s[q];
+  }
+  /* K7: smoothed curvature from the window; (49): k_T for pass c + 1 */
+  XD_TRY(xd_settlement_curvature_of(n, st->dx, st->s, st->i_a, st->i_b,
+                                    st->sp.curvature_length, st->kappa, err));
+  for (size_t p = 0; p < n; ++p)
+    st->k_T[p] = xd_settlement_stiffness_of(&st->sp, st->line[p],
+                                            st->kappa[p]);
+  return XD_OK;
+}
+
+int xd_settlement_apply(const xd_settlement *st, xd_beam *beam,
+                        xd_error *err) {
+  if (!st || !beam)
+    return xd_error_set(err, XD_ERR_INPUT, "settlement apply: no state/beam");
+  size_t n = xd_beam_num_nodes(beam);
+  double dx = xd_beam_dx(beam);
+  if (n != st->n || fabs(dx - st->dx) > 1e-12 * st->dx)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "settlement apply: the beam has %zu nodes of %.6g m, "
+                        "the settlement state %zu of %.6g m",
+                        n, dx, st->n, st->dx);
+  memcpy(xd_beam_stiffness(beam), st->k_T, n * sizeof(double));
+  return XD_OK;
+}
+
+/* ---- accessors -------------------------------------------------------- */
+
+size_t xd_settlement_num_nodes(const xd_settlement *st) { return st->n; }
+double xd_settlement_dx(const xd_settlement *st) { return st->dx; }
+double xd_settlement_cycles(const xd_settlement *st) { return st->c; }
+void xd_settlement_window_nodes(const xd_settlement *st, size_t *i_a,
+                                size_t *i_b) {
+  if (i_a) *i_a = st->i_a;
+  if (i_b) *i_b = st->i_b;
+}
+const double *xd_settlement_history(const xd_settlement *st) { return st->H; }
+const double *xd_settlement_plastic(const xd_settlement *st) {
+  return st->s_T1;
+}
+const double *xd_settlement_viscoplastic(const xd_settlement *st) {
+  return st->s_T2;
+}
+const double *xd_settlement_total(const xd_settlement *st) { return st->s; }
+const double *xd_settlement_line(const xd_settlement *st) { return st->line; }
+const double *xd_settlement_curvature(const xd_settlement *st) {
+  return st->kappa;
+}
+const double *xd_settlement_stiffness(const xd_settlement *st) {
+  return st->k_T;
+}
