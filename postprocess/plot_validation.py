@@ -141,31 +141,51 @@ def moving_force(d):
 
 # --- study 2 ------------------------------------------------------------------
 def ss_beam(d):
-    for kind, ylab in (("midspan", "midspan w / (P L^3/(48 EI)) (-)"),
-                       ("contact", "w(vt, t) / (P L^3/(48 EI)) (-)")):
-        files = sorted(glob.glob(os.path.join(d, f"{kind}_a*.csv")))
-        if not files:
-            continue
-        fig, axes = plt.subplots(len(files), 1, figsize=(8, 3.2 * len(files)),
-                                 squeeze=False)
-        for ax, path in zip(axes[:, 0], files):
-            c = read_csv(path)
-            ax.plot(c["vt_over_L"], c["closed_form"], "k-", lw=1.2,
-                    label="Fryba, 200 modes")
-            for col, name, mk in (("ida", "IDA", "o"),
-                                  ("newmark", "newmark-paper", "x")):
-                if col in c:
-                    idx = np.arange(0, len(c[col]), max(1, len(c[col]) // 60))
-                    ax.plot(c["vt_over_L"][idx], c[col][idx], mk, ms=3,
-                            label=name)
-            a = os.path.basename(path).split("_a")[1].rsplit(".", 1)[0]
-            ax.set_title(f"ss_beam {kind}, alpha = {a}", fontsize=9)
-            ax.set_xlabel("v t / L (-)")
-            ax.set_ylabel(ylab)
+    alphas = sorted(os.path.basename(p)[len("midspan_a"):-4]
+                    for p in glob.glob(os.path.join(d, "midspan_a*.csv")))
+    if not alphas:
+        return
+    fig, axes = plt.subplots(len(alphas), 3, figsize=(13, 3.6 * len(alphas)),
+                             squeeze=False)
+    marks = {"ida": ("C0", "o", "IDA"), "newmark": ("C3", "x", "newmark-paper")}
+    for row, a in zip(axes, alphas):
+        m = read_csv(os.path.join(d, f"midspan_a{a}.csv"))
+        ax = row[0]
+        ax.plot(m["vt_over_L"], m["closed_form"], "k-", lw=1.2,
+                label="Fryba w(L/2, t), 200 modes")
+        ax.axhline(m["ida_max"][0], color="C0", ls="--", lw=0.9,
+                   label="IDA deflection_max at L/2")
+        ax.axhline(m["newmark_max"][0], color="C3", ls=":", lw=1.2,
+                   label="newmark-paper deflection_max at L/2")
+        ax.set_xlabel("v t / L (-)")
+        ax.set_ylabel("w(L/2, t) / (P L^3/(48 EI)) (-)")
+        ax.set_title(f"ss_beam: midspan history, alpha = {a}", fontsize=9)
+        for ax, fname, xl, title in (
+                (row[1], "contact", "v t / L (-)", "under the load w(vt, t)"),
+                (row[2], "envelope", "x / L (-)", "envelope max_t w(x, t)")):
+            c = read_csv(os.path.join(d, f"{fname}_a{a}.csv"))
+            xcol = "vt_over_L" if fname == "contact" else "x_over_L"
+            first = True
+            for solver, (col, mk, name) in marks.items():
+                sel = c["solver"] == solver
+                if not np.any(sel):
+                    continue
+                if first:
+                    ax.plot(c[xcol][sel], c["closed_form"][sel], "k-", lw=1.2,
+                            label="Fryba, 200 modes")
+                    first = False
+                idx = np.flatnonzero(sel)
+                idx = idx[::max(1, len(idx) // 50)]
+                ax.plot(c[xcol][idx], c["solver_value"][idx], mk, color=col,
+                        ms=3, label=name)
+            ax.set_xlabel(xl)
+            ax.set_ylabel("w / (P L^3/(48 EI)) (-)")
+            ax.set_title(f"ss_beam: {title}, alpha = {a}", fontsize=9)
+        for ax in row:
             ax.grid(alpha=0.3)
-            ax.legend(fontsize=7)
-        fig.tight_layout()
-        save(fig, os.path.join(d, f"{kind}.png"))
+            ax.legend(fontsize=6)
+    fig.tight_layout()
+    save(fig, os.path.join(d, "ss_beam.png"))
 
 
 # --- study 3 ------------------------------------------------------------------

@@ -6,7 +6,7 @@
 
 #include <sundials/sundials_types.h>
 
-#include "solver/ida/ida_impl.h"
+#include "solver/bsys/bsys_impl.h"
 #include "xd_test_util.h"
 
 /* Dense copy of the CSC values. */

@@ -5,16 +5,16 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "xd_test_util.h"
 #include "crossdyn/settlement.h"
+#include "xd_test_util.h"
 
 /* Tables 3-4 in SI, written out by hand; k_B0 the paper-consistent preset
  * (K6: 3 x 0.016 kN/mm^2). */
-#define K_B0 4.8e7     /* N/m^2 */
-#define S_T0 0.015     /* m */
-#define KAPPA_0 2e-3   /* 1/m (2e-6 1/mm) */
-#define C_P1 1.6e-7    /* m^2/N (0.16 mm^2/N) */
-#define C_P2 (-3e-6)   /* per cycle */
+#define K_B0 4.8e7   /* N/m^2 */
+#define S_T0 0.015   /* m */
+#define KAPPA_0 2e-3 /* 1/m (2e-6 1/mm) */
+#define C_P1 1.6e-7  /* m^2/N (0.16 mm^2/N) */
+#define C_P2 (-3e-6) /* per cycle */
 
 static xd_settlement_params paper_sp(double ell) {
   xd_settlement_params sp;
@@ -56,7 +56,8 @@ static void test_ratchet(void **state) {
   xd_settlement *st = make_state(&sp, n, 0.01, 0.0, 3.0);
   double *q = calloc(n, sizeof *q);
   assert_non_null(q);
-  for (size_t p = 0; p < n; ++p) q[p] = 3.0e4 + 1.0e4 * sin((double)p * 0.05);
+  for (size_t p = 0; p < n; ++p)
+    q[p] = 3.0e4 + 1.0e4 * sin((double)p * 0.05);
   update_ok(st, q, 1.0);
   const double *H = xd_settlement_history(st);
   const double *s1 = xd_settlement_plastic(st);
@@ -68,14 +69,16 @@ static void test_ratchet(void **state) {
   double *q_low = calloc(n, sizeof *q_low), *q_hi = calloc(n, sizeof *q_hi);
   assert_non_null(q_low);
   assert_non_null(q_hi);
-  for (size_t p = 0; p < n; ++p) q_low[p] = 0.5 * q[p];
+  for (size_t p = 0; p < n; ++p)
+    q_low[p] = 0.5 * q[p];
   update_ok(st, q_low, 2.0);
   for (size_t p = 0; p < n; ++p) {
     assert_true(H[p] == q[p]);
     XD_ASSERT_REL(s1[p], C_P1 * q[p], 1e-14);
   }
   /* higher on even nodes only: those ratchet, odd nodes keep theirs */
-  for (size_t p = 0; p < n; ++p) q_hi[p] = (p % 2 ? 0.9 : 1.2) * q[p];
+  for (size_t p = 0; p < n; ++p)
+    q_hi[p] = (p % 2 ? 0.9 : 1.2) * q[p];
   update_ok(st, q_hi, 3.0);
   for (size_t p = 0; p < n; ++p) {
     double expect = p % 2 ? q[p] : 1.2 * q[p];
@@ -84,9 +87,11 @@ static void test_ratchet(void **state) {
   }
   /* negative support load (uplift) never enters: H starts at 0, (48) */
   xd_settlement *st2 = make_state(&sp, n, 0.01, 0.0, 3.0);
-  for (size_t p = 0; p < n; ++p) q_low[p] = -1.0e4;
+  for (size_t p = 0; p < n; ++p)
+    q_low[p] = -1.0e4;
   update_ok(st2, q_low, 1.0);
-  for (size_t p = 0; p < n; ++p) assert_true(xd_settlement_total(st2)[p] == 0.0);
+  for (size_t p = 0; p < n; ++p)
+    assert_true(xd_settlement_total(st2)[p] == 0.0);
   xd_settlement_destroy(&st2);
   free(q);
   free(q_low);
@@ -119,7 +124,8 @@ static void test_viscoplastic(void **state) {
   xd_settlement *st = make_state(&sp, n, 0.01, 0.0, 1.0);
   double *qv = calloc(n, sizeof *qv);
   assert_non_null(qv);
-  for (size_t p = 0; p < n; ++p) qv[p] = q;
+  for (size_t p = 0; p < n; ++p)
+    qv[p] = q;
   update_ok(st, qv, 2e6);
   double f = (1.0 - exp(-3e-6 * 2e6)) / 3.0; /* (1 - e^-6)/3 */
   for (size_t p = 0; p < n; ++p) {
@@ -144,14 +150,12 @@ static void test_stiffness(void **state) {
   XD_ASSERT_REL(xd_settlement_stiffness_of(&sp, 7.5e-3, 1e-3), 0.2 * K_B0,
                 1e-14);
   /* s = 3 mm (1 - s/s_T0 = 0.8), kappa = 5e-4 (1 - kappa/kappa_0 = 0.75) */
-  XD_ASSERT_REL(xd_settlement_stiffness_of(&sp, 3e-3, 5e-4),
-                0.75 / 2.8 * K_B0, 1e-14);
-  /* homogeneous settlement stiffens (K2): 1/(2 + 0.8) > 1/3 */
-  XD_ASSERT_REL(xd_settlement_stiffness_of(&sp, 3e-3, 0.0), K_B0 / 2.8,
+  XD_ASSERT_REL(xd_settlement_stiffness_of(&sp, 3e-3, 5e-4), 0.75 / 2.8 * K_B0,
                 1e-14);
+  /* homogeneous settlement stiffens (K2): 1/(2 + 0.8) > 1/3 */
+  XD_ASSERT_REL(xd_settlement_stiffness_of(&sp, 3e-3, 0.0), K_B0 / 2.8, 1e-14);
   /* clamps: s >= s_T0 -> 1 - s/s_T0 = 0 -> k_B0/2, never k_B0 */
-  XD_ASSERT_REL(xd_settlement_stiffness_of(&sp, S_T0, 0.0), 0.5 * K_B0,
-                1e-15);
+  XD_ASSERT_REL(xd_settlement_stiffness_of(&sp, S_T0, 0.0), 0.5 * K_B0, 1e-15);
   XD_ASSERT_REL(xd_settlement_stiffness_of(&sp, 2.0 * S_T0, 0.0), 0.5 * K_B0,
                 1e-15);
   /* kappa >= kappa_0: a void, exactly 0 (not negative) */
@@ -225,15 +229,16 @@ static void test_curvature_parabola_edges(void **state) {
   assert_non_null(kappa);
   for (size_t p = 0; p < n; ++p) {
     double x = (double)p * dx;
-    s[p] = (p < i_a || p > i_b) ? NAN
-                                : alpha * (x - 7.0) * (x - 7.0) + 1e-4 * x +
-                                      2e-3;
+    s[p] = (p < i_a || p > i_b)
+               ? NAN
+               : alpha * (x - 7.0) * (x - 7.0) + 1e-4 * x + 2e-3;
   }
   xd_error err;
   xd_error_clear(&err);
   assert_int_equal(
       xd_settlement_curvature_of(n, dx, s, i_a, i_b, ell, kappa, &err), XD_OK);
-  for (size_t p = 0; p < n; ++p) XD_ASSERT_REL(kappa[p], -2.0 * alpha, 1e-8);
+  for (size_t p = 0; p < n; ++p)
+    XD_ASSERT_REL(kappa[p], -2.0 * alpha, 1e-8);
   free(s);
   free(kappa);
 }
@@ -262,7 +267,8 @@ static void test_curvature_grid_independence(void **state) {
     xd_error_clear(&err);
     assert_int_equal(
         xd_settlement_curvature_of(n, dx, s, 0, n - 1, ell, k, &err), XD_OK);
-    for (size_t p = 0; p < n; ++p) s[p] += (p % 2 ? -eps : eps);
+    for (size_t p = 0; p < n; ++p)
+      s[p] += (p % 2 ? -eps : eps);
     assert_int_equal(
         xd_settlement_curvature_of(n, dx, s, 0, n - 1, ell, kr, &err), XD_OK);
     double raw = fabs(s[n / 2 - 1] - 2.0 * s[n / 2] + s[n / 2 + 1]) / (dx * dx);
@@ -354,7 +360,8 @@ static void test_straight_track_window(void **state) {
     XD_ASSERT_REL(s[j], s_0, 1e-12);
     XD_ASSERT_CLOSE(kap[j], 0.0, 1e-9 * KAPPA_0);
   }
-  for (size_t j = 0; j < n; ++j) XD_ASSERT_REL(kT[j], k_0, 1e-9); /* held */
+  for (size_t j = 0; j < n; ++j)
+    XD_ASSERT_REL(kT[j], k_0, 1e-9); /* held */
   /* the ramp: just outside the run -s'' = -c s_0 w''(0+)/w(0) = 2 beta^2 s_0
    * exceeds kappa_0 (a void) in the raw second difference ... */
   size_t j0 = (size_t)lround(x_s / 0.01) - 2;
@@ -391,7 +398,8 @@ static void test_void_and_apply(void **state) {
   size_t n = xd_settlement_num_nodes(st);
   /* s = c_P1 q at c = 0: a trough 5 mm deep, sigma = 0.5 m at x = 15 m */
   double *s = gaussian(n, 0.01, 5e-3, 15.0, 0.5);
-  for (size_t j = 0; j < n; ++j) s[j] /= C_P1;
+  for (size_t j = 0; j < n; ++j)
+    s[j] /= C_P1;
   update_ok(st, s, 0.0);
   const double *kT = xd_settlement_stiffness(st);
   assert_true(kT[1500] == 0.0);
@@ -415,7 +423,8 @@ static void test_void_and_apply(void **state) {
   xd_settlement *saved = NULL;
   assert_int_equal(xd_settlement_create_from_params(&p, &saved, &err), XD_OK);
   assert_int_equal(xd_settlement_copy(saved, st, &err), XD_OK);
-  for (size_t j = 0; j < n; ++j) s[j] *= 2.0;
+  for (size_t j = 0; j < n; ++j)
+    s[j] *= 2.0;
   update_ok(st, s, 10.0);
   assert_int_equal(xd_settlement_copy(st, saved, &err), XD_OK);
   assert_true(xd_settlement_stiffness(st)[1500] == 0.0);
@@ -425,8 +434,7 @@ static void test_void_and_apply(void **state) {
   xd_error_clear(&err);
   assert_int_equal(xd_settlement_update(st, s, n, 1.0, &err), XD_ERR_INPUT);
   assert_non_null(strstr(err.msg, "node 7"));
-  assert_int_equal(xd_settlement_update(st, s, n - 1, 1.0, &err),
-                   XD_ERR_INPUT);
+  assert_int_equal(xd_settlement_update(st, s, n - 1, 1.0, &err), XD_ERR_INPUT);
   s[7] = 0.0;
   assert_int_equal(xd_settlement_update(st, s, n, -1.0, &err), XD_ERR_INPUT);
   free(z);
@@ -511,6 +519,8 @@ static void test_case_keys(void **state) {
   assert_int_equal(p.longterm.cycle_jump, XD_CYCLE_JUMP_OFF);
   xd_case_destroy(&c);
   expect_refused("settlement.settlement_limit=-5 mm", "settlement_limit");
+  /* the paper's misprint "2e-6 mm" for a curvature: reciprocal, refused */
+  expect_refused("settlement.curvature_limit=2e-6 mm", "curvature_limit");
   expect_refused("settlement.settlement_limit=5", "settlement_limit");
   expect_refused("settlement.plastic_constant=0.16 mm^2/kN*s",
                  "plastic_constant");

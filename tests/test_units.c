@@ -74,6 +74,9 @@ static void test_dimension_mismatch(void **state) {
   refused(state, "100 kg", "N", "has dimension of kg, expected N");
   refused(state, "27 m", "m/s", "expected m/s");
   refused(state, "1 m", "", "expected a dimensionless number");
+  /* udunits calls reciprocal units convertible; a dimension check must not */
+  refused(state, "2e-6 mm", "1/m", "has dimension of m, expected 1/m");
+  refused(state, "100 1/m", "m", "expected m");
 }
 
 static void test_malformed(void **state) {

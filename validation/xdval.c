@@ -9,9 +9,6 @@
 #include <sys/stat.h>
 #include <time.h>
 
-#ifndef M_PI
-#define M_PI 3.14159265358979323846
-#endif
 
 double xdv_now(void) {
   struct timespec ts;

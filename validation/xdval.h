@@ -12,7 +12,12 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "crossdyn/contact.h" /* not in crossdyn.h */
 #include "crossdyn/crossdyn.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
 
 /* Table 1 of the paper in SI, written out by hand (not read from a case). */
 #define XDV_F0 1.0e5   /* N */

@@ -8,8 +8,10 @@
 #include "crossdyn/error.h"
 #include "crossdyn/geometry.h"
 #include "crossdyn/output.h"
+#include "crossdyn/contact.h"
 #include "crossdyn/params.h"
 #include "crossdyn/pass.h"
+#include "crossdyn/settlement.h"
 #include "crossdyn/vehicle.h"
 #include "crossdyn/version.h"
 

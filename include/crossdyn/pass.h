@@ -75,6 +75,10 @@ int xd_pass_run(const xd_params *params, const xd_beam *beam,
 int xd_ida_run(const xd_params *params, const xd_beam *beam,
                const xd_geometry *geom, xd_pass *out, xd_error *err);
 
+/* The CVODE cross-check for Hertz contact (src/solver/cvode). */
+int xd_cvode_run(const xd_params *params, const xd_beam *beam,
+                 const xd_geometry *geom, xd_pass *out, xd_error *err);
+
 /* The paper's fixed-step scheme, S5-S7 (src/solver/newmark). */
 int xd_newmark_run(const xd_params *params, const xd_beam *beam,
                    const xd_geometry *geom, xd_pass *out, xd_error *err);

@@ -60,9 +60,9 @@ double xd_settlement_influence_length(const xd_settlement_params *sp,
  * lie in [x_a, x_b] (exact for any parabola up to the edge). Outside the
  * window kappa takes the value at the nearest edge. Needs ell >= 2 dx and
  * (i_b - i_a) dx >= 2 ell; kappa has n entries. */
-int xd_settlement_curvature_of(size_t n, double dx, const double *s,
-                               size_t i_a, size_t i_b, double ell,
-                               double *kappa, xd_error *err);
+int xd_settlement_curvature_of(size_t n, double dx, const double *s, size_t i_a,
+                               size_t i_b, double ell, double *kappa,
+                               xd_error *err);
 
 /* ---- the state -------------------------------------------------------- */
 
@@ -76,8 +76,8 @@ int xd_settlement_window(const xd_params *p, double *x_a, double *x_b,
  * n_nodes = N + 1 nodes of spacing dx; the window [x_a, x_b] (m) snaps
  * inward to nodes and must hold at least 2 ell_kappa. */
 int xd_settlement_create(const xd_settlement_params *sp, size_t n_nodes,
-                         double dx, double x_a, double x_b,
-                         xd_settlement **out, xd_error *err);
+                         double dx, double x_a, double x_b, xd_settlement **out,
+                         xd_error *err);
 /* The same from a resolved case: grid from [track], window from
  * xd_settlement_window. */
 int xd_settlement_create_from_params(const xd_params *p, xd_settlement **out,
@@ -99,8 +99,7 @@ int xd_settlement_update(xd_settlement *st, const double *q_0, size_t n,
 
 /* Write k_T into the beam's bed stiffness (xd_beam_stiffness). The beam
  * must have the state's node count and dx. */
-int xd_settlement_apply(const xd_settlement *st, xd_beam *beam,
-                        xd_error *err);
+int xd_settlement_apply(const xd_settlement *st, xd_beam *beam, xd_error *err);
 
 /* Read-only views of the per-node arrays (n_nodes entries each). */
 size_t xd_settlement_num_nodes(const xd_settlement *st);

@@ -3,6 +3,7 @@
  *   crossdyn run    [CASE] [--set section.key=value]... [-o FILE] [--quiet]
  *   crossdyn check  [CASE] [--set ...]
  *   crossdyn static [CASE] [--set ...] [-o FILE] [--quiet]
+ *   crossdyn converge [CASE] --dx|--dt|--rtol LIST [...] (src/cli/converge.c)
  *   crossdyn keys
  *   crossdyn --help | --version
  *
@@ -12,6 +13,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "cli/converge.h"
 #include "crossdyn/crossdyn.h"
 
 #define EXIT_USAGE 2
@@ -24,6 +26,9 @@ static const char usage_text[] =
     "                 embedded paper-consistent.ini)\n"
     "  check [CASE]   validate the case and print the resolved SI parameters\n"
     "  static [CASE]  static deflection under the wheel load at x_start\n"
+    "  converge [CASE] --dx|--dt|--rtol LIST\n"
+    "                 one pass per value; CSV, Markdown and PNG of the\n"
+    "                 differences and observed orders (converge --help)\n"
     "  keys           print the Markdown reference of every case key\n"
     "\n"
     "options (run, check, static):\n"
@@ -263,6 +268,7 @@ int main(int argc, char **argv) {
     xd_case_keys_markdown(stdout);
     return 0;
   }
+  if (strcmp(cmd, "converge") == 0) return xd_cli_converge(argc, argv);
   if (strcmp(cmd, "run") && strcmp(cmd, "check") && strcmp(cmd, "static"))
     return usage_error("unknown command", cmd);
   cli_args a;

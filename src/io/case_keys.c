@@ -129,8 +129,8 @@ const xd_key xd_case_keys[] = {
      "model-notes G4"},
     /* [solver] */
     E("solver", "method", method_words, "newmark-paper", solver.method,
-      "time integration: the paper's fixed-step scheme or the IDA reference "
-      "(cvode: not implemented yet)",
+      "time integration: the paper's fixed-step scheme, the IDA reference, "
+      "or the CVODE cross-check (hertz contact only)",
       "eq. (25)-(28), model-notes S7"),
     {"solver", "dt", XD_KIND_QUANTITY, "s", "auto", 1, XD_RANGE_POSITIVE, 0.0,
      0.0, OFF(solver.dt), 0, NULL,
@@ -155,7 +155,7 @@ const xd_key xd_case_keys[] = {
      "docs/output.md"},
     E("solver", "contact", contact_words, "rigid", solver.contact,
       "wheel-rail contact: rigid (the paper's) or a Hertz spring with loss of "
-      "contact (ida only)",
+      "contact (ida, cvode)",
       "model-notes S4, S5"),
     E("solver", "initial_state", initial_words, "static", solver.initial_state,
       "start from the static deflection at x_start, or from rest (29)",

@@ -243,19 +243,23 @@ static int check_vehicle(const xd_case *c, const xd_params *p, xd_error *err) {
 
 static int check_solver(const xd_case *c, xd_params *p, xd_error *err) {
   char o[XD_PATH_MAX + 32];
-  if (p->solver.method == XD_METHOD_CVODE) {
+  if (p->solver.method == XD_METHOD_CVODE &&
+      (p->solver.contact != XD_CONTACT_HERTZ ||
+       !(p->vehicle.unsprung_mass > 0.0))) {
     origin_of(c, "solver", "method", o, sizeof o);
     return xd_error_set(err, XD_ERR_INPUT,
-                        "%s: [solver] method = 'cvode' is not implemented "
-                        "yet; expected 'newmark-paper' or 'ida'",
+                        "%s: [solver] method = 'cvode' needs contact = "
+                        "'hertz' and unsprung_mass > 0 (a plain ODE with a "
+                        "constant mass matrix); use 'ida' for rigid contact",
                         o);
   }
   if (p->solver.contact == XD_CONTACT_HERTZ &&
-      p->solver.method != XD_METHOD_IDA) {
+      p->solver.method == XD_METHOD_NEWMARK_PAPER) {
     origin_of(c, "solver", "contact", o, sizeof o);
     return xd_error_set(err, XD_ERR_INPUT,
                         "%s: [solver] contact = 'hertz' needs method = 'ida' "
-                        "(the paper's scheme is rigid by construction)",
+                        "or 'cvode' (the paper's scheme is rigid by "
+                        "construction)",
                         o);
   }
   if (isnan(p->solver.dt)) p->solver.dt = p->track.dx / p->vehicle.speed;

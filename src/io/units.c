@@ -109,11 +109,21 @@ static int plain_syntax(const char *s) {
 
 /* The dimension of a unit in the words of the table, else its SI
  * definition from udunits. */
+/* udunits calls reciprocal units convertible (1/m and m): a quantity must
+ * have the same dimension, so the ratio of the units must be dimensionless. */
+static int same_dimension(const ut_unit *a, const ut_unit *b) {
+  if (!ut_are_convertible(a, b)) return 0;
+  ut_unit *r = ut_divide(a, b);
+  int ok = r && ut_is_dimensionless(r);
+  ut_free(r);
+  return ok;
+}
+
 static void dimension_name(xd_units *u, const ut_unit *unit, char *buf,
                            size_t n) {
   for (size_t i = 0; i < N_NAMED; ++i) {
     ut_unit *cand = ut_parse(u->sys, named[i].unit, UT_ASCII);
-    int same = cand && ut_are_convertible(unit, cand);
+    int same = cand && same_dimension(unit, cand);
     ut_free(cand);
     if (same) {
       snprintf(buf, n, "%s", named[i].unit);
@@ -165,7 +175,7 @@ int xd_units_convert(xd_units *u, double value, const char *from,
     return XD_ERR_LIB;
   }
   int rc = XD_OK;
-  if (!ut_are_convertible(uf, ut)) {
+  if (!same_dimension(uf, ut)) {
     char dim[128];
     dimension_name(u, uf, dim, sizeof dim);
     const char *words = to[0] ? xd_units_describe(to) : "";

@@ -124,6 +124,8 @@ int xd_pass_run(const xd_params *params, const xd_beam *beam,
     return xd_newmark_run(params, beam, geom, out, err);
   case XD_METHOD_IDA:
     return xd_ida_run(params, beam, geom, out, err);
+  case XD_METHOD_CVODE:
+    return xd_cvode_run(params, beam, geom, out, err);
   default:
     return xd_error_set(err, XD_ERR_INPUT,
                         "[solver] method: this solver is not implemented yet");

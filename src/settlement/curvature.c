@@ -40,8 +40,7 @@ static int fit_parabola(double dx, const double *s, size_t j_lo, size_t j_hi,
     R[2] += wu2 * y;
   }
   /* normal equations [M0 M1 M2; M1 M2 M3; M2 M3 M4] (a b c) = R, Cramer */
-  double m00 = M[0], m01 = M[1], m02 = M[2], m11 = M[2], m12 = M[3],
-         m22 = M[4];
+  double m00 = M[0], m01 = M[1], m02 = M[2], m11 = M[2], m12 = M[3], m22 = M[4];
   double det = m00 * (m11 * m22 - m12 * m12) - m01 * (m01 * m22 - m12 * m02) +
                m02 * (m01 * m12 - m11 * m02);
   if (!(det > 1e-12 * m00 * m11 * m22))
@@ -58,9 +57,9 @@ static int fit_parabola(double dx, const double *s, size_t j_lo, size_t j_hi,
 }
 
 /* K7, K8: smoothed curvature from the window i_a..i_b, held outside. */
-int xd_settlement_curvature_of(size_t n, double dx, const double *s,
-                               size_t i_a, size_t i_b, double ell,
-                               double *kappa, xd_error *err) {
+int xd_settlement_curvature_of(size_t n, double dx, const double *s, size_t i_a,
+                               size_t i_b, double ell, double *kappa,
+                               xd_error *err) {
   if (!s || !kappa || n < 3 || !(dx > 0.0) || !(ell > 0.0))
     return xd_error_set(err, XD_ERR_INPUT,
                         "settlement curvature: no line (n = %zu, dx = %.6g m, "
@@ -79,8 +78,8 @@ int xd_settlement_curvature_of(size_t n, double dx, const double *s,
                         "settlement curvature: the window nodes %zu..%zu "
                         "(%.6g m) of %zu are shorter than 2 curvature_length "
                         "= %.6g m",
-                        i_a, i_b, i_b > i_a ? (double)(i_b - i_a) * dx : 0.0,
-                        n, 2.0 * ell);
+                        i_a, i_b, i_b > i_a ? (double)(i_b - i_a) * dx : 0.0, n,
+                        2.0 * ell);
   double x_a = (double)i_a * dx, x_b = (double)i_b * dx;
   double xc_lo = x_a + ell, xc_hi = x_b - ell;
   if (xc_lo > xc_hi) xc_lo = xc_hi = 0.5 * (x_a + x_b);
@@ -106,7 +105,9 @@ int xd_settlement_curvature_of(size_t n, double dx, const double *s,
     }
     kappa[p] = -2.0 * c2 / (ell * ell);
   }
-  for (size_t p = 0; p < i_a; ++p) kappa[p] = kappa[i_a];
-  for (size_t p = i_b + 1; p < n; ++p) kappa[p] = kappa[i_b];
+  for (size_t p = 0; p < i_a; ++p)
+    kappa[p] = kappa[i_a];
+  for (size_t p = i_b + 1; p < n; ++p)
+    kappa[p] = kappa[i_b];
   return XD_OK;
 }

@@ -76,14 +76,13 @@ static int check_positive(double v, const char *key, const char *unit,
 }
 
 static int check_params(const xd_settlement_params *sp, xd_error *err) {
-  if (!sp)
-    return xd_error_set(err, XD_ERR_INPUT, "settlement: no parameters");
-  XD_TRY(check_positive(sp->ballast_stiffness, "ballast_stiffness", "N/m^2",
-                        err));
+  if (!sp) return xd_error_set(err, XD_ERR_INPUT, "settlement: no parameters");
+  XD_TRY(
+      check_positive(sp->ballast_stiffness, "ballast_stiffness", "N/m^2", err));
   XD_TRY(check_positive(sp->settlement_limit, "settlement_limit", "m", err));
   XD_TRY(check_positive(sp->curvature_limit, "curvature_limit", "1/m", err));
-  XD_TRY(check_positive(sp->plastic_constant, "plastic_constant", "m^2/N",
-                        err));
+  XD_TRY(
+      check_positive(sp->plastic_constant, "plastic_constant", "m^2/N", err));
   XD_TRY(check_positive(sp->curvature_length, "curvature_length", "m", err));
   XD_TRY(check_positive(sp->axle_load, "axle_load", "kg", err));
   if (!(isfinite(sp->viscoplastic_constant) &&
@@ -115,8 +114,8 @@ int xd_settlement_window(const xd_params *p, double *x_a, double *x_b,
         "%.6g m, [settlement] window_margin m = %.6g, 1/beta = %.6g m) is "
         "shorter than 2 curvature_length = %.6g m; expected a longer wheel "
         "run or a smaller window_margin",
-        p->name, a, b, p->vehicle.x_start, p->vehicle.x_end,
-        sp->window_margin, L_i, 2.0 * sp->curvature_length);
+        p->name, a, b, p->vehicle.x_start, p->vehicle.x_end, sp->window_margin,
+        L_i, 2.0 * sp->curvature_length);
   *x_a = a;
   *x_b = b;
   return XD_OK;
@@ -125,8 +124,8 @@ int xd_settlement_window(const xd_params *p, double *x_a, double *x_b,
 /* ---- the state -------------------------------------------------------- */
 
 int xd_settlement_create(const xd_settlement_params *sp, size_t n_nodes,
-                         double dx, double x_a, double x_b,
-                         xd_settlement **out, xd_error *err) {
+                         double dx, double x_a, double x_b, xd_settlement **out,
+                         xd_error *err) {
   if (!out) return xd_error_set(err, XD_ERR_INPUT, "settlement: no output");
   *out = NULL;
   XD_TRY(check_params(sp, err));
@@ -229,9 +228,9 @@ static void settle(xd_settlement *st, const double *q_0, double c) {
   double f2 = viscoplastic_factor(st->sp.viscoplastic_constant, c);
   for (size_t p = 0; p < st->n; ++p) {
     if (q_0[p] > st->H[p]) st->H[p] = q_0[p]; /* (45): H never decreases */
-    st->s_T1[p] = c_P1 * st->H[p];             /* (41) */
-    st->s_T2[p] = f2 * st->s_T1[p];            /* (46) */
-    st->s[p] = st->s_T1[p] + st->s_T2[p];      /* (47) */
+    st->s_T1[p] = c_P1 * st->H[p];            /* (41) */
+    st->s_T2[p] = f2 * st->s_T1[p];           /* (46) */
+    st->s[p] = st->s_T1[p] + st->s_T2[p];     /* (47) */
   }
 }
 
@@ -241,8 +240,8 @@ int xd_settlement_update(xd_settlement *st, const double *q_0, size_t n,
     return xd_error_set(err, XD_ERR_INPUT, "settlement update: no state");
   if (n != st->n)
     return xd_error_set(err, XD_ERR_INPUT,
-                        "settlement update: %zu support loads for %zu nodes",
-                        n, st->n);
+                        "settlement update: %zu support loads for %zu nodes", n,
+                        st->n);
   if (!(isfinite(c) && c >= 0.0))
     return xd_error_set(err, XD_ERR_INPUT,
                         "settlement update: cycle count %.6g; expected a "
@@ -265,13 +264,11 @@ int xd_settlement_update(xd_settlement *st, const double *q_0, size_t n,
   XD_TRY(xd_settlement_curvature_of(n, st->dx, st->s, st->i_a, st->i_b,
                                     st->sp.curvature_length, st->kappa, err));
   for (size_t p = 0; p < n; ++p)
-    st->k_T[p] = xd_settlement_stiffness_of(&st->sp, st->line[p],
-                                            st->kappa[p]);
+    st->k_T[p] = xd_settlement_stiffness_of(&st->sp, st->line[p], st->kappa[p]);
   return XD_OK;
 }
 
-int xd_settlement_apply(const xd_settlement *st, xd_beam *beam,
-                        xd_error *err) {
+int xd_settlement_apply(const xd_settlement *st, xd_beam *beam, xd_error *err) {
   if (!st || !beam)
     return xd_error_set(err, XD_ERR_INPUT, "settlement apply: no state/beam");
   size_t n = xd_beam_num_nodes(beam);

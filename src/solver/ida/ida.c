@@ -1,8 +1,8 @@
-/* crossdyn: the reference solver. The residual system of ida_model.c is
+/* crossdyn: the reference solver. The residual system of solver/bsys is
  * integrated by IDA (variable-order BDF, maximum order 2 by default: the
  * FD beam's grid-scale modes lie next to the imaginary axis, where only
  * BDF1-2 are stable) with the KLU sparse direct solver and the analytic
- * Jacobian of ida_jac.c. The nose kink of a rigid wheel is a known event:
+ * Jacobian of bsys_jac.c. The nose kink of a rigid wheel is a known event:
  * IDA stops there, the impulse that makes the wheel follow the new slope is
  * applied, and the integration restarts consistently (docs/model.md). */
 #include <math.h>
@@ -17,7 +17,7 @@
 #include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
-#include "solver/ida/ida_impl.h"
+#include "solver/bsys/bsys_impl.h"
 
 typedef struct {
   xd_bsys sys;
@@ -98,34 +98,12 @@ static int check(ida_run *R, int flag, const char *what, xd_error *err) {
                       R->msg);
 }
 
-/* Initial state: the static deflection under F_0 spread with the contact
- * weights at x_start (default), or rest (29); velocities zero. */
+/* Initial state (shared with CVODE): solver/bsys. */
 static int initial_state(ida_run *R, const xd_params *par,
                          const xd_beam *beam, xd_error *err) {
-  xd_bsys *s = &R->sys;
-  double *y = N_VGetArrayPointer(R->y);
-  N_VConst(0.0, R->y);
   N_VConst(0.0, R->yp);
-  if (par->solver.initial_state == XD_INIT_STATIC) {
-    size_t nodes[4];
-    double w[4];
-    size_t nl = xd_contact_load_nodes(beam, s->x0, nodes, w);
-    XD_TRY(xd_beam_static(beam, nl, nodes, w, s->veh.F_0, R->z, err));
-    for (size_t i = 0; i < s->n; ++i) y[i] = R->z[i + 1];
-    xd_contact_state c;
-    xd_bsys_contact(s, 0.0, y, &c);
-    double zU = c.w + c.zE;
-    if (s->hertz) zU += pow(s->veh.F_0 / s->C_H, 2.0 / 3.0);
-    y[XD_IZU(s)] = s->hertz ? zU : 0.0;
-    y[XD_IZS(s)] = s->veh.sprung ? zU : 0.0;
-  } else if (s->hertz) {
-    /* rest: the wheel just touches the rail */
-    xd_contact_state c;
-    xd_bsys_contact(s, 0.0, y, &c);
-    y[XD_IZU(s)] = c.zE;
-    y[XD_IZS(s)] = s->veh.sprung ? c.zE : 0.0;
-  }
-  return XD_OK;
+  return xd_bsys_initial_state(&R->sys, par, beam, N_VGetArrayPointer(R->y),
+                               R->z, err);
 }
 
 static int setup(ida_run *R, const xd_params *par, xd_error *err) {
@@ -177,37 +155,13 @@ static int restart(ida_run *R, double t, double t_next, xd_error *err) {
                "IDAGetConsistentIC", err);
 }
 
-/* The rigid wheel at the kink: its vertical velocity must jump by
- * v * slope_jump. Momentum balance over the impulse J (upward on the wheel,
- * downward on the rail through the contact weights):
- *   m_U dz_U' = -J,  m_p du_p = J B_p / dx,  dz_U' = sum B_p du_p + v jump,
- * so J = -v jump / (1/m_U + sum B_p^2 / (dx m_p)). Returns J. */
 static double kink_impulse(ida_run *R, double t, double jump) {
-  xd_bsys *s = &R->sys;
-  if (s->hertz || !(s->veh.m_U > 0.0)) return 0.0;
-  double *y = N_VGetArrayPointer(R->y);
-  xd_contact_state c;
-  xd_bsys_contact(s, t, y, &c);
-  double flex = 1.0 / s->veh.m_U;
-  for (int k = 0; k < 4; ++k)
-    if (c.idx[k] >= 0) flex += c.B[k] * c.B[k] / (s->dx * s->m[c.idx[k] + 1]);
-  double J = -s->v * jump / flex;
-  for (int k = 0; k < 4; ++k)
-    if (c.idx[k] >= 0)
-      y[s->n + (size_t)c.idx[k]] += J * c.B[k] / (s->dx * s->m[c.idx[k] + 1]);
-  return J;
+  return xd_bsys_kink_impulse(&R->sys, t, jump, N_VGetArrayPointer(R->y));
 }
 
 static int record(ida_run *R, xd_pass *out, double t, xd_error *err) {
-  xd_bsys *s = &R->sys;
-  const double *y = N_VGetArrayPointer(R->y), *yp = N_VGetArrayPointer(R->yp);
-  for (size_t i = 0; i < s->n; ++i) R->z[i + 1] = y[i], R->u[i + 1] = y[s->n + i];
-  xd_pass_update_envelopes(out, s->k, s->eta, R->z, R->u);
-  double zU, F = xd_bsys_contact_force(s, t, y, yp, &zU);
-  xd_contact_state c;
-  xd_bsys_contact(s, t, y, &c);
-  return xd_pass_append(out, t, c.x_c, F, zU, c.w,
-                        s->veh.sprung ? y[XD_IZS(s)] : 0.0, err);
+  return xd_bsys_record(&R->sys, t, N_VGetArrayPointer(R->y), R->z, R->u,
+                        out, err);
 }
 
 static void stats(ida_run *R, xd_pass *out) {

@@ -8,8 +8,8 @@
  * every contact position: rail rows couple within |i - j| <= 3 (bending: 2;
  * the moving contact's four nodes: 3), the vehicle rows and columns are
  * dense over the rail velocity rows. See docs/model.md. */
-#ifndef CROSSDYN_IDA_IMPL_H
-#define CROSSDYN_IDA_IMPL_H
+#ifndef CROSSDYN_BSYS_IMPL_H
+#define CROSSDYN_BSYS_IMPL_H
 
 #include <sundials/sundials_types.h>
 
@@ -71,5 +71,29 @@ void xd_bsys_pattern(const xd_bsys *s, sunindextype *colptr,
 void xd_bsys_jacobian(const xd_bsys *s, double t, double cj, const double *y,
                       const double *yp, const sunindextype *colptr,
                       const sunindextype *rowind, double *values);
+
+/* Initial state (static deflection under F_0 with the contact weights at
+ * x_start, or rest) into y; zbuf has N + 1 entries (scratch). */
+int xd_bsys_initial_state(const xd_bsys *s, const xd_params *par,
+                          const xd_beam *beam, double *y, double *zbuf,
+                          xd_error *err);
+
+/* The rigid wheel at the nose kink: its vertical velocity must jump by
+ * v * jump (jump = slope of z_E right minus left). Momentum balance over
+ * the impulse J (up on the wheel, down on the rail through the weights):
+ *   m_U dz_U' = -J,  m_p du_p = J B_p / dx,  dz_U' = sum B_p du_p + v jump,
+ * so J = -v jump / (1/m_U + sum B_p^2 / (dx m_p)). Updates the rail
+ * velocities in y and returns J (0 for Hertz contact or m_U = 0). */
+double xd_bsys_kink_impulse(const xd_bsys *s, double t, double jump,
+                            double *y);
+
+/* Fold the state at t into the pass: envelopes and one sample. z, u are
+ * scratch arrays of N + 1 entries. */
+int xd_bsys_record(const xd_bsys *s, double t, const double *y, double *z,
+                   double *u, xd_pass *out, xd_error *err);
+
+/* Diagonal of dF/dy' for Hertz contact (the constant mass matrix of the
+ * ODE form M y' = -F(t, y, 0)), entry i. */
+double xd_bsys_mass(const xd_bsys *s, sunindextype i);
 
 #endif

@@ -1,9 +1,9 @@
 /* crossdyn: the analytic Jacobian dF/dy + c_j dF/dy' of the residual system
- * (ida_model.c) in one fixed CSC pattern. IDA zeroes the matrix, index arrays
+ * (bsys.c) in one fixed CSC pattern. IDA zeroes the matrix, index arrays
  * included, before every call: the whole pattern is written every time. */
 #include <math.h>
 
-#include "solver/ida/ida_impl.h"
+#include "solver/bsys/bsys_impl.h"
 
 enum { XD_BAND = 3 };
 

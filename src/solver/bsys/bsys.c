@@ -14,7 +14,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "solver/ida/ida_impl.h"
+#include "solver/bsys/bsys_impl.h"
 
 int xd_bsys_init(xd_bsys *s, const xd_params *par, const xd_beam *beam,
                  const xd_geometry *geom, xd_error *err) {
@@ -188,4 +188,64 @@ void xd_bsys_residual(const xd_bsys *s, double t, const double *y,
   r[XD_IZS(s)] = yp[XD_IZS(s)] - uS;
   r[XD_IUS(s)] = veh->sprung ? veh->m_S * yp[XD_IUS(s)] + (Fs - veh->F_0)
                              : yp[XD_IUS(s)];
+}
+
+int xd_bsys_initial_state(const xd_bsys *s, const xd_params *par,
+                          const xd_beam *beam, double *y, double *zbuf,
+                          xd_error *err) {
+  for (sunindextype i = 0; i < s->nv; ++i) y[i] = 0.0;
+  xd_contact_state c;
+  if (par->solver.initial_state == XD_INIT_STATIC) {
+    size_t nodes[4];
+    double w[4];
+    size_t nl = xd_contact_load_nodes(beam, s->x0, nodes, w);
+    XD_TRY(xd_beam_static(beam, nl, nodes, w, s->veh.F_0, zbuf, err));
+    for (size_t i = 0; i < s->n; ++i) y[i] = zbuf[i + 1];
+    xd_bsys_contact(s, 0.0, y, &c);
+    double zU = c.w + c.zE;
+    if (s->hertz) zU += pow(s->veh.F_0 / s->C_H, 2.0 / 3.0);
+    y[XD_IZU(s)] = s->hertz ? zU : 0.0;
+    y[XD_IZS(s)] = s->veh.sprung ? zU : 0.0;
+  } else if (s->hertz) { /* rest: the wheel just touches the rail */
+    xd_contact_state c0;
+    xd_bsys_contact(s, 0.0, y, &c0);
+    y[XD_IZU(s)] = c0.zE;
+    y[XD_IZS(s)] = s->veh.sprung ? c0.zE : 0.0;
+  }
+  return XD_OK;
+}
+
+double xd_bsys_kink_impulse(const xd_bsys *s, double t, double jump,
+                            double *y) {
+  if (s->hertz || !(s->veh.m_U > 0.0)) return 0.0;
+  xd_contact_state c;
+  xd_bsys_contact(s, t, y, &c);
+  double flex = 1.0 / s->veh.m_U;
+  for (int k = 0; k < 4; ++k)
+    if (c.idx[k] >= 0) flex += c.B[k] * c.B[k] / (s->dx * s->m[c.idx[k] + 1]);
+  double J = -s->v * jump / flex;
+  for (int k = 0; k < 4; ++k)
+    if (c.idx[k] >= 0)
+      y[s->n + (size_t)c.idx[k]] += J * c.B[k] / (s->dx * s->m[c.idx[k] + 1]);
+  return J;
+}
+
+int xd_bsys_record(const xd_bsys *s, double t, const double *y, double *z,
+                   double *u, xd_pass *out, xd_error *err) {
+  for (size_t i = 0; i < s->n; ++i) z[i + 1] = y[i], u[i + 1] = y[s->n + i];
+  z[0] = z[s->N] = u[0] = u[s->N] = 0.0;
+  xd_pass_update_envelopes(out, s->k, s->eta, z, u);
+  double zU, F = xd_bsys_contact_force(s, t, y, NULL, &zU);
+  xd_contact_state c;
+  xd_bsys_contact(s, t, y, &c);
+  return xd_pass_append(out, t, c.x_c, F, zU, c.w,
+                        s->veh.sprung ? y[XD_IZS(s)] : 0.0, err);
+}
+
+double xd_bsys_mass(const xd_bsys *s, sunindextype i) {
+  const sunindextype n = (sunindextype)s->n;
+  if (i >= n && i < 2 * n) return s->m[(size_t)(i - n) + 1];
+  if (i == XD_IUS(s)) return s->veh.sprung ? s->veh.m_S : 1.0;
+  if (i == XD_IUU(s)) return s->hertz ? s->veh.m_U : 1.0;
+  return 1.0;
 }

@@ -1,0 +1,109 @@
+/* Benchmark: time per pass of the default case (paper-consistent) at
+ * dx = 10 mm for ida (hertz contact at rtol 1e-6 and 1e-8, rigid contact at
+ * rtol 1e-6) and newmark-paper (dt = dx/v), with the integrator statistics
+ * (xd_pass.stats). Wall time and process CPU time (on a loaded machine the
+ * CPU time is the better figure). Prints figures; never fails on time.
+ *
+ *   bench_ida [repeats] [--no-rigid]     (best of repeats, default 1)
+ *
+ * Goal (issue #3): ida at rtol 1e-6 (hertz) within 2 s per pass. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "crossdyn/crossdyn.h"
+
+static double clock_s(clockid_t id) {
+  struct timespec ts;
+  clock_gettime(id, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+typedef struct {
+  const char *label;
+  const char *sets[8];
+} bench_cfg;
+
+static int bench_one(const bench_cfg *b, int repeats) {
+  xd_error err;
+  xd_error_clear(&err);
+  xd_case *c = NULL;
+  xd_params p;
+  xd_beam *beam = NULL;
+  xd_geometry *geom = NULL;
+  xd_pass *pass = NULL;
+  int rc = xd_case_load_default(&c, &err);
+  for (int i = 0; rc == XD_OK && b->sets[i]; ++i)
+    rc = xd_case_set(c, b->sets[i], &err);
+  if (rc == XD_OK) rc = xd_case_resolve(c, &p, NULL, &err);
+  if (rc == XD_OK) rc = xd_beam_create_from_params(&p.track, &beam, &err);
+  if (rc == XD_OK)
+    rc = xd_geometry_create(&p.geometry, "default", &geom, &err);
+  double wall = 1e300, cpu = 1e300;
+  for (int r = 0; rc == XD_OK && r < repeats; ++r) {
+    xd_pass_destroy(&pass);
+    rc = xd_pass_create(xd_beam_num_nodes(beam), &pass, &err);
+    double w0 = clock_s(CLOCK_MONOTONIC), c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
+    if (rc == XD_OK) rc = xd_pass_run(&p, beam, geom, pass, &err);
+    double w = clock_s(CLOCK_MONOTONIC) - w0;
+    double cp = clock_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
+    if (w < wall) wall = w;
+    if (cp < cpu) cpu = cp;
+  }
+  if (rc == XD_OK) {
+    double peak = 0.0;
+    for (size_t i = 0; i < pass->n_t; ++i)
+      if (pass->contact_force[i] > peak) peak = pass->contact_force[i];
+    const xd_solver_stats *s = &pass->stats;
+    printf("| %-26s | %7.3f | %7.3f | %7ld | %7ld | %6ld | %6ld | %7ld | "
+           "%5ld | %5ld | %3ld | %9.3g | %d | %8.2f | %7.2f |\n",
+           b->label, wall, cpu, s->steps ? s->steps : pass->n_steps,
+           s->res_evals, s->jac_evals, s->lin_setups, s->nonlin_iters,
+           s->nonlin_fails, s->err_test_fails, s->restarts, s->last_step,
+           s->last_order, 1e-3 * peak, pass->nose_impulse);
+  } else {
+    fprintf(stderr, "bench_ida: %s: %s\n", b->label, err.msg);
+  }
+  xd_pass_destroy(&pass);
+  xd_geometry_destroy(&geom);
+  xd_beam_destroy(&beam);
+  xd_case_destroy(&c);
+  return rc;
+}
+
+int main(int argc, char **argv) {
+  int repeats = 1, rigid = 1;
+  for (int i = 1; i < argc; ++i) {
+    if (strcmp(argv[i], "--no-rigid") == 0) rigid = 0;
+    else repeats = atoi(argv[i]);
+  }
+  if (repeats < 1) repeats = 1;
+  const bench_cfg cfg[] = {
+      {"newmark-paper, dt = dx/v", {"solver.method=newmark-paper", NULL}},
+      {"ida hertz, rtol 1e-6",
+       {"solver.method=ida", "solver.contact=hertz", NULL}},
+      {"ida hertz, rtol 1e-8",
+       {"solver.method=ida", "solver.contact=hertz", "solver.rtol=1e-8",
+        "solver.atol=1e-11 m", "solver.atol_velocity=1e-6 m/s", NULL}},
+      {"ida hertz 1e-6, order 5",
+       {"solver.method=ida", "solver.contact=hertz", "solver.max_order=5",
+        NULL}},
+      {"ida rigid, rtol 1e-6", {"solver.method=ida", NULL}},
+  };
+  size_t n = sizeof cfg / sizeof cfg[0];
+  printf("paper-consistent case, dx = 10 mm (3001 nodes), default output "
+         "interval dx/v; best of %d\n\n",
+         repeats);
+  printf("| %-26s | wall (s) | cpu (s) | steps | res | jac | lin_setups | "
+         "nl_iters | nl_fails | err_fails | restarts | last h (s) | order | "
+         "peak F_C (kN) | J (N s) |\n",
+         "solver");
+  printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  int rc = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (!rigid && strstr(cfg[i].label, "rigid")) continue;
+    if (bench_one(&cfg[i], repeats) != XD_OK) rc = 1;
+  }
+  return rc;
+}

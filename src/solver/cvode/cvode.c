@@ -1,0 +1,226 @@
+/* crossdyn: the CVODE cross-check. With Hertz contact the residual system of
+ * solver/bsys is a plain ODE with a constant diagonal mass matrix,
+ * y' = -F(t, y, 0) / M, integrated by CVODE's BDF with KLU, the analytic
+ * Jacobian -(dF/dy) / M and stability-limit detection (orders 3-5 stay
+ * usable near the imaginary axis). An integrator independent of IDA for the
+ * same semi-discrete model. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include "solver/bsys/bsys_impl.h"
+
+typedef struct {
+  xd_bsys sys;
+  SUNContext ctx;
+  void *mem;
+  N_Vector y, atol, zero, minv; /* minv: 1 / mass diagonal */
+  SUNMatrix J;
+  SUNLinearSolver LS;
+  char msg[512];
+  double *z, *u;
+} cv_run;
+
+static int rhs_fn(sunrealtype t, N_Vector y, N_Vector ydot, void *data) {
+  cv_run *R = data;
+  xd_bsys_residual(&R->sys, t, N_VGetArrayPointer(y),
+                   N_VGetArrayPointer(R->zero), N_VGetArrayPointer(ydot));
+  N_VProd(ydot, R->minv, ydot);
+  N_VScale(-1.0, ydot, ydot);
+  return 0;
+}
+
+static int jac_fn(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J,
+                  void *data, N_Vector t1, N_Vector t2, N_Vector t3) {
+  (void)fy, (void)t1, (void)t2, (void)t3;
+  cv_run *R = data;
+  sunindextype *cp = SUNSparseMatrix_IndexPointers(J);
+  sunindextype *ri = SUNSparseMatrix_IndexValues(J);
+  double *val = SUNSparseMatrix_Data(J);
+  const double *mi = N_VGetArrayPointer(R->minv);
+  xd_bsys_pattern(&R->sys, cp, ri);
+  xd_bsys_jacobian(&R->sys, t, 0.0, N_VGetArrayPointer(y),
+                   N_VGetArrayPointer(R->zero), cp, ri, val);
+  for (sunindextype q = 0; q < cp[R->sys.nv]; ++q) val[q] *= -mi[ri[q]];
+  return 0;
+}
+
+static int root_fn(sunrealtype t, N_Vector y, sunrealtype *g, void *data) {
+  cv_run *R = data;
+  const double *yy = N_VGetArrayPointer(y);
+  xd_contact_state c;
+  xd_bsys_contact(&R->sys, t, yy, &c);
+  g[0] = yy[XD_IZU(&R->sys)] - c.w - c.zE;
+  return 0;
+}
+
+static void err_fn(int code, const char *module, const char *function,
+                   char *msg, void *data) {
+  cv_run *R = data;
+  snprintf(R->msg, sizeof R->msg, "%s %s (%d): %s", module, function, code,
+           msg);
+}
+
+static int check(cv_run *R, int flag, const char *what, xd_error *err) {
+  if (flag >= 0) return XD_OK;
+  return xd_error_set(err, XD_ERR_SOLVER, "CVODE: %s failed (%s)%s%s", what,
+                      CVodeGetReturnFlagName(flag), R->msg[0] ? ": " : "",
+                      R->msg);
+}
+
+static void cv_free(cv_run *R) {
+  if (R->mem) CVodeFree(&R->mem);
+  if (R->LS) SUNLinSolFree(R->LS);
+  if (R->J) SUNMatDestroy(R->J);
+  N_Vector *v[] = {&R->y, &R->atol, &R->zero, &R->minv};
+  for (size_t i = 0; i < 4; ++i)
+    if (*v[i]) N_VDestroy(*v[i]);
+  if (R->ctx) SUNContext_Free(&R->ctx);
+  free(R->z);
+  xd_bsys_free(&R->sys);
+}
+
+static int setup(cv_run *R, const xd_params *par, xd_error *err) {
+  xd_bsys *s = &R->sys;
+  const sunindextype nv = s->nv;
+  if (SUNContext_Create(NULL, &R->ctx) != 0)
+    return xd_error_set(err, XD_ERR_LIB, "SUNContext_Create failed");
+  R->y = N_VNew_Serial(nv, R->ctx);
+  R->atol = N_VNew_Serial(nv, R->ctx);
+  R->zero = N_VNew_Serial(nv, R->ctx);
+  R->minv = N_VNew_Serial(nv, R->ctx);
+  R->J = SUNSparseMatrix(nv, nv, xd_bsys_nnz(s), CSC_MAT, R->ctx);
+  R->mem = CVodeCreate(CV_BDF, R->ctx);
+  if (!R->y || !R->atol || !R->zero || !R->minv || !R->J || !R->mem)
+    return xd_error_set(err, XD_ERR_NOMEM, "CVODE: out of memory");
+  R->LS = SUNLinSol_KLU(R->y, R->J, R->ctx);
+  if (!R->LS) return xd_error_set(err, XD_ERR_LIB, "SUNLinSol_KLU failed");
+  N_VConst(0.0, R->zero);
+  double *a = N_VGetArrayPointer(R->atol), *mi = N_VGetArrayPointer(R->minv);
+  for (sunindextype i = 0; i < nv; ++i) {
+    int vel = (i >= (sunindextype)s->n && i < 2 * (sunindextype)s->n) ||
+              i == XD_IUS(s) || i == XD_IUU(s);
+    a[i] = vel ? par->solver.atol_velocity : par->solver.atol;
+    mi[i] = 1.0 / xd_bsys_mass(s, i);
+  }
+  return XD_OK;
+}
+
+static int start(cv_run *R, const xd_params *par, double t0, xd_error *err) {
+  void *m = R->mem;
+  XD_TRY(check(R, CVodeInit(m, rhs_fn, t0, R->y), "CVodeInit", err));
+  XD_TRY(check(R, CVodeSetErrHandlerFn(m, err_fn, R), "set-up", err));
+  XD_TRY(check(R, CVodeSetUserData(m, R), "CVodeSetUserData", err));
+  XD_TRY(check(R, CVodeSVtolerances(m, par->solver.rtol, R->atol),
+               "CVodeSVtolerances", err));
+  XD_TRY(check(R, CVodeSetLinearSolver(m, R->LS, R->J), "linear solver", err));
+  XD_TRY(check(R, CVodeSetJacFn(m, jac_fn), "CVodeSetJacFn", err));
+  XD_TRY(check(R, CVodeSetMaxOrd(m, (int)par->solver.max_order), "max order",
+               err));
+  XD_TRY(check(R, CVodeSetStabLimDet(m, SUNTRUE), "CVodeSetStabLimDet", err));
+  XD_TRY(check(R, CVodeSetMaxNumSteps(m, 1000000), "max steps", err));
+  return check(R, CVodeRootInit(m, 1, root_fn), "CVodeRootInit", err);
+}
+
+static void stats(cv_run *R, xd_pass *out) {
+  xd_solver_stats *st = &out->stats;
+  long v[7] = {0};
+  CVodeGetNumSteps(R->mem, &v[0]);
+  CVodeGetNumRhsEvals(R->mem, &v[1]);
+  CVodeGetNumJacEvals(R->mem, &v[2]);
+  CVodeGetNumLinSolvSetups(R->mem, &v[3]);
+  CVodeGetNumNonlinSolvIters(R->mem, &v[4]);
+  CVodeGetNumNonlinSolvConvFails(R->mem, &v[5]);
+  CVodeGetNumErrTestFails(R->mem, &v[6]);
+  st->steps += v[0], st->res_evals += v[1], st->jac_evals += v[2];
+  st->lin_setups += v[3], st->nonlin_iters += v[4], st->nonlin_fails += v[5];
+  st->err_test_fails += v[6];
+  CVodeGetLastStep(R->mem, &st->last_step);
+  CVodeGetLastOrder(R->mem, &st->last_order);
+}
+
+static double now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+int xd_cvode_run(const xd_params *par, const xd_beam *beam,
+                 const xd_geometry *geom, xd_pass *out, xd_error *err) {
+  double t_wall = now();
+  if (par->solver.contact != XD_CONTACT_HERTZ || !(par->vehicle.unsprung_mass > 0.0))
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "[solver] method = 'cvode' needs contact = 'hertz' and "
+                        "unsprung_mass > 0 (a plain ODE with a constant mass "
+                        "matrix); use 'ida' for rigid contact");
+  cv_run R;
+  memset(&R, 0, sizeof R);
+  xd_bsys *s = &R.sys;
+  int rc = xd_bsys_init(s, par, beam, geom, err);
+  if (rc == XD_OK && !(s->C_H > 0.0))
+    rc = xd_error_set(err, XD_ERR_INPUT,
+                      "[vehicle] hertz_stiffness or wheel_radius: must be > 0");
+  if (rc == XD_OK) {
+    R.z = xd_calloc(2 * (s->N + 1), sizeof(double), err);
+    rc = R.z ? XD_OK : XD_ERR_NOMEM;
+    if (R.z) R.u = R.z + s->N + 1;
+  }
+  if (rc == XD_OK) rc = setup(&R, par, err);
+  const double v = s->v, t_end = (par->vehicle.x_end - par->vehicle.x_start) / v;
+  const double dt_out = par->solver.output_interval > 0.0
+                            ? par->solver.output_interval
+                            : xd_beam_dx(beam) / v;
+  const long n_out = (long)floor(t_end / dt_out + 1e-9);
+  double x_k = 0.0, jump = 0.0, t_k = -1.0;
+  if (xd_geometry_kink(geom, &x_k, &jump)) t_k = (x_k - s->x0) / v;
+  if (!(t_k > 0.0 && t_k < t_end)) t_k = -1.0;
+  s->side = -1;
+  if (rc == XD_OK)
+    rc = xd_bsys_initial_state(s, par, beam, N_VGetArrayPointer(R.y), R.z, err);
+  if (rc == XD_OK) rc = start(&R, par, 0.0, err);
+  if (rc == XD_OK && t_k > 0.0)
+    rc = check(&R, CVodeSetStopTime(R.mem, t_k), "CVodeSetStopTime", err);
+  if (rc == XD_OK)
+    rc = xd_bsys_record(s, 0.0, N_VGetArrayPointer(R.y), R.z, R.u, out, err);
+  for (long k = 1; rc == XD_OK && k <= n_out; ++k) {
+    double tout = (double)k * dt_out, tret = 0.0;
+    int flag = CVode(R.mem, tout, R.y, &tret, CV_NORMAL);
+    rc = check(&R, flag, "CVode", err);
+    if (rc != XD_OK) break;
+    int again = 0;
+    if (flag == CV_TSTOP_RETURN && t_k > 0.0) { /* the kink: restart */
+      stats(&R, out);
+      s->side = +1;
+      out->nose_x = s->x0 + v * tret;
+      out->stats.restarts++;
+      rc = check(&R, CVodeReInit(R.mem, tret, R.y), "CVodeReInit", err);
+      t_k = -1.0;
+      again = 1;
+    } else if (flag == CV_ROOT_RETURN) {
+      int dir = 0;
+      CVodeGetRootInfo(R.mem, &dir);
+      rc = xd_pass_add_event(out, tret, s->x0 + v * tret, dir > 0 ? 1 : -1,
+                             err);
+      again = 1;
+    }
+    if (rc == XD_OK && again && tout - tret > 1e-6 * dt_out) {
+      --k; /* this output time again */
+      continue;
+    }
+    if (rc == XD_OK)
+      rc = xd_bsys_record(s, tret, N_VGetArrayPointer(R.y), R.z, R.u, out,
+                          err);
+  }
+  if (R.mem) stats(&R, out);
+  out->n_steps = out->stats.steps;
+  cv_free(&R);
+  out->wall_time = now() - t_wall;
+  return rc;
+}
