@@ -263,7 +263,8 @@ def ida_vs_newmark(d):
             c = read_csv(p)
             name = os.path.basename(p).split("series_")[1].split("_dx")[0]
             m = (c["x_contact"] > 8.5) & (c["x_contact"] < 13.0)
-            ax.plot(c["x_contact"][m], c["contact_force"][m] * 1e-3, lw=0.9,
+            ax.plot(c["x_contact"][m], c["contact_force"][m] * 1e-3,
+                    lw=0.6 if "deftol" in name else 1.0,
                     label=name)
         ax.axvline(10.0, color="0.3", ls="--", lw=0.8)
         ax.set_xlabel("contact point x_c (m)")

@@ -225,7 +225,7 @@ static const bad_row bad_rows[] = {
     {"max_order 6", VALID, NULL, "solver.max_order=6",
      {"[solver] max_order", "6", 0}},
     {"method cvode", VALID "[solver]\nmethod = cvode\n", NULL, NULL,
-     {"[solver] method", "not implemented yet", "t:17:"}},
+     {"[solver] method", "needs contact = 'hertz'", "t:17:"}},
     {"hertz with newmark", VALID, NULL, "solver.contact=hertz",
      {"[solver] contact", "method = 'ida'", 0}},
     {"every < 1", VALID, NULL, "output.every=0",

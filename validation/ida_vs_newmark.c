@@ -22,8 +22,18 @@
 #define NOSE 10.0
 #define SPEED (100.0 / 3.6)
 
-enum { R_NM, R_RIGID, R_HERTZ, N_RUNS };
-static const char *run_name[N_RUNS] = {"newmark-rigid", "ida-rigid", "ida-hertz"};
+/* IDA tolerances: tight (the study's reference) and the tests' defaults */
+#define RTOL 1e-8
+#define ATOL 1e-11
+#define ATOL_V 1e-6
+#define RTOL_D 1e-6
+#define ATOL_D 1e-9
+#define ATOL_V_D 1e-4
+
+enum { R_NM, R_RIGID, R_HERTZ, R_RIGID_D, R_HERTZ_D, N_RUNS };
+static const char *run_name[N_RUNS] = {"newmark-rigid", "ida-rigid",
+                                       "ida-hertz", "ida-rigid-deftol",
+                                       "ida-hertz-deftol"};
 
 typedef struct {
   double dx;
@@ -35,6 +45,7 @@ typedef struct {
   double q_before, q_after;            /* max over [6, 8.5] and [14, 24] */
   double d_max, d_min;                 /* deflection envelopes over [6, 24] */
   size_t n_loss;                       /* samples with F_C = 0 */
+  double rough;    /* max |F_q - mean of its 4 neighbours| off the nose */
   int sane;
   /* kept for the comparisons */
   size_t n_nodes, n_t;
@@ -72,8 +83,11 @@ static int run_one(const char *dir, double dx, int kind, ivn_run *r) {
   xd_params p = xdv_paper_params(30.0, dx, SPEED);
   p.geometry.dip_depth = 3e-3;
   p.geometry.nose_position = NOSE;
-  if (kind != R_NM) xdv_use_ida(&p, 1e-6, 1e-9, 1e-4);
-  if (kind == R_HERTZ) p.solver.contact = XD_CONTACT_HERTZ, p.vehicle.wheel_radius = 0.46;
+  if (kind == R_RIGID || kind == R_HERTZ) xdv_use_ida(&p, RTOL, ATOL, ATOL_V);
+  if (kind == R_RIGID_D || kind == R_HERTZ_D)
+    xdv_use_ida(&p, RTOL_D, ATOL_D, ATOL_V_D);
+  if (kind == R_HERTZ || kind == R_HERTZ_D)
+    p.solver.contact = XD_CONTACT_HERTZ, p.vehicle.wheel_radius = 0.46;
   xdv_run rr;
   if (xdv_run_pass(&p, &rr) != XD_OK) return -1;
   const xd_pass *ps = rr.pass;
@@ -107,6 +121,13 @@ static int run_one(const char *dir, double dx, int kind, ivn_run *r) {
   for (size_t i = xdv_node(6.0, dx); i <= xdv_node(24.0, dx); ++i)
     dm = fmin(dm, r->dmin[i]);
   r->d_min = dm;
+  r->rough = 0.0;
+  for (size_t q = 2; q + 2 < r->n_t; ++q) {
+    double x = r->xc[q];
+    if (x < 5.5 || x > 24.0 || (x > 9.8 && x < 10.5)) continue;
+    double nb = 0.25 * (r->F[q - 2] + r->F[q - 1] + r->F[q + 1] + r->F[q + 2]);
+    r->rough = fmax(r->rough, fabs(r->F[q] - nb));
+  }
   r->J = kind == R_NM ? newmark_impulse(r, dx / SPEED) : ps->nose_impulse;
   size_t bad = xdv_nonfinite(r->F, r->n_t) +
                xdv_nonfinite(r->q + xdv_node(5.0, dx), xdv_node(20.0, dx)) +
@@ -135,10 +156,10 @@ static int run_one(const char *dir, double dx, int kind, ivn_run *r) {
     fclose(f);
   }
   xdv_run_free(&rr);
-  printf("  %-13s dx %2g mm: F_C max %.1f kN at %.3f m, min %.1f kN, J %.2f N s, "
-         "q_max %.1f kN/m at %.2f m, %ld steps, %.1f s%s\n",
+  printf("  %-16s dx %2g mm: F_C max %.1f kN at %.3f m, min %.1f kN, J %.2f N "
+         "s, roughness %.2f kN, q_max %.1f kN/m at %.2f m, %ld steps, %.1f s%s\n",
          run_name[kind], 1e3 * dx, 1e-3 * r->F_max, r->x_Fmax, 1e-3 * r->F_min,
-         r->J, 1e-3 * r->q_max, r->x_qmax, r->steps, r->wall,
+         r->J, 1e-3 * r->rough, 1e-3 * r->q_max, r->x_qmax, r->steps, r->wall,
          r->sane ? "" : " NOT SANE");
   fflush(stdout);
   return 0;
@@ -194,7 +215,8 @@ int main(int argc, char **argv) {
           "with the sharp kink at the nose x = 10 m (as cases/paper-"
           "consistent.ini; tests/xd_test_util.h puts it at L/2), no wear. "
           "newmark-paper: dt = dx/v, rigid contact on the nearest node. IDA: "
-          "rtol 1e-6, atol 1e-9 m, 1e-4 m/s, order <= 2, output at node "
+          "rtol %.0e, atol %.0e m, %.0e m/s (the `-deftol` runs: the tests' "
+          "%.0e, %.0e m, %.0e m/s), order <= 2, output at node "
           "crossings; rigid (the kink's impulse applied at the event, "
           "reported as xd_pass.nose_impulse and not contained in F_C) and "
           "Hertz (wheel radius 0.46 m, C_H from Jenkins et al.).\n\n"
@@ -203,23 +225,27 @@ int main(int argc, char **argv) {
           "this documents a difference (exit 1 only on a non-finite or "
           "non-positive result).\n\n"
           "## Runs\n\n"
+          "`roughness`: the largest |F_C - mean of the 2 + 2 neighbouring "
+          "samples| over x_c in 5.5-24 m outside 9.8-10.5 m (the nose), a "
+          "measure of sample-to-sample noise in the contact force.\n\n"
           "| dx (mm) | run | steps | wall (s) | F_C max (kN) | at x (m) | F_C min "
-          "(kN) | kink impulse (N s) | support load max (kN/m) | at x (m) | "
+          "(kN) | roughness (kN) | kink impulse (N s) | support load max (kN/m) | at x (m) | "
           "before nose, max over 6-8.5 m (kN/m) | after, max over 14-24 m "
           "(kN/m) | deflection max (mm) | deflection min (mm) | samples with "
           "F_C = 0 |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
-          "---|\n");
+          "---|---|\n",
+          RTOL, ATOL, ATOL_V, RTOL_D, ATOL_D, ATOL_V_D);
   for (int g = 0; g < 2; ++g)
     for (int k = 0; k < N_RUNS; ++k) {
       const ivn_run *r = &R[g][k];
       char J[48];
-      if (k == R_HERTZ) snprintf(J, sizeof J, "- (spring)");
+      if (k == R_HERTZ || k == R_HERTZ_D) snprintf(J, sizeof J, "- (spring)");
       else if (k == R_NM) snprintf(J, sizeof J, "%.1f (one-step force)", r->J);
       else snprintf(J, sizeof J, "%.1f", r->J);
-      fprintf(rep, "| %g | %s | %ld | %.1f | %.1f | %.3f | %.1f | %s | %.2f | "
-                   "%.2f | %.2f | %.2f | %.4f | %.4f | %zu |\n",
+      fprintf(rep, "| %g | %s | %ld | %.1f | %.1f | %.3f | %.1f | %.2f | %s | "
+                   "%.2f | %.2f | %.2f | %.2f | %.4f | %.4f | %zu |\n",
               1e3 * dxs[g], run_name[k], r->steps, r->wall, 1e-3 * r->F_max,
-              r->x_Fmax, 1e-3 * r->F_min, J, 1e-3 * r->q_max, r->x_qmax,
+              r->x_Fmax, 1e-3 * r->F_min, 1e-3 * r->rough, J, 1e-3 * r->q_max, r->x_qmax,
               1e-3 * r->q_before, 1e-3 * r->q_after, 1e3 * r->d_max,
               1e3 * r->d_min, r->n_loss);
     }
