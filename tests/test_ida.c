@@ -167,12 +167,48 @@ static void test_ida_vs_newmark_straight(void **state) {
   xd_free_run(&b);
 }
 
+/* Two independent integrators of the same semi-discrete Hertz model: IDA
+ * (residual form) and CVODE (explicit ODE form, its own error control) agree
+ * on the support-load envelope within 0.2 % and on the peak contact force
+ * within 0.5 % at rtol 1e-6 (paper case, dx = 40 mm). */
+static void test_cvode_vs_ida_hertz(void **state) {
+  (void)state;
+  xd_params p = xd_paper_params(30.0, 0.04, 100.0 / 3.6);
+  p.geometry.dip_depth = 3e-3;
+  p.geometry.nose_position = 10.0;
+  p.vehicle.x_end = 14.0;
+  p.solver.contact = XD_CONTACT_HERTZ;
+  p.solver.method = XD_METHOD_IDA;
+  xd_run_t a, b;
+  xd_run_pass(&p, &a);
+  p.solver.method = XD_METHOD_CVODE;
+  xd_run_pass(&p, &b);
+  double qmax = 0.0, dq = 0.0, Fa = 0.0, Fb = 0.0;
+  for (size_t i = 0; i < a.pass->n_nodes; ++i) {
+    double x = (double)i * 0.04;
+    if (x < 6.0 || x > 14.0) continue;
+    qmax = fmax(qmax, a.pass->support_load_max[i]);
+    dq = fmax(dq, fabs(a.pass->support_load_max[i] - b.pass->support_load_max[i]));
+  }
+  for (size_t k = 0; k < a.pass->n_t; ++k) Fa = fmax(Fa, a.pass->contact_force[k]);
+  for (size_t k = 0; k < b.pass->n_t; ++k) Fb = fmax(Fb, b.pass->contact_force[k]);
+  print_message("hertz: IDA %ld steps, CVODE %ld steps; envelope diff %.2e, "
+                "peak F %.2f vs %.2f kN\n", a.pass->stats.steps,
+                b.pass->stats.steps, dq / qmax, 1e-3 * Fa, 1e-3 * Fb);
+  assert_true(dq / qmax < 2e-3);
+  XD_ASSERT_REL(Fb, Fa, 5e-3);
+  assert_true(Fa > 1.5 * XD_T1_F0); /* the nose is hit */
+  xd_free_run(&a);
+  xd_free_run(&b);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_jacobian_rigid),
       cmocka_unit_test(test_jacobian_hertz),
       cmocka_unit_test(test_ida_slow_force),
       cmocka_unit_test(test_ida_vs_newmark_straight),
+      cmocka_unit_test(test_cvode_vs_ida_hertz),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
