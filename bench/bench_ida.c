@@ -6,6 +6,8 @@
  *
  *   bench_ida [repeats] [--no-rigid]     (best of repeats, default 1)
  *
+ * (max_order 5 is left out: at dx = 10 mm IDA crawls, minutes per pass.)
+ *
  * Goal (issue #3): ida at rtol 1e-6 (hertz) within 2 s per pass. */
 #include <stdio.h>
 #include <stdlib.h>
@@ -73,6 +75,7 @@ static int bench_one(const bench_cfg *b, int repeats) {
 }
 
 int main(int argc, char **argv) {
+  setvbuf(stdout, NULL, _IOLBF, 0);
   int repeats = 1, rigid = 1;
   for (int i = 1; i < argc; ++i) {
     if (strcmp(argv[i], "--no-rigid") == 0) rigid = 0;
@@ -86,9 +89,6 @@ int main(int argc, char **argv) {
       {"ida hertz, rtol 1e-8",
        {"solver.method=ida", "solver.contact=hertz", "solver.rtol=1e-8",
         "solver.atol=1e-11 m", "solver.atol_velocity=1e-6 m/s", NULL}},
-      {"ida hertz 1e-6, order 5",
-       {"solver.method=ida", "solver.contact=hertz", "solver.max_order=5",
-        NULL}},
       {"ida rigid, rtol 1e-6", {"solver.method=ida", NULL}},
   };
   size_t n = sizeof cfg / sizeof cfg[0];

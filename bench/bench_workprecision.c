@@ -3,15 +3,16 @@
  * The default case (paper-consistent) at dx = 10 mm, Hertz contact. The
  * reference is ida at rtol 1e-9 (atol 1e-12 m, atol_velocity 1e-7 m/s).
  * Against it: ida (hertz) at rtol 1e-4 .. 1e-8 with atol and atol_velocity
- * scaled with rtol (1e-9 m and 1e-4 m/s at rtol 1e-6), at max_order 2 and
- * 5 and with atol_velocity x 0.1 and x 10; and newmark-paper at dt = dx/v,
+ * scaled with rtol (1e-9 m and 1e-4 m/s at rtol 1e-6), at max_order 2
+ * (and 5 with --order5: slow) and with atol_velocity x 0.1 and x 10; and newmark-paper at dt = dx/v,
  * /2, /4, /8 (rigid, node-snapped: a different discretisation of the
  * contact, so its error contains a modelling difference that does not
  * vanish with dt). Errors: the support-load envelope's max norm over
  * [x_start, x_end] relative to its maximum, and the peak contact force's
  * relative error. IDA samples /pass every 2e-5 s (the reference too).
  *
- *   bench_workprecision [CSV]  (default workprecision.csv; Markdown on stdout)
+ *   bench_workprecision [CSV] [--order5]  (default workprecision.csv;
+ *                                          Markdown on stdout)
  *   /usr/bin/python3 postprocess/plot_workprecision.py CSV -o PNG */
 #include <math.h>
 #include <stdio.h>
@@ -132,7 +133,13 @@ static void print_row(FILE *f, const wp_run *r, int csv) {
 }
 
 int main(int argc, char **argv) {
-  const char *csv_path = argc > 1 ? argv[1] : "workprecision.csv";
+  setvbuf(stdout, NULL, _IOLBF, 0);
+  const char *csv_path = "workprecision.csv";
+  int order5 = 0;
+  for (int i = 1; i < argc; ++i) {
+    if (strcmp(argv[i], "--order5") == 0) order5 = 1;
+    else csv_path = argv[i];
+  }
   xd_error err;
   xd_error_clear(&err);
   enum { MAXR = 32 };
@@ -147,8 +154,11 @@ int main(int argc, char **argv) {
            "max support load %.4f kN/m, %ld steps, cpu %.2f s\n\n",
            1e-3 * ref.peak, 1e-3 * ref.q_max, ref.steps, ref.cpu);
   const double rtols[] = {1e-4, 1e-5, 1e-6, 1e-7, 1e-8};
+  /* max_order 5 only with --order5: BDF orders 3-5 are not stable on the
+   * grid modes and IDA crawls (docs/convergence.md) */
   const long orders[] = {2, 5};
-  for (size_t o = 0; rc == XD_OK && o < 2; ++o)
+  const size_t n_orders = order5 ? 2 : 1;
+  for (size_t o = 0; rc == XD_OK && o < n_orders; ++o)
     for (size_t i = 0; rc == XD_OK && i < 5; ++i)
       rc = ida_run(rtols[i], orders[o], 1.0, &runs[n++], &err);
   const double favs[] = {0.1, 10.0};

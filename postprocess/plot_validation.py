@@ -214,7 +214,7 @@ def hetenyi_ida(d):
         ax.plot(c["x"], c["dmax_over_w0"], "C0-", lw=1.0,
                 label="IDA deflection_max / w0")
         ax.plot(c["x"], c["hetenyi_over_w0"], "k:", lw=1.0,
-                label="Hetenyi w0 (FD-grid value shown as 1)")
+                label="Hetenyi w0 (closed form)")
         ax.set_xlabel("x (m)")
         ax.set_ylabel("deflection_max / w0 (-)")
         ax.set_title("hetenyi_ida: slow force (alpha = 0.01), IDA")

@@ -12,7 +12,7 @@ target_link_libraries(xdval PUBLIC crossdyn m)
 
 # name  labels  timeout (s)
 set(XD_VALIDATION_STUDIES
-  "moving_force\;validation\;600"
+  "moving_force\;validation slow\;600"
   "ss_beam\;validation\;300"
   "hetenyi_ida\;validation\;300"
   "ida_vs_newmark\;validation slow\;3600")
@@ -24,14 +24,16 @@ foreach(entry ${XD_VALIDATION_STUDIES})
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.c)
     continue()
   endif()
-  add_executable(${name} ${name}.c)
-  target_compile_options(${name} PRIVATE ${XD_WARNINGS})
-  target_compile_definitions(${name} PRIVATE
+  # the executable is validate_<study>: validation/<study>/ is its output
+  set(exe validate_${name})
+  add_executable(${exe} ${name}.c)
+  target_compile_options(${exe} PRIVATE ${XD_WARNINGS})
+  target_compile_definitions(${exe} PRIVATE
     XD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     XD_VALIDATION_DIR="${CMAKE_BINARY_DIR}/validation/${name}")
-  target_link_libraries(${name} PRIVATE xdval)
+  target_link_libraries(${exe} PRIVATE xdval)
   add_test(NAME validation_${name}
-           COMMAND ${name} ${CMAKE_BINARY_DIR}/validation/${name})
+           COMMAND ${exe} ${CMAKE_BINARY_DIR}/validation/${name})
   set_tests_properties(validation_${name} PROPERTIES LABELS "${labels}"
                        TIMEOUT ${timeout})
 endforeach()

@@ -15,7 +15,7 @@
  * departure from the grid's own static solution (the time integration's
  * share), reported.
  *
- * Usage: hetenyi_ida [output-dir]   (exit 1 when a tolerance is missed) */
+ * Usage: validate_hetenyi_ida [output-dir]   (exit 1 when a tolerance is missed) */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -94,7 +94,7 @@ int main(int argc, char **argv) {
           "Table 1's track (EI = 2.44e7 N m^2, k = 1.6e7 N/m^2, m = 480 kg/m, "
           "eta = 1.67e5 N s/m^2), P = 100 kN, a %g m simply supported beam "
           "(beta L = %.1f > 5 pi). beta = %.4f 1/m, w0 = %.5f mm.\n\n"
-          "Produced by `validation/hetenyi_ida` (ctest -R "
+          "Produced by `build/validation/validate_hetenyi_ida` (ctest -R "
           "validation_hetenyi_ida).\n\n",
           LENGTH, beta * LENGTH, beta, 1e3 * w0);
   /* Part A */

@@ -12,7 +12,7 @@
  * force at the kink). No tolerance beyond sanity: exit 1 only when a result
  * is non-finite or not positive where it must be.
  *
- * Usage: ida_vs_newmark [output-dir] */
+ * Usage: validate_ida_vs_newmark [output-dir] */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -44,8 +44,9 @@ typedef struct {
   double q_max, x_qmax;                /* support_load_max peak */
   double q_before, q_after;            /* max over [6, 8.5] and [14, 24] */
   double d_max, d_min;                 /* deflection envelopes over [6, 24] */
-  size_t n_loss;                       /* samples with F_C = 0 */
+  size_t n_loss;                       /* samples with F_C <= 0 */
   double rough;    /* max |F_q - mean of its 4 neighbours| off the nose */
+  double F_mean;   /* mean F_C over x_c in [7, 9] (straight track) */
   int sane;
   /* kept for the comparisons */
   size_t n_nodes, n_t;
@@ -124,10 +125,18 @@ static int run_one(const char *dir, double dx, int kind, ivn_run *r) {
   r->rough = 0.0;
   for (size_t q = 2; q + 2 < r->n_t; ++q) {
     double x = r->xc[q];
-    if (x < 5.5 || x > 24.0 || (x > 9.8 && x < 10.5)) continue;
+    /* off the nose and the dip's ends, where z_E'' jumps (F_C steps) */
+    if (x < 5.5 || x > 24.0 || (x > 9.8 && x < 10.5) || fabs(x - 9.0) < 0.06 ||
+        fabs(x - 11.0) < 0.06)
+      continue;
     double nb = 0.25 * (r->F[q - 2] + r->F[q - 1] + r->F[q + 1] + r->F[q + 2]);
     r->rough = fmax(r->rough, fabs(r->F[q] - nb));
   }
+  double fs = 0.0;
+  size_t fn = 0;
+  for (size_t q = 0; q < r->n_t; ++q)
+    if (r->xc[q] >= 7.0 && r->xc[q] <= 9.0) fs += r->F[q], ++fn;
+  r->F_mean = fn ? fs / (double)fn : NAN;
   r->J = kind == R_NM ? newmark_impulse(r, dx / SPEED) : ps->nose_impulse;
   size_t bad = xdv_nonfinite(r->F, r->n_t) +
                xdv_nonfinite(r->q + xdv_node(5.0, dx), xdv_node(20.0, dx)) +
@@ -220,20 +229,22 @@ int main(int argc, char **argv) {
           "crossings; rigid (the kink's impulse applied at the event, "
           "reported as xd_pass.nose_impulse and not contained in F_C) and "
           "Hertz (wheel radius 0.46 m, C_H from Jenkins et al.).\n\n"
-          "Produced by `validation/ida_vs_newmark` (ctest -R "
+          "Produced by `build/validation/validate_ida_vs_newmark` (ctest -R "
           "validation_ida_vs_newmark, label slow). No pass/fail tolerance: "
           "this documents a difference (exit 1 only on a non-finite or "
           "non-positive result).\n\n"
           "## Runs\n\n"
           "`roughness`: the largest |F_C - mean of the 2 + 2 neighbouring "
-          "samples| over x_c in 5.5-24 m outside 9.8-10.5 m (the nose), a "
+          "samples| over x_c in 5.5-24 m outside 9.8-10.5 m (the nose) and "
+          "60 mm around the dip's ends at 9 and 11 m (where z_E'' jumps and "
+          "F_C steps by m_U v^2 8 zhat/lambda^2 = 9 kN), a "
           "measure of sample-to-sample noise in the contact force.\n\n"
           "| dx (mm) | run | steps | wall (s) | F_C max (kN) | at x (m) | F_C min "
-          "(kN) | roughness (kN) | kink impulse (N s) | support load max (kN/m) | at x (m) | "
+          "(kN) | mean F_C 7-9 m (kN) | roughness (kN) | kink impulse (N s) | support load max (kN/m) | at x (m) | "
           "before nose, max over 6-8.5 m (kN/m) | after, max over 14-24 m "
           "(kN/m) | deflection max (mm) | deflection min (mm) | samples with "
-          "F_C = 0 |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
-          "---|---|\n",
+          "F_C <= 0 |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+          "---|---|---|\n",
           RTOL, ATOL, ATOL_V, RTOL_D, ATOL_D, ATOL_V_D);
   for (int g = 0; g < 2; ++g)
     for (int k = 0; k < N_RUNS; ++k) {
@@ -242,10 +253,10 @@ int main(int argc, char **argv) {
       if (k == R_HERTZ || k == R_HERTZ_D) snprintf(J, sizeof J, "- (spring)");
       else if (k == R_NM) snprintf(J, sizeof J, "%.1f (one-step force)", r->J);
       else snprintf(J, sizeof J, "%.1f", r->J);
-      fprintf(rep, "| %g | %s | %ld | %.1f | %.1f | %.3f | %.1f | %.2f | %s | "
+      fprintf(rep, "| %g | %s | %ld | %.1f | %.1f | %.3f | %.1f | %.2f | %.2f | %s | "
                    "%.2f | %.2f | %.2f | %.2f | %.4f | %.4f | %zu |\n",
               1e3 * dxs[g], run_name[k], r->steps, r->wall, 1e-3 * r->F_max,
-              r->x_Fmax, 1e-3 * r->F_min, 1e-3 * r->rough, J, 1e-3 * r->q_max, r->x_qmax,
+              r->x_Fmax, 1e-3 * r->F_min, 1e-3 * r->F_mean, 1e-3 * r->rough, J, 1e-3 * r->q_max, r->x_qmax,
               1e-3 * r->q_before, 1e-3 * r->q_after, 1e3 * r->d_max,
               1e3 * r->d_min, r->n_loss);
     }
@@ -288,6 +299,50 @@ int main(int argc, char **argv) {
     fprintf(rep, "| %s | %.1f -> %.1f | %.1f -> %.1f | %.2f -> %.2f |\n",
             run_name[k], 1e-3 * R[0][k].F_max, 1e-3 * R[1][k].F_max, R[0][k].J,
             R[1][k].J, 1e-3 * R[0][k].q_max, 1e-3 * R[1][k].q_max);
+  const double beta = xdv_beta(XDV_K, XDV_EI), w0 = XDV_F0 * beta / (2.0 * XDV_K);
+  const double bias = XDV_MU * SPEED * SPEED * 2.0 * beta * beta * w0;
+  fprintf(rep,
+          "\n## Findings\n\n"
+          "1. Straight track (before the dip): both IDA contacts give a mean "
+          "F_C of F_0 (%.2f, %.2f kN), as vertical momentum requires in the "
+          "steady state. newmark-paper gives %.2f kN: node snapping keeps "
+          "only the nodal z_tt (model-notes S4) and drops 2 v z_xt + v^2 "
+          "z_xx, which in the steady state z = w(x - v t) is -v^2 w''; so "
+          "its F_C is biased by m_U v^2 |w''(0)| = m_U v^2 2 beta^2 w0 = "
+          "%.2f kN (Hetenyi curvature), independent of dx (the same on both "
+          "grids; it grows as v^2). The bias carries into the support load "
+          "and the deflection envelopes: the 2-3 %% differences in the table "
+          "above away from the nose are this, not discretisation.\n"
+          "2. At the nose kink the rigid models do not converge: "
+          "newmark-paper resolves the impulse as a one-step force whose peak "
+          "grows as dx falls (%.0f -> %.0f kN) while its impulse (%.0f -> "
+          "%.0f N s) does not settle; IDA applies the impulse at the event "
+          "(%.2f -> %.2f N s, proportional to dx: the four contact nodes' "
+          "mass m dx / sum B^2 shrinks) and its F_C, which excludes it, "
+          "peaks after the nose (%.0f -> %.0f kN, min %.0f -> %.0f kN). The "
+          "rail velocity jump J B/(m dx) of the impulse does not shrink with "
+          "dx, so IDA rigid's support load peak at the nose, eta u, is %.1f "
+          "-> %.1f kN/m on both grids. Hertz contact converges: peak F_C "
+          "%.1f -> %.1f kN, support load peak %.1f -> %.1f kN/m.\n"
+          "3. The rigid IDA contact force is reconstructed from the state "
+          "through the rail rows (K z, with K ~ EI/dx^4): it amplifies the "
+          "integrator's grid-scale error. At the tests' default tolerances its "
+          "sample-to-sample roughness is %.1f / %.1f kN (dx 20 / 10 mm) "
+          "against %.1f / %.1f kN at the tight ones; the tight runs cost "
+          "%ld / %ld steps instead of %ld / %ld, nearly all of it after the "
+          "kink (where the impulse rings the grid-scale modes).\n",
+          1e-3 * R[0][R_RIGID].F_mean, 1e-3 * R[0][R_HERTZ].F_mean,
+          1e-3 * R[0][R_NM].F_mean, 1e-3 * bias, 1e-3 * R[0][R_NM].F_max,
+          1e-3 * R[1][R_NM].F_max, R[0][R_NM].J, R[1][R_NM].J, R[0][R_RIGID].J,
+          R[1][R_RIGID].J, 1e-3 * R[0][R_RIGID].F_max, 1e-3 * R[1][R_RIGID].F_max,
+          1e-3 * R[0][R_RIGID].F_min, 1e-3 * R[1][R_RIGID].F_min,
+          1e-3 * R[0][R_RIGID].q_max, 1e-3 * R[1][R_RIGID].q_max,
+          1e-3 * R[0][R_HERTZ].F_max, 1e-3 * R[1][R_HERTZ].F_max,
+          1e-3 * R[0][R_HERTZ].q_max, 1e-3 * R[1][R_HERTZ].q_max,
+          1e-3 * R[0][R_RIGID_D].rough, 1e-3 * R[1][R_RIGID_D].rough,
+          1e-3 * R[0][R_RIGID].rough, 1e-3 * R[1][R_RIGID].rough,
+          R[0][R_RIGID].steps, R[1][R_RIGID].steps, R[0][R_RIGID_D].steps,
+          R[1][R_RIGID_D].steps);
   fprintf(rep,
           "\n![support load](support_load_max.png)\n\n"
           "![deflection max](deflection_max.png)\n\n"

@@ -24,7 +24,8 @@
  * A dx refinement (newmark-paper, every case; IDA, one case) shows the FD
  * dispersion error against (beta dx)^2/4.
  *
- * Usage: moving_force [output-dir]   (exit 1 when a tolerance is missed) */
+ * Usage: validate_moving_force [output-dir [--no-ida]]
+ *   (exit 1 when a tolerance is missed; --no-ida: newmark-paper only) */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -270,7 +271,7 @@ int main(int argc, char **argv) {
           "k = 1.6e7 N/m^2; c = b 2 sqrt(k m); P = 100 kN, no wheel mass, "
           "no suspension, no geometry error; simply supported ends, static "
           "initial state. beta = %.4f 1/m, v_cr = %.2f m/s, w0 = P beta/(2k) "
-          "= %.4f mm.\n\nProduced by `validation/moving_force` (ctest -R "
+          "= %.4f mm.\n\nProduced by `build/validation/validate_moving_force` (ctest -R "
           "validation_moving_force).\n\n",
           beta, xdv_vcr(XDV_K, XDV_EI, XDV_M), 1e3 * XDV_F0 * beta / (2.0 * XDV_K));
   int fail = closed_form_checks(rep);
@@ -300,7 +301,11 @@ int main(int argc, char **argv) {
           "s = beta (x - x_end) > 0 has seen only s' >= s, so deflection_max "
           "and deflection_min there are the running envelopes max/min over "
           "s' >= s of w(s'), evaluated from the closed form: tolerance %.0f "
-          "%% of w0 at every node ahead (plot `profile_*.png`).\n\n",
+          "%% of w0 at every node ahead (plot profile.png). With b = 0.1 this "
+          "error, about 1e-3 and the same on every grid, sits far ahead "
+          "(s = 7-9): the start transient's dispersive waves, faster than "
+          "the load, reached those nodes before they decayed (a precursor "
+          "of +/- 1e-3 w0 in their envelopes).\n\n",
           WINDOW, 100 * TOL_DAF, TOL_FLAT, 100 * TOL_W, 100 * TOL_W, 100 * TOL_W);
   /* main grid, both solvers */
   mf_result res[2][6];

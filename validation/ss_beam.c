@@ -15,7 +15,7 @@
  *  - rail_displacement under the load against w(v t, t);
  * each within 1 % of the closed form's peak of the compared quantity.
  *
- * Usage: ss_beam [output-dir]   (exit 1 when a tolerance is missed) */
+ * Usage: validate_ss_beam [output-dir]   (exit 1 when a tolerance is missed) */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -207,7 +207,7 @@ int main(int argc, char **argv) {
           "beam starts at rest (initial_state rest), the force enters at "
           "x = 0 and leaves at x = L. dx = %g mm (%d cells). Deflections are "
           "normalised by P L^3/(48 EI) = %.4f mm. omega_1 = %.3f rad/s.\n\n"
-          "Produced by `validation/ss_beam` (ctest -R validation_ss_beam).\n\n",
+          "Produced by `build/validation/validate_ss_beam` (ctest -R validation_ss_beam).\n\n",
           L, 1e3 * DX, (int)(L / DX + 0.5), 1e3 * P * L * L * L / (48.0 * EI),
           (M_PI / L) * (M_PI / L) * sqrt(EI / m));
   int fail = self_checks(rep);

@@ -7,6 +7,7 @@
 #include "crossdyn/case.h"
 #include "crossdyn/error.h"
 #include "crossdyn/geometry.h"
+#include "crossdyn/longterm.h"
 #include "crossdyn/output.h"
 #include "crossdyn/contact.h"
 #include "crossdyn/params.h"

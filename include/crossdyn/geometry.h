@@ -26,6 +26,11 @@ void xd_geometry_destroy(xd_geometry **g);
 void xd_geometry_set_cycles(xd_geometry *g, double n);
 double xd_geometry_cycles(const xd_geometry *g);
 
+/* L7: add a settlement line (n nodal values at x = p dx, m, downward) to the
+ * wheel's path, interpolated by a natural cubic spline; n = 0 removes it. */
+int xd_geometry_set_settlement(xd_geometry *g, size_t n, double dx,
+                               const double *s, xd_error *err);
+
 /* z_E(x) (m) = design dip (31, G1) + wear bump (32, G2) + table (G4). */
 double xd_geometry_eval(const xd_geometry *g, double x);
 

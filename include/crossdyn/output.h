@@ -6,6 +6,7 @@
 
 #include "crossdyn/beam.h"
 #include "crossdyn/error.h"
+#include "crossdyn/longterm.h"
 #include "crossdyn/params.h"
 #include "crossdyn/pass.h"
 
@@ -40,6 +41,19 @@ int xd_output_write_field(xd_output *o, const char *group, const char *name,
 /* Write a scalar double attribute on a group (created when missing). */
 int xd_output_write_scalar(xd_output *o, const char *group, const char *name,
                            double value, const char *units, xd_error *err);
+
+/* The long-term loop (/longterm): append one snapshot row to every field
+ * (cycle x node) and scalar (cycle), then flush. */
+int xd_output_longterm_snapshot(xd_output *o, const xd_longterm_snapshot *s,
+                                xd_error *err);
+/* Append one row to /longterm/jumps (flushed with the next snapshot). */
+int xd_output_longterm_jump(xd_output *o, const xd_longterm_jump *j,
+                            xd_error *err);
+/* Open an interrupted run's file for writing, read its last complete
+ * snapshot into r (free with xd_longterm_restart_free) and cut everything
+ * written after it. */
+int xd_output_open_restart(const char *path, xd_output **out,
+                           xd_longterm_restart *r, xd_error *err);
 
 /* Flush and close; *o = NULL. Returns the first error of the close. */
 int xd_output_close(xd_output **o, xd_error *err);

@@ -133,6 +133,10 @@ typedef struct {
   xd_cycle_jump cycle_jump;
   double tolerance;       /* cycle-jump tolerance (relative, -) */
   long snapshots;         /* log-spaced snapshot cycles in 1..cycles */
+  char snapshot_cycles[XD_NAME_MAX]; /* extra snapshot cycles, "3e3,1e4" */
+  double max_change;      /* cycle jump: largest predicted change of s per
+                             jump (relative to s_T0) and of k_T (relative
+                             to k_B0) (-) */
 } xd_longterm_params;
 
 typedef struct {

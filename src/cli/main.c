@@ -14,6 +14,7 @@
 #include <time.h>
 
 #include "cli/converge.h"
+#include "cli/cli_impl.h"
 #include "crossdyn/crossdyn.h"
 
 #define EXIT_USAGE 2
@@ -23,7 +24,8 @@ static const char usage_text[] =
     "\n"
     "commands:\n"
     "  run [CASE]     run one wheel pass and write HDF5 (default case: the\n"
-    "                 embedded paper-consistent.ini)\n"
+    "                 embedded paper-consistent.ini); with [longterm]\n"
+    "                 cycles > 0 the settlement loop over the cycles\n"
     "  check [CASE]   validate the case and print the resolved SI parameters\n"
     "  static [CASE]  static deflection under the wheel load at x_start\n"
     "  converge [CASE] --dx|--dt|--rtol LIST\n"
@@ -36,7 +38,9 @@ static const char usage_text[] =
     "                            --set \"vehicle.speed=120 km/h\"\n"
     "  -o FILE                   output file (default: output.file of the "
     "case)\n"
-    "  --quiet                   no summary on stdout\n"
+    "  --restart FILE            run: continue an interrupted long-term run\n"
+    "                            from the last snapshot in FILE (same case)\n"
+    "  --quiet                   no summary or progress on stdout\n"
     "  --help, --version\n"
     "\n"
     "exit status: 0 ok, 2 bad input or usage, 1 other failures\n";
@@ -48,6 +52,7 @@ typedef struct {
   const char **sets;
   int n_sets;
   int quiet;
+  const char *restart; /* --restart FILE */
 } cli_args;
 
 static int fail(const xd_error *err) {
@@ -75,6 +80,9 @@ static int parse_args(int argc, char **argv, cli_args *a) {
     } else if (strcmp(s, "-o") == 0 || strcmp(s, "--output") == 0) {
       if (i + 1 >= argc) return usage_error("-o needs a file name", NULL);
       a->out_path = argv[++i];
+    } else if (strcmp(s, "--restart") == 0) {
+      if (i + 1 >= argc) return usage_error("--restart needs a file", NULL);
+      a->restart = argv[++i];
     } else if (strcmp(s, "--quiet") == 0 || strcmp(s, "-q") == 0) {
       a->quiet = 1;
     } else if (s[0] == '-' && s[1]) {
@@ -242,7 +250,11 @@ static int do_command(const cli_args *a, int argc, char **argv) {
     rc = xd_geometry_create(&p.geometry, xd_case_source(s.c), &s.geom, &err);
   if (rc == XD_OK) {
     xd_geometry_set_cycles(s.geom, p.geometry.wear_cycles);
-    if (strcmp(a->command, "run") == 0)
+    if (strcmp(a->command, "run") == 0 && (p.longterm.cycles > 0 || a->restart)) {
+      xd_cli_run r = {&p, s.beam, s.geom, xd_case_text(s.c), path, s.cmdline,
+                      a->restart, a->quiet};
+      rc = xd_cli_run_longterm(&r, &err);
+    } else if (strcmp(a->command, "run") == 0)
       rc = run_pass(&s, &p, path, a->quiet, &err);
     else
       rc = run_static(&s, &p, path, a->quiet, &err);

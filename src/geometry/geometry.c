@@ -12,6 +12,7 @@ struct xd_geometry {
   xd_geometry_params p;
   double n;          /* load cycles, G3 */
   xd_table *table;   /* measured part, G4, or NULL */
+  xd_table *settle;  /* settlement line in the path, L7, or NULL */
 };
 
 int xd_geometry_create(const xd_geometry_params *g, const char *case_file,
@@ -35,11 +36,24 @@ int xd_geometry_create(const xd_geometry_params *g, const char *case_file,
 void xd_geometry_destroy(xd_geometry **g) {
   if (!g || !*g) return;
   xd_table_destroy(&(*g)->table);
+  xd_table_destroy(&(*g)->settle);
   free(*g);
   *g = NULL;
 }
 
 void xd_geometry_set_cycles(xd_geometry *g, double n) { g->n = n; }
+
+int xd_geometry_set_settlement(xd_geometry *g, size_t n, double dx,
+                               const double *s, xd_error *err) {
+  xd_table_destroy(&g->settle);
+  if (n == 0) return XD_OK;
+  double *x = xd_calloc(n, sizeof *x, err);
+  if (!x) return XD_ERR_NOMEM;
+  for (size_t p = 0; p < n; ++p) x[p] = (double)p * dx;
+  int rc = xd_table_create(n, x, s, &g->settle, err);
+  free(x);
+  return rc;
+}
 double xd_geometry_cycles(const xd_geometry *g) { return g->n; }
 
 /* eq. (31), G1: parabolic design dip of depth zhat_ED and length lambda_ED
@@ -100,6 +114,11 @@ void xd_geometry_eval_side(const xd_geometry *g, double x, int side,
   if (g->table) {
     double tz, t1, t2;
     xd_table_eval(g->table, x, &tz, &t1, &t2);
+    zz += tz, d1 += t1, d2 += t2;
+  }
+  if (g->settle) { /* L7 */
+    double tz, t1, t2;
+    xd_table_eval(g->settle, x, &tz, &t1, &t2);
     zz += tz, d1 += t1, d2 += t2;
   }
   if (z) *z = zz;

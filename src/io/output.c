@@ -17,26 +17,29 @@
 #include "crossdyn/output.h"
 #include "crossdyn/version.h"
 #include "io/h5util_impl.h"
-
-struct xd_output {
-  hid_t file;
-  size_t n_nodes; /* length of /mesh/x */
-  char path[XD_PATH_MAX];
-};
+#include "io/output_impl.h"
 
 #define XD_MESH_X "/mesh/x"
 
-static xd_h5_ctx ctx_of(const xd_output *o, xd_error *err) {
+xd_h5_ctx xd_output_ctx(const xd_output *o, xd_error *err) {
   xd_h5_ctx c = {o->path, err};
   return c;
 }
 
-static int flush(const xd_output *o, xd_error *err) {
+static xd_h5_ctx ctx_of(const xd_output *o, xd_error *err) {
+  return xd_output_ctx(o, err);
+}
+
+int xd_output_flush(const xd_output *o, xd_error *err) {
   if (H5Fflush(o->file, H5F_SCOPE_LOCAL) < 0) {
     xd_h5_ctx c = ctx_of(o, err);
     return xd_h5_fail(&c, XD_ERR_IO, "flush", NULL, NULL);
   }
   return XD_OK;
+}
+
+static int flush(const xd_output *o, xd_error *err) {
+  return xd_output_flush(o, err);
 }
 
 static int code_or(const xd_h5_ctx *c, int fallback) {

@@ -1,0 +1,19 @@
+/* crossdyn CLI (private): what the commands share. */
+#ifndef CROSSDYN_CLI_IMPL_H
+#define CROSSDYN_CLI_IMPL_H
+
+#include "crossdyn/crossdyn.h"
+
+/* A resolved run: everything the long-term command needs. */
+typedef struct {
+  const xd_params *params;
+  xd_beam *beam;
+  xd_geometry *geom;
+  const char *case_text, *path, *cmdline;
+  const char *restart_path; /* --restart FILE, or NULL */
+  int quiet;
+} xd_cli_run;
+
+int xd_cli_run_longterm(const xd_cli_run *r, xd_error *err);
+
+#endif

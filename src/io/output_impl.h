@@ -1,0 +1,20 @@
+/* crossdyn (private): the output handle, shared by io/output.c and
+ * io/longterm_io.c. */
+#ifndef CROSSDYN_IO_OUTPUT_IMPL_H
+#define CROSSDYN_IO_OUTPUT_IMPL_H
+
+#include <hdf5.h>
+
+#include "crossdyn/output.h"
+#include "io/h5util_impl.h"
+
+struct xd_output {
+  hid_t file;
+  size_t n_nodes; /* length of /mesh/x */
+  char path[XD_PATH_MAX];
+};
+
+xd_h5_ctx xd_output_ctx(const xd_output *o, xd_error *err);
+int xd_output_flush(const xd_output *o, xd_error *err);
+
+#endif

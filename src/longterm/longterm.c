@@ -1,0 +1,329 @@
+/* crossdyn: the long-term coupling loop with adaptive cycle jumping
+ * (eq. (44)-(50), model-notes L5; docs/longterm.md). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "crossdyn/longterm.h"
+#include "crossdyn/settlement.h"
+
+typedef struct {
+  const xd_params *par;
+  xd_beam *beam;
+  xd_geometry *geom;
+  xd_pass *pass;
+  const xd_longterm_sink *sink;
+  size_t n;               /* nodes */
+  size_t i_a, i_b;        /* evaluated window (nodes) */
+  xd_settlement *st;      /* accepted state */
+  xd_settlement *trial;   /* state at the end of a jump */
+  double N, N_prev, dN;   /* accepted cycle, the one before, next jump */
+  long plain, backoff;    /* plain passes still to do; their next count */
+  long passes, rejected, jumps;
+  double *q_last, *q_prev, *q_pred, *zE, *traj;
+  double F_max;           /* peak contact force of the last accepted pass */
+  double *snaps;
+  size_t n_snaps, next_snap;
+  double t_start;
+} lt_loop;
+
+static double now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void xd_longterm_restart_free(xd_longterm_restart *r) {
+  if (!r) return;
+  free(r->history);
+  free(r->q_last);
+  free(r->q_prev);
+  r->history = r->q_last = r->q_prev = NULL;
+}
+
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+int xd_longterm_snapshot_cycles(const xd_longterm_params *lt, double **out,
+                                size_t *n, xd_error *err) {
+  const double C = floor(lt->cycles);
+  size_t cap = (size_t)lt->snapshots + 2 + strlen(lt->snapshot_cycles) / 2 + 1;
+  double *c = xd_calloc(cap, sizeof *c, err);
+  if (!c) return XD_ERR_NOMEM;
+  size_t k = 0;
+  for (long i = 0; i < lt->snapshots; ++i) { /* log-spaced, 1 .. C */
+    double e = lt->snapshots > 1 ? (double)i / (double)(lt->snapshots - 1) : 1.0;
+    c[k++] = floor(pow(C, e) + 0.5);
+  }
+  const char *s = lt->snapshot_cycles;
+  while (*s) {
+    char *end = NULL;
+    double v = strtod(s, &end);
+    if (end == s || !(v >= 1.0) || v != floor(v)) {
+      free(c);
+      return xd_error_set(err, XD_ERR_INPUT,
+                          "[longterm] snapshot_cycles = '%s': expected whole "
+                          "cycle counts >= 1 separated by commas",
+                          lt->snapshot_cycles);
+    }
+    if (v <= C && k < cap) c[k++] = v;
+    s = end + strspn(end, " ,");
+  }
+  c[k++] = C;
+  qsort(c, k, sizeof *c, cmp_double);
+  size_t u = 0;
+  for (size_t i = 0; i < k; ++i)
+    if (c[i] >= 1.0 && (u == 0 || c[i] > c[u - 1])) c[u++] = c[i];
+  *out = c;
+  *n = u;
+  return XD_OK;
+}
+
+/* One dynamic pass at cycle number c with the stiffness of state st:
+ * wear (G3), settlement in the path (L7) and the bed, then the pass. */
+static int run_pass(lt_loop *L, const xd_settlement *st, double c,
+                    xd_error *err) {
+  XD_TRY(xd_settlement_apply(st, L->beam, err));
+  xd_geometry_set_cycles(L->geom, c);
+  if (L->par->settlement.settlement_in_geometry == XD_SETTLEMENT_GEOMETRY_ON)
+    XD_TRY(xd_geometry_set_settlement(L->geom, L->n, xd_beam_dx(L->beam),
+                                      xd_settlement_line(st), err));
+  XD_TRY(xd_pass_run(L->par, L->beam, L->geom, L->pass, err));
+  L->passes++;
+  return XD_OK;
+}
+
+static double pass_peak_force(const xd_pass *p) {
+  double F = 0.0;
+  for (size_t k = 0; k < p->n_t; ++k) F = fmax(F, p->contact_force[k]);
+  return F;
+}
+
+/* The wheel trajectory z_U(x_c) on the mesh nodes (NaN outside the run). */
+static void trajectory(lt_loop *L) {
+  const xd_pass *p = L->pass;
+  const double dx = xd_beam_dx(L->beam);
+  size_t k = 0;
+  for (size_t i = 0; i < L->n; ++i) {
+    double x = (double)i * dx;
+    L->traj[i] = NAN;
+    if (p->n_t < 2 || x < p->x_contact[0] || x > p->x_contact[p->n_t - 1])
+      continue;
+    while (k + 2 < p->n_t && p->x_contact[k + 1] < x) ++k;
+    double x0 = p->x_contact[k], x1 = p->x_contact[k + 1];
+    double w = x1 > x0 ? (x - x0) / (x1 - x0) : 0.0;
+    L->traj[i] = (1.0 - w) * p->wheel_displacement[k] +
+                 w * p->wheel_displacement[k + 1];
+  }
+}
+
+/* Accept the pass just run at cycle c on state st (st <- st + pass). */
+static int accept(lt_loop *L, xd_settlement *st, double c, xd_error *err) {
+  XD_TRY(xd_settlement_update(st, L->pass->support_load_max, L->n, c, err));
+  memcpy(L->q_prev, L->q_last, L->n * sizeof(double));
+  memcpy(L->q_last, L->pass->support_load_max, L->n * sizeof(double));
+  L->N_prev = L->N;
+  L->N = c;
+  L->F_max = pass_peak_force(L->pass);
+  trajectory(L);
+  if (st != L->st) XD_TRY(xd_settlement_copy(L->st, st, err));
+  return XD_OK;
+}
+
+static int snapshot(lt_loop *L, xd_error *err) {
+  const xd_settlement *st = L->st;
+  const double dx = xd_beam_dx(L->beam);
+  for (size_t i = 0; i < L->n; ++i)
+    L->zE[i] = xd_geometry_eval(L->geom, (double)i * dx);
+  xd_longterm_snapshot s = {
+      .n_nodes = L->n, .cycle = L->N,
+      .tonnage = xd_settlement_tonnage(&L->par->settlement, L->N),
+      .passes = L->passes, .rejected = L->rejected, .jumps = L->jumps,
+      .contact_force_max = L->F_max, .N_prev = L->N_prev, .dN = L->dN,
+      .settlement = xd_settlement_total(st),
+      .plastic = xd_settlement_plastic(st),
+      .viscoplastic = xd_settlement_viscoplastic(st),
+      .curvature = xd_settlement_curvature(st),
+      .stiffness = xd_settlement_stiffness(st),
+      .history = xd_settlement_history(st), .support_load = L->q_last,
+      .geometry_error = L->zE, .wheel_trajectory = L->traj,
+      .q_prev = L->q_prev};
+  if (L->sink && L->sink->snapshot)
+    XD_TRY(L->sink->snapshot(L->sink->ctx, &s, err));
+  return XD_OK;
+}
+
+static void progress(lt_loop *L, int final) {
+  FILE *f = L->sink ? L->sink->progress : NULL;
+  if (!f) return;
+  const double C = L->par->longterm.cycles, el = now() - L->t_start;
+  /* the cost per pass is what is left to spend; passes grow ~log(N) */
+  double frac = log1p(L->N) / log1p(C);
+  double eta = frac > 0.0 ? el * (1.0 - frac) / frac : 0.0;
+  fprintf(f,
+          "\r  cycle %10.0f / %.0f  %7.3f Mt  passes %4ld  rejected %3ld  "
+          "ETA %5.0f s ",
+          L->N, C, xd_settlement_tonnage(&L->par->settlement, L->N), L->passes,
+          L->rejected, final ? 0.0 : eta);
+  if (final) fputc('\n', f);
+  fflush(f);
+}
+
+/* Largest |a - b| over the window, and max |b| there. */
+static double window_diff(const lt_loop *L, const double *a, const double *b,
+                          double *scale) {
+  double d = 0.0, s = 0.0;
+  for (size_t i = L->i_a; i <= L->i_b; ++i) {
+    d = fmax(d, fabs(a[i] - b[i]));
+    s = fmax(s, fabs(b[i]));
+  }
+  if (scale) *scale = s;
+  return d;
+}
+
+/* The state after dN more cycles: envelope extrapolated linearly from the
+ * last two accepted passes, ratchet, (46) at N + dN exactly. Returns the
+ * predicted changes of s (per s_T0) and k_T (per k_B0). */
+static int predict(lt_loop *L, double dN, double *ds, double *dk,
+                   xd_error *err) {
+  double rate_den = L->N - L->N_prev;
+  for (size_t i = 0; i < L->n; ++i) {
+    double rate = rate_den > 0.0 ? (L->q_last[i] - L->q_prev[i]) / rate_den
+                                 : 0.0;
+    L->q_pred[i] = L->q_last[i] + rate * dN;
+  }
+  XD_TRY(xd_settlement_copy(L->trial, L->st, err));
+  XD_TRY(xd_settlement_update(L->trial, L->q_pred, L->n, L->N + dN, err));
+  const xd_settlement_params *sp = &L->par->settlement;
+  *ds = window_diff(L, xd_settlement_total(L->trial),
+                    xd_settlement_total(L->st), NULL) / sp->settlement_limit;
+  *dk = window_diff(L, xd_settlement_stiffness(L->trial),
+                    xd_settlement_stiffness(L->st), NULL) /
+        sp->ballast_stiffness;
+  return XD_OK;
+}
+
+/* One step of the loop: a plain pass, or a jump of dN cycles and its check
+ * pass. */
+static int step(lt_loop *L, double limit, xd_error *err) {
+  const xd_longterm_params *lt = &L->par->longterm;
+  double dN = fmin(floor(L->dN), limit - L->N - 1.0);
+  if (lt->cycle_jump == XD_CYCLE_JUMP_OFF || dN < 1.0 || L->N_prev <= 0.0 ||
+      L->plain > 0) {
+    if (L->plain > 0) L->plain--;
+    XD_TRY(run_pass(L, L->st, L->N + 1.0, err));
+    return accept(L, L->st, L->N + 1.0, err);
+  }
+  double ds = 0.0, dk = 0.0;
+  for (;;) { /* limit the predicted change of the state */
+    XD_TRY(predict(L, dN, &ds, &dk, err));
+    if (fmax(ds, dk) <= lt->max_change || dN < 2.0) break;
+    dN = floor(0.5 * dN);
+  }
+  XD_TRY(run_pass(L, L->trial, L->N + dN + 1.0, err));
+  /* the check: the envelope the extrapolation predicts for this pass */
+  double rate_den = L->N - L->N_prev, qs = 0.0, miss = 0.0, dq_pred = 0.0,
+         dq_act = 0.0;
+  for (size_t i = L->i_a; i <= L->i_b; ++i) {
+    double rate = (L->q_last[i] - L->q_prev[i]) / rate_den;
+    double pred = L->q_last[i] + rate * (dN + 1.0);
+    double act = L->pass->support_load_max[i];
+    qs = fmax(qs, fabs(L->q_last[i]));
+    miss = fmax(miss, fabs(act - pred));
+    dq_pred = fmax(dq_pred, fabs(pred - L->q_last[i]));
+    dq_act = fmax(dq_act, fabs(act - L->q_last[i]));
+  }
+  double e = miss / fmax(qs, 1e-300);
+  xd_longterm_jump j = {L->N, dN, e <= lt->tolerance, dq_pred / qs,
+                        dq_act / qs, e};
+  L->jumps++;
+  if (L->sink && L->sink->jump) XD_TRY(L->sink->jump(L->sink->ctx, &j, err));
+  /* step-size control: the miss grows about like dN^2 */
+  double f = e > 0.0 ? 0.9 * sqrt(lt->tolerance / e) : 2.0;
+  if (!j.accepted) {
+    L->rejected++;
+    if (dN < 2.0) { /* even one cycle misses: plain passes for a while */
+      L->plain = L->backoff;
+      L->backoff = L->backoff ? 2 * L->backoff : 1;
+    }
+    L->dN = fmax(1.0, dN * fmin(0.5, fmax(0.1, f)));
+    return XD_OK;
+  }
+  XD_TRY(accept(L, L->trial, L->N + dN + 1.0, err));
+  L->backoff = 0;
+  L->dN = fmax(1.0, dN * fmin(2.0, fmax(1.0, f)));
+  return XD_OK;
+}
+
+static int loop_init(lt_loop *L, const xd_longterm_restart *r, FILE *warn,
+                     xd_error *err) {
+  const xd_params *p = L->par;
+  L->n = xd_beam_num_nodes(L->beam);
+  XD_TRY(xd_settlement_create_from_params(p, &L->st, err));
+  XD_TRY(xd_settlement_create_from_params(p, &L->trial, err));
+  xd_settlement_window_nodes(L->st, &L->i_a, &L->i_b);
+  L->q_last = xd_calloc(5 * L->n, sizeof(double), err);
+  if (!L->q_last) return XD_ERR_NOMEM;
+  L->q_prev = L->q_last + L->n, L->q_pred = L->q_prev + L->n;
+  L->zE = L->q_pred + L->n, L->traj = L->zE + L->n;
+  XD_TRY(xd_longterm_snapshot_cycles(&p->longterm, &L->snaps, &L->n_snaps,
+                                     err));
+  double k0 = p->settlement.ballast_stiffness / 3.0;
+  if (warn && fabs(p->track.bed_stiffness - k0) > 1e-9 * k0)
+    fprintf(warn,
+            "crossdyn: warning: the long-term loop starts from eq. (50), "
+            "k_T = k_B0/3 = %.6g N/m^2 ([settlement] ballast_stiffness = "
+            "%.6g N/m^2), not from [track] bed_stiffness = %.6g N/m^2\n",
+            k0, p->settlement.ballast_stiffness, p->track.bed_stiffness);
+  L->dN = 1.0;
+  if (!r) return XD_OK;
+  if (r->n_nodes != L->n)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "restart: the file has %zu nodes, the case %zu",
+                        r->n_nodes, L->n);
+  XD_TRY(xd_settlement_update(L->st, r->history, L->n, r->cycle, err));
+  memcpy(L->q_last, r->q_last, L->n * sizeof(double));
+  memcpy(L->q_prev, r->q_prev, L->n * sizeof(double));
+  L->N = r->cycle, L->N_prev = r->N_prev, L->dN = r->dN;
+  L->passes = r->passes, L->rejected = r->rejected, L->jumps = r->jumps;
+  while (L->next_snap < L->n_snaps && L->snaps[L->next_snap] <= L->N)
+    L->next_snap++;
+  return XD_OK;
+}
+
+int xd_longterm_run(const xd_params *params, xd_beam *beam, xd_geometry *geom,
+                    xd_pass *pass, const xd_longterm_restart *restart,
+                    const xd_longterm_sink *sink, FILE *warn, xd_error *err) {
+  lt_loop L;
+  memset(&L, 0, sizeof L);
+  L.par = params, L.beam = beam, L.geom = geom, L.pass = pass, L.sink = sink;
+  L.t_start = now();
+  int rc = loop_init(&L, restart, warn, err);
+  const double C = floor(params->longterm.cycles);
+  while (rc == XD_OK && L.N < C) {
+    if (sink && sink->stop && *sink->stop) {
+      rc = xd_error_set(err, XD_ERR_IO,
+                        "interrupted at cycle %.0f; the output holds the "
+                        "last snapshot: continue with --restart",
+                        L.N);
+      break;
+    }
+    double limit = L.next_snap < L.n_snaps ? L.snaps[L.next_snap] : C;
+    rc = step(&L, limit, err);
+    if (rc == XD_OK && L.next_snap < L.n_snaps && L.N >= L.snaps[L.next_snap]) {
+      while (L.next_snap < L.n_snaps && L.snaps[L.next_snap] <= L.N)
+        L.next_snap++;
+      rc = snapshot(&L, err);
+    }
+    progress(&L, 0);
+  }
+  progress(&L, 1);
+  xd_settlement_destroy(&L.st);
+  xd_settlement_destroy(&L.trial);
+  free(L.q_last);
+  free(L.snaps);
+  return rc;
+}
