@@ -495,7 +495,7 @@ static void test_case_keys(void **state) {
   XD_ASSERT_REL(p.settlement.axle_load, 22500.0, 1e-12);
   assert_int_equal(p.settlement.settlement_in_geometry,
                    XD_SETTLEMENT_GEOMETRY_OFF);
-  XD_ASSERT_REL(p.longterm.cycles, 2e6, 1e-12);
+  XD_ASSERT_CLOSE(p.longterm.cycles, 0.0, 0.0); /* default: a single pass */
   assert_int_equal(p.longterm.cycle_jump, XD_CYCLE_JUMP_ADAPTIVE);
   XD_ASSERT_REL(p.longterm.tolerance, 1e-3, 1e-12);
   assert_int_equal(p.longterm.snapshots, 40);
