@@ -225,8 +225,8 @@ const xd_key xd_case_keys[] = {
       "validation-anchors 6"),
     {"longterm", "tolerance", XD_KIND_REAL, "", "1e-3", 0, XD_RANGE_POSITIVE,
      0.0, 0.0, OFF(longterm.tolerance), 0, NULL,
-     "cycle jump: largest miss of the extrapolated support-load envelope at "
-     "the check pass, relative to its maximum",
+     "cycle jump: largest settlement error c_P1 (4/3) |miss of the "
+     "extrapolated load history| at the check pass, relative to s_T0",
      "docs/longterm.md, validation-anchors 6"},
     {"longterm", "max_change", XD_KIND_REAL, "", "0.01", 0, XD_RANGE_POSITIVE,
      0.0, 0.0, OFF(longterm.max_change), 0, NULL,

@@ -65,7 +65,7 @@ static const lt_var jumpvars[] = {
      "predicted change of the support-load envelope, relative"},
     {"actual_change", "1",
      "change of the envelope at the check pass, relative"},
-    {"error", "1", "miss of the prediction at the check pass, relative"},
+    {"error", "1", "settlement error of the prediction at the check pass, relative to s_T0"},
     {"jump", "1", "jump index (dimension scale)"},
 };
 enum { N_JUMPVARS = sizeof jumpvars / sizeof jumpvars[0] };

@@ -224,7 +224,12 @@ static int step(lt_loop *L, double limit, xd_error *err) {
     dN = floor(0.5 * dN);
   }
   XD_TRY(run_pass(L, L->trial, L->N + dN + 1.0, err));
-  /* the check: the envelope the extrapolation predicts for this pass */
+  /* the check: the envelope the extrapolation predicts for this pass,
+   * against the one computed. What matters is what enters the ratchet:
+   * the error is the settlement the miss would cause, c_P1 (4/3)
+   * |max(H, q_pred) - max(H, q)|, relative to s_T0 (eq. 41-47). */
+  const xd_settlement_params *sp = &L->par->settlement;
+  const double *H = xd_settlement_history(L->trial);
   double rate_den = L->N - L->N_prev, qs = 0.0, miss = 0.0, dq_pred = 0.0,
          dq_act = 0.0;
   for (size_t i = L->i_a; i <= L->i_b; ++i) {
@@ -232,15 +237,13 @@ static int step(lt_loop *L, double limit, xd_error *err) {
     double pred = L->q_last[i] + rate * (dN + 1.0);
     double act = L->pass->support_load_max[i];
     qs = fmax(qs, fabs(L->q_last[i]));
-    miss = fmax(miss, fabs(act - pred));
+    miss = fmax(miss, fabs(fmax(H[i], pred) - fmax(H[i], act)));
     dq_pred = fmax(dq_pred, fabs(pred - L->q_last[i]));
     dq_act = fmax(dq_act, fabs(act - L->q_last[i]));
   }
-  double e = miss / fmax(qs, 1e-300);
+  double e = sp->plastic_constant * (4.0 / 3.0) * miss / sp->settlement_limit;
   xd_longterm_jump j = {L->N, dN, e <= lt->tolerance, dq_pred / qs,
                         dq_act / qs, e};
-  L->jumps++;
-  if (L->sink && L->sink->jump) XD_TRY(L->sink->jump(L->sink->ctx, &j, err));
   /* step-size control: the miss grows about like dN^2 */
   double f = e > 0.0 ? 0.9 * sqrt(lt->tolerance / e) : 2.0;
   if (!j.accepted) {
