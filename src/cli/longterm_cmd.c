@@ -2,6 +2,7 @@
  * loop, its snapshots in /longterm, progress on a terminal, a clean stop on
  * SIGINT/SIGTERM, and --restart. */
 #include <signal.h>
+#include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
@@ -14,13 +15,34 @@ static void on_signal(int sig) {
   stop_flag = 1;
 }
 
+/* Jumps are kept in memory and written with the next snapshot, so that the
+ * file is only touched (and then flushed) at snapshots: a run killed in
+ * between leaves the file of the last snapshot. */
+typedef struct {
+  xd_output *out;
+  xd_longterm_jump *jumps;
+  size_t n, cap;
+} sink_state;
+
 static int sink_snapshot(void *ctx, const xd_longterm_snapshot *s,
                          xd_error *err) {
-  return xd_output_longterm_snapshot(ctx, s, err);
+  sink_state *S = ctx;
+  for (size_t i = 0; i < S->n; ++i)
+    XD_TRY(xd_output_longterm_jump(S->out, &S->jumps[i], err));
+  S->n = 0;
+  return xd_output_longterm_snapshot(S->out, s, err);
 }
 
 static int sink_jump(void *ctx, const xd_longterm_jump *j, xd_error *err) {
-  return xd_output_longterm_jump(ctx, j, err);
+  sink_state *S = ctx;
+  if (S->n == S->cap) {
+    size_t cap = S->cap ? 2 * S->cap : 256;
+    xd_longterm_jump *p = realloc(S->jumps, cap * sizeof *p);
+    if (!p) return xd_error_set(err, XD_ERR_NOMEM, "out of memory (jumps)");
+    S->jumps = p, S->cap = cap;
+  }
+  S->jumps[S->n++] = *j;
+  return XD_OK;
 }
 
 int xd_cli_run_longterm(const xd_cli_run *r, xd_error *err) {
@@ -40,7 +62,8 @@ int xd_cli_run_longterm(const xd_cli_run *r, xd_error *err) {
     sa.sa_handler = on_signal;
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
-    xd_longterm_sink sink = {sink_snapshot, sink_jump, out,
+    sink_state S = {out, NULL, 0, 0};
+    xd_longterm_sink sink = {sink_snapshot, sink_jump, &S,
                              (!r->quiet && isatty(STDOUT_FILENO)) ? stdout
                                                                   : NULL,
                              &stop_flag};
@@ -51,6 +74,7 @@ int xd_cli_run_longterm(const xd_cli_run *r, xd_error *err) {
              r->restart_path ? r->restart_path : r->path);
     rc = xd_longterm_run(r->params, r->beam, r->geom, pass,
                          r->restart_path ? &state : NULL, &sink, stderr, err);
+    free(S.jumps);
   }
   if (out) {
     xd_error e2;

@@ -324,7 +324,9 @@ int xd_output_open_restart(const char *path, xd_output **out,
   xd_h5_quiet q;
   xd_h5_quiet_begin(&q);
   int rc = XD_OK;
-  o->file = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+  hid_t fapl = xd_output_fapl();
+  o->file = H5Fopen(path, H5F_ACC_RDWR, fapl);
+  if (fapl >= 0) H5Pclose(fapl);
   if (o->file < 0) {
     rc = xd_error_set(err, XD_ERR_INPUT,
                       "--restart %s: cannot open the file as HDF5 for "

@@ -144,9 +144,28 @@ static int write_mesh(const xd_h5_ctx *c, hid_t file, const xd_beam *beam,
   return rc;
 }
 
+/* File access: the metadata cache writes dirty entries only when the file
+ * is flushed (no evictions in between), so that a run killed between two
+ * snapshots leaves the file as it was at the last flush. */
+hid_t xd_output_fapl(void) {
+  hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  if (fapl < 0) return fapl;
+  H5AC_cache_config_t cfg;
+  memset(&cfg, 0, sizeof cfg);
+  cfg.version = H5AC__CURR_CACHE_CONFIG_VERSION;
+  if (H5Pget_mdc_config(fapl, &cfg) >= 0) {
+    cfg.evictions_enabled = 0;
+    cfg.incr_mode = H5C_incr__off;
+    cfg.flash_incr_mode = H5C_flash_incr__off;
+    cfg.decr_mode = H5C_decr__off;
+    H5Pset_mdc_config(fapl, &cfg);
+  }
+  return fapl;
+}
+
 static hid_t create_file(const xd_h5_ctx *c, const char *path) {
   /* SEMI: closing fails while objects are open, so leaks show as errors */
-  hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  hid_t fapl = xd_output_fapl();
   if (fapl < 0 || H5Pset_fclose_degree(fapl, H5F_CLOSE_SEMI) < 0) {
     xd_h5_fail(c, XD_ERR_LIB, "make a file access property list for", NULL,
                NULL);

@@ -16,5 +16,7 @@ struct xd_output {
 
 xd_h5_ctx xd_output_ctx(const xd_output *o, xd_error *err);
 int xd_output_flush(const xd_output *o, xd_error *err);
+/* The file access property list of every crossdyn output file. */
+hid_t xd_output_fapl(void);
 
 #endif

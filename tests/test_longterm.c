@@ -1,0 +1,239 @@
+/* Tests of the long-term loop: cycle jumping against cycle-by-cycle (the
+ * brute force is the independent truth), the snapshot schedule, and a run
+ * killed with SIGKILL then continued with --restart, which must end with
+ * the fields of an uninterrupted run (1e-12 relative). */
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <hdf5.h>
+
+#include "xd_test_util.h"
+
+#define CASE XD_SOURCE_DIR "/cases/validation-longterm-short.ini"
+
+static int resolve(const char *const *sets, size_t n, xd_params *p) {
+  xd_case *c = NULL;
+  xd_error err;
+  xd_error_clear(&err);
+  int rc = xd_case_load_file(CASE, &c, &err);
+  for (size_t i = 0; rc == XD_OK && i < n; ++i) rc = xd_case_set(c, sets[i], &err);
+  if (rc == XD_OK) rc = xd_case_resolve(c, p, NULL, &err);
+  if (rc != XD_OK) fail_msg("%s", err.msg);
+  xd_case_destroy(&c);
+  return rc;
+}
+
+typedef struct {
+  size_t n;
+  double *s; /* last snapshot's settlement */
+  double cycle;
+  long passes;
+} last_snap;
+
+static int keep_last(void *ctx, const xd_longterm_snapshot *s, xd_error *err) {
+  (void)err;
+  last_snap *L = ctx;
+  memcpy(L->s, s->settlement, L->n * sizeof(double));
+  L->cycle = s->cycle;
+  L->passes = s->passes;
+  return XD_OK;
+}
+
+static void run_loop(const xd_params *p, last_snap *out) {
+  xd_beam *b = NULL;
+  xd_geometry *g = NULL;
+  xd_pass *pass = NULL;
+  xd_error err;
+  xd_error_clear(&err);
+  assert_int_equal(xd_beam_create_from_params(&p->track, &b, &err), XD_OK);
+  assert_int_equal(xd_geometry_create(&p->geometry, "t", &g, &err), XD_OK);
+  assert_int_equal(xd_pass_create(xd_beam_num_nodes(b), &pass, &err), XD_OK);
+  out->n = xd_beam_num_nodes(b);
+  out->s = calloc(out->n, sizeof(double));
+  assert_non_null(out->s);
+  xd_longterm_sink sink = {keep_last, NULL, out, NULL, NULL};
+  int rc = xd_longterm_run(p, b, g, pass, NULL, &sink, NULL, &err);
+  if (rc != XD_OK) fail_msg("%s", err.msg);
+  xd_pass_destroy(&pass);
+  xd_geometry_destroy(&g);
+  xd_beam_destroy(&b);
+}
+
+/* Cycle jumping against one pass per cycle over 600 cycles with a fast
+ * wear growth (2e-3 mm per cycle: the impact and so the load history grow
+ * at every pass, so the jumps must extrapolate): the largest settlement
+ * difference is within 1 % of the largest settlement, with at least three
+ * times fewer passes. */
+static void test_jump_vs_brute_force(void **state) {
+  (void)state;
+  const char *brute[] = {"longterm.cycles=600", "longterm.cycle_jump=off",
+                         "geometry.wear_rate=2e-3 mm"};
+  const char *jump[] = {"longterm.cycles=600", "longterm.cycle_jump=adaptive",
+                        "geometry.wear_rate=2e-3 mm"};
+  xd_params pb, pj;
+  resolve(brute, 3, &pb);
+  resolve(jump, 3, &pj);
+  last_snap a, b;
+  run_loop(&pb, &a);
+  run_loop(&pj, &b);
+  assert_true(a.cycle == 600.0 && b.cycle == 600.0);
+  double smax = 0.0, d = 0.0;
+  for (size_t i = 0; i < a.n; ++i) {
+    smax = fmax(smax, fabs(a.s[i]));
+    d = fmax(d, fabs(a.s[i] - b.s[i]));
+  }
+  print_message("600 cycles: brute force %ld passes, jumping %ld passes; "
+                "max settlement %.4f mm, largest difference %.2e of it\n",
+                a.passes, b.passes, 1e3 * smax, d / smax);
+  assert_true(smax > 1e-3);
+  assert_true(d > 0.0); /* the jumps did extrapolate something */
+  assert_true(d <= 0.01 * smax);
+  assert_true(b.passes * 3 <= a.passes);
+  free(a.s);
+  free(b.s);
+}
+
+static void test_snapshot_cycles(void **state) {
+  (void)state;
+  xd_longterm_params lt;
+  memset(&lt, 0, sizeof lt);
+  lt.cycles = 2e6;
+  lt.snapshots = 7;
+  snprintf(lt.snapshot_cycles, sizeof lt.snapshot_cycles, "3e3, 1e4,1e5");
+  double *c = NULL;
+  size_t n = 0;
+  assert_int_equal(xd_longterm_snapshot_cycles(&lt, &c, &n, NULL), XD_OK);
+  /* 10^(k*log10(2e6)/6), k = 0..6, plus 3e3, 1e4, 1e5; sorted, unique */
+  assert_true(n >= 9);
+  assert_true(c[0] == 1.0 && c[n - 1] == 2e6);
+  for (size_t i = 1; i < n; ++i) assert_true(c[i] > c[i - 1]);
+  int has3e3 = 0;
+  for (size_t i = 0; i < n; ++i) has3e3 |= c[i] == 3e3;
+  assert_true(has3e3);
+  free(c);
+  snprintf(lt.snapshot_cycles, sizeof lt.snapshot_cycles, "1e4,x");
+  xd_error err;
+  xd_error_clear(&err);
+  assert_int_equal(xd_longterm_snapshot_cycles(&lt, &c, &n, &err),
+                   XD_ERR_INPUT);
+  assert_non_null(strstr(err.msg, "snapshot_cycles"));
+}
+
+/* The CLI on the short case, finer and longer so that most of the run is
+ * computing (a kill during the file's creation leaves no HDF5 file). */
+static int run_cli(const char *out, const char *restart, double kill_after) {
+  pid_t pid = fork();
+  if (pid == 0) {
+    const char *base[] = {XD_CLI_PATH, "run", CASE, "--quiet", "--set",
+                          "track.dx=25 mm", "--set", "longterm.cycles=20000",
+                          restart ? "--restart" : "-o", restart ? restart : out,
+                          NULL};
+    execv(XD_CLI_PATH, (char *const *)base);
+    _exit(127);
+  }
+  int status = 0;
+  if (kill_after > 0.0) {
+    struct timespec ts = {(time_t)kill_after,
+                          (long)((kill_after - floor(kill_after)) * 1e9)};
+    nanosleep(&ts, NULL);
+    kill(pid, SIGKILL);
+  }
+  waitpid(pid, &status, 0);
+  return status;
+}
+
+static double wall(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static double *read_last_row(const char *path, const char *name, size_t *n,
+                             double *cycle) {
+  hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+  assert_true(f >= 0);
+  hid_t ds = H5Dopen2(f, name, H5P_DEFAULT);
+  assert_true(ds >= 0);
+  hid_t sp = H5Dget_space(ds);
+  hsize_t dims[2];
+  H5Sget_simple_extent_dims(sp, dims, NULL);
+  double *all = calloc(dims[0] * dims[1], sizeof *all);
+  assert_non_null(all);
+  assert_true(H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                      all) >= 0);
+  double *row = calloc(dims[1], sizeof *row);
+  memcpy(row, all + (dims[0] - 1) * dims[1], dims[1] * sizeof *row);
+  *n = dims[1];
+  hid_t dc = H5Dopen2(f, "/longterm/cycle", H5P_DEFAULT);
+  double *cyc = calloc(dims[0], sizeof *cyc);
+  H5Dread(dc, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, cyc);
+  *cycle = cyc[dims[0] - 1];
+  free(cyc);
+  free(all);
+  H5Dclose(dc);
+  H5Sclose(sp);
+  H5Dclose(ds);
+  H5Fclose(f);
+  return row;
+}
+
+/* Kill a run with SIGKILL part way, continue it with --restart, and compare
+ * with an uninterrupted run. */
+static void test_restart_after_sigkill(void **state) {
+  (void)state;
+  const char *full = XD_TEST_TMPDIR "/lt_full.h5";
+  const char *cut = XD_TEST_TMPDIR "/lt_cut.h5";
+  remove(full);
+  remove(cut);
+  double t0 = wall();
+  int st = run_cli(full, NULL, 0.0);
+  double T = wall() - t0;
+  assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+  /* kill at 60 % of the uninterrupted run's time (earlier if it finished
+   * first); every killed run must restart */
+  int killed = 0;
+  for (double f = 0.6; f > 0.1 && !killed; f -= 0.15) {
+    remove(cut);
+    st = run_cli(cut, NULL, f * T);
+    if (WIFEXITED(st)) continue; /* finished before the kill */
+    killed = 1;
+    print_message("killed at %.0f %% of %.2f s\n", 100.0 * f, T);
+    st = run_cli(NULL, cut, 0.0);
+    assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+  }
+  assert_true(killed);
+  const char *names[] = {"/longterm/settlement", "/longterm/stiffness",
+                         "/longterm/load_history_max"};
+  for (int k = 0; k < 3; ++k) {
+    size_t n1, n2;
+    double c1, c2;
+    double *a = read_last_row(full, names[k], &n1, &c1);
+    double *b = read_last_row(cut, names[k], &n2, &c2);
+    assert_int_equal(n1, n2);
+    assert_true(c1 == 20000.0 && c2 == 20000.0);
+    double scale = 0.0, d = 0.0;
+    for (size_t i = 0; i < n1; ++i) {
+      scale = fmax(scale, fabs(a[i]));
+      d = fmax(d, fabs(a[i] - b[i]));
+    }
+    print_message("%s: restarted vs uninterrupted, max diff %.2e of %.3e\n",
+                  names[k], d, scale);
+    assert_true(d <= 1e-12 * scale);
+    free(a);
+    free(b);
+  }
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_snapshot_cycles),
+      cmocka_unit_test(test_jump_vs_brute_force),
+      cmocka_unit_test(test_restart_after_sigkill),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
