@@ -250,7 +250,7 @@ static int step(lt_loop *L, double limit, xd_error *err) {
     L->rejected++;
     if (dN < 2.0) { /* even one cycle misses: plain passes for a while */
       L->plain = L->backoff;
-      L->backoff = L->backoff ? 2 * L->backoff : 1;
+      L->backoff = L->backoff ? (L->backoff < 8 ? 2 * L->backoff : 8) : 1;
     }
     L->dN = fmax(1.0, dN * fmin(0.5, fmax(0.1, f)));
     return XD_OK;
