@@ -3,8 +3,8 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "core/clock_impl.h"
 #include "crossdyn/longterm.h"
 #include "crossdyn/settlement.h"
 
@@ -27,12 +27,6 @@ typedef struct {
   size_t n_snaps, next_snap;
   double t_start;
 } lt_loop;
-
-static double now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 void xd_longterm_restart_free(xd_longterm_restart *r) {
   if (!r) return;
@@ -159,7 +153,7 @@ static int snapshot(lt_loop *L, xd_error *err) {
 static void progress(lt_loop *L, int final) {
   FILE *f = L->sink ? L->sink->progress : NULL;
   if (!f) return;
-  const double C = L->par->longterm.cycles, el = now() - L->t_start;
+  const double C = L->par->longterm.cycles, el = xd_wall_seconds() - L->t_start;
   /* the cost per pass is what is left to spend; passes grow ~log(N) */
   double frac = log1p(L->N) / log1p(C);
   double eta = frac > 0.0 ? el * (1.0 - frac) / frac : 0.0;
@@ -303,7 +297,7 @@ int xd_longterm_run(const xd_params *params, xd_beam *beam, xd_geometry *geom,
   lt_loop L;
   memset(&L, 0, sizeof L);
   L.par = params, L.beam = beam, L.geom = geom, L.pass = pass, L.sink = sink;
-  L.t_start = now();
+  L.t_start = xd_wall_seconds();
   int rc = loop_init(&L, restart, warn, err);
   const double C = floor(params->longterm.cycles);
   while (rc == XD_OK && L.N < C) {

@@ -7,7 +7,6 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
-#include <time.h>
 
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
@@ -15,6 +14,7 @@
 #include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
+#include "core/clock_impl.h"
 #include "solver/bsys/bsys_impl.h"
 
 typedef struct {
@@ -146,15 +146,9 @@ static void stats(cv_run *R, xd_pass *out) {
   CVodeGetLastOrder(R->mem, &st->last_order);
 }
 
-static double now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 int xd_cvode_run(const xd_params *par, const xd_beam *beam,
                  const xd_geometry *geom, xd_pass *out, xd_error *err) {
-  double t_wall = now();
+  double t_wall = xd_wall_seconds();
   if (par->solver.contact != XD_CONTACT_HERTZ || !(par->vehicle.unsprung_mass > 0.0))
     return xd_error_set(err, XD_ERR_INPUT,
                         "[solver] method = 'cvode' needs contact = 'hertz' and "
@@ -221,6 +215,6 @@ int xd_cvode_run(const xd_params *par, const xd_beam *beam,
   if (R.mem) stats(&R, out);
   out->n_steps = out->stats.steps;
   cv_free(&R);
-  out->wall_time = now() - t_wall;
+  out->wall_time = xd_wall_seconds() - t_wall;
   return rc;
 }

@@ -9,7 +9,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include <ida/ida.h>
 #include <nvector/nvector_serial.h>
@@ -17,6 +16,7 @@
 #include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
+#include "core/clock_impl.h"
 #include "solver/bsys/bsys_impl.h"
 
 typedef struct {
@@ -70,12 +70,6 @@ static void err_fn(int code, const char *module, const char *function,
   ida_run *R = data;
   snprintf(R->msg, sizeof R->msg, "%s %s (%d): %s", module, function, code,
            msg);
-}
-
-static double now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 static void ida_free(ida_run *R) {
@@ -184,7 +178,7 @@ static void stats(ida_run *R, xd_pass *out) {
 
 int xd_ida_run(const xd_params *par, const xd_beam *beam,
                const xd_geometry *geom, xd_pass *out, xd_error *err) {
-  double t_wall = now();
+  double t_wall = xd_wall_seconds();
   ida_run R;
   memset(&R, 0, sizeof R);
   int rc = xd_bsys_init(&R.sys, par, beam, geom, err);
@@ -245,6 +239,6 @@ int xd_ida_run(const xd_params *par, const xd_beam *beam,
   if (R.mem) stats(&R, out);
   out->n_steps = out->stats.steps;
   ida_free(&R);
-  out->wall_time = now() - t_wall;
+  out->wall_time = xd_wall_seconds() - t_wall;
   return rc;
 }

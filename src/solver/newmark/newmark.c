@@ -14,8 +14,8 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
+#include "core/clock_impl.h"
 #include "beam/band_impl.h"
 #include "crossdyn/pass.h"
 #include "crossdyn/vehicle.h"
@@ -33,12 +33,6 @@ typedef struct {
   double *zE;           /* geometry error at the nodes */
   double z_S, zd_S, zdd_S; /* sprung mass */
 } nm_state;
-
-static double now_seconds(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static void nm_free(nm_state *s) {
   xd_band_destroy(&s->A);
@@ -158,7 +152,7 @@ static int nm_record(nm_state *s, xd_pass *out, double t, double x_c,
 
 int xd_newmark_run(const xd_params *par, const xd_beam *beam,
                    const xd_geometry *geom, xd_pass *out, xd_error *err) {
-  double t0 = now_seconds();
+  double t0 = xd_wall_seconds();
   nm_state s;
   memset(&s, 0, sizeof s);
   s.par = par, s.beam = beam, s.geom = geom;
@@ -190,7 +184,7 @@ int xd_newmark_run(const xd_params *par, const xd_beam *beam,
   out->n_steps = n_steps;
   out->stats.steps = n_steps;
   out->stats.last_step = s.dt;
-  out->wall_time = now_seconds() - t0;
+  out->wall_time = xd_wall_seconds() - t0;
   nm_free(&s);
   return rc;
 }
