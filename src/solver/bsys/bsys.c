@@ -249,3 +249,18 @@ double xd_bsys_mass(const xd_bsys *s, sunindextype i) {
   if (i == XD_IUU(s)) return s->hertz ? s->veh.m_U : 1.0;
   return 1.0;
 }
+
+void xd_bsys_schedule_of(const xd_bsys *s, const xd_params *par,
+                         const xd_beam *beam, const xd_geometry *geom,
+                         xd_bsys_schedule *out) {
+  const double v = s->v;
+  out->t_end = (par->vehicle.x_end - par->vehicle.x_start) / v;
+  out->dt_out = par->solver.output_interval > 0.0 ? par->solver.output_interval
+                                                  : xd_beam_dx(beam) / v;
+  out->n_out = (long)floor(out->t_end / out->dt_out + 1e-9);
+  double x_k = 0.0;
+  out->jump = 0.0;
+  out->t_kink = -1.0;
+  if (xd_geometry_kink(geom, &x_k, &out->jump)) out->t_kink = (x_k - s->x0) / v;
+  if (!(out->t_kink > 0.0 && out->t_kink < out->t_end)) out->t_kink = -1.0;
+}

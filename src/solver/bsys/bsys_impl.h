@@ -92,6 +92,17 @@ double xd_bsys_kink_impulse(const xd_bsys *s, double t, double jump,
 int xd_bsys_record(const xd_bsys *s, double t, const double *y, double *z,
                    double *u, xd_pass *out, xd_error *err);
 
+/* The time line of a pass: its end, the output interval (solver.
+ * output_interval, or dx/v: every node crossing), the number of outputs,
+ * and the time of the nose kink with its slope jump (t_kink < 0: none). */
+typedef struct {
+  double t_end, dt_out, t_kink, jump;
+  long n_out;
+} xd_bsys_schedule;
+void xd_bsys_schedule_of(const xd_bsys *s, const xd_params *par,
+                         const xd_beam *beam, const xd_geometry *geom,
+                         xd_bsys_schedule *out);
+
 /* Diagonal of dF/dy' for Hertz contact (the constant mass matrix of the
  * ODE form M y' = -F(t, y, 0)), entry i. */
 double xd_bsys_mass(const xd_bsys *s, sunindextype i);

@@ -193,14 +193,12 @@ int xd_ida_run(const xd_params *par, const xd_beam *beam,
     if (R.z) R.u = R.z + s->N + 1;
   }
   if (rc == XD_OK) rc = setup(&R, par, err);
-  const double v = s->v, t_end = (par->vehicle.x_end - par->vehicle.x_start) / v;
-  const double dt_out = par->solver.output_interval > 0.0
-                            ? par->solver.output_interval
-                            : xd_beam_dx(beam) / v;
-  const long n_out = (long)floor(t_end / dt_out + 1e-9);
-  double x_k = 0.0, jump = 0.0, t_k = -1.0;
-  if (xd_geometry_kink(geom, &x_k, &jump)) t_k = (x_k - s->x0) / v;
-  if (!(t_k > 0.0 && t_k < t_end)) t_k = -1.0;
+  xd_bsys_schedule sch;
+  xd_bsys_schedule_of(s, par, beam, geom, &sch);
+  const double v = s->v, t_end = sch.t_end, dt_out = sch.dt_out,
+               jump = sch.jump;
+  const long n_out = sch.n_out;
+  double t_k = sch.t_kink;
   s->side = -1;
   if (rc == XD_OK) rc = initial_state(&R, par, beam, err);
   if (rc == XD_OK) rc = restart(&R, 0.0, fmin(dt_out, t_end), err);
