@@ -16,4 +16,13 @@ typedef struct {
 
 int xd_cli_run_longterm(const xd_cli_run *r, xd_error *err);
 
+/* Exit status for bad input or usage. */
+#define XD_CLI_EXIT_USAGE 2
+
+/* Print "crossdyn: error: <msg>" and return the exit status: 2 for bad
+ * input, 1 for other failures. */
+int xd_cli_fail(const xd_error *err);
+/* Print a usage error followed by the command's usage text; returns 2. */
+int xd_cli_usage(const char *what, const char *arg, const char *usage);
+
 #endif

@@ -17,10 +17,10 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "cli/cli_impl.h"
 #include "cli/converge.h"
 #include "crossdyn/crossdyn.h"
 
-#define EXIT_USAGE 2
 
 static const char cv_usage[] =
     "usage: crossdyn converge [CASE] (--dx LIST | --dt LIST | --rtol LIST)\n"
@@ -66,17 +66,6 @@ static double clock_s(clockid_t id) {
 static double now_s(void) { return clock_s(CLOCK_MONOTONIC); }
 static double cpu_s(void) { return clock_s(CLOCK_PROCESS_CPUTIME_ID); }
 
-static int cv_fail(const xd_error *err) {
-  fprintf(stderr, "crossdyn: error: %s\n",
-          err->msg[0] ? err->msg : "unknown failure");
-  return err->code == XD_ERR_INPUT ? EXIT_USAGE : 1;
-}
-
-static int cv_usage_error(const char *what, const char *arg) {
-  fprintf(stderr, "crossdyn: error: %s%s%s\n%s", what, arg ? ": " : "",
-          arg ? arg : "", cv_usage);
-  return EXIT_USAGE;
-}
 
 static char *join_args(int argc, char **argv) {
   size_t n = 1;
@@ -99,32 +88,32 @@ static int parse(int argc, char **argv, cv_args *a) {
     for (int j = 0; j < 3; ++j)
       if (strcmp(s, cv_option[j]) == 0) k = j;
     if (k >= 0) {
-      if (a->kind >= 0) return cv_usage_error("give one list only", s);
-      if (i + 1 >= argc) return cv_usage_error("a list is needed after", s);
+      if (a->kind >= 0) return xd_cli_usage("give one list only", s, cv_usage);
+      if (i + 1 >= argc) return xd_cli_usage("a list is needed after", s, cv_usage);
       a->kind = k;
       a->list_text = argv[++i];
     } else if (strcmp(s, "--set") == 0 || strcmp(s, "-s") == 0) {
       if (i + 1 >= argc)
-        return cv_usage_error("--set needs section.key=value", NULL);
+        return xd_cli_usage("--set needs section.key=value", NULL, cv_usage);
       a->sets[a->n_sets++] = argv[++i];
     } else if (strncmp(s, "--set=", 6) == 0) {
       a->sets[a->n_sets++] = s + 6;
     } else if (strcmp(s, "-o") == 0 || strcmp(s, "--output") == 0) {
-      if (i + 1 >= argc) return cv_usage_error("-o needs a prefix", NULL);
+      if (i + 1 >= argc) return xd_cli_usage("-o needs a prefix", NULL, cv_usage);
       a->prefix = argv[++i];
     } else if (strcmp(s, "--no-plot") == 0) {
       a->plot = 0;
     } else if (strcmp(s, "--quiet") == 0 || strcmp(s, "-q") == 0) {
       a->quiet = 1;
     } else if (s[0] == '-' && s[1]) {
-      return cv_usage_error("unknown option", s);
+      return xd_cli_usage("unknown option", s, cv_usage);
     } else if (!a->case_path) {
       a->case_path = s;
     } else {
-      return cv_usage_error("more than one case file given", s);
+      return xd_cli_usage("more than one case file given", s, cv_usage);
     }
   }
-  if (a->kind < 0) return cv_usage_error("give --dx, --dt or --rtol", NULL);
+  if (a->kind < 0) return xd_cli_usage("give --dx, --dt or --rtol", NULL, cv_usage);
   return 0;
 }
 
@@ -542,7 +531,7 @@ int xd_cli_converge(int argc, char **argv) {
   if (code == 0) {
     xd_error err;
     xd_error_clear(&err);
-    code = converge(&a, &err) == XD_OK ? 0 : cv_fail(&err);
+    code = converge(&a, &err) == XD_OK ? 0 : xd_cli_fail(&err);
   }
   free(a.sets);
   free(a.cmdline);

@@ -17,7 +17,6 @@
 #include "cli/cli_impl.h"
 #include "crossdyn/crossdyn.h"
 
-#define EXIT_USAGE 2
 
 static const char usage_text[] =
     "usage: crossdyn <command> [options]\n"
@@ -55,42 +54,30 @@ typedef struct {
   const char *restart; /* --restart FILE */
 } cli_args;
 
-static int fail(const xd_error *err) {
-  fprintf(stderr, "crossdyn: error: %s\n",
-          err->msg[0] ? err->msg : "unknown failure");
-  return err->code == XD_ERR_INPUT ? EXIT_USAGE : 1;
-}
-
-static int usage_error(const char *what, const char *arg) {
-  fprintf(stderr, "crossdyn: error: %s%s%s\n%s", what, arg ? ": " : "",
-          arg ? arg : "", usage_text);
-  return EXIT_USAGE;
-}
-
 /* Parse options after the command; returns 0 or an exit code. */
 static int parse_args(int argc, char **argv, cli_args *a) {
   for (int i = 2; i < argc; ++i) {
     const char *s = argv[i];
     if (strcmp(s, "--set") == 0 || strcmp(s, "-s") == 0) {
       if (i + 1 >= argc)
-        return usage_error("--set needs section.key=value", NULL);
+        return xd_cli_usage("--set needs section.key=value", NULL, usage_text);
       a->sets[a->n_sets++] = argv[++i];
     } else if (strncmp(s, "--set=", 6) == 0) {
       a->sets[a->n_sets++] = s + 6;
     } else if (strcmp(s, "-o") == 0 || strcmp(s, "--output") == 0) {
-      if (i + 1 >= argc) return usage_error("-o needs a file name", NULL);
+      if (i + 1 >= argc) return xd_cli_usage("-o needs a file name", NULL, usage_text);
       a->out_path = argv[++i];
     } else if (strcmp(s, "--restart") == 0) {
-      if (i + 1 >= argc) return usage_error("--restart needs a file", NULL);
+      if (i + 1 >= argc) return xd_cli_usage("--restart needs a file", NULL, usage_text);
       a->restart = argv[++i];
     } else if (strcmp(s, "--quiet") == 0 || strcmp(s, "-q") == 0) {
       a->quiet = 1;
     } else if (s[0] == '-' && s[1]) {
-      return usage_error("unknown option", s);
+      return xd_cli_usage("unknown option", s, usage_text);
     } else if (!a->case_path) {
       a->case_path = s;
     } else {
-      return usage_error("more than one case file given", s);
+      return xd_cli_usage("more than one case file given", s, usage_text);
     }
   }
   return 0;
@@ -231,7 +218,7 @@ static int do_command(const cli_args *a, int argc, char **argv) {
   int rc = load_case(a, &s.c, &p, &err);
   if (rc != XD_OK) {
     cleanup(&s);
-    return fail(&err);
+    return xd_cli_fail(&err);
   }
   if (strcmp(a->command, "check") == 0) {
     printf("# source %s\n", xd_case_source(s.c));
@@ -260,11 +247,11 @@ static int do_command(const cli_args *a, int argc, char **argv) {
       rc = run_static(&s, &p, path, a->quiet, &err);
   }
   cleanup(&s);
-  return rc == XD_OK ? 0 : fail(&err);
+  return rc == XD_OK ? 0 : xd_cli_fail(&err);
 }
 
 int main(int argc, char **argv) {
-  if (argc < 2) return usage_error("no command given", NULL);
+  if (argc < 2) return xd_cli_usage("no command given", NULL, usage_text);
   const char *cmd = argv[1];
   if (strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0 ||
       strcmp(cmd, "help") == 0) {
@@ -276,13 +263,13 @@ int main(int argc, char **argv) {
     return 0;
   }
   if (strcmp(cmd, "keys") == 0) {
-    if (argc > 2) return usage_error("keys takes no arguments", argv[2]);
+    if (argc > 2) return xd_cli_usage("keys takes no arguments", argv[2], usage_text);
     xd_case_keys_markdown(stdout);
     return 0;
   }
   if (strcmp(cmd, "converge") == 0) return xd_cli_converge(argc, argv);
   if (strcmp(cmd, "run") && strcmp(cmd, "check") && strcmp(cmd, "static"))
-    return usage_error("unknown command", cmd);
+    return xd_cli_usage("unknown command", cmd, usage_text);
   cli_args a;
   memset(&a, 0, sizeof a);
   a.command = cmd;
@@ -301,7 +288,7 @@ int main(int argc, char **argv) {
   if (code == 0) {
     if (strcmp(cmd, "check") == 0 && a.out_path) {
       free(a.sets);
-      return usage_error("check writes no file: -o is not accepted", NULL);
+      return xd_cli_usage("check writes no file: -o is not accepted", NULL, usage_text);
     }
     code = do_command(&a, argc, argv);
   }

@@ -146,7 +146,7 @@ double xd_bsys_contact_force(const xd_bsys *s, double t, const double *y,
   double zU, zdU;
   wheel(s, &c, y, &zU, &zdU);
   if (z_U) *z_U = zU;
-  if (s->hertz) return hertz_force(s, zU - c.w - c.zE, NULL);
+  if (s->hertz) return hertz_force(s, xd_bsys_penetration(s, &c, y), NULL);
   double Fs = xd_vehicle_suspension_force(&s->veh, y[XD_IZS(s)],
                                           y[XD_IUS(s)], zU, zdU);
   return rigid_force(s, &c, y, Fs);
@@ -175,7 +175,7 @@ void xd_bsys_residual(const xd_bsys *s, double t, const double *y,
   double zS = y[XD_IZS(s)], uS = y[XD_IUS(s)];
   double Fs = xd_vehicle_suspension_force(veh, zS, uS, zU, zdU);
   if (s->hertz) {
-    F_C = hertz_force(s, zU - c.w - c.zE, NULL);
+    F_C = hertz_force(s, xd_bsys_penetration(s, &c, y), NULL);
     r[XD_IZU(s)] = yp[XD_IZU(s)] - y[XD_IUU(s)];
     r[XD_IUU(s)] = veh->m_U * yp[XD_IUU(s)] - Fs + F_C;
   } else {

@@ -49,6 +49,14 @@ typedef struct {
   double zE, zEd, zEdd;
 } xd_contact_state;
 
+/* Hertz contact: the penetration delta = z_U - w(x_c) - z_E(x_c) of the
+ * wheel into the rail (contact while delta > 0). */
+static inline double xd_bsys_penetration(const xd_bsys *s,
+                                         const xd_contact_state *c,
+                                         const double *y) {
+  return y[XD_IZU(s)] - c->w - c->zE;
+}
+
 int xd_bsys_init(xd_bsys *s, const xd_params *par, const xd_beam *beam,
                  const xd_geometry *geom, xd_error *err);
 void xd_bsys_free(xd_bsys *s);

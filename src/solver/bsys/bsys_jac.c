@@ -122,8 +122,7 @@ void xd_bsys_jacobian(const xd_bsys *s, double t, double cj, const double *y,
         ADD(IUS, n + c.idx[b], -cS * c.B[b]);
       }
   } else {
-    double zU = y[IZU], dF;
-    double delta = zU - c.w - c.zE;
+    double dF, delta = xd_bsys_penetration(s, &c, y);
     dF = delta > 0.0 ? 1.5 * s->C_H * sqrt(delta) : 0.0;
     ADD(IZU, IZU, cj);
     ADD(IZU, IUU, -1.0);

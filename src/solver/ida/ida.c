@@ -61,7 +61,7 @@ static int root_fn(sunrealtype t, N_Vector y, N_Vector yp, sunrealtype *g,
   const double *yy = N_VGetArrayPointer(y);
   xd_contact_state c;
   xd_bsys_contact(&R->sys, t, yy, &c);
-  g[0] = yy[XD_IZU(&R->sys)] - c.w - c.zE;
+  g[0] = xd_bsys_penetration(&R->sys, &c, yy);
   return 0;
 }
 
