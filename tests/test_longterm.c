@@ -32,7 +32,8 @@ typedef struct {
   size_t n;
   double *s; /* last snapshot's settlement */
   double cycle;
-  long passes;
+  long passes, rejected, jumps;  /* from the last snapshot */
+  long jump_rows, jump_rejected; /* counted by the jump sink */
 } last_snap;
 
 static int keep_last(void *ctx, const xd_longterm_snapshot *s, xd_error *err) {
@@ -41,6 +42,16 @@ static int keep_last(void *ctx, const xd_longterm_snapshot *s, xd_error *err) {
   memcpy(L->s, s->settlement, L->n * sizeof(double));
   L->cycle = s->cycle;
   L->passes = s->passes;
+  L->rejected = s->rejected;
+  L->jumps = s->jumps;
+  return XD_OK;
+}
+
+static int count_jump(void *ctx, const xd_longterm_jump *j, xd_error *err) {
+  (void)err;
+  last_snap *L = ctx;
+  L->jump_rows++;
+  L->jump_rejected += !j->accepted;
   return XD_OK;
 }
 
@@ -56,7 +67,8 @@ static void run_loop(const xd_params *p, last_snap *out) {
   out->n = xd_beam_num_nodes(b);
   out->s = calloc(out->n, sizeof(double));
   assert_non_null(out->s);
-  xd_longterm_sink sink = {keep_last, NULL, out, NULL, NULL};
+  out->jump_rows = out->jump_rejected = 0;
+  xd_longterm_sink sink = {keep_last, count_jump, out, NULL, NULL};
   int rc = xd_longterm_run(p, b, g, pass, NULL, &sink, NULL, &err);
   if (rc != XD_OK) fail_msg("%s", err.msg);
   xd_pass_destroy(&pass);
@@ -94,6 +106,11 @@ static void test_jump_vs_brute_force(void **state) {
   assert_true(d > 0.0); /* the jumps did extrapolate something */
   assert_true(d <= 0.01 * smax);
   assert_true(b.passes * 3 <= a.passes);
+  /* every jump, accepted or rejected, reaches the log */
+  assert_int_equal(a.jump_rows, 0);
+  assert_true(b.jump_rows > 0);
+  assert_int_equal(b.jump_rows, b.jumps);
+  assert_int_equal(b.jump_rejected, b.rejected);
   free(a.s);
   free(b.s);
 }

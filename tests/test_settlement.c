@@ -490,7 +490,8 @@ static void test_case_keys(void **state) {
   XD_ASSERT_REL(p.settlement.curvature_limit, 2e-3, 1e-12);
   XD_ASSERT_REL(p.settlement.plastic_constant, 1.6e-7, 1e-12);
   XD_ASSERT_REL(p.settlement.viscoplastic_constant, -3e-6, 1e-12);
-  XD_ASSERT_REL(p.settlement.curvature_length, 0.6, 1e-12);
+  /* 4 m, not model-notes K7's 0.6 m: docs/longterm.md, loop stability */
+  XD_ASSERT_REL(p.settlement.curvature_length, 4.0, 1e-12);
   XD_ASSERT_REL(p.settlement.window_margin, 1.0, 1e-12);
   XD_ASSERT_REL(p.settlement.axle_load, 22500.0, 1e-12);
   assert_int_equal(p.settlement.settlement_in_geometry,

@@ -194,11 +194,13 @@ const xd_key xd_case_keys[] = {
      "viscoplastic constant c_P2 per load cycle (plain number, no unit): "
      "s_T2 = s_T1 (1 - exp(c_P2 c))/3",
      "eq. (42), (46), Table 4, model-notes L3"},
-    Q("settlement", "curvature_length", "m", "0.6 m", XD_RANGE_POSITIVE, 0.0,
+    Q("settlement", "curvature_length", "m", "4 m", XD_RANGE_POSITIVE, 0.0,
       settlement.curvature_length,
       "half-width ell_kappa of the weighted parabola fit that gives the "
-      "curvature (default: the sleeper spacing)",
-      "model-notes K7; docs/settlement.md"),
+      "curvature; the coupling loop is unstable below about 3 m with "
+      "Table 3 (model-notes' 0.6 m sleeper spacing diverges: "
+      "docs/longterm.md, loop stability)",
+      "model-notes K7; docs/longterm.md; docs/settlement.md"),
     {"settlement", "window_margin", XD_KIND_REAL, "", "1", 0, XD_RANGE_NONNEG,
      0.0, 0.0, OFF(settlement.window_margin), 0, NULL,
      "evaluated window = [x_start + m/beta, x_end - m/beta], beta = "

@@ -238,6 +238,8 @@ static int step(lt_loop *L, double limit, xd_error *err) {
   double e = sp->plastic_constant * (4.0 / 3.0) * miss / sp->settlement_limit;
   xd_longterm_jump j = {L->N, dN, e <= lt->tolerance, dq_pred / qs,
                         dq_act / qs, e};
+  L->jumps++;
+  if (L->sink && L->sink->jump) XD_TRY(L->sink->jump(L->sink->ctx, &j, err));
   /* step-size control: the miss grows about like dN^2 */
   double f = e > 0.0 ? 0.9 * sqrt(lt->tolerance / e) : 2.0;
   if (!j.accepted) {
