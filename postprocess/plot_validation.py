@@ -3,7 +3,8 @@
 
 Usage: /usr/bin/python3 postprocess/plot_validation.py STUDY DIR
 
-STUDY is moving_force, ss_beam, hetenyi_ida or ida_vs_newmark; DIR holds the
+STUDY is moving_force, ss_beam, hetenyi_ida, ida_vs_newmark, or a study
+with its own module postprocess/plot_val_STUDY.py; DIR holds the
 CSV files the study wrote; the PNG files are written next to them. The
 studies call this script themselves after their runs.
 """
@@ -280,7 +281,26 @@ def ida_vs_newmark(d):
 STUDIES = {"moving_force": moving_force, "ss_beam": ss_beam,
            "hetenyi_ida": hetenyi_ida, "ida_vs_newmark": ida_vs_newmark}
 
+
+def study_plotter(name):
+    """The plot function of a study: one of the above, or plot(dir) of the
+    study's own module postprocess/plot_val_<name>.py (the long-term
+    studies keep their plots there)."""
+    if name in STUDIES:
+        return STUDIES[name]
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                        "plot_val_%s.py" % name)
+    if not os.path.exists(path):
+        return None
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("plot_val_" + name, path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod.plot
+
+
 if __name__ == "__main__":
-    if len(sys.argv) != 3 or sys.argv[1] not in STUDIES:
+    plotter = study_plotter(sys.argv[1]) if len(sys.argv) == 3 else None
+    if plotter is None:
         sys.exit(__doc__)
-    STUDIES[sys.argv[1]](sys.argv[2])
+    plotter(sys.argv[2])

@@ -15,7 +15,10 @@ set(XD_VALIDATION_STUDIES
   "moving_force\;validation slow\;600"
   "ss_beam\;validation\;300"
   "hetenyi_ida\;validation\;300"
-  "ida_vs_newmark\;validation slow\;3600")
+  "ida_vs_newmark\;validation slow\;3600"
+  "longterm_jumps\;validation slow\;1800"
+  "longterm_grid\;validation slow\;3600"
+  "longterm_straight\;validation slow\;1800")
 foreach(entry ${XD_VALIDATION_STUDIES})
   list(GET entry 0 name)
   list(GET entry 1 labels)
