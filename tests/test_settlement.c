@@ -565,6 +565,57 @@ static void test_window_refused(void **state) {
   xd_case_destroy(&c);
 }
 
+/* The loop-stability transfer functions (docs/longterm.md) against
+ * independent truths: F(z) against the library's own curvature operator
+ * applied to a sampled cosine (a different code path: discrete sums, not
+ * quadrature), T at the limits (Hetenyi: q_max = P beta/2 grows like
+ * k^(1/4); a short ripple passes unchanged), and the gain's 1/ell^2 law
+ * where T is flat. */
+static void test_loop_stability(void **state) {
+  (void)state;
+  const double dx = 1e-3, ell = 1.0;
+  const size_t n = 4001; /* 4 m, centre node 2000 */
+  double *s = calloc(n, sizeof *s), *kap = calloc(n, sizeof *kap);
+  assert_non_null(s);
+  assert_non_null(kap);
+  const double zs[] = {0.5, 2.0, 4.0, 6.0, 9.0};
+  for (size_t m = 0; m < sizeof zs / sizeof zs[0]; ++m) {
+    double k = zs[m] / ell;
+    for (size_t i = 0; i < n; ++i) s[i] = cos(k * ((double)i - 2000.0) * dx);
+    assert_int_equal(
+        xd_settlement_curvature_of(n, dx, s, 0, n - 1, ell, kap, NULL), XD_OK);
+    double F_disc = kap[2000] / (k * k), F = xd_settlement_curvature_transfer(zs[m]);
+    print_message("z = %.1f: F = %.6f (quadrature), %.6f (curvature_of)\n",
+                  zs[m], F, F_disc);
+    XD_ASSERT_CLOSE(F, F_disc, 1e-4);
+  }
+  XD_ASSERT_CLOSE(xd_settlement_curvature_transfer(1e-4), 1.0, 1e-9);
+  free(s);
+  free(kap);
+  const double EI = 2.44e7, k = 1.6e7;
+  XD_ASSERT_CLOSE(xd_settlement_load_transfer(1e-6, k, EI), 0.25, 1e-9);
+  XD_ASSERT_CLOSE(xd_settlement_load_transfer(1e4, k, EI), 1.0, 1e-6);
+  /* gain ~ 1/ell^2 while the peak wavelength is far below the beam's */
+  xd_settlement_params sp = {0};
+  sp.ballast_stiffness = 4.8e7;
+  sp.settlement_limit = 0.015;
+  sp.curvature_limit = 2e-3;
+  sp.plastic_constant = 1.6e-7;
+  sp.curvature_length = 0.05;
+  xd_settlement_stability a, b;
+  assert_int_equal(xd_settlement_loop_stability(&sp, EI, 1e5, &a, NULL), XD_OK);
+  sp.curvature_length = 0.1;
+  assert_int_equal(xd_settlement_loop_stability(&sp, EI, 1e5, &b, NULL), XD_OK);
+  XD_ASSERT_REL(a.gain / b.gain, 4.0, 2e-2);
+  XD_ASSERT_REL(a.curvature_length_min, b.curvature_length_min, 1e-6);
+  /* the settled state: s0 = c_P1 P beta/2 with k from (49) at kappa = 0 */
+  double beta = pow(a.stiffness / (4.0 * EI), 0.25);
+  XD_ASSERT_REL(a.settlement, 1.6e-7 * 1e5 * beta / 2.0, 1e-9);
+  XD_ASSERT_REL(a.stiffness, 4.8e7 / (3.0 - a.settlement / 0.015), 1e-9);
+  assert_int_equal(xd_settlement_loop_stability(NULL, EI, 1e5, &a, NULL),
+                   XD_ERR_INPUT);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_ratchet),
@@ -578,6 +629,7 @@ int main(void) {
       cmocka_unit_test(test_tonnage),
       cmocka_unit_test(test_case_keys),
       cmocka_unit_test(test_window_refused),
+      cmocka_unit_test(test_loop_stability),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

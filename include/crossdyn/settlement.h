@@ -64,6 +64,37 @@ int xd_settlement_curvature_of(size_t n, double dx, const double *s, size_t i_a,
                                size_t i_b, double ell, double *kappa,
                                xd_error *err);
 
+/* ---- stability of the coupling loop (docs/longterm.md) ----------------- */
+
+/* F(z), z = kap ell: the smoothed curvature (K7, dx -> 0) of cos(kap x)
+ * over kap^2. F(0) = 1; it falls like z^-3 with sign changes. */
+double xd_settlement_curvature_transfer(double z);
+
+/* T(kap): relative support-load ripple per relative stiffness ripple of
+ * wavenumber kap (1/m) for a slow point load on a Winkler beam of stiffness
+ * k (N/m^2) and bending stiffness EI (N m^2); T(0) = 1/4, T(inf) = 1. */
+double xd_settlement_load_transfer(double kap, double k, double EI);
+
+/* The ratchet (45) clips the negative half of a ripple, so the multiplier
+ * per pass of the fundamental is |1 - G|/2: the loop is stable for G < 3. */
+#define XD_LOOP_GAIN_LIMIT 3.0
+
+typedef struct {
+  double settlement;  /* uniform settled s0 of a new straight track (m) */
+  double stiffness;   /* its k_T (N/m^2) */
+  double gain;        /* max over kap of G = (s0/kappa_0) kap^2 F T */
+  double wavelength;  /* 2 pi / kap at the maximum (m) */
+  double curvature_length_min; /* smallest ell with gain <= the limit (m) */
+} xd_settlement_stability;
+
+/* The linear gain of the map s -> kappa -> k_T -> q_0 -> s for a settlement
+ * ripple on the settled straight track under the wheel load (N), with the
+ * case's curvature_length. A crossing settles more than the straight track
+ * (a larger s0), so it needs a longer curvature_length than this bound. */
+int xd_settlement_loop_stability(const xd_settlement_params *sp, double EI,
+                                 double wheel_load,
+                                 xd_settlement_stability *out, xd_error *err);
+
 /* ---- the state -------------------------------------------------------- */
 
 /* The evaluated window (K8) of a case: [x_start + m L_i, x_end - m L_i],

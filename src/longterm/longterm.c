@@ -277,6 +277,20 @@ static int loop_init(lt_loop *L, const xd_longterm_restart *r, FILE *warn,
             "k_T = k_B0/3 = %.6g N/m^2 ([settlement] ballast_stiffness = "
             "%.6g N/m^2), not from [track] bed_stiffness = %.6g N/m^2\n",
             k0, p->settlement.ballast_stiffness, p->track.bed_stiffness);
+  xd_settlement_stability stab;
+  XD_TRY(xd_settlement_loop_stability(&p->settlement,
+                                      p->track.bending_stiffness,
+                                      p->vehicle.wheel_load, &stab, err));
+  if (warn && stab.gain > XD_LOOP_GAIN_LIMIT)
+    fprintf(warn,
+            "crossdyn: warning: [settlement] curvature_length = %.6g m: the "
+            "coupling loop is unstable (a settlement ripple of wavelength "
+            "%.3g m grows: gain %.3g > %.0f on the straight track, s0 = %.3g "
+            "mm); expected curvature_length >= %.3g m (docs/longterm.md, loop "
+            "stability)\n",
+            p->settlement.curvature_length, stab.wavelength, stab.gain,
+            XD_LOOP_GAIN_LIMIT, 1e3 * stab.settlement,
+            stab.curvature_length_min);
   L->dN = 1.0;
   if (!r) return XD_OK;
   if (r->n_nodes != L->n)
