@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "beam/band_impl.h"
 #include "xd_test_util.h"
 
 static xd_beam *make_beam(size_t n, double dx, xd_boundary bc, double k) {
@@ -142,9 +143,54 @@ static void test_grid_must_fit(void **state) {
   xd_beam_destroy(&b);
 }
 
+/* The specialised pentadiagonal substitution against LAPACK's dpbtrs and
+ * against the residual A x - b (independent truth), for one and two
+ * right-hand sides, on a diagonally dominant SPD matrix with varying
+ * entries. */
+static void test_band_solve(void **state) {
+  (void)state;
+  enum { N = 57 };
+  double d0[N], d1[N], d2[N], b[N], x[N], y[N], u[N], v[N];
+  for (size_t i = 0; i < N; ++i) {
+    d0[i] = 7.0 + sin(1.3 * (double)i);
+    d1[i] = -2.0 + 0.5 * cos(0.7 * (double)i);
+    d2[i] = 0.8 + 0.3 * sin(2.1 * (double)i);
+    b[i] = cos(0.37 * (double)i) + 0.1 * (double)i;
+  }
+  xd_band *A = NULL;
+  assert_int_equal(xd_band_create(N, d0, d1, d2, &A, NULL), XD_OK);
+  memcpy(x, b, sizeof b);
+  memcpy(y, b, sizeof b);
+  assert_int_equal(xd_band_solve(A, x, NULL), XD_OK);
+  assert_int_equal(xd_band_solve_lapack(A, y, NULL), XD_OK);
+  for (size_t i = 0; i < N; ++i) {
+    u[i] = b[i];
+    v[i] = (i == 20) ? 1.0 : 0.0;
+  }
+  assert_int_equal(xd_band_solve2(A, u, v, NULL), XD_OK);
+  double worst = 0.0;
+  for (size_t i = 0; i < N; ++i) {
+    double r = d0[i] * x[i] - b[i];
+    if (i >= 1) r += d1[i - 1] * x[i - 1];
+    if (i >= 2) r += d2[i - 2] * x[i - 2];
+    if (i + 1 < N) r += d1[i] * x[i + 1];
+    if (i + 2 < N) r += d2[i] * x[i + 2];
+    worst = fmax(worst, fabs(r));
+    XD_ASSERT_CLOSE(x[i], y[i], 1e-13);
+    XD_ASSERT_CLOSE(u[i], x[i], 0.0);
+  }
+  assert_true(worst < 1e-13);
+  /* the second right-hand side: column 20 of A^-1 (A e = e_20) */
+  double r20 = d0[20] * v[20] + d1[19] * v[19] + d2[18] * v[18] +
+               d1[20] * v[21] + d2[20] * v[22];
+  XD_ASSERT_CLOSE(r20, 1.0, 1e-13);
+  xd_band_destroy(&A);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_bending_polynomials),
+      cmocka_unit_test(test_band_solve),
       cmocka_unit_test(test_stiffness_matches_operator),
       cmocka_unit_test(test_static_hetenyi),
       cmocka_unit_test(test_boundary_far_field),

@@ -17,5 +17,9 @@ int xd_band_create(size_t n, const double *d0, const double *d1,
 void xd_band_destroy(xd_band **b);
 /* Solve A x = rhs in place (rhs has n entries). */
 int xd_band_solve(const xd_band *b, double *rhs, xd_error *err);
+/* The same for two right-hand sides in one sweep. */
+int xd_band_solve2(const xd_band *b, double *r0, double *r1, xd_error *err);
+/* The same as xd_band_solve by LAPACK's dpbtrs (the tests' reference). */
+int xd_band_solve_lapack(const xd_band *b, double *rhs, xd_error *err);
 
 #endif

@@ -63,14 +63,17 @@ static void settled_state(const xd_settlement_params *sp, double EI, double P,
   *k = kk;
 }
 
+/* The gain's maximum over z = kap ell in (0, 20] (it peaks at z of a few
+ * units; F falls like z^-3 beyond); F depends on z only, tabulated once. */
+enum { XD_GAIN_NZ = 400 };
+static const double gain_dz = 0.05;
+
 static double max_gain(const xd_settlement_params *sp, double EI, double s0,
-                       double k, double ell, double *lambda) {
+                       double k, double ell, const double *F, double *lambda) {
   double g_max = 0.0, kap_max = 0.0;
-  /* the gain peaks at z = kap ell of a few units; F ~ z^-3 beyond */
-  for (int i = 1; i <= 400; ++i) {
-    double z = 0.05 * i, kap = z / ell;
-    double g = s0 / sp->curvature_limit * kap * kap *
-               xd_settlement_curvature_transfer(z) *
+  for (int i = 1; i <= XD_GAIN_NZ; ++i) {
+    double kap = gain_dz * i / ell;
+    double g = s0 / sp->curvature_limit * kap * kap * F[i - 1] *
                xd_settlement_load_transfer(kap, k, EI);
     if (g > g_max) g_max = g, kap_max = kap;
   }
@@ -87,14 +90,17 @@ int xd_settlement_loop_stability(const xd_settlement_params *sp, double EI,
                         "loop stability: expected parameters, EI > 0 and a "
                         "wheel load > 0");
   settled_state(sp, EI, wheel_load, &out->settlement, &out->stiffness);
+  double F[XD_GAIN_NZ];
+  for (int i = 1; i <= XD_GAIN_NZ; ++i)
+    F[i - 1] = xd_settlement_curvature_transfer(gain_dz * i);
   out->gain = max_gain(sp, EI, out->settlement, out->stiffness,
-                       sp->curvature_length, &out->wavelength);
+                       sp->curvature_length, F, &out->wavelength);
   /* the smallest ell with gain <= XD_LOOP_GAIN_LIMIT, by bisection in
    * log(ell) (the gain falls monotonically with ell) */
   double lo = 1e-3, hi = 1e3;
   for (int it = 0; it < 80; ++it) {
     double mid = sqrt(lo * hi);
-    if (max_gain(sp, EI, out->settlement, out->stiffness, mid, NULL) >
+    if (max_gain(sp, EI, out->settlement, out->stiffness, mid, F, NULL) >
         XD_LOOP_GAIN_LIMIT)
       lo = mid;
     else

@@ -94,8 +94,7 @@ static int nm_step(nm_state *s, size_t j, double *F_out, xd_error *err) {
     s->g[p] = 0.0;
   }
   s->g[j] = 1.0 / dx; /* the contact force as a line load on node j, (5) */
-  XD_TRY(xd_band_solve(s->A, s->u + 1, err));
-  XD_TRY(xd_band_solve(s->A, s->g + 1, err));
+  XD_TRY(xd_band_solve2(s->A, s->u + 1, s->g + 1, err));
   /* node j: z_j = u_j + g_j F; Newmark velocity and acceleration, (25)-(27) */
   double gj = s->g[j];
   double zdd0 = a0 * (s->u[j] - s->z[j]) - a2 * s->zd[j] - s->zdd[j];
