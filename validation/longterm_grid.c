@@ -83,6 +83,10 @@ static const cfg_t CFGS[] = {
      "newmark-paper, nose smoothed over 0.2 m",
      {"geometry.nose_smoothing_length=0.2 m", NULL},
      1},
+    {"idah",
+     "ida, Hertz contact, paper's sharp kink",
+     {"solver.method=ida", "solver.contact=hertz", NULL},
+     1},
     {"nm", "newmark-paper, paper's sharp kink", {NULL}, 0},
 };
 #define N_CFG (sizeof CFGS / sizeof CFGS[0])
@@ -439,10 +443,10 @@ int main(int argc, char **argv) {
         conv_ok &= ok_s && ok_k && ok_kap;
         cl += (size_t)snprintf(
             checks + cl, sizeof checks - cl,
-            "| %.0f | ds 10-5 = %.2e < ds 20-10 = %.2e and <= %.0e | %s | dk "
+            "| %s | %.0f | ds 10-5 = %.2e < ds 20-10 = %.2e and <= %.0e | %s | dk "
             "10-5 = %.2e < dk 20-10 = %.2e and <= %.0e | %s | dkappa 10-5 = "
             "%.2e kappa_0 <= %.0e kappa_0 | %s |\n",
-            snaps[k], rs1, rs0, TOL_S, ok_s ? "pass" : "**FAIL**", rk1, rk0,
+            CFGS[c].tag, snaps[k], rs1, rs0, TOL_S, ok_s ? "pass" : "**FAIL**", rk1, rk0,
             TOL_K, ok_k ? "pass" : "**FAIL**", dkap[1].d / kap0, TOL_KAPPA,
             ok_kap ? "pass" : "**FAIL**");
         if (cl >= sizeof checks) cl = sizeof checks - 1;
@@ -532,9 +536,11 @@ int main(int argc, char **argv) {
   }
   eq_ok = eq_worst <= TOL_EQ49;
   fclose(fw);
-  fprintf(rep, "\n![raw vs smoothed curvature nms](curvature_nms.png)\n\n"
-               "![raw vs smoothed curvature nm](curvature_nm.png)\n\n"
-               "![raw ripple](raw_ripple.png)\n\n");
+  fputc('\n', rep);
+  for (size_t c = 0; c < N_CFG; ++c)
+    fprintf(rep, "![raw vs smoothed curvature %s](curvature_%s.png)\n\n",
+            CFGS[c].tag, CFGS[c].tag);
+  fprintf(rep, "![raw ripple](raw_ripple.png)\n\n");
 
   /* ---- coupled, ell = 2 dx ---- */
   fprintf(rep, "## Coupled: curvature_length = 2 dx\n\n");
@@ -554,14 +560,17 @@ int main(int argc, char **argv) {
   /* ---- checks ---- */
   fprintf(rep,
           "## Checks\n\n"
-          "Grid convergence of the checked configuration (%s), at every "
+          "Grid convergence of the checked configurations (nms = newmark-paper "
+          "with the nose smoothed over 0.2 m, idah = ida with Hertz contact "
+          "and the sharp kink; nm is not checked: its pass does not converge), "
+          "at every "
           "snapshot cycle: the dx = 10 vs 5 mm difference smaller than the "
           "20 vs 10 mm one and within %.0f %% of the largest settlement, "
           "%.0f %% of k_B0 for the stiffness and %.0f %% of kappa_0 for the "
           "smoothed curvature:\n\n"
-          "| cycle | settlement | | stiffness | | curvature | |\n"
-          "|---|---|---|---|---|---|---|\n%s\n",
-          CFGS[0].label, 100 * TOL_S, 100 * TOL_K, 100 * TOL_KAPPA, checks);
+          "| configuration | cycle | settlement | | stiffness | | curvature | |\n"
+          "|---|---|---|---|---|---|---|---|\n%s\n",
+          100 * TOL_S, 100 * TOL_K, 100 * TOL_KAPPA, checks);
   fprintf(rep,
           "Raw curvature, final snapshot, both configurations: its largest "
           "value and its ripple grow as dx shrinks (20 -> 10 -> 5 mm), its "
