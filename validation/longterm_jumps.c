@@ -21,8 +21,8 @@
  *      H_c = max(H_{c-1}, F(k_{c-1})), k_c = k_B0/(3 - s_c/s_T0) (49 with
  *      kappa = 0), where F(k) is the centre envelope of one pass on a uniform
  *      bed k, tabulated here from single passes (Chebyshev interpolation).
- *      The recurrence is checked against the loop's brute force over its
- *      first cycles.
+ *      The recurrence is checked against the loop's brute force (2e4
+ *      passes), which also gives each jumped run's error directly.
  *
  * Usage: validate_longterm_jumps [output-dir]  (exit 1 when a tolerance is
  * missed) */
@@ -46,6 +46,7 @@ typedef struct {
   size_t n, ns, cap;
   snap *v;
   long jump_rows, jump_rej;
+  double err_acc; /* largest logged error of an accepted jump */
   FILE *jlog;
   const char *tag;
   double wall;
@@ -78,6 +79,7 @@ static int on_jump(void *ctx, const xd_longterm_jump *j, xd_error *err) {
   rec *r = ctx;
   r->jump_rows++;
   r->jump_rej += !j->accepted;
+  if (j->accepted) r->err_acc = fmax(r->err_acc, j->error);
   if (r->jlog)
     fprintf(r->jlog, "%s,%.0f,%.0f,%d,%.6e,%.6e,%.6e\n", r->tag, j->cycle,
             j->dN, j->accepted, j->predicted, j->actual, j->error);
@@ -544,21 +546,23 @@ static int part2b(const char *dir, FILE *rep, FILE *jlog) {
     sref[c] = cf43(cP1, cP2, H, (double)c);
     k = k49_homogeneous(kB0, sT0, sref[c]);
   }
-  /* the recurrence against the loop's brute force over its first 300
-   * cycles (what the reference model neglects: the nonuniform edges) */
+  /* the recurrence against the loop's brute force (one pass per cycle, 2e4
+   * passes, the same snapshot cycles): what the reference model neglects
+   * (the nonuniform edges) is its floor */
   const char *bfs[MAXSET];
   for (size_t i = 0; i < nb; ++i) bfs[i] = base[i];
-  bfs[0] = "longterm.cycles=300";
-  bfs[1] = "longterm.snapshots=300";
   bfs[nb] = "longterm.cycle_jump=off";
   xd_params pb;
   if (resolve(bfs, nb + 1, &pb) != XD_OK) return 1;
+  printf("part 2b: brute force, %ld passes ...\n", NC);
+  fflush(stdout);
   rec bf;
   if (run_loop(&pb, "p2b_off", NULL, &bf) != XD_OK) return 1;
-  double emodel = 0.0, kappa_c = 0.0;
+  double emodel = 0.0;
   for (size_t j = 0; j < bf.ns; ++j)
     emodel = fmax(emodel, fabs(bf.v[j].s[ic] - sref[(long)bf.v[j].cycle]));
-  (void)kappa_c;
+  printf("  brute force %ld passes, %.1f s; |s_bf - s_ref| <= %.2e m\n",
+         bf.passes, bf.wall, emodel);
   fprintf(rep,
           "## Part 2b: straight track, load coupled through the homogeneous "
           "settlement\n\n"
@@ -582,9 +586,10 @@ static int part2b(const char *dir, FILE *rep, FILE *jlog) {
           "the reference: the nonuniform settlement near the window edges "
           "(a slightly different bed where the wheel enters, a small "
           "curvature at the centre); measured against the loop's brute "
-          "force (`cycle_jump=off`) over its first 300 cycles (every "
-          "cycle): largest |s_loop - s_ref| at the centre %.2e m "
-          "(%.1e s_T0), the reference's floor.\n\n"
+          "force (`cycle_jump=off`, %ld passes, %.0f s) at the 25 snapshot "
+          "cycles: largest |s_brute - s_ref| at the centre %.2e m "
+          "(%.1e s_T0), the reference's floor. The table also gives each "
+          "run's error against that brute force.\n\n"
           "Pass/fail: |s - s_ref| at the centre over all snapshot cycles "
           "<= tolerance * s_T0 + 2 * floor (the tolerance's meaning, as in "
           "2a). Order: the slope of log(err) against log(tolerance) by "
@@ -593,12 +598,16 @@ static int part2b(const char *dir, FILE *rep, FILE *jlog) {
           "to the next smaller one it may grow by at most 1.5x + 2 * floor, "
           "and from 1e-2 to 1e-4 fall by at least 5x or to within 2 * "
           "floor.\n\n"
-          "| tolerance | passes | rejected | max abs err at centre (m) | / "
-          "s_T0 | err at 2e4 (m) | bound | wall (s) | |\n"
-          "|---|---|---|---|---|---|---|---|---|\n",
+          "| tolerance | passes | rejected | max abs err at centre vs "
+          "reference (m) | / s_T0 | err at 2e4 (m) | vs brute force: max "
+          "abs err at centre (m) | vs brute force: max over window / max s "
+          "| largest logged error of an accepted jump (per s_T0) | bound | "
+          "wall (s) | |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|---|\n",
           1e3 * cf43(cP1, cP2, q2, (double)NC), 1e3 * sref[NC],
           100.0 * (cf43(cP1, cP2, q2, (double)NC) / sref[NC] - 1.0),
-          (double)ic * dx, CHEB, wall_F, einterp, emodel, emodel / sT0);
+          (double)ic * dx, CHEB, wall_F, einterp, bf.passes, bf.wall, emodel,
+          emodel / sT0);
   FILE *fc = xdv_open(dir, "part2b_centre.csv");
   if (fc) {
     fprintf(fc, "run,cycle,settlement_mm,reference_mm\n");
@@ -606,7 +615,6 @@ static int part2b(const char *dir, FILE *rep, FILE *jlog) {
       fprintf(fc, "off,%.0f,%.8e,%.8e\n", bf.v[j].cycle, 1e3 * bf.v[j].s[ic],
               1e3 * sref[(long)bf.v[j].cycle]);
   }
-  rec_free(&bf);
   double errs[P2B_NTOL];
   for (int t = 0; t < P2B_NTOL; ++t) {
     for (size_t i = 0; i < nb; ++i) sp[i] = base[i];
@@ -618,9 +626,19 @@ static int part2b(const char *dir, FILE *rep, FILE *jlog) {
     snprintf(tag, sizeof tag, "p2b_tol%g", P2B_TOL[t]);
     rec r;
     if (run_loop(&pt, strdup(tag), jlog, &r) != XD_OK) return 1;
-    double e = 0.0, elast = 0.0;
+    double e = 0.0, elast = 0.0, ebc = 0.0, ebw = 0.0;
     for (size_t j = 0; j < r.ns; ++j) {
       const snap *a = &r.v[j];
+      const snap *b = at_cycle(&bf, a->cycle);
+      if (b) {
+        double smax = 0.0, d = 0.0;
+        for (size_t i = ia; i <= ib; ++i) {
+          smax = fmax(smax, fabs(b->s[i]));
+          d = fmax(d, fabs(a->s[i] - b->s[i]));
+        }
+        ebw = fmax(ebw, d / smax);
+        ebc = fmax(ebc, fabs(a->s[ic] - b->s[ic]));
+      }
       double d = fabs(a->s[ic] - sref[(long)a->cycle]);
       e = fmax(e, d);
       if (a->cycle == (double)NC) elast = d;
@@ -632,9 +650,11 @@ static int part2b(const char *dir, FILE *rep, FILE *jlog) {
     double bound = P2B_TOL[t] * sT0 + 2.0 * emodel;
     int ok = e <= bound;
     fail |= !ok;
-    fprintf(rep, "| %g | %ld | %ld | %.2e | %.2e | %.2e | %.1e | %.2f | %s |\n",
-            P2B_TOL[t], r.passes, r.rejected, e, e / sT0, elast, bound, r.wall,
-            ok ? "pass" : "**FAIL**");
+    fprintf(rep,
+            "| %g | %ld | %ld | %.2e | %.2e | %.2e | %.2e | %.2e | %.2e | %.1e "
+            "| %.2f | %s |\n",
+            P2B_TOL[t], r.passes, r.rejected, e, e / sT0, elast, ebc, ebw,
+            r.err_acc, bound, r.wall, ok ? "pass" : "**FAIL**");
     printf("  2b tol %-6g: %4ld passes, %3ld rejected, err %.2e m (%.2e s_T0), "
            "%.1f s\n",
            P2B_TOL[t], r.passes, r.rejected, e, e / sT0, r.wall);
@@ -667,6 +687,7 @@ static int part2b(const char *dir, FILE *rep, FILE *jlog) {
           m, order, ok_mono ? "**pass**" : "**FAIL**");
   fail |= !ok_mono;
   printf("part 2b: order %.2f, %s\n", order, fail ? "FAIL" : "pass");
+  rec_free(&bf);
   free(q);
   free(sref);
   return fail;
