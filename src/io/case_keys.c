@@ -225,10 +225,12 @@ const xd_key xd_case_keys[] = {
       "off: one pass per cycle; adaptive: extrapolate the settlement over "
       "many cycles within tolerance",
       "validation-anchors 6"),
-    {"longterm", "tolerance", XD_KIND_REAL, "", "1e-3", 0, XD_RANGE_POSITIVE,
+    {"longterm", "tolerance", XD_KIND_REAL, "", "1e-2", 0, XD_RANGE_POSITIVE,
      0.0, 0.0, OFF(longterm.tolerance), 0, NULL,
      "cycle jump: largest settlement error c_P1 (4/3) |miss of the "
-     "extrapolated load history| at the check pass, relative to s_T0",
+     "extrapolated load history| at the check pass, relative to s_T0, per "
+     "jump (the paper case's lifecycle: 180 passes, 0.7 % of the largest "
+     "settlement from a 1e-3 run; use 1e-3 for reference runs)",
      "docs/longterm.md, validation-anchors 6"},
     {"longterm", "max_change", XD_KIND_REAL, "", "0.01", 0, XD_RANGE_POSITIVE,
      0.0, 0.0, OFF(longterm.max_change), 0, NULL,

@@ -221,9 +221,11 @@ static int step(lt_loop *L, double limit, xd_error *err) {
   /* the check: the envelope the extrapolation predicts for this pass,
    * against the one computed. What matters is what enters the ratchet:
    * the error is the settlement the miss would cause, c_P1 (4/3)
-   * |max(H, q_pred) - max(H, q)|, relative to s_T0 (eq. 41-47). */
+   * |max(H, q_pred) - max(H, q)|, relative to s_T0 (eq. 41-47), with H the
+   * history BEFORE the jump (the trial's history already holds q_pred and
+   * would hide an overshoot). */
   const xd_settlement_params *sp = &L->par->settlement;
-  const double *H = xd_settlement_history(L->trial);
+  const double *H = xd_settlement_history(L->st);
   double rate_den = L->N - L->N_prev, qs = 0.0, miss = 0.0, dq_pred = 0.0,
          dq_act = 0.0;
   for (size_t i = L->i_a; i <= L->i_b; ++i) {
