@@ -140,6 +140,28 @@ static void test_help_and_version(void **state) {
   assert_non_null(strstr(slurp(OUT_TXT), xd_version()));
 }
 
+/* A curvature_length below the loop's stability bound (docs/longterm.md)
+ * runs, but warns, naming the key and the smallest stable length; the
+ * default (4 m) does not warn. */
+static void test_unstable_curvature_length_warns(void **state) {
+  (void)state;
+  const char *bad[] = {"run", XD_SOURCE_DIR "/cases/validation-longterm-short.ini",
+                       "--quiet", "--set", "longterm.cycles=2", "--set",
+                       "settlement.curvature_length=0.6 m", "-o", OUT_H5, NULL};
+  assert_int_equal(run_cli(bad), 0);
+  const char *err = slurp(ERR_TXT);
+  if (!strstr(err, "warning: [settlement] curvature_length = 0.6 m") ||
+      !strstr(err, "unstable") || !strstr(err, "expected curvature_length >="))
+    fail_msg("no stability warning: %s", err);
+  const char *good[] = {"run", XD_SOURCE_DIR "/cases/validation-longterm-short.ini",
+                        "--quiet", "--set", "longterm.cycles=2", "-o", OUT_H5,
+                        NULL};
+  assert_int_equal(run_cli(good), 0);
+  err = slurp(ERR_TXT);
+  if (strstr(err, "curvature_length")) fail_msg("unexpected warning: %s", err);
+  remove(OUT_H5);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_bad_unit),
@@ -148,6 +170,7 @@ int main(void) {
       cmocka_unit_test(test_bad_set),
       cmocka_unit_test(test_bad_usage),
       cmocka_unit_test(test_check_default),
+      cmocka_unit_test(test_unstable_curvature_length_warns),
       cmocka_unit_test(test_help_and_version),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -299,20 +299,23 @@ static int part1(const char *dir, FILE *rep, FILE *jlog, double *wall_bf) {
             w->es_max, w->ek[4], w->ek_max, w->wall);
   }
   /* checks */
-  const p1row *d = &rows[2]; /* 1e-3, the default */
-  int ok_acc = d->es_max <= 0.01;
-  int ok_pass = 20 * d->passes <= bf.passes;
-  fprintf(rep,
-          "\nChecks at the default tolerance 1e-3:\n\n"
-          "- largest settlement difference within 1 %% of the largest "
-          "settlement, at every snapshot cycle: %.2e (max over 10..10^4) "
-          "%s\n"
-          "- at least 20x fewer passes than brute force: %ld vs %ld (%.1fx) "
-          "%s\n",
-          d->es_max, ok_acc ? "**pass**" : "**FAIL**", d->passes, bf.passes,
-          (double)bf.passes / (double)d->passes,
-          ok_pass ? "**pass**" : "**FAIL**");
-  fail |= !ok_acc || !ok_pass;
+  for (int r = 0; r <= 2; r += 2) { /* 1e-2 (the default) and 1e-3 */
+    const p1row *d = &rows[r];
+    int ok_acc = d->es_max <= 0.01;
+    int ok_pass = 20 * d->passes <= bf.passes;
+    fprintf(rep,
+            "\nChecks at the tolerance %g%s:\n\n"
+            "- largest settlement difference within 1 %% of the largest "
+            "settlement, at every snapshot cycle: %.2e (max over 10..10^4) "
+            "%s\n"
+            "- at least 20x fewer passes than brute force: %ld vs %ld (%.1fx) "
+            "%s\n",
+            d->tol, r == 0 ? " (the default)" : "", d->es_max,
+            ok_acc ? "**pass**" : "**FAIL**", d->passes, bf.passes,
+            (double)bf.passes / (double)d->passes,
+            ok_pass ? "**pass**" : "**FAIL**");
+    fail |= !ok_acc || !ok_pass;
+  }
   /* monotonicity: the error at 10^4 (and the max over snapshots) must not
    * grow by more than 50 % plus a noise floor from one tolerance to the
    * next smaller, and must fall by at least 5x from the largest to the
