@@ -44,20 +44,20 @@ def _part1(d):
     ax = axes[0]
     for c in cycles:
         m = e["cycle"] == c
-        ax.loglog(e["tolerance"][m], e["settlement_err"][m], "o-",
-                  label=f"N = {c:.0f}")
+        ax.loglog(e["tolerance"][m], np.maximum(e["settlement_err"][m], 1e-12),
+                  "o-", label=f"N = {c:.0f}")
     ax.set_xlabel("longterm.tolerance")
-    ax.set_ylabel("max |s - s_brute| / max s (window)")
+    ax.set_ylabel("max |s - s_brute| / max s (window), floored 1e-12")
     ax.set_title("settlement error against brute force", fontsize=9)
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7)
     ax = axes[1]
     for c in cycles:
         m = e["cycle"] == c
-        ax.loglog(e["tolerance"][m], e["stiffness_err"][m], "o-",
-                  label=f"N = {c:.0f}")
+        ax.loglog(e["tolerance"][m], np.maximum(e["stiffness_err"][m], 1e-12),
+                  "o-", label=f"N = {c:.0f}")
     ax.set_xlabel("longterm.tolerance")
-    ax.set_ylabel("max |k_T - k_T,brute| / k_B0 (window)")
+    ax.set_ylabel("max |k_T - k_T,brute| / k_B0, floored 1e-12")
     ax.set_title("stiffness error against brute force", fontsize=9)
     ax.grid(alpha=0.3, which="both")
     ax = axes[2]
