@@ -32,14 +32,16 @@ set(XD_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
 set(XD_SANITIZE_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
 
 # --- generated sources: version, git commit, embedded default case ------------
-execute_process(COMMAND git rev-parse --short=12 HEAD
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE XD_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET RESULT_VARIABLE _git_rc)
-if(NOT _git_rc EQUAL 0 OR XD_GIT_COMMIT STREQUAL "")
-  set(XD_GIT_COMMIT "unknown")
-endif()
-configure_file(cmake/version.c.in ${CMAKE_BINARY_DIR}/generated/version.c @ONLY)
+# the commit is read at every build (cmake/gitversion.cmake), not only at
+# configure time, and marked -dirty for a modified work tree
+add_custom_target(xd_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR}
+          -DIN=${CMAKE_SOURCE_DIR}/cmake/version.c.in
+          -DOUT=${CMAKE_BINARY_DIR}/generated/version.c
+          -DPROJECT_VERSION=${PROJECT_VERSION}
+          -P ${CMAKE_SOURCE_DIR}/cmake/gitversion.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/version.c
+  COMMENT "Reading the git commit")
 
 set(XD_DEFAULT_CASE ${CMAKE_SOURCE_DIR}/cases/paper-consistent.ini)
 add_custom_command(
@@ -60,6 +62,7 @@ add_library(crossdyn SHARED ${XD_LIB_SOURCES}
             ${CMAKE_BINARY_DIR}/generated/version.c
             ${CMAKE_BINARY_DIR}/generated/default_case.c)
 add_library(crossdyn::crossdyn ALIAS crossdyn)
+add_dependencies(crossdyn xd_version)
 target_include_directories(crossdyn
   PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
