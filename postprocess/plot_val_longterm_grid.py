@@ -150,7 +150,7 @@ def curvature_plots(d, cfg):
         ax.plot(a["x"][w], a["kappa_smoothed"][w], "C3", lw=1.2,
                 label="smoothed (library, ell = 4 m)")
         ax.axhline(KAPPA0, color="k", ls="--", lw=0.7, label="kappa_0")
-        ax.set_yscale("symlog", linthresh=1e-3)
+        ax.set_yscale("symlog", linthresh=1e-4)
         ax.set_xlabel("x (m)")
         ax.set_ylabel("kappa = -s'' (1/m)")
         vr = np.mean(a["stiffness_raw"][w][1:-1] == 0.0)
@@ -273,6 +273,12 @@ def ell2dx_plot(d):
 
 
 def plot(d):
+    global NOSE
+    p = os.path.join(d, "runs.csv")
+    if os.path.exists(p):
+        r = read_csv(p)
+        if "nose" in r:
+            NOSE = float(r["nose"][0])
     for cfg in ("nms", "nm", "idah"):
         profile_plots(d, cfg)
         curvature_plots(d, cfg)

@@ -76,18 +76,20 @@ typedef struct {
   const char *tag, *label;
   const char *sets[4];
   int checked;
+  double floor; /* the pass solver's envelope error floor (relative) */
 } cfg_t;
 
 static const cfg_t CFGS[] = {
     {"nms",
      "newmark-paper, nose smoothed over 0.2 m",
      {"geometry.nose_smoothing_length=0.2 m", NULL},
-     1},
+     1, 0.0},
     {"idah",
-     "ida, Hertz contact, paper's sharp kink",
-     {"solver.method=ida", "solver.contact=hertz", NULL},
-     1},
-    {"nm", "newmark-paper, paper's sharp kink", {NULL}, 0},
+     "ida, Hertz contact, paper's sharp kink, envelope sampled every 20 us",
+     {"solver.method=ida", "solver.contact=hertz",
+      "solver.output_interval=2e-5 s", NULL},
+     1, 1e-3},
+    {"nm", "newmark-paper, paper's sharp kink", {NULL}, 0, 0.0},
 };
 #define N_CFG (sizeof CFGS / sizeof CFGS[0])
 
@@ -254,17 +256,25 @@ typedef struct {
   double d, scale, x;
 } gdiff;
 
-static gdiff grid_diff(const lt_run *c, const double *ac, const lt_run *f,
-                       const double *af, const lt_run *coarsest) {
+static gdiff grid_diff_in(const lt_run *c, const double *ac, const lt_run *f,
+                          const double *af, const lt_run *coarsest,
+                          double x_lo, double x_hi) {
   gdiff g = {0.0, 0.0, NAN};
   const size_t stride_c = (size_t)lround(coarsest->dx / c->dx);
   const size_t stride_f = (size_t)lround(coarsest->dx / f->dx);
   for (size_t j = coarsest->i_a; j <= coarsest->i_b; ++j) {
+    double x = (double)j * coarsest->dx;
+    if (x < x_lo || x > x_hi) continue;
     double a = ac[j * stride_c], b = af[j * stride_f];
     g.scale = fmax(g.scale, fabs(b));
-    if (fabs(a - b) > g.d) g.d = fabs(a - b), g.x = (double)j * coarsest->dx;
+    if (fabs(a - b) > g.d) g.d = fabs(a - b), g.x = x;
   }
   return g;
+}
+
+static gdiff grid_diff(const lt_run *c, const double *ac, const lt_run *f,
+                       const double *af, const lt_run *coarsest) {
+  return grid_diff_in(c, ac, f, af, coarsest, -INFINITY, INFINITY);
 }
 
 static const snap *find_snap(const lt_run *r, double cycle) {
@@ -337,8 +347,8 @@ int main(int argc, char **argv) {
 
   fprintf(rep,
           "# Validation: grid independence of the long-term loop (K7)\n\n"
-          "The paper-consistent case (`cases/paper-consistent.ini`: 30 m "
-          "beam, nose at 10 m, wheel 5..25 m at 100 km/h, k_B0 = %.3g N/m^2) "
+          "The paper-consistent case (`cases/paper-consistent.ini`: %.3g m "
+          "beam, nose at %.3g m, wheel %.3g..%.3g m at 100 km/h, k_B0 = %.3g N/m^2) "
           "in the long-term loop to %s cycles (`cycle_jump = adaptive`, "
           "default tolerance %.0e and max_change %.0e; snapshots at %s, %s "
           "cycles) at dx = 20, 10, 5 mm, with the default "
@@ -347,12 +357,45 @@ int main(int argc, char **argv) {
           "(K8) is [%.3f m, %.3f m] (dx = 20 mm).\n\n"
           "Produced by `build/validation/validate_longterm_grid` "
           "(`cd build && ctest -R validation_longterm_grid`, label slow).\n\n",
+          runs[0][0].p.track.length, runs[0][0].p.geometry.nose_position,
+          runs[0][0].p.vehicle.x_start, runs[0][0].p.vehicle.x_end,
           kB0, CYCLES, runs[0][0].p.longterm.tolerance,
           runs[0][0].p.longterm.max_change, SNAP_LIST, CYCLES,
           runs[0][0].ell, (double)runs[0][0].i_a * 0.02, (double)runs[0][0].i_b * 0.02);
 
+  fprintf(rep,
+          "## The pass solvers, and why\n\n"
+          "- **nm**, newmark-paper with the paper's sharp kink (the paper's "
+          "own scheme): its peak contact force does not converge with dx "
+          "(203/251/321/422 kN at dx = 40/20/10/5 mm) and its support load, "
+          "which the settlement takes, converges at order ~0.5 "
+          "(docs/convergence.md (a)). Reported, not checked: the loop cannot "
+          "converge faster than its pass.\n"
+          "- **nms**, newmark-paper with `geometry.nose_smoothing_length = "
+          "0.2 m`: the checked configuration. Not in docs/convergence.md; "
+          "measured for this study with `crossdyn converge --dx "
+          "0.04,0.02,0.01,0.005 --set \"geometry.nose_smoothing_length=0.2 "
+          "m\"` (30 m case): peak F_C 174.66, 177.83, 178.73, 178.91 kN, max "
+          "support load 61.135, 62.118, 62.393, 62.461 kN/m, observed orders "
+          "1.8-2.3 (scalars) and 1.5-2.3 (envelope norms). Same cost as "
+          "the paper's scheme (0.8 s per pass at 5 mm). It changes the "
+          "physics (the smoothing length is a geometry parameter: the load "
+          "is 27 %% lower than with the kink), not the question asked here.\n"
+          "- **idah**, ida with `solver.contact = hertz` and the sharp kink: "
+          "the paper geometry with a pass that converges at order 2 "
+          "(docs/convergence.md (b); default tolerances, rtol 1e-6, whose "
+          "envelope floor is ~4e-4 relative), with the envelope sampled "
+          "every 20 us (`solver.output_interval = 2e-5 s`): with the default "
+          "sampling at node crossings (dx/v), the support-load envelope just "
+          "behind the nose differs by 1.65 %% between dx = 10 and 5 mm after "
+          "one pass, against 3.6e-4 with 20 us sampling (a first run of this "
+          "study with the default sampling failed its 1 %% settlement check "
+          "for idah with 1.63 %% at x = 17.32 m for this reason). About 10x "
+          "the cost per pass of newmark. Checked too, with the same "
+          "tolerances.\n\n");
   /* ---- runs table ---- */
-  fprintf(fr, "cfg,dx,ell,cycle,passes,rejected,F_max_last,wall,stopped,rc\n");
+  fprintf(fr, "cfg,dx,ell,cycle,passes,rejected,F_max_last,wall,stopped,rc,"
+              "nose\n");
   fprintf(rep, "## Runs\n\n| configuration | dx (mm) | ell (m) | cycles "
                "reached | passes | rejected jumps | peak F_C, last pass (kN) | "
                "wall (s) |\n|---|---|---|---|---|---|---|---|\n");
@@ -368,10 +411,11 @@ int main(int argc, char **argv) {
                          : (r->rc != XD_OK ? " (**failed**)" : ""),
               l ? l->passes : 0L, l ? l->rejected : 0L,
               l ? 1e-3 * l->F_max : NAN, r->wall);
-      fprintf(fr, "%s,%g,%g,%.0f,%ld,%ld,%.6e,%.3f,%d,%d\n",
+      fprintf(fr, "%s,%g,%g,%.0f,%ld,%ld,%.6e,%.3f,%d,%d,%g\n",
               c < N_CFG ? r->cfg : "nms_ell2dx", r->dx, r->ell,
               l ? l->cycle : 0.0, l ? l->passes : 0L, l ? l->rejected : 0L,
-              l ? l->F_max : NAN, r->wall, r->stopped, r->rc);
+              l ? l->F_max : NAN, r->wall, r->stopped, r->rc,
+              r->p.geometry.nose_position);
       if (c < N_CFG) {
         int ok = r->rc == XD_OK && l && l->cycle == 1e4;
         if (!ok) {
@@ -386,7 +430,7 @@ int main(int argc, char **argv) {
 
   /* ---- grid differences ---- */
   fprintf(fd, "cfg,cycle,pair,ds,s_scale,x_ds,dkappa,kappa_scale,x_dkappa,"
-              "dk,x_dk\n");
+              "dk,x_dk,dkappa_interior,dk_interior\n");
   int conv_ok = 1;
   char checks[8192] = "";
   size_t cl = 0;
@@ -398,11 +442,17 @@ int main(int argc, char **argv) {
             "kappa_h/2| (1/m; also per kappa_0 = %.0e 1/m and per max "
             "|kappa_h/2|), dk = max |k_h - k_h/2| / k_B0; p = log2 of the "
             "ratio of successive differences; x = where the largest "
-            "difference is.\n\n"
+            "difference is; interior: the same orders over [x_a + ell + "
+            "40 mm, x_b - ell - 40 mm], where every fit is centred on its own "
+            "node (within ell of the window edges the fit is the one shifted "
+            "window, centred at x_a + ell resp. x_b - ell, and x_a, x_b snap "
+            "to the grid: an O(dx) shift).\n\n"
             "| cycle | max s (mm) | ds 20-10 | ds 10-5 | p(s) | x (m) | dkappa "
             "20-10 (/kappa_0) | dkappa 10-5 (/kappa_0) | dkappa 10-5 / max "
-            "kappa | p(kappa) | dk 20-10 | dk 10-5 | p(k) | x (m) |\n"
-            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+            "kappa | p(kappa) | x (m) | dk 20-10 | dk 10-5 | p(k) | x (m) | "
+            "interior: p(kappa) | interior: p(k) |\n"
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+            "---|\n",
             CFGS[c].label, kap0);
     for (size_t k = 0; k < n_sn; ++k) {
       const snap *q[N_DX];
@@ -416,38 +466,57 @@ int main(int argc, char **argv) {
         if (CFGS[c].checked) conv_ok = 0;
         continue;
       }
-      gdiff ds[2], dkap[2], dk[2];
+      gdiff ds[2], dkap[2], dk[2], dkapi[2], dki[2];
+      /* interior: where every fit is centred on its own node, at least
+       * ell + 2 dx_coarse from the window edges of every grid */
+      const double xi_lo = (double)runs[c][0].i_a * runs[c][0].dx +
+                           runs[c][0].ell + 0.04,
+                   xi_hi = (double)runs[c][0].i_b * runs[c][0].dx -
+                           runs[c][0].ell - 0.04;
       for (int pr = 0; pr < 2; ++pr) {
         const lt_run *a = &runs[c][pr], *b = &runs[c][pr + 1];
         ds[pr] = grid_diff(a, q[pr]->s, b, q[pr + 1]->s, &runs[c][0]);
         dkap[pr] = grid_diff(a, q[pr]->kappa, b, q[pr + 1]->kappa, &runs[c][0]);
         dk[pr] = grid_diff(a, q[pr]->k, b, q[pr + 1]->k, &runs[c][0]);
-        fprintf(fd, "%s,%.0f,%s,%.6e,%.6e,%.3f,%.6e,%.6e,%.3f,%.6e,%.3f\n",
+        dkapi[pr] = grid_diff_in(a, q[pr]->kappa, b, q[pr + 1]->kappa,
+                                 &runs[c][0], xi_lo, xi_hi);
+        dki[pr] = grid_diff_in(a, q[pr]->k, b, q[pr + 1]->k, &runs[c][0],
+                               xi_lo, xi_hi);
+        fprintf(fd, "%s,%.0f,%s,%.6e,%.6e,%.3f,%.6e,%.6e,%.3f,%.6e,%.3f,%.6e,"
+                    "%.6e\n",
                 CFGS[c].tag, snaps[k], pr ? "10-5" : "20-10", ds[pr].d,
                 ds[pr].scale, ds[pr].x, dkap[pr].d, dkap[pr].scale, dkap[pr].x,
-                dk[pr].d, dk[pr].x);
+                dk[pr].d, dk[pr].x, dkapi[pr].d, dki[pr].d);
       }
       double rs0 = ds[0].d / ds[0].scale, rs1 = ds[1].d / ds[1].scale;
       double rk0 = dk[0].d / kB0, rk1 = dk[1].d / kB0;
       fprintf(rep,
               "| %.0f | %.4f | %.2e | %.2e | %.2f | %.2f | %.2e | %.2e | "
-              "%.2e | %.2f | %.2e | %.2e | %.2f | %.2f |\n",
+              "%.2e | %.2f | %.2f | %.2e | %.2e | %.2f | %.2f | %.2f | %.2f "
+              "|\n",
               snaps[k], 1e3 * ds[1].scale, rs0, rs1, log2(rs0 / rs1),
               ds[1].x, dkap[0].d / kap0, dkap[1].d / kap0,
-              dkap[1].d / dkap[1].scale, log2(dkap[0].d / dkap[1].d), rk0,
-              rk1, log2(rk0 / rk1), dk[1].x);
+              dkap[1].d / dkap[1].scale, log2(dkap[0].d / dkap[1].d),
+              dkap[1].x, rk0, rk1, log2(rk0 / rk1), dk[1].x,
+              log2(dkapi[0].d / dkapi[1].d), log2(dki[0].d / dki[1].d));
       if (CFGS[c].checked) {
-        int ok_s = rs1 < rs0 && rs1 <= TOL_S;
-        int ok_k = rk1 < rk0 && rk1 <= TOL_K;
+        /* below the pass solver's own envelope floor a difference cannot
+         * be asked to shrink: IDA at rtol 1e-6 leaves ~4e-4 relative
+         * (docs/convergence.md); newmark-paper's fixed-step solve has none */
+        const double fl = CFGS[c].floor;
+        int ok_s = (rs1 < rs0 || rs1 <= fl) && rs1 <= TOL_S;
+        int ok_k = (rk1 < rk0 || rk1 <= fl) && rk1 <= TOL_K;
         int ok_kap = dkap[1].d / kap0 <= TOL_KAPPA;
         conv_ok &= ok_s && ok_k && ok_kap;
         cl += (size_t)snprintf(
             checks + cl, sizeof checks - cl,
-            "| %s | %.0f | ds 10-5 = %.2e < ds 20-10 = %.2e and <= %.0e | %s | dk "
-            "10-5 = %.2e < dk 20-10 = %.2e and <= %.0e | %s | dkappa 10-5 = "
-            "%.2e kappa_0 <= %.0e kappa_0 | %s |\n",
-            CFGS[c].tag, snaps[k], rs1, rs0, TOL_S, ok_s ? "pass" : "**FAIL**", rk1, rk0,
-            TOL_K, ok_k ? "pass" : "**FAIL**", dkap[1].d / kap0, TOL_KAPPA,
+            "| %s | %.0f | ds 10-5 = %.2e < ds 20-10 = %.2e (or <= floor "
+            "%.0e) and <= %.0e | %s | dk 10-5 = %.2e < dk 20-10 = %.2e (or <= "
+            "floor) and <= %.0e | %s | dkappa 10-5 = %.2e kappa_0 <= %.0e "
+            "kappa_0 | %s |\n",
+            CFGS[c].tag, snaps[k], rs1, rs0, fl, TOL_S,
+            ok_s ? "pass" : "**FAIL**", rk1, rk0, TOL_K,
+            ok_k ? "pass" : "**FAIL**", dkap[1].d / kap0, TOL_KAPPA,
             ok_kap ? "pass" : "**FAIL**");
         if (cl >= sizeof checks) cl = sizeof checks - 1;
       }
