@@ -7,9 +7,10 @@ differences), curvature_<cfg>.png (raw against smoothed curvature per dx),
 grid_differences.png, raw_ripple.png and ell2dx.png.
 Called by postprocess/plot_validation.py longterm_grid DIR.
 """
-import csv
 import glob
+import functools
 import os
+import sys
 
 import matplotlib
 import numpy as np
@@ -17,7 +18,12 @@ import numpy as np
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import xdplot  # noqa: E402
+
 DPI = 90
+read_csv = xdplot.read_csv
+save = functools.partial(xdplot.save, dpi=DPI)
 KAPPA0 = 2e-3   # 1/m, Table 3
 KB0 = 4.8e7     # N/m^2, paper-consistent k_B0
 NOSE = 10.0     # m
@@ -27,24 +33,8 @@ LABELS = {"nms": "newmark-paper, nose smoothed 0.2 m",
 COLORS = {20.0: "C0", 10.0: "C1", 5.0: "C3", 40.0: "C2"}
 
 
-def read_csv(path):
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    head, body = rows[0], rows[1:]
-    cols = {}
-    for j, name in enumerate(head):
-        vals = [r[j] for r in body]
-        try:
-            cols[name] = np.array([float(v) for v in vals])
-        except ValueError:
-            cols[name] = np.array(vals)
-    return cols
 
 
-def save(fig, path):
-    fig.savefig(path, dpi=DPI, bbox_inches="tight")
-    plt.close(fig)
-    print(path)
 
 
 def profiles(d, cfg):

@@ -4,8 +4,9 @@ plot(dir) reads the CSV files the study wrote into dir and writes PNG files
 next to them: part1_errors.png, part1_profiles.png, part2a.png, part2b.png.
 Called by postprocess/plot_validation.py longterm_jumps DIR.
 """
-import csv
+import functools
 import os
+import sys
 
 import matplotlib
 import numpy as np
@@ -13,27 +14,16 @@ import numpy as np
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import xdplot  # noqa: E402
+
 DPI = 90
+_read = xdplot.read_csv
+_save = functools.partial(xdplot.save, dpi=DPI)
 
 
-def _read(path):
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    head, body = rows[0], rows[1:]
-    cols = {}
-    for j, name in enumerate(head):
-        vals = [r[j] for r in body]
-        try:
-            cols[name] = np.array([float(v) for v in vals])
-        except ValueError:
-            cols[name] = np.array(vals)
-    return cols
 
 
-def _save(fig, path):
-    fig.savefig(path, dpi=DPI, bbox_inches="tight")
-    plt.close(fig)
-    print(path)
 
 
 def _part1(d):

@@ -3,8 +3,9 @@
 plot(d) reads the CSV files the study wrote into d and writes
 partA_profiles.png, gain_curves.png, spread.png and partB_profiles.png.
 """
-import csv
+import functools
 import os
+import sys
 
 import matplotlib
 import numpy as np
@@ -12,26 +13,16 @@ import numpy as np
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import xdplot  # noqa: E402
+
 DPI = 90
+_read = xdplot.read_csv
+_save = functools.partial(xdplot.save, dpi=DPI)
 
 
-def _read(path):
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    cols = {}
-    for j, name in enumerate(rows[0]):
-        vals = [r[j] for r in rows[1:]]
-        try:
-            cols[name] = np.array([float(v) for v in vals])
-        except ValueError:
-            cols[name] = np.array(vals)
-    return cols
 
 
-def _save(fig, path):
-    fig.savefig(path, dpi=DPI, bbox_inches="tight")
-    plt.close(fig)
-    print(path)
 
 
 def _profiles(d, tags, out, title, mark=False):

@@ -8,7 +8,7 @@ with its own module postprocess/plot_val_STUDY.py; DIR holds the
 CSV files the study wrote; the PNG files are written next to them. The
 studies call this script themselves after their runs.
 """
-import csv
+import functools
 import glob
 import os
 import sys
@@ -19,28 +19,16 @@ import numpy as np
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import xdplot  # noqa: E402
+
 DPI = 90
+read_csv = xdplot.read_csv
+save = functools.partial(xdplot.save, dpi=DPI)
 
 
-def read_csv(path):
-    """A CSV file with a header as a dict of columns (floats where possible)."""
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    head, body = rows[0], rows[1:]
-    cols = {}
-    for j, name in enumerate(head):
-        vals = [r[j] for r in body]
-        try:
-            cols[name] = np.array([float(v) for v in vals])
-        except ValueError:
-            cols[name] = np.array(vals)
-    return cols
 
 
-def save(fig, path):
-    fig.savefig(path, dpi=DPI, bbox_inches="tight")
-    plt.close(fig)
-    print(path)
 
 
 # --- study 1 ------------------------------------------------------------------

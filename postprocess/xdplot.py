@@ -86,9 +86,25 @@ def output_path(h5_path, outdir, suffix):
     return os.path.join(folder, f"{stem}_{suffix}.png")
 
 
-def save(fig, path):
+def read_csv(path):
+    """A CSV file with a header as a dict of columns (floats where possible)."""
+    import csv
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    head, body = rows[0], rows[1:]
+    cols = {}
+    for j, name in enumerate(head):
+        vals = [r[j] for r in body]
+        try:
+            cols[name] = np.array([float(v) for v in vals])
+        except ValueError:
+            cols[name] = np.array(vals)
+    return cols
+
+
+def save(fig, path, dpi=150):
     """Write fig as PNG, close it, print and return the path."""
-    fig.savefig(path, dpi=150, bbox_inches="tight")
+    fig.savefig(path, dpi=dpi, bbox_inches="tight")
     plt.close(fig)
     print(path)
     return path
