@@ -99,15 +99,7 @@ static const snap *at_cycle(const rec *r, double c) {
 }
 
 static int resolve(const char *const *sets, size_t n, xd_params *p) {
-  xd_case *c = NULL;
-  xd_error err;
-  xd_error_clear(&err);
-  int rc = xd_case_load_file(CASE, &c, &err);
-  for (size_t i = 0; rc == XD_OK && i < n; ++i) rc = xd_case_set(c, sets[i], &err);
-  if (rc == XD_OK) rc = xd_case_resolve(c, p, NULL, &err);
-  if (rc != XD_OK) fprintf(stderr, "case: %s\n", err.msg);
-  xd_case_destroy(&c);
-  return rc;
+  return xdv_case_params(CASE, sets, n, p);
 }
 
 static int run_loop(const xd_params *p, const char *tag, FILE *jlog, rec *r) {

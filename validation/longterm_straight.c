@@ -44,15 +44,7 @@
 /* ---------------------------------------------------------------- cases */
 
 static int resolve(const char *const *sets, size_t n, xd_params *p) {
-  xd_case *c = NULL;
-  xd_error err;
-  xd_error_clear(&err);
-  int rc = xd_case_load_file(SHORT_CASE, &c, &err);
-  for (size_t i = 0; rc == XD_OK && i < n; ++i) rc = xd_case_set(c, sets[i], &err);
-  if (rc == XD_OK) rc = xd_case_resolve(c, p, NULL, &err);
-  if (rc != XD_OK) fprintf(stderr, "case: %s\n", err.msg);
-  xd_case_destroy(&c);
-  return rc;
+  return xdv_case_params(SHORT_CASE, sets, n, p);
 }
 
 /* ------------------------------------------------------- a run's record */

@@ -328,3 +328,16 @@ size_t xdv_nonfinite(const double *v, size_t n) {
     if (!isfinite(v[i])) ++c;
   return c;
 }
+
+int xdv_case_params(const char *path, const char *const *sets, size_t n,
+                    xd_params *p) {
+  xd_case *c = NULL;
+  xd_error err;
+  xd_error_clear(&err);
+  int rc = xd_case_load_file(path, &c, &err);
+  for (size_t i = 0; rc == XD_OK && i < n; ++i) rc = xd_case_set(c, sets[i], &err);
+  if (rc == XD_OK) rc = xd_case_resolve(c, p, NULL, &err);
+  if (rc != XD_OK) fprintf(stderr, "case %s: %s\n", path, err.msg);
+  xd_case_destroy(&c);
+  return rc;
+}

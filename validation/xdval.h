@@ -108,6 +108,11 @@ typedef struct {
 int xdv_run_pass(const xd_params *p, xdv_run *r);
 void xdv_run_free(xdv_run *r);
 
+/* Resolve the case file path with the KEY=VALUE overrides sets[0..n-1]
+ * into *p; prints the message and returns nonzero on error. */
+int xdv_case_params(const char *path, const char *const *sets, size_t n,
+                    xd_params *p);
+
 /* Index of the node nearest to x on a grid of spacing dx. */
 size_t xdv_node(double x, double dx);
 
