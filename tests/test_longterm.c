@@ -81,11 +81,12 @@ static void run_loop(const xd_params *p, last_snap *out) {
  * at every pass, so the jumps must extrapolate): the largest settlement
  * difference is within 1 % of the largest settlement, with at least three
  * times fewer passes. */
-static void test_jump_vs_brute_force(void **state) {
-  (void)state;
+static void jump_vs_brute_force(const char *mode) {
+  char jump_mode[64];
+  snprintf(jump_mode, sizeof jump_mode, "longterm.cycle_jump=%s", mode);
   const char *brute[] = {"longterm.cycles=600", "longterm.cycle_jump=off",
                          "geometry.wear_rate=2e-3 mm"};
-  const char *jump[] = {"longterm.cycles=600", "longterm.cycle_jump=adaptive",
+  const char *jump[] = {"longterm.cycles=600", jump_mode,
                         "geometry.wear_rate=2e-3 mm"};
   xd_params pb, pj;
   resolve(brute, 3, &pb);
@@ -99,9 +100,9 @@ static void test_jump_vs_brute_force(void **state) {
     smax = fmax(smax, fabs(a.s[i]));
     d = fmax(d, fabs(a.s[i] - b.s[i]));
   }
-  print_message("600 cycles: brute force %ld passes, jumping %ld passes; "
+  print_message("600 cycles, %s: brute force %ld passes, jumping %ld passes; "
                 "max settlement %.4f mm, largest difference %.2e of it\n",
-                a.passes, b.passes, 1e3 * smax, d / smax);
+                mode, a.passes, b.passes, 1e3 * smax, d / smax);
   assert_true(smax > 1e-3);
   assert_true(d > 0.0); /* the jumps did extrapolate something */
   assert_true(d <= 0.01 * smax);
@@ -113,6 +114,16 @@ static void test_jump_vs_brute_force(void **state) {
   assert_int_equal(b.jump_rejected, b.rejected);
   free(a.s);
   free(b.s);
+}
+
+static void test_jump_vs_brute_force(void **state) {
+  (void)state;
+  jump_vs_brute_force("adaptive");
+}
+
+static void test_settled_jump_vs_brute_force(void **state) {
+  (void)state;
+  jump_vs_brute_force("settled");
 }
 
 static void test_snapshot_cycles(void **state) {
@@ -143,11 +154,13 @@ static void test_snapshot_cycles(void **state) {
 
 /* The CLI on the short case, finer and longer so that most of the run is
  * computing (a kill during the file's creation leaves no HDF5 file). */
-static int run_cli(const char *out, const char *restart, double kill_after) {
+static int run_cli(const char *out, const char *restart, double kill_after,
+                   const char *mode) {
   pid_t pid = fork();
   if (pid == 0) {
     const char *base[] = {XD_CLI_PATH, "run", CASE, "--quiet", "--set",
                           "track.dx=25 mm", "--set", "longterm.cycles=20000",
+                          "--set", mode,
                           restart ? "--restart" : "-o", restart ? restart : out,
                           NULL};
     execv(XD_CLI_PATH, (char *const *)base);
@@ -200,15 +213,13 @@ static double *read_last_row(const char *path, const char *name, size_t *n,
 }
 
 /* Kill a run with SIGKILL part way, continue it with --restart, and compare
- * with an uninterrupted run. */
-static void test_restart_after_sigkill(void **state) {
-  (void)state;
-  const char *full = XD_TEST_TMPDIR "/lt_full.h5";
-  const char *cut = XD_TEST_TMPDIR "/lt_cut.h5";
+ * with an uninterrupted run (mode: the cycle_jump setting). */
+static void restart_after_sigkill(const char *mode, const char *full,
+                                  const char *cut) {
   remove(full);
   remove(cut);
   double t0 = wall();
-  int st = run_cli(full, NULL, 0.0);
+  int st = run_cli(full, NULL, 0.0, mode);
   double T = wall() - t0;
   assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 0);
   /* kill at 60 % of the uninterrupted run's time (earlier if it finished
@@ -216,11 +227,11 @@ static void test_restart_after_sigkill(void **state) {
   int killed = 0;
   for (double f = 0.6; f > 0.1 && !killed; f -= 0.15) {
     remove(cut);
-    st = run_cli(cut, NULL, f * T);
+    st = run_cli(cut, NULL, f * T, mode);
     if (WIFEXITED(st)) continue; /* finished before the kill */
     killed = 1;
     print_message("killed at %.0f %% of %.2f s\n", 100.0 * f, T);
-    st = run_cli(NULL, cut, 0.0);
+    st = run_cli(NULL, cut, 0.0, mode);
     assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 0);
   }
   assert_true(killed);
@@ -246,11 +257,27 @@ static void test_restart_after_sigkill(void **state) {
   }
 }
 
+static void test_restart_after_sigkill(void **state) {
+  (void)state;
+  restart_after_sigkill("longterm.cycle_jump=adaptive",
+                        XD_TEST_TMPDIR "/lt_full.h5",
+                        XD_TEST_TMPDIR "/lt_cut.h5");
+}
+
+static void test_settled_restart_after_sigkill(void **state) {
+  (void)state;
+  restart_after_sigkill("longterm.cycle_jump=settled",
+                        XD_TEST_TMPDIR "/lt_full_settled.h5",
+                        XD_TEST_TMPDIR "/lt_cut_settled.h5");
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_snapshot_cycles),
       cmocka_unit_test(test_jump_vs_brute_force),
+      cmocka_unit_test(test_settled_jump_vs_brute_force),
       cmocka_unit_test(test_restart_after_sigkill),
+      cmocka_unit_test(test_settled_restart_after_sigkill),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

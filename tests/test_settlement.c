@@ -497,7 +497,7 @@ static void test_case_keys(void **state) {
   assert_int_equal(p.settlement.settlement_in_geometry,
                    XD_SETTLEMENT_GEOMETRY_OFF);
   XD_ASSERT_CLOSE(p.longterm.cycles, 0.0, 0.0); /* default: a single pass */
-  assert_int_equal(p.longterm.cycle_jump, XD_CYCLE_JUMP_ADAPTIVE);
+  assert_int_equal(p.longterm.cycle_jump, XD_CYCLE_JUMP_SETTLED);
   XD_ASSERT_REL(p.longterm.tolerance, 1e-2, 1e-12);
   assert_int_equal(p.longterm.snapshots, 40);
   /* the paper-consistent preset: the new track is the case's bed (K6) */

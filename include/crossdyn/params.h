@@ -106,8 +106,10 @@ typedef enum {
 } xd_settlement_geometry;
 
 typedef enum {
-  XD_CYCLE_JUMP_OFF = 0,     /* one pass per load cycle (brute force) */
-  XD_CYCLE_JUMP_ADAPTIVE = 1 /* extrapolate over cycles, tolerance-driven */
+  XD_CYCLE_JUMP_OFF = 0,      /* one pass per load cycle (brute force) */
+  XD_CYCLE_JUMP_ADAPTIVE = 1, /* extrapolate over cycles, tolerance-driven */
+  XD_CYCLE_JUMP_SETTLED = 2   /* the same, with one plain pass after every
+                                 accepted jump; the rate spans settled passes */
 } xd_cycle_jump;
 
 /* [settlement]: the long-term underlay model, eq. (34)-(50),

@@ -19,7 +19,7 @@ static const char *const method_words[] = {"newmark-paper", "ida", "cvode",
 static const char *const contact_words[] = {"rigid", "hertz", NULL};
 static const char *const initial_words[] = {"static", "rest", NULL};
 static const char *const onoff_words[] = {"off", "on", NULL};
-static const char *const jump_words[] = {"off", "adaptive", NULL};
+static const char *const jump_words[] = {"off", "adaptive", "settled", NULL};
 
 const char *const xd_case_sections[] = {
     "track", "vehicle", "geometry", "solver", "output", "settlement",
@@ -221,18 +221,20 @@ const xd_key xd_case_keys[] = {
      "load cycles (axle passages) to simulate; 0 = one pass, no settlement "
      "loop (the paper's lifecycle: 2e6)",
      "eq. (42)-(50), model-notes L5, L6"},
-    E("longterm", "cycle_jump", jump_words, "adaptive", longterm.cycle_jump,
+    E("longterm", "cycle_jump", jump_words, "settled", longterm.cycle_jump,
       "off: one pass per cycle; adaptive: extrapolate the settlement over "
-      "many cycles within tolerance",
+      "many cycles within tolerance; settled: adaptive with one plain pass "
+      "after each accepted jump (fewer passes at tight tolerances)",
       "validation-anchors 6"),
     {"longterm", "tolerance", XD_KIND_REAL, "", "1e-2", 0, XD_RANGE_POSITIVE,
      0.0, 0.0, OFF(longterm.tolerance), 0, NULL,
      "cycle jump: largest settlement error c_P1 (4/3) |miss of the "
      "extrapolated load history| at the check pass, relative to s_T0, per "
-     "jump (the paper case's lifecycle: 180 passes, 0.7 % of the largest "
-     "settlement from a 1e-3 run; use 1e-3 for reference runs)",
+     "jump (the paper case's lifecycle: 173 passes, 3.6e-3 of the largest "
+     "settlement from a tight run; tolerance 1e-3 with max_change 0.01: 435 "
+     "passes, 7e-4)",
      "docs/longterm.md, validation-anchors 6"},
-    {"longterm", "max_change", XD_KIND_REAL, "", "0.01", 0, XD_RANGE_POSITIVE,
+    {"longterm", "max_change", XD_KIND_REAL, "", "0.02", 0, XD_RANGE_POSITIVE,
      0.0, 0.0, OFF(longterm.max_change), 0, NULL,
      "cycle jump: largest predicted change of the settlement (per s_T0) and "
      "of the stiffness (per k_B0) over one jump",

@@ -204,7 +204,8 @@ static int predict(lt_loop *L, double dN, double *ds, double *dk,
  * pass. */
 static int step(lt_loop *L, double limit, xd_error *err) {
   const xd_longterm_params *lt = &L->par->longterm;
-  double dN = fmin(floor(L->dN), limit - L->N - 1.0);
+  const int settled = lt->cycle_jump == XD_CYCLE_JUMP_SETTLED;
+  double dN = fmin(floor(L->dN), limit - L->N - (settled ? 2.0 : 1.0));
   if (lt->cycle_jump == XD_CYCLE_JUMP_OFF || dN < 1.0 || L->N_prev <= 0.0 ||
       L->plain > 0) {
     if (L->plain > 0) L->plain--;
@@ -253,7 +254,20 @@ static int step(lt_loop *L, double limit, xd_error *err) {
     L->dN = fmax(1.0, dN * fmin(0.5, fmax(0.1, f)));
     return XD_OK;
   }
-  XD_TRY(accept(L, L->trial, L->N + dN + 1.0, err));
+  if (settled) {
+    /* one plain pass lets the loop's response to the jump's own error decay
+     * (by |1 - G|/2, docs/longterm.md) before the envelope is used for the
+     * next rate, which then spans the two settled passes around the jump */
+    const double N_before = L->N;
+    memcpy(L->q_pred, L->q_last, L->n * sizeof(double));
+    XD_TRY(accept(L, L->trial, L->N + dN + 1.0, err));
+    XD_TRY(run_pass(L, L->st, L->N + 1.0, err));
+    XD_TRY(accept(L, L->st, L->N + 1.0, err));
+    memcpy(L->q_prev, L->q_pred, L->n * sizeof(double));
+    L->N_prev = N_before;
+  } else {
+    XD_TRY(accept(L, L->trial, L->N + dN + 1.0, err));
+  }
   L->backoff = 0;
   L->dN = fmax(1.0, dN * fmin(2.0, fmax(1.0, f)));
   return XD_OK;
