@@ -36,6 +36,11 @@ commit=$(git -C "$here" rev-parse --short=12 HEAD 2>/dev/null || echo unknown)
 [ -n "$(git -C "$here" status --porcelain -- src include 2>/dev/null)" ] && commit="$commit+dirty"
 
 # name-suffix preset speed(km/h) dx(mm) curvature_length(m) [extra --set]
+# The jump controller the numbers of docs/reproduction.md were made with
+# (the defaults of that day), pinned so that a rerun reproduces them; the
+# default since then (cycle_jump = settled, max_change 0.02) changes the
+# settlement by less than 1 % (docs/longterm.md).
+controller="--set longterm.cycle_jump=adaptive --set longterm.max_change=0.01"
 runs=()
 for p in paper-consistent paper-literal; do
   runs+=("base $p 100 10 4")
@@ -76,6 +81,7 @@ for r in "${runs[@]}"; do
   t0=$(date +%s.%N)
   nice -n 10 timeout "$timeout_s" "$bin" run "$here/cases/$preset.ini" --quiet \
     --set longterm.cycles=$cycles --set "longterm.snapshot_cycles=$snaps" \
+    $controller \
     --set "vehicle.speed=$v km/h" --set "track.dx=$d mm" \
     --set "settlement.curvature_length=$l m" "${xs[@]}" \
     -o "$h5" > "$out/$name.log" 2>&1
