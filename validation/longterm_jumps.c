@@ -199,7 +199,7 @@ static int part1(const char *dir, FILE *rep, FILE *jlog, double *wall_bf) {
     memset(w, 0, sizeof *w);
     w->tol = P1_TOL[t];
     for (int i = 0; i < 3; ++i) sp[i] = base[i];
-    sp[3] = "longterm.cycle_jump=adaptive";
+    sp[3] = "longterm.cycle_jump=settled"; /* the default controller */
     snprintf(sets[0], sizeof sets[0], "longterm.tolerance=%g", P1_TOL[t]);
     sp[4] = sets[0];
     xd_params pa;
@@ -267,8 +267,10 @@ static int part1(const char *dir, FILE *rep, FILE *jlog, double *wall_bf) {
           "c_P2 = -3e-6) with `longterm.cycles=10000`, `snapshots=1`, "
           "`snapshot_cycles=10,100,1000,3000` (so every run snapshots cycles "
           "10, 100, 1000, 3000, 10000). Brute force: `cycle_jump=off`, %ld "
-          "passes, %.1f s. Adaptive: `cycle_jump=adaptive` at the tolerances "
-          "below, default `max_change` 0.01. Errors are the largest "
+          "passes, %.1f s. Jumping: the default controller, "
+          "`cycle_jump=settled` (`adaptive` is checked against the brute "
+          "force in tests/test_longterm.c), at the tolerances below, default "
+          "`max_change` %.2g. Errors are the largest "
           "difference over the evaluated window (nodes %zu..%zu, "
           "[%.2f, %.2f] m, from xd_settlement_window) at a snapshot cycle: "
           "settlement relative to the brute force's largest settlement in "
@@ -279,8 +281,8 @@ static int part1(const char *dir, FILE *rep, FILE *jlog, double *wall_bf) {
           "s err @10 | @100 | @1000 | @3000 | @10^4 | s err max | k err @10^4 "
           "| k err max | wall (s) |\n"
           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
-          bf.passes, bf.wall, ia, ib, (double)ia * dx, (double)ib * dx,
-          1e3 * smax, kB0);
+          bf.passes, bf.wall, pb.longterm.max_change, ia, ib,
+          (double)ia * dx, (double)ib * dx, 1e3 * smax, kB0);
   for (int t = 0; t < P1_NTOL; ++t) {
     p1row *w = &rows[t];
     fprintf(rep,
@@ -398,7 +400,7 @@ static int part2a(const char *dir, FILE *rep, FILE *jlog) {
           "the pass solver itself (the same newmark-paper), the case. What "
           "it exercises: the exact evaluation of (46) at N + dN, the "
           "ratchet under jumps, landing on snapshots, the step growth and "
-          "the max_change limit (with s_T0 = 1 mm, 0.01 s_T0 = 10 um per "
+          "the max_change limit (with s_T0 = 1 mm, 0.02 s_T0 = 20 um per "
           "jump), and the first jump's reaction to the q_1 -> q_2 step "
           "(a linear extrapolation of that step overshoots by ~10 %% per "
           "cycle and must be rejected). What it cannot exercise: the "
