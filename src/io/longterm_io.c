@@ -76,7 +76,14 @@ static int fail(xd_output *o, xd_error *err, const char *what,
   return xd_h5_fail(&c, XD_ERR_IO, what, obj, NULL);
 }
 
-/* An extendible dataset of rank 1 (ncols = 0) or 2 (ncols columns). */
+/* An extendible dataset of rank 1 (ncols = 0) or 2 (ncols columns).
+ * Rank 2: one snapshot row per chunk, compressed (a row written after the
+ * last flush lands in a new chunk the flushed metadata never references).
+ * Rank 1: many rows per chunk and NOT compressed: a chunk rewritten after
+ * the last flush is rewritten in place, so a run killed meanwhile leaves old
+ * and new doubles there, which a restart overwrites; a compressed chunk
+ * would be left with a torn deflate stream (seen as "inflate() failed" on
+ * the restart's first append). */
 static hid_t create_ext(xd_output *o, hid_t g, const char *gpath,
                         const lt_var *v, size_t ncols, xd_error *err) {
   int rank = ncols ? 2 : 1;
@@ -86,7 +93,7 @@ static hid_t create_ext(xd_output *o, hid_t g, const char *gpath,
   hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
   hid_t ds = -1;
   if (sp >= 0 && dcpl >= 0 && H5Pset_chunk(dcpl, rank, chunk) >= 0 &&
-      H5Pset_shuffle(dcpl) >= 0 && H5Pset_deflate(dcpl, 4) >= 0)
+      (!ncols || (H5Pset_shuffle(dcpl) >= 0 && H5Pset_deflate(dcpl, 4) >= 0)))
     ds = H5Dcreate2(g, v->name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, dcpl,
                     H5P_DEFAULT);
   if (ds < 0) fail(o, err, "create dataset", v->name);
