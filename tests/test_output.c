@@ -443,6 +443,11 @@ static void test_errors(void **state) {
   xd_error_clear(&err);
   assert_int_equal(xd_output_create(path, case_text, &prm, b, NULL, &o, &err),
                    XD_OK);
+  /* made as PATH.partial, renamed once its header is on disk */
+  FILE *made = fopen(path, "rb");
+  assert_non_null(made);
+  fclose(made);
+  assert_null(fopen(XD_TEST_TMPDIR "/test_output_err.h5.partial", "rb"));
   xd_pass *p = NULL;
   assert_int_equal(xd_pass_create(N_NODES + 1, &p, &err), XD_OK);
   assert_int_equal(xd_output_write_pass(o, "/pass", p, &err), XD_ERR_INPUT);

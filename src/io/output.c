@@ -5,6 +5,7 @@
  * XD_ERR_LIB with a message naming the file and the object, closes every
  * handle it opened and flushes the file before returning, so that an
  * interrupted run leaves a readable file. */
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -200,11 +201,17 @@ int xd_output_create(const char *path, const char *case_text,
   snprintf(o->path, sizeof o->path, "%s", path);
   o->n_nodes = xd_beam_num_nodes(beam);
 
+  /* The file is made as PATH.partial and renamed to PATH once its header
+   * (root attributes, mesh, input) is on disk: a run killed before that
+   * leaves no half-made PATH (and an older PATH untouched), a run killed
+   * later leaves a readable one. */
+  char partial[XD_PATH_MAX + 16];
+  snprintf(partial, sizeof partial, "%s.partial", path);
   xd_h5_quiet q;
   xd_h5_quiet_begin(&q);
   xd_h5_ctx c = ctx_of(o, err);
   int rc = XD_OK;
-  o->file = create_file(&c, path);
+  o->file = create_file(&c, partial);
   if (o->file < 0) {
     rc = XD_ERR_IO;
   } else {
@@ -221,8 +228,13 @@ int xd_output_create(const char *path, const char *case_text,
       rc = write_input(&c, o->file, case_text, params);
     if (rc == XD_OK)
       rc = flush(o, err);
-    if (rc != XD_OK)
+    if (rc == XD_OK && rename(partial, path) != 0)
+      rc = xd_error_set(err, XD_ERR_IO, "HDF5 output: cannot rename '%s' to "
+                        "'%s': %s", partial, path, strerror(errno));
+    if (rc != XD_OK) {
       H5Fclose(o->file);
+      remove(partial);
+    }
   }
   xd_h5_quiet_end(&q);
   if (rc != XD_OK) {
