@@ -14,13 +14,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "bench_clock.h"
 #include "crossdyn/crossdyn.h"
-
-static double clock_s(clockid_t id) {
-  struct timespec ts;
-  clock_gettime(id, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 typedef struct {
   const char *label;
@@ -46,10 +41,10 @@ static int bench_one(const bench_cfg *b, int repeats) {
   for (int r = 0; rc == XD_OK && r < repeats; ++r) {
     xd_pass_destroy(&pass);
     rc = xd_pass_create(xd_beam_num_nodes(beam), &pass, &err);
-    double w0 = clock_s(CLOCK_MONOTONIC), c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
+    double w0 = bench_clock(CLOCK_MONOTONIC), c0 = bench_clock(CLOCK_PROCESS_CPUTIME_ID);
     if (rc == XD_OK) rc = xd_pass_run(&p, beam, geom, pass, &err);
-    double w = clock_s(CLOCK_MONOTONIC) - w0;
-    double cp = clock_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
+    double w = bench_clock(CLOCK_MONOTONIC) - w0;
+    double cp = bench_clock(CLOCK_PROCESS_CPUTIME_ID) - c0;
     if (w < wall) wall = w;
     if (cp < cpu) cpu = cp;
   }

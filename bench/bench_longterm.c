@@ -13,13 +13,8 @@
 #include <string.h>
 #include <time.h>
 
+#include "bench_clock.h"
 #include "crossdyn/crossdyn.h"
-
-static double wall(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 typedef struct {
   double cycle;
@@ -67,10 +62,10 @@ int main(int argc, char **argv) {
   if (rc == XD_OK) {
     L.x_nose = p.geometry.nose_position, L.dx = p.track.dx;
     xd_longterm_sink sink = {keep, NULL, &L, NULL, NULL};
-    double t0 = wall();
-    clock_t c0 = clock();
+    double t0 = bench_clock(CLOCK_MONOTONIC);
+    double c0 = bench_clock(CLOCK_PROCESS_CPUTIME_ID);
     rc = xd_longterm_run(&p, beam, geom, pass, NULL, &sink, NULL, &err);
-    double t = wall() - t0, cpu = (double)(clock() - c0) / CLOCKS_PER_SEC;
+    double t = bench_clock(CLOCK_MONOTONIC) - t0, cpu = bench_clock(CLOCK_PROCESS_CPUTIME_ID) - c0;
     if (rc == XD_OK) {
       printf("lifecycle %.0f cycles (%.1f Mt), %s, dx %.0f mm, tolerance %g\n",
              L.cycle, xd_settlement_tonnage(&p.settlement, L.cycle),

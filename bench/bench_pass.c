@@ -5,13 +5,8 @@
 #include <stdlib.h>
 #include <time.h>
 
+#include "bench_clock.h"
 #include "crossdyn/crossdyn.h"
-
-static double now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static int bench_one(const char *dx, int repeats) {
   xd_error err;
@@ -31,9 +26,9 @@ static int bench_one(const char *dx, int repeats) {
   if (rc == XD_OK) rc = xd_pass_create(xd_beam_num_nodes(beam), &pass, &err);
   double best = 1e300, peak = 0.0;
   for (int r = 0; rc == XD_OK && r < repeats; ++r) {
-    double t0 = now();
+    double t0 = bench_clock(CLOCK_MONOTONIC);
     rc = xd_pass_run(&p, beam, geom, pass, &err);
-    double t = now() - t0;
+    double t = bench_clock(CLOCK_MONOTONIC) - t0;
     if (t < best) best = t;
   }
   if (rc == XD_OK) {

@@ -20,15 +20,10 @@
 #include <string.h>
 #include <time.h>
 
+#include "bench_clock.h"
 #include "crossdyn/crossdyn.h"
 
 #define OUT_INTERVAL "solver.output_interval=2e-5 s"
-
-static double clock_s(clockid_t id) {
-  struct timespec ts;
-  clock_gettime(id, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 typedef struct {
   char method[16];
@@ -55,10 +50,10 @@ static int run(const char *const *sets, wp_run *r, xd_error *err) {
   if (rc == XD_OK) rc = xd_beam_create_from_params(&p.track, &beam, err);
   if (rc == XD_OK) rc = xd_geometry_create(&p.geometry, "default", &geom, err);
   if (rc == XD_OK) rc = xd_pass_create(xd_beam_num_nodes(beam), &ps, err);
-  double w0 = clock_s(CLOCK_MONOTONIC), c0 = clock_s(CLOCK_PROCESS_CPUTIME_ID);
+  double w0 = bench_clock(CLOCK_MONOTONIC), c0 = bench_clock(CLOCK_PROCESS_CPUTIME_ID);
   if (rc == XD_OK) rc = xd_pass_run(&p, beam, geom, ps, err);
-  r->wall = clock_s(CLOCK_MONOTONIC) - w0;
-  r->cpu = clock_s(CLOCK_PROCESS_CPUTIME_ID) - c0;
+  r->wall = bench_clock(CLOCK_MONOTONIC) - w0;
+  r->cpu = bench_clock(CLOCK_PROCESS_CPUTIME_ID) - c0;
   if (rc == XD_OK) {
     r->n = ps->n_nodes, r->dx = p.track.dx;
     r->x0 = p.vehicle.x_start, r->x1 = p.vehicle.x_end;
