@@ -259,6 +259,8 @@ static int step(lt_loop *L, double limit, xd_error *err) {
      * (by |1 - G|/2, docs/longterm.md) before the envelope is used for the
      * next rate, which then spans the two settled passes around the jump */
     const double N_before = L->N;
+    /* q_pred is free once the check is done: it keeps the settled envelope
+     * of cycle N_before while accept() shifts the check pass in */
     memcpy(L->q_pred, L->q_last, L->n * sizeof(double));
     XD_TRY(accept(L, L->trial, L->N + dN + 1.0, err));
     XD_TRY(run_pass(L, L->st, L->N + 1.0, err));
