@@ -20,6 +20,14 @@ typedef struct xd_geometry xd_geometry;
  * messages. */
 int xd_geometry_create(const xd_geometry_params *g, const char *case_file,
                        xd_geometry **out, xd_error *err);
+/* The same with the table's content given (table_len bytes of the file
+ * g->table names, e.g. embedded in an output file): no file is read.
+ * table_text NULL: as xd_geometry_create. */
+int xd_geometry_create_text(const xd_geometry_params *g, const char *case_file,
+                            const char *table_text, size_t table_len,
+                            xd_geometry **out, xd_error *err);
+/* The measured table's bytes as read (NULL when there is none); owned by g. */
+const char *xd_geometry_table_text(const xd_geometry *g, size_t *len);
 void xd_geometry_destroy(xd_geometry **g);
 
 /* Set the load-cycle count n that sets the wear depth, G3: zhat_EW = f_EW n. */

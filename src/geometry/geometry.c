@@ -12,31 +12,58 @@ struct xd_geometry {
   xd_geometry_params p;
   double n;          /* load cycles, G3 */
   xd_table *table;   /* measured part, G4, or NULL */
+  char *table_text;  /* the table's bytes as read (embedded in outputs) */
+  size_t table_len;
   xd_table *settle;  /* settlement line in the path, L7, or NULL */
 };
 
-int xd_geometry_create(const xd_geometry_params *g, const char *case_file,
-                       xd_geometry **out, xd_error *err) {
+int xd_geometry_create_text(const xd_geometry_params *g, const char *case_file,
+                            const char *table_text, size_t table_len,
+                            xd_geometry **out, xd_error *err) {
   *out = NULL;
   xd_geometry *geo = xd_calloc(1, sizeof *geo, err);
   if (!geo) return XD_ERR_NOMEM;
   geo->p = *g;
   geo->n = g->wear_cycles;
-  if (g->table[0] != '\0') {
-    int rc = xd_table_read(g->table, case_file, &geo->table, err);
-    if (rc != XD_OK) {
-      free(geo);
-      return rc;
+  int rc = XD_OK;
+  if (table_text) {
+    geo->table_text = xd_calloc(table_len + 1, 1, err);
+    rc = geo->table_text ? XD_OK : XD_ERR_NOMEM;
+    if (rc == XD_OK) {
+      memcpy(geo->table_text, table_text, table_len);
+      geo->table_len = table_len;
+      rc = xd_table_parse(table_text, table_len,
+                          g->table[0] ? g->table : "(embedded)", case_file,
+                          &geo->table, err);
     }
+  } else if (g->table[0] != '\0') {
+    rc = xd_table_read(g->table, case_file, &geo->table, &geo->table_text,
+                       err);
+    if (rc == XD_OK) geo->table_len = strlen(geo->table_text);
+  }
+  if (rc != XD_OK) {
+    xd_geometry_destroy(&geo);
+    return rc;
   }
   *out = geo;
   return XD_OK;
+}
+
+int xd_geometry_create(const xd_geometry_params *g, const char *case_file,
+                       xd_geometry **out, xd_error *err) {
+  return xd_geometry_create_text(g, case_file, NULL, 0, out, err);
+}
+
+const char *xd_geometry_table_text(const xd_geometry *g, size_t *len) {
+  if (len) *len = g && g->table_text ? g->table_len : 0;
+  return g ? g->table_text : NULL;
 }
 
 void xd_geometry_destroy(xd_geometry **g) {
   if (!g || !*g) return;
   xd_table_destroy(&(*g)->table);
   xd_table_destroy(&(*g)->settle);
+  free((*g)->table_text);
   free(*g);
   *g = NULL;
 }

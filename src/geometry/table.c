@@ -1,5 +1,6 @@
 /* crossdyn: a measured geometry error table, G4 (natural cubic spline). */
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -85,72 +86,181 @@ void xd_table_eval(const xd_table *t, double x, double *z, double *dz,
   *d2z = a * m0 + b * m1;
 }
 
-int xd_table_read(const char *path, const char *case_file, xd_table **out,
-                  xd_error *err) {
-  *out = NULL;
-  FILE *f = fopen(path, "r");
+/* Read a whole file into memory (NUL-terminated); refuses NUL bytes. */
+static int slurp(const char *path, const char *case_file, char **text,
+                 size_t *len, xd_error *err) {
+  *text = NULL, *len = 0;
+  FILE *f = fopen(path, "rb");
   if (!f)
     return xd_error_set(err, XD_ERR_INPUT,
                         "%s: [geometry] table = '%s': cannot read the file "
                         "(%s)",
                         case_file, path, strerror(errno));
-  double sx = 1.0, sz = 1.0;
-  size_t n = 0, cap = 0, line_no = 0;
-  double *x = NULL, *z = NULL;
-  char line[1024];
-  int rc = XD_OK;
-  while (rc == XD_OK && fgets(line, sizeof line, f)) {
-    ++line_no;
-    char *s = line + strspn(line, " \t");
-    if (*s == '\0' || *s == '\n' || *s == '\r') continue;
-    if (*s == '#') {
-      char ux[16], uz[16];
-      if (sscanf(s, "# units: %15s %15s", ux, uz) == 2 &&
-          !(unit_scale(ux, &sx) && unit_scale(uz, &sz)))
-        rc = xd_error_set(err, XD_ERR_INPUT,
+  size_t cap = 4096, n = 0;
+  char *buf = malloc(cap);
+  int rc = buf ? XD_OK : XD_ERR_NOMEM;
+  while (rc == XD_OK) {
+    n += fread(buf + n, 1, cap - 1 - n, f);
+    if (n < cap - 1) break;
+    if (cap > XD_TABLE_MAX_BYTES) {
+      rc = xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [geometry] table = '%s': larger than %d MiB",
+                        case_file, path, XD_TABLE_MAX_BYTES >> 20);
+      break;
+    }
+    char *nb = realloc(buf, 2 * cap);
+    if (!nb) rc = XD_ERR_NOMEM;
+    else buf = nb, cap *= 2;
+  }
+  if (rc == XD_OK && ferror(f))
+    rc = xd_error_set(err, XD_ERR_INPUT,
+                      "%s: [geometry] table = '%s': read error", case_file,
+                      path);
+  fclose(f);
+  if (rc == XD_ERR_NOMEM)
+    xd_error_set(err, rc, "out of memory reading '%s'", path);
+  if (rc == XD_OK) {
+    buf[n] = '\0';
+    if (strlen(buf) != n)
+      rc = xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [geometry] table = '%s': contains a NUL byte, "
+                        "not a text file",
+                        case_file, path);
+  }
+  if (rc != XD_OK) {
+    free(buf);
+    return rc;
+  }
+  *text = buf, *len = n;
+  return XD_OK;
+}
+
+int xd_table_read(const char *path, const char *case_file, xd_table **out,
+                  char **text, xd_error *err) {
+  *out = NULL;
+  if (text) *text = NULL;
+  char *buf = NULL;
+  size_t len = 0;
+  XD_TRY(slurp(path, case_file, &buf, &len, err));
+  int rc = xd_table_parse(buf, len, path, case_file, out, err);
+  if (rc == XD_OK && text) *text = buf;
+  else free(buf);
+  return rc;
+}
+
+/* One data line "x z" (separators: blanks, ',' or ';'); 1 when read. */
+static int read_pair(const char *s, double *a, double *b) {
+  char *end = NULL;
+  *a = strtod(s, &end);
+  if (end == s) return 0;
+  s = end;
+  size_t sep = strspn(s, " \t,;");
+  if (sep == 0) return 0;
+  s += sep;
+  *b = strtod(s, &end);
+  if (end == s) return 0;
+  s = end + strspn(end, " \t\r");
+  return *s == '\0' || *s == '\n' || *s == '#';
+}
+
+/* A number that strtod reads but a table must not hold: hexadecimal. */
+static int hex_number(const char *s) {
+  s += strspn(s, " \t+-");
+  return s[0] == '0' && (s[1] == 'x' || s[1] == 'X');
+}
+
+typedef struct {
+  size_t n, cap;
+  double *x, *z;
+} pts;
+
+static int push(pts *p, double x, double z, xd_error *err) {
+  if (p->n == p->cap) {
+    size_t cap = p->cap ? 2 * p->cap : 256;
+    double *nx = realloc(p->x, cap * sizeof *nx);
+    if (!nx) return xd_error_set(err, XD_ERR_NOMEM, "out of memory (table)");
+    p->x = nx;
+    double *nz = realloc(p->z, cap * sizeof *nz);
+    if (!nz) return xd_error_set(err, XD_ERR_NOMEM, "out of memory (table)");
+    p->z = nz;
+    p->cap = cap;
+  }
+  p->x[p->n] = x, p->z[p->n] = z;
+  p->n++;
+  return XD_OK;
+}
+
+/* One line of the table; blank and comment lines and the units header are
+ * handled here. */
+static int parse_line(const char *s, size_t line_no, const char *origin,
+                      const char *case_file, double *sx, double *sz, pts *p,
+                      xd_error *err) {
+  s += strspn(s, " \t");
+  if (*s == '\0' || *s == '\n' || *s == '\r') return XD_OK;
+  if (*s == '#') {
+    char ux[16], uz[16];
+    if (sscanf(s, "# units: %15s %15s", ux, uz) == 2 &&
+        !(unit_scale(ux, sx) && unit_scale(uz, sz)))
+      return xd_error_set(err, XD_ERR_INPUT,
                           "%s: [geometry] table = '%s', line %zu: units "
                           "'%s %s' not understood: expected two of m, cm, "
                           "mm, um",
-                          case_file, path, line_no, ux, uz);
-      continue;
-    }
-    double a, b;
-    if (sscanf(s, "%lf%*[ \t,;]%lf", &a, &b) != 2) {
-      rc = xd_error_set(err, XD_ERR_INPUT,
+                          case_file, origin, line_no, ux, uz);
+    return XD_OK;
+  }
+  double a, b;
+  if (!read_pair(s, &a, &b) || hex_number(s))
+    return xd_error_set(err, XD_ERR_INPUT,
                         "%s: [geometry] table = '%s', line %zu: expected two "
-                        "numbers 'x z', got '%.40s'",
-                        case_file, path, line_no, s);
-      break;
-    }
-    if (n == cap) {
-      cap = cap ? 2 * cap : 256;
-      double *nx = realloc(x, cap * sizeof *x), *nz = NULL;
-      if (nx) x = nx;
-      nz = nx ? realloc(z, cap * sizeof *z) : NULL;
-      if (!nx || !nz) {
-        rc = xd_error_set(err, XD_ERR_NOMEM, "out of memory reading '%s'",
-                          path);
-        break;
-      }
-      z = nz;
-    }
-    x[n] = a * sx, z[n] = b * sz;
-    if (n > 0 && !(x[n] > x[n - 1]))
-      rc = xd_error_set(err, XD_ERR_INPUT,
+                        "decimal numbers 'x z', got '%.40s'",
+                        case_file, origin, line_no, s);
+  double x = a * *sx, z = b * *sz;
+  if (!isfinite(x) || !isfinite(z) || fabs(x) > XD_TABLE_MAX_ABS ||
+      fabs(z) > XD_TABLE_MAX_ABS)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [geometry] table = '%s', line %zu: x = %g, z = "
+                        "%g: expected finite values within +-%g m",
+                        case_file, origin, line_no, a, b, XD_TABLE_MAX_ABS);
+  if (p->n > 0 && !(x > p->x[p->n - 1]))
+    return xd_error_set(err, XD_ERR_INPUT,
                         "%s: [geometry] table = '%s', line %zu: x = %g does "
                         "not increase (previous %g): the table must be "
                         "strictly monotonic in x",
-                        case_file, path, line_no, a, x[n - 1] / sx);
-    ++n;
+                        case_file, origin, line_no, a, p->x[p->n - 1] / *sx);
+  return push(p, x, z, err);
+}
+
+int xd_table_parse(const char *text, size_t len, const char *origin,
+                   const char *case_file, xd_table **out, xd_error *err) {
+  *out = NULL;
+  double sx = 1.0, sz = 1.0;
+  pts p = {0, 0, NULL, NULL};
+  char line[1024];
+  size_t line_no = 0, pos = 0;
+  int rc = XD_OK;
+  while (rc == XD_OK && pos < len) {
+    size_t n = 0;
+    while (pos + n < len && text[pos + n] != '\n' && text[pos + n] != '\0') ++n;
+    ++line_no;
+    if (n >= sizeof line) {
+      rc = xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [geometry] table = '%s', line %zu: longer than "
+                        "%zu characters",
+                        case_file, origin, line_no, sizeof line - 1);
+      break;
+    }
+    memcpy(line, text + pos, n);
+    line[n] = '\0';
+    pos += n + 1;
+    rc = parse_line(line, line_no, origin, case_file, &sx, &sz, &p, err);
   }
-  fclose(f);
-  if (rc == XD_OK && n < 4)
+  if (rc == XD_OK && p.n < 4)
     rc = xd_error_set(err, XD_ERR_INPUT,
                       "%s: [geometry] table = '%s': %zu points, expected at "
                       "least 4",
-                      case_file, path, n);
-  if (rc == XD_OK) rc = xd_table_create(n, x, z, out, err);
-  free(x);
-  free(z);
+                      case_file, origin, p.n);
+  if (rc == XD_OK) rc = xd_table_create(p.n, p.x, p.z, out, err);
+  free(p.x);
+  free(p.z);
   return rc;
 }

@@ -12,7 +12,16 @@ typedef struct xd_table xd_table;
  * both columns (m, cm, mm, um); default m m. x must increase strictly and
  * have at least 4 points. case_file names the origin in messages. */
 int xd_table_read(const char *path, const char *case_file, xd_table **out,
-                  xd_error *err);
+                  char **text, xd_error *err);
+/* The same from the file's text (len bytes; origin names it in messages,
+ * e.g. the file name or "/input/geometry_table"). Every value must be a
+ * finite decimal number within +-XD_TABLE_MAX_ABS m. *text of xd_table_read
+ * (if not NULL) receives the file's bytes (malloc'ed, NUL-terminated). */
+int xd_table_parse(const char *text, size_t len, const char *origin,
+                   const char *case_file, xd_table **out, xd_error *err);
+
+#define XD_TABLE_MAX_ABS 1e6        /* m: beyond any track */
+#define XD_TABLE_MAX_BYTES (64 << 20) /* a table file's size */
 /* Build from arrays in SI (copied). */
 int xd_table_create(size_t n, const double *x, const double *z,
                     xd_table **out, xd_error *err);
