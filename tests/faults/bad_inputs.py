@@ -1,0 +1,663 @@
+#!/usr/bin/python3
+"""Table-driven bad-input test of the crossdyn program (tests/faults/README.md).
+
+usage: /usr/bin/python3 tests/faults/bad_inputs.py CROSSDYN SOURCE_DIR
+           [--keep] [--only SUBSTRING] [--list]
+
+One row per input class. Each row runs in a fresh temporary directory that
+holds `case.ini` (cases/validation-longterm-short.ini, modified per row) and
+whatever else the row needs, and asserts:
+  - exit code 2 (a timeout of 60 s is a failure);
+  - exactly one stderr line starting 'crossdyn: error: ' and no other
+    'crossdyn:' line except warnings;
+  - that line contains every expected word of the row (case-insensitive; a
+    tuple lists alternatives, any one will do);
+  - nothing written: the directory holds exactly the files it held before,
+    each byte-identical with the same mtime (this covers out.h5,
+    out.h5.partial, the case file, the geometry table, a restart file and an
+    older good out.h5 where the row has one), plus any extra path the row
+    names (e.g. /tmp.partial).
+Prints one line per row, then 'N passed, N failed'; exits 1 if any failed.
+"""
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import common  # noqa: E402
+
+TIMEOUT = 60.0
+
+
+# --- editing the base case text -------------------------------------------
+
+def _sections(text):
+    """List of (section or None, [lines]) in order."""
+    out = [(None, [])]
+    for line in text.splitlines(True):
+        m = re.match(r"\[([^\]]+)\]\s*$", line)
+        if m:
+            out.append((m.group(1), [line]))
+        else:
+            out[-1][1].append(line)
+    return out
+
+
+def _join(secs):
+    return "".join("".join(lines) for _, lines in secs)
+
+
+def kv(section, key, value):
+    """Set key = value in [section] (replacing the line, else appending)."""
+    def f(text):
+        secs = _sections(text)
+        for name, lines in secs:
+            if name == section:
+                for i, l in enumerate(lines):
+                    if re.match(r"\s*%s\s*=" % re.escape(key), l):
+                        lines[i] = "%s = %s\n" % (key, value)
+                        return _join(secs)
+                # append after the last non-blank line of the section
+                j = len(lines)
+                while j > 1 and not lines[j - 1].strip():
+                    j -= 1
+                lines.insert(j, "%s = %s\n" % (key, value))
+                return _join(secs)
+        t = _join(secs)
+        if not t.endswith("\n"):
+            t += "\n"
+        return t + "\n[%s]\n%s = %s\n" % (section, key, value)
+    return f
+
+
+def delk(section, key):
+    def f(text):
+        secs = _sections(text)
+        for name, lines in secs:
+            if name == section:
+                lines[:] = [l for l in lines
+                            if not re.match(r"\s*%s\s*=" % re.escape(key), l)]
+        return _join(secs)
+    return f
+
+
+def after(section, key, raw):
+    """Insert the raw line (no newline added) after key's line in [section]."""
+    def f(text):
+        secs = _sections(text)
+        for name, lines in secs:
+            if name == section:
+                for i, l in enumerate(lines):
+                    if re.match(r"\s*%s\s*=" % re.escape(key), l):
+                        lines.insert(i + 1, raw)
+                        return _join(secs)
+        raise KeyError((section, key))
+    return f
+
+
+def top(raw):
+    return lambda text: raw + text
+
+
+def append(raw):
+    return lambda text: text + ("" if text.endswith("\n") else "\n") + raw
+
+
+def chain(*fs):
+    def f(text):
+        for g in fs:
+            text = g(text)
+        return text
+    return f
+
+
+def table(lines, units="# units: m mm\n"):
+    return units + "".join(l + "\n" for l in lines)
+
+
+GOOD_TABLE = ["%g 0" % x for x in range(0, 25)]
+WITH_TABLE = kv("geometry", "table", "table.txt")
+
+
+# --- the rows ----------------------------------------------------------------
+
+class Row:
+    def __init__(self, name, sets=(), case=None, args=None, expect=(),
+                 files=None, old_out=False, absent=(), setup=None,
+                 line_of=None, no_case=False):
+        self.name = name
+        self.sets = list(sets)
+        self.case = case            # function text -> text, or None (base)
+        self.args = args            # full argument list (after the binary)
+        self.expect = list(expect)  # str or tuple of alternatives
+        self.files = files or {}    # name -> str or bytes
+        self.old_out = old_out      # an older good out.h5 in the directory
+        self.absent = list(absent)  # absolute paths that must not exist after
+        self.setup = setup          # function(dir, binary) before the run
+        self.line_of = line_of      # marker whose line number {line} expands
+        self.no_case = no_case      # no case.ini in the directory
+
+    def argv(self):
+        if self.args is not None:
+            a = list(self.args)
+        else:
+            a = ["run", "case.ini", "-o", "out.h5"]
+        for s in self.sets:
+            a += ["--set", s]
+        return a
+
+
+def S(name, set_, expect, **kw):
+    """A --set row: expects '--set' and the words given."""
+    return Row(name, sets=[set_], expect=["--set"] + list(expect), **kw)
+
+
+def F(name, case, expect, **kw):
+    """A case-file row: expects the file name 'case.ini' and the words."""
+    return Row(name, case=case, expect=["case.ini"] + list(expect), **kw)
+
+
+LINE = ("case.ini:{line}", "line {line}")
+
+
+def restart_setup(extra_sets=()):
+    def f(d, binary):
+        rc, out, err, to = common.run(
+            [binary, "run", "case.ini", "-o", "life.h5", "--quiet",
+             "--set", "longterm.cycles=200"] +
+            sum((["--set", s] for s in extra_sets), []), d, TIMEOUT)
+        if rc != 0:
+            raise RuntimeError("setup run failed (rc %s): %s"
+                               % (rc, common.tail(err)))
+    return f
+
+
+ROWS = [
+    # sections and keys
+    F("unknown section (file)", append("[trak]\ndx = 50 mm\n"), ["trak"]),
+    S("unknown section (--set)", "trak.dx=50 mm", ["trak"]),
+    F("unknown key with did-you-mean (file)",
+      after("track", "dx", "lenght = 24 m\n"),
+      ["[track]", "lenght", "did you mean", "length"]),
+    S("unknown key with did-you-mean (--set)", "vehicle.sped=100 km/h",
+      ["[vehicle]", "sped", "did you mean", "speed"]),
+    F("key outside any section", top("length = 24 m\n"), ["length", LINE],
+      line_of="length = 24 m"),
+    F("duplicate key", after("track", "dx", "dx = 25 mm\n"),
+      ["[track]", "dx"]),
+    F("duplicate key in a repeated section",
+      append("[track]\ndx = 25 mm\n"), ["[track]", "dx"]),
+    F("INI syntax error (line without '=')",
+      after("track", "dx", "this line has no equals sign\n"), [LINE],
+      line_of="this line has no equals sign"),
+    F("INI syntax error (unterminated section header)",
+      append("[solver\nmethod = ida\n"), [LINE], line_of="[solver"),
+    F("indented continuation line", after("track", "dx", "    60 mm\n"),
+      ["[track]", "dx"]),
+    F("over-long line (key line)",
+      after("vehicle", "speed", "x_start = 2 m ;" + "x" * 300 + "\n"),
+      [LINE], line_of="x_start = 2 m ;"),
+    F("over-long line (comment)",
+      top("; " + "c" * 400 + "\n"), [LINE], line_of="; ccc"),
+    F("NUL byte in the case",
+      after("track", "dx", "bed_viscosity = 1.67e-4\0 kN*s/mm^2\n"), []),
+    Row("missing case file", args=["run", "nothere.ini", "-o", "out.h5"],
+        expect=["nothere.ini"]),
+    Row("case path is a directory", args=["run", "adir", "-o", "out.h5"],
+        expect=["adir"], setup=lambda d, b: os.mkdir(os.path.join(d, "adir"))),
+    F("missing required key (track.dx)", delk("track", "dx"),
+      ["[track]", "dx"]),
+    F("missing required key (geometry.nose_position)",
+      delk("geometry", "nose_position"), ["[geometry]", "nose_position"]),
+    S("empty value via --set", "track.dx=", ["[track]", "dx"]),
+    S("blank value via --set", "vehicle.speed=   ", ["[vehicle]", "speed"]),
+    F("empty value in the file", kv("track", "dx", ""), ["[track]", "dx"]),
+    S("--set without '='", "track.dx", ["track.dx"]),
+    S("--set without '.'", "dx=50 mm", ["dx"]),
+    S("--set with an empty section", ".dx=50 mm", ["dx"]),
+    Row("--set without its argument", args=["run", "case.ini", "-o",
+                                             "out.h5", "--set"],
+        expect=["--set"]),
+    Row("unknown option", args=["run", "case.ini", "-o", "out.h5",
+                                "--frobnicate"], expect=["--frobnicate"]),
+    Row("unknown command", args=["frobnicate", "case.ini"],
+        expect=["frobnicate"]),
+    Row("two case files", args=["run", "case.ini", "case2.ini", "-o",
+                                "out.h5"], expect=["case2.ini"],
+        files={"case2.ini": None}),
+    Row("-o without its argument", args=["run", "case.ini", "-o"],
+        expect=["-o"]),
+
+    # units
+    S("unit of the wrong dimension (--set)", "track.dx=5 kN",
+      ["[track]", "dx"]),
+    F("unit of the wrong dimension (file)",
+      kv("track", "bed_stiffness", "0.016 kN/mm"),
+      ["[track]", "bed_stiffness"], old_out=True),
+    S("unit that does not parse", "track.dx=50 furlongs/fortnight^",
+      ["[track]", "dx"]),
+    S("unit that does not parse (foo)", "vehicle.speed=100 foo",
+      ["[vehicle]", "speed"]),
+    S("number without a unit", "track.dx=50", ["[track]", "dx"]),
+    F("number without a unit (file)", kv("vehicle", "wheel_load", "100000"),
+      ["[vehicle]", "wheel_load"]),
+    S("unit where none is allowed (rtol)", "solver.rtol=1e-6 m",
+      ["[solver]", "rtol"]),
+    S("unit where none is allowed (every)", "output.every=1 s",
+      ["[output]", "every"]),
+    S("unit where none is allowed (wear_cycles)",
+      "geometry.wear_cycles=10 cycle", ["[geometry]", "wear_cycles"]),
+    S("cycle unit (mm/cycle)", "geometry.wear_rate=1e-6 mm/cycle",
+      ["[geometry]", "wear_rate"]),
+    S("angle unit (m/rad)", "geometry.dip_depth=3 mm/rad",
+      ["[geometry]", "dip_depth"]),
+    S("angle unit (deg)", "vehicle.speed=100 km/h/deg",
+      ["[vehicle]", "speed"]),
+    S("fractional exponent m^1.5", "track.dx=100 mm^1.5", ["[track]", "dx"]),
+    S("fractional exponent (bending_stiffness)",
+      "track.bending_stiffness=2.44e10 kN*mm^2.0001",
+      ["[track]", "bending_stiffness"]),
+    S("hex float 0x28 m", "track.dx=0x28 m", ["[track]", "dx"]),
+    S("hex float that would be valid (0x18 m)", "track.length=0x18 m",
+      ["[track]", "length"]),
+    S("hex float that would be valid (0x2p0 m)", "vehicle.x_start=0x2p0 m",
+      ["[vehicle]", "x_start"]),
+    S("nan m", "track.dx=nan m", ["[track]", "dx"]),
+    S("NaN m (capitals)", "vehicle.x_end=NaN m", ["[vehicle]", "x_end"]),
+    S("inf m", "track.length=inf m", ["[track]", "length"]),
+    S("-inf m", "geometry.dip_depth=-inf m", ["[geometry]", "dip_depth"]),
+    S("infinity km/h", "vehicle.speed=infinity km/h", ["[vehicle]", "speed"]),
+    F("nan in the file", kv("vehicle", "wheel_load", "nan kN"),
+      ["[vehicle]", "wheel_load"], old_out=True),
+    S("nan as a plain number", "solver.rtol=nan", ["[solver]", "rtol"]),
+    S("inf as a plain number", "vehicle.suspension_damping_ratio=inf",
+      ["[vehicle]", "suspension_damping_ratio"]),
+
+    # values that overflow (or underflow) SI
+    S("overflow bed_stiffness 1e300 kN/mm^2",
+      "track.bed_stiffness=1e300 kN/mm^2", ["[track]", "bed_stiffness"]),
+    S("overflow wheel_load 1e300 kN", "vehicle.wheel_load=1e300 kN",
+      ["[vehicle]", "wheel_load"]),
+    S("overflow speed 1e300 km/h", "vehicle.speed=1e300 km/h",
+      ["[vehicle]", "speed"]),
+    S("overflow mass_per_length 1e300 kg/mm",
+      "track.mass_per_length=1e300 kg/mm", ["[track]", "mass_per_length"]),
+    S("underflow dip_length 1e-300 m", "geometry.dip_length=1e-300 m",
+      ["[geometry]", "dip_length"]),
+    S("overflow 1e400 (strtod range)", "track.bending_stiffness=1e400 N*m^2",
+      ["[track]", "bending_stiffness"]),
+    S("1e300 with units (bed_viscosity)",
+      "track.bed_viscosity=1e300 kN*s/mm^2", ["[track]", "bed_viscosity"]),
+    S("1e300 (dip_depth)", "geometry.dip_depth=1e300 m",
+      ["[geometry]", "dip_depth"]),
+
+    # signs and ranges
+    S("negative dx", "track.dx=-50 mm", ["[track]", "dx"]),
+    S("zero speed", "vehicle.speed=0 km/h", ["[vehicle]", "speed"]),
+    S("zero mass_per_length", "track.mass_per_length=0 kg/m",
+      ["[track]", "mass_per_length"]),
+    S("negative unsprung_mass", "vehicle.unsprung_mass=-1 kg",
+      ["[vehicle]", "unsprung_mass"]),
+    S("negative bed_viscosity", "track.bed_viscosity=-1 N*s/m^2",
+      ["[track]", "bed_viscosity"]),
+    S("zero rtol", "solver.rtol=0", ["[solver]", "rtol"]),
+    S("negative atol", "solver.atol=-1e-9 m", ["[solver]", "atol"]),
+    S("negative suspension_frequency", "vehicle.suspension_frequency=-1 Hz",
+      ["[vehicle]", "suspension_frequency"]),
+    S("viscoplastic_constant out of [-1, 0]",
+      "settlement.viscoplastic_constant=0.5",
+      ["[settlement]", "viscoplastic_constant"]),
+    S("max_order 9", "solver.max_order=9", ["[solver]", "max_order"]),
+    S("max_order 0", "solver.max_order=0", ["[solver]", "max_order"]),
+    S("output.every 0", "output.every=0", ["[output]", "every"]),
+    S("output.every -1", "output.every=-1", ["[output]", "every"]),
+    S("output.every huge", "output.every=1e30", ["[output]", "every"]),
+    S("not an integer (every 1.5)", "output.every=1.5", ["[output]", "every"]),
+    S("not an integer (max_order two)", "solver.max_order=two",
+      ["[solver]", "max_order"]),
+    S("not a count (wear_cycles abc)", "geometry.wear_cycles=abc",
+      ["[geometry]", "wear_cycles"]),
+    S("not an integer (snapshots 2.5)", "longterm.snapshots=2.5",
+      ["[longterm]", "snapshots"]),
+    S("trailing junk after a number", "solver.rtol=1e-6x",
+      ["[solver]", "rtol"]),
+
+    # words
+    S("unknown enum word (method rk4)", "solver.method=rk4",
+      ["[solver]", "method", "rk4"]),
+    S("unknown enum word (boundary free)", "track.boundary=free",
+      ["[track]", "boundary"]),
+    S("unknown enum word (contact soft)", "solver.contact=soft",
+      ["[solver]", "contact"]),
+    S("unknown enum word (cycle_jump maybe)", "longterm.cycle_jump=maybe",
+      ["[longterm]", "cycle_jump"]),
+
+    # grid and steps
+    S("dx not dividing length", "track.dx=7 mm", ["[track]", "dx"],
+      old_out=True),
+    S("one cell only", "track.dx=24 m", ["[track]", "dx"]),
+    S("too many cells (dx 1e-9 m)", "track.dx=1e-9 m", ["[track]", "dx"]),
+    Row("too many cells (length 1e300 m)",
+        sets=["track.length=1e300 m"], expect=["--set", "[track]", "length"]),
+    Row("too many cells (length 1e6 m with dx 50 mm)",
+        sets=["track.length=1e6 m"], expect=["--set", "[track]"]),
+    S("too many steps (dt 1e-300 s)", "solver.dt=1e-300 s",
+      ["[solver]", "dt"], old_out=True),
+    S("fewer than one step (dt 1e300 s)", "solver.dt=1e300 s",
+      ["[solver]", "dt"]),
+    S("fewer than one step (dt 10 s)", "solver.dt=10 s", ["[solver]", "dt"]),
+    S("output_interval 1e-300 s (ida)", "solver.output_interval=1e-300 s",
+      ["[solver]", "output_interval"]),
+
+    # positions and cross-key checks
+    S("x_start outside the beam", "vehicle.x_start=-1 m",
+      ["[vehicle]", "x_start"]),
+    S("x_end outside the beam", "vehicle.x_end=30 m", ["[vehicle]", "x_end"]),
+    Row("x_start/x_end reversed",
+        sets=["vehicle.x_start=20 m", "vehicle.x_end=10 m"],
+        expect=["--set", "[vehicle]", ("x_start", "x_end")]),
+    F("x_start/x_end reversed (file)",
+      chain(kv("vehicle", "x_start", "20 m"), kv("vehicle", "x_end", "10 m")),
+      ["[vehicle]", ("x_start", "x_end")]),
+    S("no sprung mass left (unsprung_mass too large)",
+      "vehicle.unsprung_mass=20000 kg", ["[vehicle]", "unsprung_mass"]),
+    S("cvode with rigid contact", "solver.method=cvode",
+      ["[solver]", ("contact", "method")]),
+    S("newmark-paper with hertz", "solver.contact=hertz",
+      ["[solver]", ("contact", "method")]),
+
+    # long-term keys
+    S("longterm.cycles=1e300", "longterm.cycles=1e300",
+      ["[longterm]", "cycles"], old_out=True),
+    S("longterm.cycles=-1", "longterm.cycles=-1", ["[longterm]", "cycles"]),
+    S("longterm.cycles=nan", "longterm.cycles=nan", ["[longterm]", "cycles"]),
+    S("longterm.cycles=1.5", "longterm.cycles=1.5", ["[longterm]", "cycles"]),
+    S("snapshot_cycles=abc", "longterm.snapshot_cycles=abc",
+      ["[longterm]", "snapshot_cycles"]),
+    S("snapshot_cycles=-5", "longterm.snapshot_cycles=-5",
+      ["[longterm]", "snapshot_cycles"]),
+    S("snapshot_cycles=1e300", "longterm.snapshot_cycles=1e300",
+      ["[longterm]", "snapshot_cycles"], old_out=True),
+    S("snapshot_cycles=10,,20", "longterm.snapshot_cycles=10,,20",
+      ["[longterm]", "snapshot_cycles"]),
+    S("snapshot_cycles=0x10", "longterm.snapshot_cycles=0x10",
+      ["[longterm]", "snapshot_cycles"]),
+    S("snapshot_cycles=nan", "longterm.snapshot_cycles=nan",
+      ["[longterm]", "snapshot_cycles"]),
+    S("longterm.snapshots=0", "longterm.snapshots=0",
+      ["[longterm]", "snapshots"]),
+    S("longterm.tolerance=0", "longterm.tolerance=0",
+      ["[longterm]", "tolerance"]),
+
+    # the geometry table
+    F("geometry table: missing file", kv("geometry", "table", "nothere.txt"),
+      ["[geometry]", "table", "nothere.txt"]),
+    F("geometry table: fewer than 4 points", WITH_TABLE,
+      ["[geometry]", "table", "table.txt"],
+      files={"table.txt": table(["0 0", "10 0", "24 0"])}),
+    F("geometry table: non-increasing x", WITH_TABLE,
+      ["[geometry]", "table", "table.txt"],
+      files={"table.txt": table(GOOD_TABLE[:5] + ["3 0"] + GOOD_TABLE[5:])}),
+    F("geometry table: nan", WITH_TABLE, ["[geometry]", "table", "table.txt"],
+      files={"table.txt": table(GOOD_TABLE[:5] + ["4.5 nan"] +
+                                GOOD_TABLE[5:])}),
+    F("geometry table: inf", WITH_TABLE, ["[geometry]", "table", "table.txt"],
+      files={"table.txt": table(GOOD_TABLE[:5] + ["4.5 inf"] +
+                                GOOD_TABLE[5:])}),
+    F("geometry table: 1e300", WITH_TABLE,
+      ["[geometry]", "table", "table.txt"],
+      files={"table.txt": table(GOOD_TABLE[:5] + ["4.5 1e300"] +
+                                GOOD_TABLE[5:])}, old_out=True),
+    F("geometry table: 1e300 in x", WITH_TABLE,
+      ["[geometry]", "table", "table.txt"],
+      files={"table.txt": table(GOOD_TABLE + ["1e300 0"])}),
+    F("geometry table: non-number", WITH_TABLE,
+      ["[geometry]", "table", "table.txt"],
+      files={"table.txt": table(GOOD_TABLE[:5] + ["4.5 abc"] +
+                                GOOD_TABLE[5:])}),
+    F("geometry table: hex number", WITH_TABLE,
+      ["[geometry]", "table", "table.txt"],
+      files={"table.txt": table(GOOD_TABLE[:5] + ["4.5 0x1"] +
+                                GOOD_TABLE[5:])}),
+    F("geometry table: bad units header", WITH_TABLE,
+      ["[geometry]", "table", "table.txt"],
+      files={"table.txt": table(GOOD_TABLE, units="# units: ft mm\n")}),
+    F("geometry table: NUL byte", WITH_TABLE,
+      ["[geometry]", "table", "table.txt"],
+      files={"table.txt": table(GOOD_TABLE[:5] + ["4.5\0 0"] +
+                                GOOD_TABLE[5:])}),
+    F("geometry table: a directory", kv("geometry", "table", "tdir"),
+      ["[geometry]", "table", "tdir"],
+      setup=lambda d, b: os.mkdir(os.path.join(d, "tdir"))),
+
+    # output paths
+    Row("output path is the case file (-o case.ini)",
+        args=["run", "case.ini", "-o", "case.ini"], expect=["case.ini"]),
+    Row("output path is the case file (./case.ini)",
+        args=["run", "case.ini", "-o", "./case.ini"], expect=["case.ini"]),
+    F("output path is the case file (output.file)",
+      kv("output", "file", "case.ini"), ["[output]", "file"],
+      args=["run", "case.ini"]),
+    Row("output path is a directory (-o /tmp)",
+        args=["run", "case.ini", "-o", "/tmp"], expect=["/tmp"],
+        absent=["/tmp.partial"]),
+    Row("output path is a directory (-o sub)",
+        args=["run", "case.ini", "-o", "sub"], expect=["sub"],
+        setup=lambda d, b: os.mkdir(os.path.join(d, "sub"))),
+    Row("output path is the geometry table (-o table.txt)",
+        case=WITH_TABLE, args=["run", "case.ini", "-o", "table.txt"],
+        expect=["table.txt"], files={"table.txt": table(GOOD_TABLE)}),
+    Row("static: output path is the case file",
+        args=["static", "case.ini", "-o", "case.ini"], expect=["case.ini"]),
+
+    # --restart
+    Row("--restart of a missing file",
+        args=["run", "case.ini", "-o", "gone.h5", "--restart", "gone.h5"],
+        expect=["gone.h5"]),
+    Row("--restart of a non-HDF5 file",
+        args=["run", "case.ini", "-o", "junk.h5", "--restart", "junk.h5"],
+        expect=["junk.h5"],
+        files={"junk.h5": "this is not an HDF5 file\n" * 40}),
+    Row("--restart of an empty file",
+        args=["run", "case.ini", "-o", "empty.h5", "--restart", "empty.h5"],
+        expect=["empty.h5"], files={"empty.h5": ""}),
+    Row("--restart of a single-pass file (no /longterm)",
+        args=["run", "case.ini", "-o", "out.h5", "--restart", "out.h5"],
+        expect=["out.h5"], old_out=True),
+    Row("--restart of a different case (speed 160 vs 100 km/h)",
+        args=["run", "case.ini", "-o", "life.h5", "--set",
+              "longterm.cycles=200", "--set", "vehicle.speed=160 km/h",
+              "--restart", "life.h5"],
+        expect=["life.h5", "speed", ("160", "44.44"), ("100", "27.77")],
+        setup=restart_setup()),
+    Row("--restart of a different case (two keys: speed and dip_depth)",
+        args=["run", "case.ini", "-o", "life.h5", "--set",
+              "longterm.cycles=200", "--set", "vehicle.speed=160 km/h",
+              "--set", "geometry.dip_depth=2 mm", "--restart", "life.h5"],
+        expect=["life.h5", "speed", ("160", "44.44"), ("100", "27.77"),
+                "dip_depth", ("2 mm", "0.002"), ("3 mm", "0.003")],
+        setup=restart_setup()),
+    Row("--restart of a different case (smaller cycles)",
+        args=["run", "case.ini", "-o", "life.h5", "--set",
+              "longterm.cycles=100", "--restart", "life.h5"],
+        expect=["life.h5", "cycles", "100", "200"],
+        setup=restart_setup()),
+
+    # other commands, the embedded default case
+    Row("check: dx not dividing length",
+        args=["check", "case.ini", "--set", "track.dx=7 mm"],
+        expect=["--set", "[track]", "dx"]),
+    Row("static: dx not dividing length (older out.h5)",
+        args=["static", "case.ini", "-o", "out.h5", "--set", "track.dx=7 mm"],
+        expect=["--set", "[track]", "dx"], old_out=True),
+    Row("embedded default: unknown key",
+        args=["run", "-o", "out.h5", "--set", "track.lenght=40 m"],
+        expect=["--set", "[track]", "lenght", "length"], no_case=True),
+    Row("embedded default: hex float",
+        args=["run", "-o", "out.h5", "--set", "vehicle.x_start=0x5 m"],
+        expect=["--set", "[vehicle]", "x_start"], no_case=True,
+        old_out=True),
+]
+
+
+# --- running -----------------------------------------------------------------
+
+def make_good_out(binary, src, d):
+    """A good single-pass out.h5 for the 'older out.h5' rows."""
+    with open(os.path.join(d, "case.ini"), "w") as f:
+        f.write(common.short_case_text(src))
+    rc, out, err, to = common.run(
+        [binary, "run", "case.ini", "-o", "good.h5", "--quiet",
+         "--set", "longterm.cycles=0"], d, TIMEOUT)
+    if rc != 0 or not os.path.exists(os.path.join(d, "good.h5")):
+        return None, "the good base run failed: rc %s, %s" % (
+            rc, common.tail(err))
+    return os.path.join(d, "good.h5"), None
+
+
+def check_row(row, binary, src, good_out, base_text):
+    d = tempfile.mkdtemp(prefix="xd-bad-")
+    problems = []
+    got = ""
+    try:
+        text = base_text
+        if row.case is not None:
+            text = row.case(text)
+        if not row.no_case:
+            with open(os.path.join(d, "case.ini"), "w", newline="") as f:
+                f.write(text)
+        for name, content in row.files.items():
+            if content is None:
+                content = base_text
+            mode = "wb" if isinstance(content, bytes) else "w"
+            with open(os.path.join(d, name), mode) as f:
+                f.write(content)
+        if row.old_out:
+            shutil.copy2(good_out, os.path.join(d, "out.h5"))
+        if row.setup:
+            row.setup(d, binary)
+        before = common.dir_state(d)
+        absent_before = {p: os.path.exists(p) for p in row.absent}
+        argv = [binary] + row.argv()
+        rc, out, err, timed_out = common.run(argv, d, TIMEOUT)
+        errs = common.error_lines(err)
+        got = "rc %s; stderr: %s" % ("timeout" if timed_out else rc,
+                                     common.tail(err, 4) or "(empty)")
+        if timed_out:
+            problems.append("timed out after %g s" % TIMEOUT)
+        elif rc != 2:
+            problems.append("exit code %s, expected 2" % rc)
+        if len(errs) != 1:
+            problems.append("%d 'crossdyn: error:' lines, expected 1"
+                            % len(errs))
+        stray = common.stray_crossdyn_lines(err)
+        if stray:
+            problems.append("other crossdyn: lines: %s" % stray[:2])
+        msg = errs[0] if errs else ""
+        line_no = None
+        if row.line_of is not None:
+            for i, l in enumerate(text.splitlines(), 1):
+                if row.line_of in l:
+                    line_no = i
+                    break
+        missing = []
+        for e in row.expect:
+            alts = e if isinstance(e, tuple) else (e,)
+            alts = [a.format(line=line_no) for a in alts]
+            if not any(a.lower() in msg.lower() for a in alts):
+                missing.append(" or ".join(repr(a) for a in alts))
+        if errs and missing:
+            problems.append("message lacks %s" % ", ".join(missing))
+        after_state = common.dir_state(d)
+        for name in sorted(set(before) | set(after_state)):
+            if name not in before:
+                problems.append("new file %s" % name)
+            elif name not in after_state:
+                problems.append("removed %s" % name)
+            elif before[name] != after_state[name]:
+                problems.append("changed %s" % name)
+        for p in row.absent:
+            if os.path.exists(p) and not absent_before[p]:
+                problems.append("created %s" % p)
+                try:
+                    os.remove(p)
+                except OSError:
+                    pass
+    except Exception as e:  # a broken row is a failure, not a crash
+        problems.append("test error: %r" % (e,))
+    finally:
+        if "--keep" not in sys.argv:
+            shutil.rmtree(d, ignore_errors=True)
+    return problems, got, " ".join(_q(a) for a in row.argv())
+
+
+def _q(a):
+    return a if re.match(r"^[\w./:=,+-]+$", a) else "'%s'" % a
+
+
+def main():
+    args = [a for a in sys.argv[1:] if not a.startswith("--")]
+    if "--list" in sys.argv:
+        for r in ROWS:
+            print(r.name)
+        return 0
+    if len(args) < 2:
+        print(__doc__)
+        return 2
+    binary = os.path.abspath(args[0])
+    src = os.path.abspath(args[1])
+    only = None
+    if "--only" in sys.argv:
+        only = sys.argv[sys.argv.index("--only") + 1]
+    base_text = common.short_case_text(src)
+    work = tempfile.mkdtemp(prefix="xd-bad-base-")
+    try:
+        good_out, why = make_good_out(binary, src, work)
+        if good_out is None:
+            print("FAIL precondition: %s" % why)
+            print("0 passed, 1 failed")
+            return 1
+        # the base case itself must be good input, and so must the good
+        # geometry table: otherwise a row could pass for the wrong reason
+        with open(os.path.join(work, "table.txt"), "w") as f:
+            f.write(table(GOOD_TABLE))
+        with open(os.path.join(work, "tcase.ini"), "w") as f:
+            f.write(WITH_TABLE(base_text))
+        rc, _, err, _ = common.run([binary, "check", "tcase.ini"], work,
+                                   TIMEOUT)
+        if rc != 0:
+            print("FAIL precondition: the base case with the good table "
+                  "does not check: rc %s, %s" % (rc, common.tail(err)))
+            print("0 passed, 1 failed")
+            return 1
+        passed, failed = 0, []
+        for row in ROWS:
+            if only and only.lower() not in row.name.lower():
+                continue
+            problems, got, cmd = check_row(row, binary, src, good_out,
+                                           base_text)
+            if problems:
+                failed.append((row.name, cmd, got, problems))
+                print("FAIL %s\n     command: crossdyn %s\n     got: %s\n"
+                      "     problems: %s" % (row.name, cmd, got,
+                                             "; ".join(problems)))
+            else:
+                passed += 1
+                print("PASS %s" % row.name)
+            sys.stdout.flush()
+        if failed:
+            print("\nfailing rows:")
+            for name, cmd, got, problems in failed:
+                print("  - %s: crossdyn %s -> %s (%s)" % (
+                    name, cmd, got, "; ".join(problems)))
+        print("%d passed, %d failed" % (passed, len(failed)))
+        return 1 if failed else 0
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
