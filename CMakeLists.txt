@@ -3,6 +3,7 @@ project(crossdyn VERSION 0.1.0 LANGUAGES C)
 
 option(CROSSDYN_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(CROSSDYN_BUILD_TESTS "Build the cmocka tests" ON)
+option(CROSSDYN_FUZZ "Build the libFuzzer targets (clang)" OFF)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -22,6 +23,7 @@ find_package(LAPACK REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 pkg_check_modules(UDUNITS REQUIRED IMPORTED_TARGET udunits)
+pkg_check_modules(LIBMD REQUIRED IMPORTED_TARGET libmd)
 set(HDF5_PREFER_PARALLEL FALSE)
 pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-serial)
 find_library(HDF5_HL_LIB NAMES hdf5_serial_hl hdf5_hl
@@ -71,7 +73,8 @@ target_compile_options(crossdyn PRIVATE ${XD_WARNINGS})
 target_link_libraries(crossdyn
   PRIVATE SUNDIALS::ida SUNDIALS::cvode SUNDIALS::sunlinsolklu
           SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial
-          PkgConfig::INIH PkgConfig::UDUNITS PkgConfig::HDF5 ${HDF5_HL_LIB}
+          PkgConfig::INIH PkgConfig::UDUNITS PkgConfig::LIBMD
+          PkgConfig::HDF5 ${HDF5_HL_LIB}
           LAPACK::LAPACK ${MATH_LIB})
 target_compile_definitions(crossdyn PRIVATE _POSIX_C_SOURCE=200809L)
 set_target_properties(crossdyn PROPERTIES VERSION ${PROJECT_VERSION}
@@ -114,3 +117,6 @@ if(CROSSDYN_BUILD_TESTS)
   add_subdirectory(validation)
 endif()
 add_subdirectory(bench)
+if(CROSSDYN_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -207,7 +207,9 @@ static void write_fixture(const char *path, int copy_before_close) {
     fail_msg("write_scalar again: %s", err.msg);
   if (copy_before_close) {
     /* what an interrupted run would leave on disk */
-    FILE *in = fopen(path, "rb"), *out = fopen(INTERRUPTED, "wb");
+    char partial[1024];
+    snprintf(partial, sizeof partial, "%s.partial", path);
+    FILE *in = fopen(partial, "rb"), *out = fopen(INTERRUPTED, "wb");
     assert_non_null(in);
     assert_non_null(out);
     char buf[8192];
@@ -443,11 +445,12 @@ static void test_errors(void **state) {
   xd_error_clear(&err);
   assert_int_equal(xd_output_create(path, case_text, &prm, b, NULL, &o, &err),
                    XD_OK);
-  /* made as PATH.partial, renamed once its header is on disk */
-  FILE *made = fopen(path, "rb");
+  /* made as PATH.partial, renamed by the close (the commit) */
+  remove(path);
+  FILE *made = fopen(XD_TEST_TMPDIR "/test_output_err.h5.partial", "rb");
   assert_non_null(made);
   fclose(made);
-  assert_null(fopen(XD_TEST_TMPDIR "/test_output_err.h5.partial", "rb"));
+  assert_null(fopen(path, "rb"));
   xd_pass *p = NULL;
   assert_int_equal(xd_pass_create(N_NODES + 1, &p, &err), XD_OK);
   assert_int_equal(xd_output_write_pass(o, "/pass", p, &err), XD_ERR_INPUT);
@@ -464,7 +467,22 @@ static void test_errors(void **state) {
   xd_error_clear(&err);
   assert_int_equal(xd_output_close(&o, &err), XD_OK);
   assert_null(o);
+  made = fopen(path, "rb");
+  assert_non_null(made);
+  fclose(made);
+  assert_null(fopen(XD_TEST_TMPDIR "/test_output_err.h5.partial", "rb"));
   assert_int_equal(xd_output_close(&o, &err), XD_OK); /* NULL is fine */
+
+  /* an aborted file is removed, and an older result at PATH survives */
+  xd_error_clear(&err);
+  assert_int_equal(xd_output_create(path, case_text, &prm, b, NULL, &o, &err),
+                   XD_OK);
+  assert_int_equal(xd_output_abort(&o, 0), XD_OK);
+  assert_null(o);
+  assert_null(fopen(XD_TEST_TMPDIR "/test_output_err.h5.partial", "rb"));
+  made = fopen(path, "rb");
+  assert_non_null(made);
+  fclose(made);
   H5Eget_auto2(H5E_DEFAULT, &f1, &d1);
   assert_true(f0 == f1 && d0 == d1);
   remove(path);

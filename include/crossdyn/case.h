@@ -48,6 +48,22 @@ const char *xd_case_text(const xd_case *c);
 
 /* Where the case came from (file path, or "<embedded default>"). */
 const char *xd_case_source(const xd_case *c);
+/* Name the origin used in messages (e.g. "out.h5:/input/case"). */
+void xd_case_set_source(xd_case *c, const char *source);
+/* The case text as read, without override comments. */
+const char *xd_case_verbatim(const xd_case *c);
+/* The value of a key as given (file or --set), or NULL when not given. */
+const char *xd_case_value(const xd_case *c, const char *section,
+                          const char *key);
+/* The resolved case as INI: every key of the key table in table order with
+ * its value as given or its default (required keys not given are left
+ * out). It loads to the same parameters. *out is malloc'ed. */
+int xd_case_resolved_text(const xd_case *c, char **out, xd_error *err);
+/* Compare two resolved parameter sets key by key, except the keys listed
+ * in skip ("section.key", NULL-terminated). Writes one line per difference
+ * "section.key: A vs B" into buf; returns the number of differences. */
+size_t xd_params_diff(const xd_params *a, const xd_params *b,
+                      const char *const *skip, char *buf, size_t n);
 
 /* Print the resolved parameters in SI, one "section.key = value unit" a line. */
 void xd_params_print(FILE *f, const xd_params *p);
@@ -61,6 +77,10 @@ void xd_params_visit(const xd_params *p, xd_param_visitor fn, void *ctx);
 
 /* Print docs/cases.md-style Markdown for every known key. */
 void xd_case_keys_markdown(FILE *f);
+
+/* Bytes a run of p is estimated to need (checked by xd_case_resolve
+ * against 3/4 of the physical memory). */
+double xd_params_memory_estimate(const xd_params *p);
 
 /* Critical speed of the bed, (4 k EI / m^2)^(1/4) (m/s). */
 double xd_critical_speed(const xd_track_params *t);

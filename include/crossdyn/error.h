@@ -15,7 +15,8 @@ enum {
   XD_ERR_IO = -2,     /* a file could not be read or written */
   XD_ERR_NOMEM = -3,  /* an allocation failed */
   XD_ERR_SOLVER = -4, /* a solver failed (factorisation, integrator) */
-  XD_ERR_LIB = -5     /* a third-party library reported an error */
+  XD_ERR_LIB = -5,    /* a third-party library reported an error */
+  XD_ERR_INTERRUPTED = -6 /* stopped on request (a signal's stop flag) */
 };
 
 #define XD_ERROR_MSG_MAX 1024

@@ -16,7 +16,8 @@ extern "C" {
 
 typedef struct xd_output xd_output;
 
-/* Create (truncate) an HDF5 file and write the provenance: root attributes
+/* Create (truncate) PATH.partial, an HDF5 file, and write the provenance
+ * (xd_output_close renames it to PATH): root attributes
  * crossdyn_version, git_commit, sundials_version, hdf5_version,
  * command_line, created_utc; /input/case (case_text verbatim) and
  * /input/parameters/<section>/<key> (resolved SI values with units);
@@ -49,14 +50,54 @@ int xd_output_longterm_snapshot(xd_output *o, const xd_longterm_snapshot *s,
 /* Append one row to /longterm/jumps (flushed with the next snapshot). */
 int xd_output_longterm_jump(xd_output *o, const xd_longterm_jump *j,
                             xd_error *err);
-/* Open an interrupted run's file for writing, read its last complete
- * snapshot into r (free with xd_longterm_restart_free) and cut everything
- * written after it. */
+/* Fail (XD_ERR_IO, ENOSPC) unless the file system has room for the next
+ * snapshot and n_jumps jump rows; xd_output_longterm_snapshot checks it
+ * too. Nothing is written. */
+int xd_output_longterm_reserve(xd_output *o, size_t n_jumps, xd_error *err);
+/* Open PATH.partial (an interrupted run's file, or a copy of a finished
+ * one) for writing, read its last complete snapshot into r (free with
+ * xd_longterm_restart_free) and cut everything written after it;
+ * xd_output_close renames it to PATH. */
 int xd_output_open_restart(const char *path, xd_output **out,
                            xd_longterm_restart *r, xd_error *err);
 
-/* Flush and close; *o = NULL. Returns the first error of the close. */
+/* What a file records of its run (io/input_io.c). */
+typedef struct {
+  char *case_text;  /* /input/case: the resolved case (INI) */
+  char *case_file;  /* /input/case_file: the case file as given, or NULL */
+  char *table_text; /* /input/geometry_table, or NULL */
+  size_t table_len;
+  char table_sha256[65];
+  char case_name[XD_NAME_MAX]; /* root attribute case_name */
+  char *history;               /* root attribute history, or NULL */
+  double cycles_reached;       /* last /longterm/cycle; -1: no snapshot */
+} xd_input_record;
+/* Read it (the file is opened read-only); XD_ERR_INPUT when the file is
+ * not a crossdyn output or its table does not match its hash. */
+int xd_input_read(const char *path, xd_input_record *in, xd_error *err);
+void xd_input_free(xd_input_record *in);
+
+/* /input/case_file (the case as given) and /input/geometry_table (the
+ * table's bytes, attribute sha256); either may be NULL. Flushes. */
+int xd_output_write_sources(xd_output *o, const char *case_file,
+                            const char *table_text, size_t table_len,
+                            xd_error *err);
+/* Append "UTC: command_line" to the root attribute history. Flushes. */
+int xd_output_history(xd_output *o, const char *command_line, xd_error *err);
+/* Replace /input/case and /input/parameters (a restart that extends the
+ * run to more cycles). Flushes. */
+int xd_output_update_case(xd_output *o, const char *case_text,
+                          const xd_params *params, xd_error *err);
+
+/* Flush, close and rename PATH.partial to PATH (the commit); *o = NULL.
+ * Returns the first error; after any failed write no rename is made. */
 int xd_output_close(xd_output **o, xd_error *err);
+/* Close without the commit; *o = NULL. keep_partial = 0 removes
+ * PATH.partial (a failed pass), 1 keeps it (a long-term run's last
+ * complete snapshot, to --restart from). */
+int xd_output_abort(xd_output **o, int keep_partial);
+/* The file being written (PATH.partial). */
+const char *xd_output_path(const xd_output *o);
 
 #ifdef __cplusplus
 }

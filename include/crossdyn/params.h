@@ -13,6 +13,16 @@ extern "C" {
 #define XD_PATH_MAX 4096
 #define XD_NAME_MAX 256
 
+/* Limits that every resolved case meets (docs/cases.md, "Limits"): grids
+ * and step counts stay representable and the memory estimate is checked
+ * before anything is allocated. */
+#define XD_MAX_MAGNITUDE 1e30  /* |SI value| of any quantity (or 0) ... */
+#define XD_MIN_MAGNITUDE 1e-30 /* ... at least this when not 0 */
+#define XD_MAX_CELLS 4000000.0 /* cells of the beam grid */
+#define XD_MAX_STEPS 1e9       /* time steps (or output samples) of a pass */
+#define XD_MAX_CYCLES 1e9      /* load cycles of a lifecycle (22500 Mt) */
+#define XD_MAX_SNAPSHOTS 10000 /* snapshot cycles of a lifecycle */
+
 typedef enum {
   XD_BOUNDARY_SIMPLY_SUPPORTED = 0, /* z = 0, z_xx = 0 at both ends */
   XD_BOUNDARY_CLAMPED = 1           /* z = 0, z_x = 0 at both ends */

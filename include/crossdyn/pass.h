@@ -7,6 +7,7 @@
 #ifndef CROSSDYN_PASS_H
 #define CROSSDYN_PASS_H
 
+#include <signal.h>
 #include <stddef.h>
 
 #include "crossdyn/beam.h"
@@ -52,6 +53,9 @@ typedef struct {
   size_t n_events, cap_events;
   double *event_t, *event_x;
   int *event_kind;
+  /* set by the caller: a flag (a signal handler's) that, once non-zero,
+   * stops the solver with XD_ERR_INTERRUPTED; NULL = never */
+  const volatile sig_atomic_t *stop;
 } xd_pass;
 
 int xd_pass_create(size_t n_nodes, xd_pass **out, xd_error *err);
@@ -66,6 +70,14 @@ int xd_pass_add_event(xd_pass *p, double t, double x, int kind,
 /* Fold one state z, zd (N + 1 nodes) into the envelopes. */
 void xd_pass_update_envelopes(xd_pass *p, const double *k, const double *eta,
                               const double *z, const double *zd);
+
+/* What every solver calls on each new state (t, contact at x_c): folds
+ * it into the envelopes, then returns XD_ERR_SOLVER when a value of z, zd
+ * (or the given scalars) is not finite, naming t, x_c and the node, and
+ * XD_ERR_INTERRUPTED when the stop flag is set. */
+int xd_pass_fold_state(xd_pass *p, const double *k, const double *eta,
+                       const double *z, const double *zd, double t,
+                       double x_c, const char *solver, xd_error *err);
 
 /* Run one pass with params->solver.method on the given bed. */
 int xd_pass_run(const xd_params *params, const xd_beam *beam,

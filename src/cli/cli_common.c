@@ -1,16 +1,107 @@
 /* crossdyn CLI: messages and exit codes shared by the commands. */
+#include <signal.h>
 #include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
 
 #include "cli/cli_impl.h"
+
+int xd_cli_exit_code(int code) {
+  switch (code) {
+  case XD_OK: return 0;
+  case XD_ERR_INPUT: return XD_CLI_EXIT_USAGE;
+  case XD_ERR_SOLVER: return XD_CLI_EXIT_SOLVER;
+  case XD_ERR_IO: return XD_CLI_EXIT_IO;
+  case XD_ERR_INTERRUPTED: return 128 + xd_cli_signal_received();
+  default: return 1;
+  }
+}
 
 int xd_cli_fail(const xd_error *err) {
   fprintf(stderr, "crossdyn: error: %s\n",
           err->msg[0] ? err->msg : "unknown failure");
-  return err->code == XD_ERR_INPUT ? XD_CLI_EXIT_USAGE : 1;
+  return xd_cli_exit_code(err->code);
+}
+
+/* ---- SIGINT and SIGTERM: a flag the solvers and the loop poll ---- */
+
+static volatile sig_atomic_t stop_signal = 0;
+
+static void on_signal(int sig) { stop_signal = sig; }
+
+void xd_cli_catch_signals(void) {
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+}
+
+const volatile sig_atomic_t *xd_cli_stop_flag(void) { return &stop_signal; }
+
+int xd_cli_signal_received(void) {
+  return stop_signal == SIGINT || stop_signal == SIGTERM ? (int)stop_signal
+                                                          : SIGTERM;
 }
 
 int xd_cli_usage(const char *what, const char *arg, const char *usage) {
   fprintf(stderr, "crossdyn: error: %s%s%s\n%s", what, arg ? ": " : "",
           arg ? arg : "", usage);
   return XD_CLI_EXIT_USAGE;
+}
+
+int xd_cli_create_output(const char *path, const xd_case *c,
+                         const char *case_file, const xd_params *p,
+                         const xd_beam *beam, const xd_geometry *g,
+                         const char *cmdline, xd_output **out, xd_error *err) {
+  char *resolved = NULL;
+  XD_TRY(xd_case_resolved_text(c, &resolved, err));
+  int rc = xd_output_create(path, resolved, p, beam, cmdline, out, err);
+  free(resolved);
+  size_t len = 0;
+  const char *table = xd_geometry_table_text(g, &len);
+  if (rc == XD_OK)
+    rc = xd_output_write_sources(*out, case_file ? case_file
+                                                 : xd_case_verbatim(c),
+                                 table, len, err);
+  if (rc != XD_OK) xd_output_abort(out, 0);
+  return rc;
+}
+
+/* Is path the same file as other (both exist)? */
+static int same_file(const char *path, const char *other) {
+  struct stat a, b;
+  return other && other[0] && stat(path, &a) == 0 && stat(other, &b) == 0 &&
+         a.st_dev == b.st_dev && a.st_ino == b.st_ino;
+}
+
+int xd_cli_check_output_path(const char *path, const char *case_path,
+                             const char *table_path, xd_error *err) {
+  struct stat st;
+  if (!path || !path[0])
+    return xd_error_set(err, XD_ERR_INPUT, "-o: no output file name given");
+  if (strlen(path) + sizeof ".partial" > XD_PATH_MAX)
+    return xd_error_set(err, XD_ERR_INPUT, "-o %.64s...: file name too long",
+                        path);
+  size_t n = strlen(path);
+  if (path[n - 1] == '/' || (stat(path, &st) == 0 && S_ISDIR(st.st_mode)))
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "-o %s: is a directory; expected an HDF5 file name",
+                        path);
+  if (same_file(path, case_path))
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "-o %s: is the case file itself; expected another "
+                        "name for the HDF5 output",
+                        path);
+  if (same_file(path, table_path))
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "-o %s: is the [geometry] table file; expected "
+                        "another name for the HDF5 output",
+                        path);
+  if (stat(path, &st) == 0 && !S_ISREG(st.st_mode))
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "-o %s: exists and is not a regular file", path);
+  return XD_OK;
 }

@@ -9,19 +9,46 @@ typedef struct {
   const xd_params *params;
   xd_beam *beam;
   xd_geometry *geom;
-  const char *case_text, *path, *cmdline;
+  const xd_case *c;
+  const char *case_file;    /* the case file as given when not c's (rerun) */
+  const char *path;         /* the result: PATH (written as PATH.partial) */
+  const char *cmdline;
   const char *restart_path; /* --restart FILE, or NULL */
+  const char *case_path;    /* the case file named on the command line */
   int quiet;
 } xd_cli_run;
 
 int xd_cli_run_longterm(const xd_cli_run *r, xd_error *err);
 
-/* Exit status for bad input or usage. */
-#define XD_CLI_EXIT_USAGE 2
+#include <signal.h>
 
-/* Print "crossdyn: error: <msg>" and return the exit status: 2 for bad
- * input, 1 for other failures. */
+/* Exit status: 0 ok, 1 internal error, 2 bad input or usage, 3 solver
+ * failure, 4 I/O failure, 128 + signal after SIGINT (130) or SIGTERM (143). */
+#define XD_CLI_EXIT_USAGE 2
+#define XD_CLI_EXIT_SOLVER 3
+#define XD_CLI_EXIT_IO 4
+int xd_cli_exit_code(int code);
+
+/* SIGINT and SIGTERM set a flag (the solvers and the long-term loop poll it
+ * and stop with XD_ERR_INTERRUPTED); the signal that came. */
+void xd_cli_catch_signals(void);
+const volatile sig_atomic_t *xd_cli_stop_flag(void);
+int xd_cli_signal_received(void);
+
+/* Print "crossdyn: error: <msg>" and return the exit status of its code. */
 int xd_cli_fail(const xd_error *err);
+/* Create PATH.partial with the run's provenance: the resolved case, the
+ * case file as given (case_file, or the case's own text when NULL) and
+ * the geometry table's bytes. */
+int xd_cli_create_output(const char *path, const xd_case *c,
+                         const char *case_file, const xd_params *p,
+                         const xd_beam *beam, const xd_geometry *g,
+                         const char *cmdline, xd_output **out, xd_error *err);
+/* An output path that is a directory, the case file or the geometry table
+ * (or not a regular file) is bad input. */
+int xd_cli_check_output_path(const char *path, const char *case_path,
+                             const char *table_path, xd_error *err);
+
 /* Print a usage error followed by the command's usage text; returns 2. */
 int xd_cli_usage(const char *what, const char *arg, const char *usage);
 

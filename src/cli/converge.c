@@ -247,18 +247,14 @@ static int run_one(const cv_args *a, const char *item, const xd_params *base,
   }
   if (rc == XD_OK) rc = xd_pass_create(r->n_nodes, &ps, err);
   if (rc == XD_OK)
-    rc = xd_output_create(r->file, xd_case_text(c), &p, beam, a->cmdline,
-                          &out, err);
+    rc = xd_cli_create_output(r->file, c, NULL, &p, beam, geom, a->cmdline,
+                              &out, err);
   double c0 = cpu_s();
   if (rc == XD_OK) rc = xd_pass_run(&p, beam, geom, ps, err);
   r->cpu = cpu_s() - c0;
   if (rc == XD_OK) rc = xd_output_write_pass(out, "/pass", ps, err);
-  if (out) {
-    xd_error e2;
-    xd_error_clear(&e2);
-    int rc2 = xd_output_close(&out, rc == XD_OK ? err : &e2);
-    if (rc == XD_OK) rc = rc2;
-  }
+  if (rc == XD_OK) rc = xd_output_close(&out, err);
+  xd_output_abort(&out, 0); /* a failed run leaves no file */
   if (rc == XD_OK) summarise(r, ps, &p);
   xd_pass_destroy(&ps);
   xd_geometry_destroy(&geom);

@@ -1,19 +1,23 @@
 /* crossdyn CLI: `run` on a case with [longterm] cycles > 0: the settlement
  * loop, its snapshots in /longterm, progress on a terminal, a clean stop on
- * SIGINT/SIGTERM, and --restart. */
-#include <signal.h>
-#include <stdlib.h>
+ * SIGINT/SIGTERM, and --restart.
+ *
+ * The run writes PATH.partial and renames it to PATH when the last cycle is
+ * done, so a result at PATH is always complete and an older one survives a
+ * failed run. A run that stops (a signal, a full disk, a solver failure)
+ * keeps PATH.partial when it holds a snapshot: `--restart PATH` continues
+ * from it. `--restart PATH` of a complete PATH extends a copy of it to more
+ * cycles. Either way the command's case must be the file's (docs/longterm.md,
+ * "Restart"). */
+#include <errno.h>
+#include <fcntl.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "cli/cli_impl.h"
-
-static volatile sig_atomic_t stop_flag = 0;
-static void on_signal(int sig) {
-  (void)sig;
-  stop_flag = 1;
-}
 
 /* Jumps are kept in memory and written with the next snapshot, so that the
  * file is only touched (and then flushed) at snapshots: a run killed in
@@ -22,15 +26,19 @@ typedef struct {
   xd_output *out;
   xd_longterm_jump *jumps;
   size_t n, cap;
+  long snapshots; /* written by this run */
 } sink_state;
 
 static int sink_snapshot(void *ctx, const xd_longterm_snapshot *s,
                          xd_error *err) {
   sink_state *S = ctx;
+  XD_TRY(xd_output_longterm_reserve(S->out, S->n, err));
   for (size_t i = 0; i < S->n; ++i)
     XD_TRY(xd_output_longterm_jump(S->out, &S->jumps[i], err));
   S->n = 0;
-  return xd_output_longterm_snapshot(S->out, s, err);
+  XD_TRY(xd_output_longterm_snapshot(S->out, s, err));
+  S->snapshots++;
+  return XD_OK;
 }
 
 static int sink_jump(void *ctx, const xd_longterm_jump *j, xd_error *err) {
@@ -45,46 +53,188 @@ static int sink_jump(void *ctx, const xd_longterm_jump *j, xd_error *err) {
   return XD_OK;
 }
 
+static int exists(const char *path) {
+  struct stat st;
+  return stat(path, &st) == 0;
+}
+
+/* Copy src to dst (created or truncated); XD_ERR_IO naming the path. */
+static int copy_file(const char *src, const char *dst, xd_error *err) {
+  int in = open(src, O_RDONLY);
+  if (in < 0)
+    return xd_error_set(err, XD_ERR_IO, "--restart: cannot read '%s': %s",
+                        src, strerror(errno));
+  int out = open(dst, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (out < 0) {
+    int e = errno;
+    close(in);
+    return xd_error_set(err, XD_ERR_IO, "--restart: cannot create '%s': %s",
+                        dst, strerror(e));
+  }
+  char buf[1 << 16];
+  int rc = XD_OK;
+  for (;;) {
+    ssize_t n = read(in, buf, sizeof buf);
+    if (n == 0) break;
+    if (n < 0) {
+      rc = xd_error_set(err, XD_ERR_IO, "--restart: cannot read '%s': %s",
+                        src, strerror(errno));
+      break;
+    }
+    for (ssize_t off = 0; off < n && rc == XD_OK;) {
+      ssize_t w = write(out, buf + off, (size_t)(n - off));
+      if (w < 0)
+        rc = xd_error_set(err, XD_ERR_IO, "--restart: cannot write '%s': %s",
+                          dst, strerror(errno));
+      else
+        off += w;
+    }
+    if (rc != XD_OK) break;
+  }
+  close(in);
+  if (close(out) != 0 && rc == XD_OK)
+    rc = xd_error_set(err, XD_ERR_IO, "--restart: cannot write '%s': %s", dst,
+                      strerror(errno));
+  if (rc != XD_OK) remove(dst);
+  return rc;
+}
+
+/* The keys a restart may change: the cycles (to more) and the snapshots;
+ * the geometry table is compared by its content's hash. */
+static const char *const restart_free_keys[] = {
+    "longterm.cycles", "longterm.snapshot_cycles", "longterm.snapshots",
+    "output.file", "geometry.table", NULL};
+
+/* The command's case against the one recorded in the file. */
+static int check_case(const xd_cli_run *r, const char *src,
+                      const xd_input_record *rec, xd_error *err) {
+  xd_case *fc = NULL;
+  xd_params fp;
+  int rc = xd_case_load_string(rec->case_name[0] ? rec->case_name : "file",
+                               rec->case_text, ".", &fc, err);
+  if (rc == XD_OK) rc = xd_case_resolve(fc, &fp, NULL, err);
+  xd_case_destroy(&fc);
+  if (rc != XD_OK)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "--restart %s: its /input/case does not resolve", src);
+  char diff[XD_ERROR_MSG_MAX];
+  size_t n = xd_params_diff(&fp, r->params, restart_free_keys, diff,
+                            sizeof diff);
+  size_t len = 0;
+  const char *table = xd_geometry_table_text(r->geom, &len);
+  int table_differs = (table != NULL) != (rec->table_text != NULL) ||
+                      (table && (len != rec->table_len ||
+                                 memcmp(table, rec->table_text, len) != 0));
+  if (n == 0 && !table_differs) return XD_OK;
+  return xd_error_set(err, XD_ERR_INPUT,
+                      "--restart %s: the case differs from the file's in %zu "
+                      "key%s (file vs command); only a larger [longterm] "
+                      "cycles and the snapshots may change:\n%s%s",
+                      src, n + (size_t)table_differs,
+                      n + (size_t)table_differs == 1 ? "" : "s", diff,
+                      table_differs ? "\n  [geometry] table: its content "
+                                      "differs from /input/geometry_table"
+                                    : "");
+}
+
+typedef enum { FRESH, CONTINUE, NOTHING } restart_kind;
+
+/* Decide where a restart reads from, check the case, and prepare
+ * PATH.partial. */
+static int prepare_restart(const xd_cli_run *r, restart_kind *kind,
+                           xd_error *err) {
+  char src[XD_PATH_MAX + 16], partial[XD_PATH_MAX + 16];
+  snprintf(partial, sizeof partial, "%s.partial", r->path);
+  snprintf(src, sizeof src, "%s.partial", r->restart_path);
+  int from_partial = exists(src);
+  if (!from_partial) snprintf(src, sizeof src, "%s", r->restart_path);
+  if (!exists(src))
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "--restart %s: no such file (nor %s.partial)",
+                        r->restart_path, r->restart_path);
+  xd_input_record rec;
+  XD_TRY(xd_input_read(src, &rec, err));
+  int rc = check_case(r, src, &rec, err);
+  const double C = r->params->longterm.cycles, N = rec.cycles_reached;
+  xd_input_free(&rec);
+  XD_TRY(rc);
+  if (N > C)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "--restart %s: the file is at %.0f cycles already, "
+                        "beyond [longterm] cycles = %.0f",
+                        src, N, C);
+  if (!from_partial && N >= C) {
+    *kind = NOTHING;
+    fprintf(stderr,
+            "crossdyn: %s is already at its %.0f cycles ([longterm] cycles = "
+            "%.0f): nothing to run; give a larger longterm.cycles to extend "
+            "it\n",
+            src, N, C);
+    return XD_OK;
+  }
+  if (strcmp(src, partial) != 0) XD_TRY(copy_file(src, partial, err));
+  *kind = N < 0.0 ? FRESH : CONTINUE;
+  return XD_OK;
+}
+
+static int open_output(const xd_cli_run *r, restart_kind kind,
+                       xd_output **out, xd_longterm_restart *state,
+                       xd_error *err) {
+  if (kind == FRESH)
+    return xd_cli_create_output(r->path, r->c, r->case_file, r->params,
+                                r->beam, r->geom, r->cmdline, out, err);
+  XD_TRY(xd_output_open_restart(r->path, out, state, err));
+  char *text = NULL;
+  int rc = xd_case_resolved_text(r->c, &text, err);
+  if (rc == XD_OK) rc = xd_output_update_case(*out, text, r->params, err);
+  free(text);
+  if (rc == XD_OK) rc = xd_output_history(*out, r->cmdline, err);
+  return rc;
+}
+
+static int run_loop(const xd_cli_run *r, xd_output *out,
+                    const xd_longterm_restart *state, sink_state *S,
+                    xd_error *err) {
+  xd_pass *pass = NULL;
+  XD_TRY(xd_pass_create(xd_beam_num_nodes(r->beam), &pass, err));
+  pass->stop = xd_cli_stop_flag();
+  S->out = out;
+  xd_longterm_sink sink = {sink_snapshot, sink_jump, S,
+                           (!r->quiet && isatty(STDOUT_FILENO)) ? stdout : NULL,
+                           xd_cli_stop_flag()};
+  if (!r->quiet)
+    printf("long-term loop: %.0f cycles%s, output %s\n",
+           r->params->longterm.cycles, state ? " (restarted)" : "", r->path);
+  int rc = xd_longterm_run(r->params, r->beam, r->geom, pass, state, &sink,
+                           stderr, err);
+  xd_pass_destroy(&pass);
+  return rc;
+}
+
 int xd_cli_run_longterm(const xd_cli_run *r, xd_error *err) {
+  restart_kind kind = FRESH;
+  if (r->restart_path) XD_TRY(prepare_restart(r, &kind, err));
+  if (kind == NOTHING) return XD_OK;
   xd_output *out = NULL;
   xd_longterm_restart state;
   memset(&state, 0, sizeof state);
-  xd_pass *pass = NULL;
-  int rc = xd_pass_create(xd_beam_num_nodes(r->beam), &pass, err);
+  sink_state S = {NULL, NULL, 0, 0, 0};
+  int rc = open_output(r, kind, &out, &state, err);
   if (rc == XD_OK)
-    rc = r->restart_path
-             ? xd_output_open_restart(r->restart_path, &out, &state, err)
-             : xd_output_create(r->path, r->case_text, r->params, r->beam,
-                                r->cmdline, &out, err);
-  if (rc == XD_OK) {
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-    sink_state S = {out, NULL, 0, 0};
-    xd_longterm_sink sink = {sink_snapshot, sink_jump, &S,
-                             (!r->quiet && isatty(STDOUT_FILENO)) ? stdout
-                                                                  : NULL,
-                             &stop_flag};
-    if (!r->quiet)
-      printf("long-term loop: %.0f cycles%s, output %s\n",
-             r->params->longterm.cycles,
-             r->restart_path ? " (restarted)" : "",
-             r->restart_path ? r->restart_path : r->path);
-    rc = xd_longterm_run(r->params, r->beam, r->geom, pass,
-                         r->restart_path ? &state : NULL, &sink, stderr, err);
-    free(S.jumps);
-  }
+    rc = run_loop(r, out, kind == CONTINUE ? &state : NULL, &S, err);
+  free(S.jumps);
+  if (rc == XD_OK) rc = xd_output_close(&out, err);
+  /* a stopped run keeps PATH.partial when it holds a snapshot */
+  int keep = kind == CONTINUE || S.snapshots > 0;
   if (out) {
-    xd_error e2;
-    xd_error_clear(&e2);
-    int rc2 = xd_output_close(&out, rc == XD_OK ? err : &e2);
-    if (rc == XD_OK) rc = rc2;
+    xd_output_abort(&out, keep);
+    if (keep)
+      fprintf(stderr,
+              "crossdyn: %s.partial holds the last complete snapshot: "
+              "continue with the same command and --restart %s\n",
+              r->path, r->path);
   }
   xd_longterm_restart_free(&state);
-  xd_pass_destroy(&pass);
-  if (rc == XD_OK && !r->quiet)
-    printf("wrote %s\n", r->restart_path ? r->restart_path : r->path);
+  if (rc == XD_OK && !r->quiet) printf("wrote %s\n", r->path);
   return rc;
 }

@@ -1,19 +1,25 @@
 /* crossdyn: the command line.
  *
  *   crossdyn run    [CASE] [--set section.key=value]... [-o FILE] [--quiet]
+ *                   [--restart FILE]
  *   crossdyn check  [CASE] [--set ...]
  *   crossdyn static [CASE] [--set ...] [-o FILE] [--quiet]
+ *   crossdyn case   FILE.h5
+ *   crossdyn rerun  FILE.h5 -o NEW.h5 [--quiet]
  *   crossdyn converge [CASE] --dx|--dt|--rtol LIST [...] (src/cli/converge.c)
  *   crossdyn keys
  *   crossdyn --help | --version
  *
- * Exit codes: 0 ok, 2 bad input or usage, 1 any other failure. */
+ * Exit codes (cli_impl.h): 0 ok, 1 internal error, 2 bad input or usage,
+ * 3 solver failure, 4 I/O failure, 130/143 after SIGINT/SIGTERM. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
 #include "cli/converge.h"
+#include "core/clock_impl.h"
 #include "cli/cli_impl.h"
 #include "crossdyn/crossdyn.h"
 
@@ -27,26 +33,34 @@ static const char usage_text[] =
     "                 cycles > 0 the settlement loop over the cycles\n"
     "  check [CASE]   validate the case and print the resolved SI parameters\n"
     "  static [CASE]  static deflection under the wheel load at x_start\n"
+    "  case FILE      print the resolved case that FILE (an output) was run\n"
+    "                 with, as a case file\n"
+    "  rerun FILE -o NEW\n"
+    "                 run FILE's case again from FILE alone (its geometry\n"
+    "                 table is embedded): NEW's datasets equal FILE's\n"
     "  converge [CASE] --dx|--dt|--rtol LIST\n"
     "                 one pass per value; CSV, Markdown and PNG of the\n"
     "                 differences and observed orders (converge --help)\n"
     "  keys           print the Markdown reference of every case key\n"
     "\n"
-    "options (run, check, static):\n"
+    "options (run, check, static, rerun):\n"
     "  --set section.key=value   override a key (repeatable), e.g.\n"
     "                            --set \"vehicle.speed=120 km/h\"\n"
     "  -o FILE                   output file (default: output.file of the "
-    "case)\n"
-    "  --restart FILE            run: continue an interrupted long-term run\n"
-    "                            from the last snapshot in FILE (same case)\n"
+    "case);\n"
+    "                            written as FILE.partial, renamed on success\n"
+    "  --restart FILE            run: continue a long-term run (FILE.partial\n"
+    "                            of an interrupted one, or FILE itself to\n"
+    "                            more cycles); the case must be FILE's\n"
     "  --quiet                   no summary or progress on stdout\n"
     "  --help, --version\n"
     "\n"
-    "exit status: 0 ok, 2 bad input or usage, 1 other failures\n";
+    "exit status: 0 ok, 1 internal error, 2 bad input or usage, 3 solver\n"
+    "failure, 4 I/O failure, 130 after SIGINT, 143 after SIGTERM\n";
 
 typedef struct {
   const char *command;
-  const char *case_path; /* NULL = embedded default */
+  const char *case_path; /* NULL = embedded default; rerun/case: FILE.h5 */
   const char *out_path;  /* -o */
   const char **sets;
   int n_sets;
@@ -54,32 +68,65 @@ typedef struct {
   const char *restart; /* --restart FILE */
 } cli_args;
 
+static int option_value(int argc, char **argv, int *i, const char *what,
+                        const char **dst) {
+  if (*i + 1 >= argc) return xd_cli_usage(what, NULL, usage_text);
+  *dst = argv[++*i];
+  return 0;
+}
+
 /* Parse options after the command; returns 0 or an exit code. */
 static int parse_args(int argc, char **argv, cli_args *a) {
   for (int i = 2; i < argc; ++i) {
     const char *s = argv[i];
+    int code = 0;
     if (strcmp(s, "--set") == 0 || strcmp(s, "-s") == 0) {
-      if (i + 1 >= argc)
-        return xd_cli_usage("--set needs section.key=value", NULL, usage_text);
-      a->sets[a->n_sets++] = argv[++i];
+      code = option_value(argc, argv, &i, "--set needs section.key=value",
+                          &a->sets[a->n_sets]);
+      if (!code) a->n_sets++;
     } else if (strncmp(s, "--set=", 6) == 0) {
       a->sets[a->n_sets++] = s + 6;
     } else if (strcmp(s, "-o") == 0 || strcmp(s, "--output") == 0) {
-      if (i + 1 >= argc) return xd_cli_usage("-o needs a file name", NULL, usage_text);
-      a->out_path = argv[++i];
+      code = option_value(argc, argv, &i, "-o needs a file name", &a->out_path);
     } else if (strcmp(s, "--restart") == 0) {
-      if (i + 1 >= argc) return xd_cli_usage("--restart needs a file", NULL, usage_text);
-      a->restart = argv[++i];
+      code = option_value(argc, argv, &i, "--restart needs a file",
+                          &a->restart);
     } else if (strcmp(s, "--quiet") == 0 || strcmp(s, "-q") == 0) {
       a->quiet = 1;
     } else if (s[0] == '-' && s[1]) {
-      return xd_cli_usage("unknown option", s, usage_text);
+      code = xd_cli_usage("unknown option", s, usage_text);
     } else if (!a->case_path) {
       a->case_path = s;
     } else {
-      return xd_cli_usage("more than one case file given", s, usage_text);
+      code = xd_cli_usage("more than one case file given", s, usage_text);
     }
+    if (code) return code;
   }
+  return 0;
+}
+
+/* What each command accepts. */
+static int check_args(const cli_args *a) {
+  const char *cmd = a->command;
+  int is_run = strcmp(cmd, "run") == 0, is_rerun = strcmp(cmd, "rerun") == 0,
+      is_case = strcmp(cmd, "case") == 0;
+  if (a->restart && !is_run)
+    return xd_cli_usage("--restart is for run only", NULL, usage_text);
+  if (strcmp(cmd, "check") == 0 && a->out_path)
+    return xd_cli_usage("check writes no file: -o is not accepted", NULL,
+                        usage_text);
+  if ((is_rerun || is_case) && !a->case_path)
+    return xd_cli_usage(is_case ? "case needs an output file (HDF5)"
+                                : "rerun needs an output file (HDF5)",
+                        NULL, usage_text);
+  if ((is_rerun || is_case) && a->n_sets)
+    return xd_cli_usage("--set is not accepted: the case is the file's", NULL,
+                        usage_text);
+  if (is_case && a->out_path)
+    return xd_cli_usage("case prints to stdout: -o is not accepted", NULL,
+                        usage_text);
+  if (is_rerun && !a->out_path)
+    return xd_cli_usage("rerun needs -o NEW.h5", NULL, usage_text);
   return 0;
 }
 
@@ -95,21 +142,36 @@ static char *join_args(int argc, char **argv) {
   return s;
 }
 
-/* load -> --set -> resolve (warnings to stderr) */
-static int load_case(const cli_args *a, xd_case **c, xd_params *p,
-                     xd_error *err) {
-  int rc = a->case_path ? xd_case_load_file(a->case_path, c, err)
-                        : xd_case_load_default(c, err);
-  for (int i = 0; rc == XD_OK && i < a->n_sets; ++i)
-    rc = xd_case_set(*c, a->sets[i], err);
-  if (rc == XD_OK) rc = xd_case_resolve(*c, p, stderr, err);
-  return rc;
-}
+typedef struct {
+  xd_case *c;
+  xd_input_record rec; /* rerun: what the file records */
+  xd_beam *beam;
+  xd_geometry *geom;
+  xd_pass *pass;
+  xd_output *out;
+  double *z;
+  char *cmdline;
+} cli_state;
 
-static double now_s(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+/* load -> --set -> resolve (warnings to stderr); rerun: the file's case. */
+static int load_case(const cli_args *a, cli_state *s, xd_params *p,
+                     xd_error *err) {
+  int rc;
+  if (strcmp(a->command, "rerun") == 0) {
+    XD_TRY(xd_input_read(a->case_path, &s->rec, err));
+    char source[XD_PATH_MAX + 16];
+    snprintf(source, sizeof source, "%s:/input/case", a->case_path);
+    rc = xd_case_load_string(s->rec.case_name[0] ? s->rec.case_name : "rerun",
+                             s->rec.case_text, ".", &s->c, err);
+    if (rc == XD_OK) xd_case_set_source(s->c, source);
+  } else {
+    rc = a->case_path ? xd_case_load_file(a->case_path, &s->c, err)
+                      : xd_case_load_default(&s->c, err);
+  }
+  for (int i = 0; rc == XD_OK && i < a->n_sets; ++i)
+    rc = xd_case_set(s->c, a->sets[i], err);
+  if (rc == XD_OK) rc = xd_case_resolve(s->c, p, stderr, err);
+  return rc;
 }
 
 static void print_summary(const xd_pass *pass, const xd_beam *beam,
@@ -131,36 +193,31 @@ static void print_summary(const xd_pass *pass, const xd_beam *beam,
   printf("wrote %s\n", path);
 }
 
-typedef struct {
-  xd_case *c;
-  xd_beam *beam;
-  xd_geometry *geom;
-  xd_pass *pass;
-  xd_output *out;
-  double *z;
-  char *cmdline;
-} cli_state;
-
 static void cleanup(cli_state *s) {
-  xd_error ignore;
-  xd_error_clear(&ignore);
-  if (s->out) xd_output_close(&s->out, &ignore);
+  xd_output_abort(&s->out, 0); /* only a failed run still has it open */
   xd_pass_destroy(&s->pass);
   xd_geometry_destroy(&s->geom);
   xd_beam_destroy(&s->beam);
   xd_case_destroy(&s->c);
+  xd_input_free(&s->rec);
   free(s->z);
   free(s->cmdline);
+}
+
+static int create_output(cli_state *s, const xd_params *p, const char *path,
+                         xd_error *err) {
+  return xd_cli_create_output(path, s->c, s->rec.case_file, p, s->beam,
+                              s->geom, s->cmdline, &s->out, err);
 }
 
 static int run_pass(cli_state *s, const xd_params *p, const char *path,
                     int quiet, xd_error *err) {
   XD_TRY(xd_pass_create(xd_beam_num_nodes(s->beam), &s->pass, err));
-  XD_TRY(xd_output_create(path, xd_case_text(s->c), p, s->beam, s->cmdline,
-                          &s->out, err));
-  double t0 = now_s();
+  s->pass->stop = xd_cli_stop_flag();
+  XD_TRY(create_output(s, p, path, err));
+  double t0 = xd_wall_seconds();
   XD_TRY(xd_pass_run(p, s->beam, s->geom, s->pass, err));
-  double wall = now_s() - t0;
+  double wall = xd_wall_seconds() - t0;
   XD_TRY(xd_output_write_pass(s->out, "/pass", s->pass, err));
   XD_TRY(xd_output_close(&s->out, err));
   if (!quiet) print_summary(s->pass, s->beam, wall, path);
@@ -176,14 +233,18 @@ static int run_static(cli_state *s, const xd_params *p, const char *path,
   double w = 1.0;
   XD_TRY(xd_beam_static(s->beam, 1, &node, &w, p->vehicle.wheel_load, s->z,
                         err));
-  XD_TRY(xd_output_create(path, xd_case_text(s->c), p, s->beam, s->cmdline,
-                          &s->out, err));
+  size_t i_max = 0;
+  for (size_t i = 0; i < n; ++i) {
+    if (!isfinite(s->z[i]))
+      return xd_error_set(err, XD_ERR_SOLVER,
+                          "static: the deflection is not finite at x = %.6g m",
+                          xd_beam_x(s->beam, i));
+    if (s->z[i] > s->z[i_max]) i_max = i;
+  }
+  XD_TRY(create_output(s, p, path, err));
   XD_TRY(xd_output_write_field(s->out, "/static", "deflection", s->z, "m",
                                "static deflection under the wheel load", err));
   XD_TRY(xd_output_close(&s->out, err));
-  size_t i_max = 0;
-  for (size_t i = 1; i < n; ++i)
-    if (s->z[i] > s->z[i_max]) i_max = i;
   if (!quiet) {
     printf("w0 = %.4f mm (max static deflection, at x = %.3f m; load %.2f kN "
            "at x = %.3f m)\n",
@@ -207,6 +268,38 @@ static void print_derived(const xd_params *p) {
   printf("#   time steps = %.0f\n",
          (p->vehicle.x_end - p->vehicle.x_start) / p->vehicle.speed /
              p->solver.dt);
+  printf("#   memory estimate = %.3g MiB\n",
+         xd_params_memory_estimate(p) / 1048576.0);
+}
+
+/* `crossdyn case FILE`: the resolved case the file was run with. */
+static int print_case(const cli_args *a) {
+  xd_error err;
+  xd_error_clear(&err);
+  xd_input_record rec;
+  if (xd_input_read(a->case_path, &rec, &err) != XD_OK)
+    return xd_cli_fail(&err);
+  fputs(rec.case_text, stdout);
+  if (rec.table_text)
+    printf("; [geometry] table: its content is embedded in %s as "
+           "/input/geometry_table (sha256 %s); `crossdyn rerun` uses it\n",
+           a->case_path, rec.table_sha256);
+  xd_input_free(&rec);
+  return 0;
+}
+
+/* The table file the case names, for the output-path check. */
+static const char *table_path(const cli_args *a, const xd_params *p) {
+  return strcmp(a->command, "rerun") == 0 ? NULL : p->geometry.table;
+}
+
+static int build_run(cli_state *s, xd_params *p, xd_error *err) {
+  XD_TRY(xd_beam_create_from_params(&p->track, &s->beam, err));
+  XD_TRY(xd_geometry_create_text(&p->geometry, xd_case_source(s->c),
+                                 s->rec.table_text, s->rec.table_len,
+                                 &s->geom, err));
+  xd_geometry_set_cycles(s->geom, p->geometry.wear_cycles);
+  return XD_OK;
 }
 
 static int do_command(const cli_args *a, int argc, char **argv) {
@@ -215,33 +308,30 @@ static int do_command(const cli_args *a, int argc, char **argv) {
   xd_error err;
   xd_error_clear(&err);
   xd_params p;
-  int rc = load_case(a, &s.c, &p, &err);
-  if (rc != XD_OK) {
-    cleanup(&s);
-    return xd_cli_fail(&err);
-  }
-  if (strcmp(a->command, "check") == 0) {
+  int rc = load_case(a, &s, &p, &err);
+  if (rc == XD_OK && strcmp(a->command, "check") == 0) {
     printf("# source %s\n", xd_case_source(s.c));
     xd_params_print(stdout, &p);
     print_derived(&p);
     cleanup(&s);
     return 0;
   }
-  const char *path = a->out_path ? a->out_path : p.output.file;
-  {
-    s.cmdline = join_args(argc, argv);
-    if (!s.cmdline) rc = xd_error_set(&err, XD_ERR_NOMEM, "out of memory");
-  }
-  if (rc == XD_OK) rc = xd_beam_create_from_params(&p.track, &s.beam, &err);
-  if (rc == XD_OK)
-    rc = xd_geometry_create(&p.geometry, xd_case_source(s.c), &s.geom, &err);
+  const char *path = a->out_path ? a->out_path
+                                 : (a->restart ? a->restart : p.output.file);
+  if (rc == XD_OK && (!a->restart || a->out_path))
+    rc = xd_cli_check_output_path(path, a->case_path, table_path(a, &p), &err);
+  if (rc == XD_OK) rc = build_run(&s, &p, &err);
+  if (rc == XD_OK && !(s.cmdline = join_args(argc, argv)))
+    rc = xd_error_set(&err, XD_ERR_NOMEM, "out of memory");
   if (rc == XD_OK) {
-    xd_geometry_set_cycles(s.geom, p.geometry.wear_cycles);
-    if (strcmp(a->command, "run") == 0 && (p.longterm.cycles > 0 || a->restart)) {
-      xd_cli_run r = {&p, s.beam, s.geom, xd_case_text(s.c), path, s.cmdline,
-                      a->restart, a->quiet};
+    xd_cli_catch_signals();
+    int is_run = strcmp(a->command, "static") != 0;
+    if (is_run && (p.longterm.cycles > 0 || a->restart)) {
+      xd_cli_run r = {&p,        s.beam,     s.geom,  s.c,     s.rec.case_file,
+                      path,      s.cmdline,  a->restart, a->case_path,
+                      a->quiet};
       rc = xd_cli_run_longterm(&r, &err);
-    } else if (strcmp(a->command, "run") == 0)
+    } else if (is_run)
       rc = run_pass(&s, &p, path, a->quiet, &err);
     else
       rc = run_static(&s, &p, path, a->quiet, &err);
@@ -250,11 +340,14 @@ static int do_command(const cli_args *a, int argc, char **argv) {
   return rc == XD_OK ? 0 : xd_cli_fail(&err);
 }
 
+static int is_help(const char *s) {
+  return strcmp(s, "--help") == 0 || strcmp(s, "-h") == 0;
+}
+
 int main(int argc, char **argv) {
   if (argc < 2) return xd_cli_usage("no command given", NULL, usage_text);
   const char *cmd = argv[1];
-  if (strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0 ||
-      strcmp(cmd, "help") == 0) {
+  if (is_help(cmd) || strcmp(cmd, "help") == 0) {
     fputs(usage_text, stdout);
     return 0;
   }
@@ -268,8 +361,16 @@ int main(int argc, char **argv) {
     return 0;
   }
   if (strcmp(cmd, "converge") == 0) return xd_cli_converge(argc, argv);
-  if (strcmp(cmd, "run") && strcmp(cmd, "check") && strcmp(cmd, "static"))
-    return xd_cli_usage("unknown command", cmd, usage_text);
+  static const char *const commands[] = {"run", "check", "static", "case",
+                                         "rerun", NULL};
+  int known = 0;
+  for (size_t i = 0; commands[i]; ++i) known |= strcmp(cmd, commands[i]) == 0;
+  if (!known) return xd_cli_usage("unknown command", cmd, usage_text);
+  for (int i = 2; i < argc; ++i)
+    if (is_help(argv[i])) {
+      fputs(usage_text, stdout);
+      return 0;
+    }
   cli_args a;
   memset(&a, 0, sizeof a);
   a.command = cmd;
@@ -278,20 +379,11 @@ int main(int argc, char **argv) {
     fprintf(stderr, "crossdyn: error: out of memory\n");
     return 1;
   }
-  for (int i = 2; i < argc; ++i)
-    if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
-      fputs(usage_text, stdout);
-      free(a.sets);
-      return 0;
-    }
   int code = parse_args(argc, argv, &a);
-  if (code == 0) {
-    if (strcmp(cmd, "check") == 0 && a.out_path) {
-      free(a.sets);
-      return xd_cli_usage("check writes no file: -o is not accepted", NULL, usage_text);
-    }
-    code = do_command(&a, argc, argv);
-  }
+  if (code == 0) code = check_args(&a);
+  if (code == 0)
+    code = strcmp(cmd, "case") == 0 ? print_case(&a)
+                                    : do_command(&a, argc, argv);
   free(a.sets);
   return code;
 }

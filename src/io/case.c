@@ -352,6 +352,18 @@ const char *xd_case_text(const xd_case *c) {
 
 const char *xd_case_source(const xd_case *c) { return c ? c->source : NULL; }
 
+void xd_case_set_source(xd_case *c, const char *source) {
+  if (c && source) snprintf(c->source, sizeof c->source, "%s", source);
+}
+
+const char *xd_case_verbatim(const xd_case *c) { return c ? c->text : NULL; }
+
+const char *xd_case_value(const xd_case *c, const char *section,
+                          const char *key) {
+  const xd_case_entry *e = c ? find_entry((xd_case *)c, section, key) : NULL;
+  return e ? e->value : NULL;
+}
+
 /* ---- overrides ---- */
 
 static void trim(char *s) {
@@ -403,6 +415,12 @@ int xd_case_set(xd_case *c, const char *assignment, xd_error *err) {
                         "--set: [%s] key '%s' has an empty value; expected "
                         "section.key=value",
                         section, key);
+  if (strstr(value, " ;") || strstr(value, "\t;") || value[0] == ';')
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "--set: [%s] key '%s' = '%s': a ';' after a blank "
+                        "starts a comment in a case file; expected a value "
+                        "without it",
+                        section, key, value);
   xd_case_entry *e = find_entry(c, section, key);
   if (e) {
     char *v = dup_str(value, err);

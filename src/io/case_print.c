@@ -2,6 +2,7 @@
  * parameters; name suggestions for unknown keys. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "io/case_impl.h"
@@ -207,4 +208,85 @@ void xd_case_suggest_section(const char *section, char *buf, size_t n) {
   size_t len = (size_t)snprintf(buf, n, "valid sections:");
   for (size_t s = 0; xd_case_sections[s] && len < n; ++s)
     len += (size_t)snprintf(buf + len, n - len, " [%s]", xd_case_sections[s]);
+}
+
+/* ---- the resolved case as INI ---- */
+
+static int grow_text(char **buf, size_t *len, size_t *cap, const char *s,
+                     xd_error *err) {
+  size_t n = strlen(s);
+  if (*len + n + 1 > *cap) {
+    size_t nc = 2 * (*cap + n + 1);
+    char *nb = realloc(*buf, nc);
+    if (!nb) return xd_error_set(err, XD_ERR_NOMEM, "out of memory (case)");
+    *buf = nb, *cap = nc;
+  }
+  memcpy(*buf + *len, s, n + 1);
+  *len += n;
+  return XD_OK;
+}
+
+int xd_case_resolved_text(const xd_case *c, char **out, xd_error *err) {
+  *out = NULL;
+  char *buf = NULL;
+  size_t len = 0, cap = 0;
+  char line[XD_PATH_MAX + 256];
+  int rc = grow_text(&buf, &len, &cap,
+                     "; crossdyn: the resolved case, every key with its "
+                     "value as given (case file or --set) or its default\n",
+                     err);
+  const char *section = "";
+  for (size_t i = 0; rc == XD_OK && i < xd_case_num_keys; ++i) {
+    const xd_key *k = &xd_case_keys[i];
+    if (strcmp(section, k->section) != 0) {
+      section = k->section;
+      snprintf(line, sizeof line, "\n[%s]\n", section);
+      rc = grow_text(&buf, &len, &cap, line, err);
+    }
+    const char *v = xd_case_value(c, k->section, k->key);
+    if (!v) v = k->def;
+    if (rc == XD_OK && v) {
+      snprintf(line, sizeof line, "%s = %s\n", k->key, v);
+      rc = grow_text(&buf, &len, &cap, line, err);
+    }
+  }
+  if (rc != XD_OK) {
+    free(buf);
+    return rc;
+  }
+  *out = buf;
+  return XD_OK;
+}
+
+static int skipped(const xd_key *k, const char *const *skip) {
+  char name[160];
+  snprintf(name, sizeof name, "%s.%s", k->section, k->key);
+  for (size_t i = 0; skip && skip[i]; ++i)
+    if (strcmp(skip[i], name) == 0) return 1;
+  return 0;
+}
+
+size_t xd_params_diff(const xd_params *a, const xd_params *b,
+                      const char *const *skip, char *buf, size_t n) {
+  size_t count = 0, len = 0;
+  if (n) buf[0] = '\0';
+  char ta[XD_PATH_MAX], tb[XD_PATH_MAX];
+  for (size_t i = 0; i < xd_case_num_keys; ++i) {
+    const xd_key *k = &xd_case_keys[i];
+    if (skipped(k, skip)) continue;
+    double va, vb;
+    int na, nb;
+    xd_case_key_value_text(k, a, ta, sizeof ta, &va, &na);
+    xd_case_key_value_text(k, b, tb, sizeof tb, &vb, &nb);
+    int same = na ? (va == vb || fabs(va - vb) <= 1e-12 * fmax(fabs(va), fabs(vb)))
+                  : strcmp(ta, tb) == 0;
+    if (same) continue;
+    ++count;
+    if (len < n)
+      len += (size_t)snprintf(buf + len, n - len, "%s  [%s] %s: %s%s%s vs %s%s%s",
+                              count > 1 ? "\n" : "", k->section, k->key, ta,
+                              k->unit[0] && na ? " " : "", na ? k->unit : "",
+                              tb, k->unit[0] && nb ? " " : "", nb ? k->unit : "");
+  }
+  return count;
 }

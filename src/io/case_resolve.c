@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "io/case_impl.h"
 #include "io/units_impl.h"
@@ -65,6 +66,22 @@ static int check_range(const xd_key *k, double v, const xd_where *w,
   if (ok) return XD_OK;
   return xd_error_set(err, XD_ERR_INPUT, "%s: is %.6g%s%s; expected %s (%s)",
                       w->where, v, sp, u, expect, k->meaning);
+}
+
+/* Every number is finite and of a magnitude that the arithmetic of the
+ * model can carry: 0 or within [XD_MIN_MAGNITUDE, XD_MAX_MAGNITUDE] in SI. */
+static int check_magnitude(const xd_key *k, double v, const xd_where *w,
+                           xd_error *err) {
+  double a = fabs(v);
+  if (isfinite(v) && (a == 0.0 || (a >= XD_MIN_MAGNITUDE &&
+                                   a <= XD_MAX_MAGNITUDE)))
+    return XD_OK;
+  const char *u = k->unit[0] ? k->unit : "";
+  return xd_error_set(err, XD_ERR_INPUT,
+                      "%s: is %.6g%s%s in SI; expected 0 or a magnitude "
+                      "within [%g, %g]%s%s (%s)",
+                      w->where, v, u[0] ? " " : "", u, XD_MIN_MAGNITUDE,
+                      XD_MAX_MAGNITUDE, u[0] ? " " : "", u, k->meaning);
 }
 
 static int enum_word(const xd_key *k, const char *value, const xd_where *w,
@@ -139,6 +156,7 @@ static int resolve_key(const xd_case *c, xd_units *u, const xd_key *k,
     double v = NAN; /* "auto" resolves later (solver.dt) */
     if (!(k->allow_auto && strcmp(value, "auto") == 0)) {
       XD_TRY(parse_number(u, k, value, &w, &v, err));
+      XD_TRY(check_magnitude(k, v, &w, err));
       XD_TRY(check_range(k, v, &w, err));
     }
     memcpy(dst, &v, sizeof v);
@@ -184,6 +202,14 @@ static int check_grid(const xd_case *c, const xd_params *p, xd_error *err) {
   char o[XD_PATH_MAX + 32];
   const xd_track_params *t = &p->track;
   double cells = t->length / t->dx, whole = round(cells);
+  if (!(cells <= XD_MAX_CELLS)) {
+    origin_of(c, "track", "dx", o, sizeof o);
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [track] dx = %.6g m gives %.6g cells over "
+                        "length = %.6g m; expected at most %.0f cells "
+                        "(docs/cases.md, limits)",
+                        o, t->dx, cells, t->length, XD_MAX_CELLS);
+  }
   if (fabs(cells - whole) > 1e-9 * cells || whole < 2.0) {
     origin_of(c, "track", "dx", o, sizeof o);
     return xd_error_set(err, XD_ERR_INPUT,
@@ -241,6 +267,28 @@ static int check_vehicle(const xd_case *c, const xd_params *p, xd_error *err) {
   return XD_OK;
 }
 
+/* The time steps of a fixed-step pass, or the output samples of an
+ * adaptive one: at least 1, at most XD_MAX_STEPS. */
+static int check_steps(const xd_case *c, const xd_params *p, xd_error *err) {
+  char o[XD_PATH_MAX + 32];
+  const double T = (p->vehicle.x_end - p->vehicle.x_start) / p->vehicle.speed;
+  const int fixed = p->solver.method == XD_METHOD_NEWMARK_PAPER;
+  const char *key = fixed ? "dt" : "output_interval";
+  double h = fixed ? p->solver.dt
+                   : (p->solver.output_interval > 0.0
+                          ? p->solver.output_interval
+                          : p->track.dx / p->vehicle.speed);
+  double n = T / h;
+  if (n >= 1.0 - 1e-9 && n <= XD_MAX_STEPS) return XD_OK;
+  origin_of(c, "solver", key, o, sizeof o);
+  return xd_error_set(err, XD_ERR_INPUT,
+                      "%s: [solver] %s = %.6g s gives %.6g %s over the pass "
+                      "of %.6g s (x_start to x_end at the speed); expected "
+                      "between 1 and %.0f (docs/cases.md, limits)",
+                      o, key, h, n, fixed ? "time steps" : "output samples",
+                      T, XD_MAX_STEPS);
+}
+
 static int check_solver(const xd_case *c, xd_params *p, xd_error *err) {
   char o[XD_PATH_MAX + 32];
   if (p->solver.method == XD_METHOD_CVODE &&
@@ -264,7 +312,81 @@ static int check_solver(const xd_case *c, xd_params *p, xd_error *err) {
   }
   if (isnan(p->solver.dt)) p->solver.dt = p->track.dx / p->vehicle.speed;
   if (isnan(p->solver.output_interval)) p->solver.output_interval = 0.0;
+  return check_steps(c, p, err);
+}
+
+/* [longterm]: the cycle count and the snapshot list are representable. */
+static int check_longterm(const xd_case *c, const xd_params *p,
+                          xd_error *err) {
+  char o[XD_PATH_MAX + 32];
+  const xd_longterm_params *lt = &p->longterm;
+  if (lt->cycles > XD_MAX_CYCLES) {
+    origin_of(c, "longterm", "cycles", o, sizeof o);
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [longterm] cycles = %.6g; expected at most %.0f "
+                        "load cycles (docs/cases.md, limits)",
+                        o, lt->cycles, XD_MAX_CYCLES);
+  }
+  if (lt->snapshots > XD_MAX_SNAPSHOTS) {
+    origin_of(c, "longterm", "snapshots", o, sizeof o);
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [longterm] snapshots = %ld; expected at most %d",
+                        o, lt->snapshots, XD_MAX_SNAPSHOTS);
+  }
+  size_t count = 0;
+  for (const char *s = lt->snapshot_cycles; *s;) {
+    char *end = NULL;
+    const char *d = s + strspn(s, " +-");
+    double v = strtod(s, &end);
+    if (end == s || (d[0] == '0' && (d[1] == 'x' || d[1] == 'X')) ||
+        !(v >= 1.0 && v <= XD_MAX_CYCLES) || v != floor(v) ||
+        ++count > XD_MAX_SNAPSHOTS || (*end && !strchr(" ,", *end))) {
+      origin_of(c, "longterm", "snapshot_cycles", o, sizeof o);
+      return xd_error_set(err, XD_ERR_INPUT,
+                          "%s: [longterm] snapshot_cycles = '%s': expected "
+                          "at most %d whole decimal cycle counts in [1, %.0f] "
+                          "separated by commas",
+                          o, lt->snapshot_cycles, XD_MAX_SNAPSHOTS,
+                          XD_MAX_CYCLES);
+    }
+    s = end + strspn(end, " ,");
+  }
   return XD_OK;
+}
+
+/* The memory a run needs, estimated before anything is allocated: per
+ * node (the beam, the solver's state, Jacobian and factors; the long-term
+ * fields) and per retained time sample (six series). */
+double xd_params_memory_estimate(const xd_params *p) {
+  const double nodes = p->track.length / p->track.dx + 1.0;
+  const int fixed = p->solver.method == XD_METHOD_NEWMARK_PAPER;
+  const double per_node = (fixed ? 256.0 : 2048.0) +
+                          (p->longterm.cycles > 0.0 ? 512.0 : 0.0);
+  const double T = (p->vehicle.x_end - p->vehicle.x_start) / p->vehicle.speed;
+  double samples;
+  if (fixed)
+    samples = T / p->solver.dt / (double)(p->output.every > 0 ? p->output.every : 1);
+  else
+    samples = T / (p->solver.output_interval > 0.0 ? p->solver.output_interval
+                                                   : p->track.dx / p->vehicle.speed);
+  return nodes * per_node + (samples + 1.0) * 6.0 * sizeof(double);
+}
+
+static int check_memory(const xd_case *c, const xd_params *p, xd_error *err) {
+  long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+  double avail = pages > 0 && page > 0 ? 0.75 * (double)pages * (double)page
+                                       : 8.0 * 1024 * 1024 * 1024;
+  double need = xd_params_memory_estimate(p);
+  if (need <= avail) return XD_OK;
+  char o[XD_PATH_MAX + 32];
+  origin_of(c, "track", "dx", o, sizeof o);
+  return xd_error_set(err, XD_ERR_INPUT,
+                      "%s: [track] dx = %.6g m with [solver] dt/output_interval "
+                      "and [output] every: the run needs about %.3g GiB, more "
+                      "than 3/4 of this machine's %.3g GiB; expected a coarser "
+                      "dx, a larger step or a larger output.every",
+                      o, p->track.dx, need / 1073741824.0,
+                      avail / 0.75 / 1073741824.0);
 }
 
 int xd_case_resolve(const xd_case *c, xd_params *out, FILE *warn,
@@ -285,6 +407,8 @@ int xd_case_resolve(const xd_case *c, xd_params *out, FILE *warn,
   XD_TRY(check_path(c, &p, err));
   XD_TRY(check_vehicle(c, &p, err));
   XD_TRY(check_solver(c, &p, err));
+  XD_TRY(check_longterm(c, &p, err));
+  XD_TRY(check_memory(c, &p, err));
   if (!p.output.file[0]) {
     int n = snprintf(p.output.file, sizeof p.output.file, "%s.h5", p.name);
     if (n < 0 || (size_t)n >= sizeof p.output.file)

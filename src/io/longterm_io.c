@@ -6,7 +6,9 @@
  * flushes, so an interrupted run leaves a readable file whose last row is
  * complete: the row count is written last (the `cycle` dataset grows after
  * all others). */
+#include <errno.h>
 #include <math.h>
+#include <sys/statvfs.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -189,11 +191,36 @@ static int layout(xd_output *o, xd_error *err) {
   return rc;
 }
 
+/* A snapshot is written only when the file system has room for it (its
+ * rows uncompressed, the jumps and the metadata, twice over): a disk that
+ * fills up then stops the run before the snapshot, with nothing written
+ * since the last flush, and the file closes cleanly at its last complete
+ * snapshot. A disk filled by someone else meanwhile can still fail a
+ * write; that is reported as well. */
+static int check_space(xd_output *o, size_t n_jumps, xd_error *err) {
+  struct statvfs fs;
+  if (statvfs(o->path, &fs) != 0) return XD_OK; /* no figure: just try */
+  double avail = (double)fs.f_bavail * (double)fs.f_frsize;
+  double need = 2.0 * ((double)(N_FIELDS * o->n_nodes + N_SCALARS) * 8.0 +
+                       (double)(n_jumps * N_JUMPVARS) * 8.0 + 65536.0);
+  if (avail >= need) return XD_OK;
+  return xd_error_set(err, XD_ERR_IO,
+                      "HDF5 output '%s': %s (%.0f bytes free, the next "
+                      "snapshot needs about %.0f); the file holds the last "
+                      "complete snapshot",
+                      o->path, strerror(ENOSPC), avail, need);
+}
+
+int xd_output_longterm_reserve(xd_output *o, size_t n_jumps, xd_error *err) {
+  return check_space(o, n_jumps, err);
+}
+
 int xd_output_longterm_snapshot(xd_output *o, const xd_longterm_snapshot *s,
                                 xd_error *err) {
   if (s->n_nodes != o->n_nodes)
     return xd_error_set(err, XD_ERR_INPUT, "longterm snapshot: %zu nodes, "
                         "/mesh/x %zu", s->n_nodes, o->n_nodes);
+  XD_TRY(check_space(o, 0, err));
   xd_h5_quiet q;
   xd_h5_quiet_begin(&q);
   int rc = layout(o, err);
@@ -327,17 +354,18 @@ int xd_output_open_restart(const char *path, xd_output **out,
   memset(r, 0, sizeof *r);
   xd_output *o = xd_calloc(1, sizeof *o, err);
   if (!o) return XD_ERR_NOMEM;
-  snprintf(o->path, sizeof o->path, "%s", path);
+  snprintf(o->final, sizeof o->final, "%s", path);
+  snprintf(o->path, sizeof o->path, "%s.partial", path);
   xd_h5_quiet q;
   xd_h5_quiet_begin(&q);
   int rc = XD_OK;
   hid_t fapl = xd_output_fapl();
-  o->file = H5Fopen(path, H5F_ACC_RDWR, fapl);
+  o->file = H5Fopen(o->path, H5F_ACC_RDWR, fapl);
   if (fapl >= 0) H5Pclose(fapl);
   if (o->file < 0) {
     rc = xd_error_set(err, XD_ERR_INPUT,
                       "--restart %s: cannot open the file as HDF5 for "
-                      "writing", path);
+                      "writing", o->path);
   } else {
     hid_t x = H5Dopen2(o->file, "/mesh/x", H5P_DEFAULT);
     hsize_t n = 0;

@@ -31,15 +31,16 @@ static xd_h5_ctx ctx_of(const xd_output *o, xd_error *err) {
   return xd_output_ctx(o, err);
 }
 
-int xd_output_flush(const xd_output *o, xd_error *err) {
+int xd_output_flush(xd_output *o, xd_error *err) {
   if (H5Fflush(o->file, H5F_SCOPE_LOCAL) < 0) {
+    o->failed = 1;
     xd_h5_ctx c = ctx_of(o, err);
     return xd_h5_fail(&c, XD_ERR_IO, "flush", NULL, NULL);
   }
   return XD_OK;
 }
 
-static int flush(const xd_output *o, xd_error *err) {
+static int flush(xd_output *o, xd_error *err) {
   return xd_output_flush(o, err);
 }
 
@@ -70,6 +71,11 @@ static int write_root_attrs(const xd_h5_ctx *c, hid_t root,
   XD_TRY(xd_h5_attr_string(c, root, "/", "hdf5_version", h5v));
   XD_TRY(xd_h5_attr_string(c, root, "/", "command_line", cmd ? cmd : ""));
   XD_TRY(xd_h5_attr_string(c, root, "/", "created_utc", utc));
+  {
+    char line[XD_PATH_MAX + 64];
+    snprintf(line, sizeof line, "%s: %s", utc, cmd ? cmd : "");
+    XD_TRY(xd_h5_attr_string(c, root, "/", "history", line));
+  }
   return xd_h5_attr_string(c, root, "/", "case_name",
                            params ? params->name : "");
 }
@@ -110,7 +116,8 @@ static int write_input(const xd_h5_ctx *c, hid_t file, const char *case_text,
   if (g < 0)
     return code_or(c, XD_ERR_IO);
   int rc = xd_h5_dataset_string(c, g, "/input", "case", case_text,
-                                "case file as given (verbatim)");
+                                "the resolved case: every key with its value as "
+                                "given or its default (INI)");
   H5Gclose(g);
   if (rc != XD_OK || !params)
     return rc;
@@ -198,20 +205,18 @@ int xd_output_create(const char *path, const char *case_text,
   xd_output *o = xd_calloc(1, sizeof *o, err);
   if (!o)
     return XD_ERR_NOMEM;
-  snprintf(o->path, sizeof o->path, "%s", path);
   o->n_nodes = xd_beam_num_nodes(beam);
 
-  /* The file is made as PATH.partial and renamed to PATH once its header
-   * (root attributes, mesh, input) is on disk: a run killed before that
-   * leaves no half-made PATH (and an older PATH untouched), a run killed
-   * later leaves a readable one. */
-  char partial[XD_PATH_MAX + 16];
-  snprintf(partial, sizeof partial, "%s.partial", path);
+  /* The file is made as PATH.partial and renamed to PATH by
+   * xd_output_close once everything is written: a run that fails or is
+   * killed leaves PATH (an older result) untouched. */
+  snprintf(o->final, sizeof o->final, "%s", path);
+  snprintf(o->path, sizeof o->path, "%s.partial", path);
   xd_h5_quiet q;
   xd_h5_quiet_begin(&q);
   xd_h5_ctx c = ctx_of(o, err);
   int rc = XD_OK;
-  o->file = create_file(&c, partial);
+  o->file = create_file(&c, o->path);
   if (o->file < 0) {
     rc = XD_ERR_IO;
   } else {
@@ -228,12 +233,9 @@ int xd_output_create(const char *path, const char *case_text,
       rc = write_input(&c, o->file, case_text, params);
     if (rc == XD_OK)
       rc = flush(o, err);
-    if (rc == XD_OK && rename(partial, path) != 0)
-      rc = xd_error_set(err, XD_ERR_IO, "HDF5 output: cannot rename '%s' to "
-                        "'%s': %s", partial, path, strerror(errno));
     if (rc != XD_OK) {
-      H5Fclose(o->file);
-      remove(partial);
+      o->failed = 1;
+      xd_output_abort(&o, 0);
     }
   }
   xd_h5_quiet_end(&q);
@@ -519,22 +521,66 @@ int xd_output_write_scalar(xd_output *o, const char *group, const char *name,
   return rc;
 }
 
+int xd_output_close_file(xd_output *o, xd_error *err) {
+  if (o->file < 0) return XD_OK;
+  int rc = XD_OK;
+  xd_h5_quiet q;
+  xd_h5_quiet_begin(&q);
+  xd_h5_ctx c = ctx_of(o, err);
+  if (!o->failed && H5Fflush(o->file, H5F_SCOPE_LOCAL) < 0) {
+    rc = xd_h5_fail(&c, XD_ERR_IO, "flush", NULL, NULL);
+    o->failed = 1;
+  }
+  /* every object of the file is closed first, so that the close cannot
+   * fail on open objects and leave the file to the library's shutdown */
+  hid_t f = o->file;
+  o->file = -1;
+  ssize_t n = H5Fget_obj_count(f, H5F_OBJ_ALL & ~H5F_OBJ_FILE);
+  if (n > 0) {
+    hid_t *ids = calloc((size_t)n, sizeof *ids);
+    if (ids) {
+      n = H5Fget_obj_ids(f, H5F_OBJ_ALL & ~H5F_OBJ_FILE, (size_t)n, ids);
+      for (ssize_t i = 0; i < n; ++i) H5Oclose(ids[i]);
+      free(ids);
+    }
+  }
+  if (H5Fclose(f) < 0 && rc == XD_OK) {
+    rc = xd_h5_fail(&c, XD_ERR_IO, "close", NULL, NULL);
+    o->failed = 1;
+  }
+  xd_h5_quiet_end(&q);
+  return rc;
+}
+
 int xd_output_close(xd_output **o, xd_error *err) {
   if (!o || !*o)
     return XD_OK;
   xd_output *out = *o;
   *o = NULL;
-  int rc = XD_OK;
-  if (out->file >= 0) {
-    xd_h5_quiet q;
-    xd_h5_quiet_begin(&q);
-    xd_h5_ctx c = ctx_of(out, err);
-    if (H5Fflush(out->file, H5F_SCOPE_LOCAL) < 0)
-      rc = xd_h5_fail(&c, XD_ERR_IO, "flush", NULL, NULL);
-    if (H5Fclose(out->file) < 0 && rc == XD_OK)
-      rc = xd_h5_fail(&c, XD_ERR_IO, "close", NULL, NULL);
-    xd_h5_quiet_end(&q);
-  }
+  int rc = out->failed ? xd_error_set(err, XD_ERR_IO,
+                                      "HDF5 output '%s': an earlier write "
+                                      "failed; the file is not complete",
+                                      out->path)
+                       : XD_OK;
+  int rc2 = xd_output_close_file(out, err);
+  if (rc == XD_OK) rc = rc2;
+  if (rc == XD_OK && out->final[0] && rename(out->path, out->final) != 0)
+    rc = xd_error_set(err, XD_ERR_IO, "HDF5 output: cannot rename '%s' to "
+                      "'%s': %s", out->path, out->final, strerror(errno));
   free(out);
   return rc;
 }
+
+int xd_output_abort(xd_output **o, int keep_partial) {
+  if (!o || !*o) return XD_OK;
+  xd_output *out = *o;
+  *o = NULL;
+  xd_error ignore;
+  xd_error_clear(&ignore);
+  xd_output_close_file(out, &ignore);
+  if (!keep_partial) remove(out->path);
+  free(out);
+  return XD_OK;
+}
+
+const char *xd_output_path(const xd_output *o) { return o ? o->path : NULL; }

@@ -11,11 +11,19 @@
 struct xd_output {
   hid_t file;
   size_t n_nodes; /* length of /mesh/x */
-  char path[XD_PATH_MAX];
+  char path[XD_PATH_MAX + 16]; /* the file written: FINAL.partial */
+  char final[XD_PATH_MAX];     /* where it goes on success */
+  int failed;                  /* a write or flush failed: no commit */
 };
 
+/* Close the HDF5 file. After a failed write (o->failed) the library's
+ * close would flush half-made metadata over the last good flush, so the
+ * file's metadata cache is dropped instead (H5Fclose after evicting
+ * nothing: see xd_output_drop). */
+int xd_output_close_file(xd_output *o, xd_error *err);
+
 xd_h5_ctx xd_output_ctx(const xd_output *o, xd_error *err);
-int xd_output_flush(const xd_output *o, xd_error *err);
+int xd_output_flush(xd_output *o, xd_error *err);
 /* The file access property list of every crossdyn output file. */
 hid_t xd_output_fapl(void);
 

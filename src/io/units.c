@@ -202,6 +202,14 @@ int xd_units_parse_quantity(xd_units *u, const char *text,
                             const char *si_unit, double *out, char *why,
                             size_t n) {
   while (isspace((unsigned char)*text)) ++text;
+  const char *digits = text + strspn(text, "+-");
+  if (digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X')) {
+    snprintf(why, n,
+             "'%s' is a hexadecimal number; expected a decimal number such "
+             "as '1.5%s%s'",
+             text, si_unit[0] ? " " : "", si_unit);
+    return XD_ERR_INPUT;
+  }
   char *end = NULL;
   double v = strtod(text, &end);
   if (end == text || !isfinite(v) ||

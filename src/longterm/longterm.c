@@ -336,10 +336,8 @@ int xd_longterm_run(const xd_params *params, xd_beam *beam, xd_geometry *geom,
   const double C = floor(params->longterm.cycles);
   while (rc == XD_OK && L.N < C) {
     if (sink && sink->stop && *sink->stop) {
-      rc = xd_error_set(err, XD_ERR_IO,
-                        "interrupted at cycle %.0f; the output holds the "
-                        "last snapshot: continue with --restart",
-                        L.N);
+      rc = xd_error_set(err, XD_ERR_INTERRUPTED,
+                        "interrupted at cycle %.0f", L.N);
       break;
     }
     double limit = L.next_snap < L.n_snaps ? L.snaps[L.next_snap] : C;

@@ -69,6 +69,12 @@ static int grow(xd_pass *p, xd_error *err) {
 
 int xd_pass_append(xd_pass *p, double t, double x_c, double F_C, double z_U,
                    double z_R, double z_S, xd_error *err) {
+  if (!isfinite(t + x_c + F_C + z_U + z_R + z_S))
+    return xd_error_set(err, XD_ERR_SOLVER,
+                        "the pass turned non-finite at t = %.9g s, contact "
+                        "at x = %.6g m (F_C = %g N, z_U = %g m, z_T = %g m, "
+                        "z_S = %g m)",
+                        t, x_c, F_C, z_U, z_R, z_S);
   if (p->n_t == p->cap_t) XD_TRY(grow(p, err));
   size_t i = p->n_t++;
   p->t[i] = t;
@@ -110,6 +116,30 @@ void xd_pass_update_envelopes(xd_pass *p, const double *k, const double *eta,
     if (z[i] > p->deflection_max[i]) p->deflection_max[i] = z[i];
     if (z[i] < p->deflection_min[i]) p->deflection_min[i] = z[i];
   }
+}
+
+int xd_pass_fold_state(xd_pass *p, const double *k, const double *eta,
+                       const double *z, const double *zd, double t,
+                       double x_c, const char *solver, xd_error *err) {
+  xd_pass_update_envelopes(p, k, eta, z, zd);
+  double sum = 0.0;
+  for (size_t i = 0; i < p->n_nodes; ++i) sum += z[i] + zd[i];
+  if (!isfinite(sum)) {
+    size_t i = 0;
+    while (i + 1 < p->n_nodes && isfinite(z[i]) && isfinite(zd[i])) ++i;
+    return xd_error_set(err, XD_ERR_SOLVER,
+                        "%s: the state turned non-finite at t = %.9g s, "
+                        "contact at x = %.6g m (first at node %zu: z = %g m, "
+                        "z_t = %g m/s); the dynamics blew up, check the "
+                        "case's magnitudes and the time step",
+                        solver, t, x_c, i, z[i], zd[i]);
+  }
+  if (p->stop && *p->stop)
+    return xd_error_set(err, XD_ERR_INTERRUPTED,
+                        "%s: interrupted at t = %.9g s (contact at x = %.6g "
+                        "m)",
+                        solver, t, x_c);
+  return XD_OK;
 }
 
 int xd_pass_run(const xd_params *params, const xd_beam *beam,

@@ -234,10 +234,12 @@ int xd_bsys_record(const xd_bsys *s, double t, const double *y, double *z,
                    double *u, xd_pass *out, xd_error *err) {
   for (size_t i = 0; i < s->n; ++i) z[i + 1] = y[i], u[i + 1] = y[s->n + i];
   z[0] = z[s->N] = u[0] = u[s->N] = 0.0;
-  xd_pass_update_envelopes(out, s->k, s->eta, z, u);
-  double zU, F = xd_bsys_contact_force(s, t, y, NULL, &zU);
   xd_contact_state c;
   xd_bsys_contact(s, t, y, &c);
+  XD_TRY(xd_pass_fold_state(out, s->k, s->eta, z, u, t, c.x_c,
+                            s->hertz ? "hertz contact" : "rigid contact",
+                            err));
+  double zU, F = xd_bsys_contact_force(s, t, y, NULL, &zU);
   return xd_pass_append(out, t, c.x_c, F, zU, c.w,
                         s->veh.sprung ? y[XD_IZS(s)] : 0.0, err);
 }

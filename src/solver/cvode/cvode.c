@@ -34,7 +34,8 @@ static int rhs_fn(sunrealtype t, N_Vector y, N_Vector ydot, void *data) {
                    N_VGetArrayPointer(R->zero), N_VGetArrayPointer(ydot));
   N_VProd(ydot, R->minv, ydot);
   N_VScale(-1.0, ydot, ydot);
-  return 0;
+  /* a non-finite right-hand side is not recoverable: stop at once */
+  return isfinite(N_VDotProd(ydot, ydot)) ? 0 : -1;
 }
 
 static int jac_fn(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J,
@@ -70,7 +71,12 @@ static void err_fn(int code, const char *module, const char *function,
 
 static int check(cv_run *R, int flag, const char *what, xd_error *err) {
   if (flag >= 0) return XD_OK;
-  return xd_error_set(err, XD_ERR_SOLVER, "CVODE: %s failed (%s)%s%s", what,
+  sunrealtype t = 0.0;
+  if (R->mem) CVodeGetCurrentTime(R->mem, &t);
+  return xd_error_set(err, XD_ERR_SOLVER,
+                      "CVODE: %s failed at t = %.9g s, contact at x = %.6g m "
+                      "(%s)%s%s",
+                      what, t, R->sys.x0 + R->sys.v * t,
                       CVodeGetReturnFlagName(flag), R->msg[0] ? ": " : "",
                       R->msg);
 }

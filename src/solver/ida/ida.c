@@ -35,7 +35,9 @@ static int res_fn(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r,
   ida_run *R = data;
   xd_bsys_residual(&R->sys, t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp),
                    N_VGetArrayPointer(r));
-  return 0;
+  /* a non-finite residual is not recoverable: stop at once (IDA would
+   * otherwise cut the step until it reaches its limits) */
+  return isfinite(N_VDotProd(r, r)) ? 0 : -1;
 }
 
 static int jac_fn(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp,
@@ -87,7 +89,12 @@ static void ida_free(ida_run *R) {
 
 static int check(ida_run *R, int flag, const char *what, xd_error *err) {
   if (flag >= 0) return XD_OK;
-  return xd_error_set(err, XD_ERR_SOLVER, "IDA: %s failed (%s)%s%s", what,
+  sunrealtype t = 0.0;
+  if (R->mem) IDAGetCurrentTime(R->mem, &t);
+  return xd_error_set(err, XD_ERR_SOLVER,
+                      "IDA: %s failed at t = %.9g s, contact at x = %.6g m "
+                      "(%s)%s%s",
+                      what, t, R->sys.x0 + R->sys.v * t,
                       IDAGetReturnFlagName(flag), R->msg[0] ? ": " : "",
                       R->msg);
 }

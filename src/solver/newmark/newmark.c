@@ -167,16 +167,23 @@ int xd_newmark_run(const xd_params *par, const xd_beam *beam,
   const double *k = xd_beam_stiffness_c(beam), *eta = xd_beam_viscosity_c(beam);
   size_t j = xd_beam_nearest_node(beam, x0);
   if (rc == XD_OK) rc = nm_initial(&s, j, err);
-  if (rc == XD_OK) {
-    xd_pass_update_envelopes(out, k, eta, s.z, s.zd);
-    rc = nm_record(&s, out, 0.0, x0, j, s.veh.F_0, err);
-  }
+  if (rc == XD_OK)
+    rc = xd_pass_fold_state(out, k, eta, s.z, s.zd, 0.0, x0, "newmark-paper",
+                            err);
+  if (rc == XD_OK) rc = nm_record(&s, out, 0.0, x0, j, s.veh.F_0, err);
   for (long step = 1; rc == XD_OK && step <= n_steps; ++step) {
     double t = (double)step * s.dt, x_c = x0 + v * t, F = 0.0;
     j = xd_beam_nearest_node(beam, x_c);
     rc = nm_step(&s, j, &F, err);
     if (rc != XD_OK) break;
-    xd_pass_update_envelopes(out, k, eta, s.z, s.zd);
+    rc = xd_pass_fold_state(out, k, eta, s.z, s.zd, t, x_c, "newmark-paper",
+                            err);
+    if (rc == XD_OK && !isfinite(F + s.z_S))
+      rc = xd_error_set(err, XD_ERR_SOLVER,
+                        "newmark-paper: the contact force turned non-finite "
+                        "at t = %.9g s, contact at x = %.6g m",
+                        t, x_c);
+    if (rc != XD_OK) break;
     if (step % every == 0 || step == n_steps)
       rc = nm_record(&s, out, t, x_c, j, F, err);
   }

@@ -1,0 +1,174 @@
+/* crossdyn fuzz target: the case reader, its --set overrides and the
+ * resolver (src/io/case.c, case_resolve.c, units.c; docs/fuzzing.md).
+ *
+ * Input: an INI case text, then optionally a line "--SET--" and one
+ * override "section.key=value" per line (at most XD_FUZZ_MAX_SETS), as the
+ * command line's --set gives them. The target loads the text with
+ * xd_case_load_string, applies the overrides with xd_case_set (stopping at
+ * the first refused one, as the program does) and resolves with
+ * xd_case_resolve. It aborts when
+ *   - a failure is not XD_ERR_INPUT or XD_ERR_NOMEM, or err.code differs
+ *     from the return code, or err.msg is empty or spans several lines;
+ *   - a loaded case's text with its override comments (xd_case_text, which
+ *     goes to /input/case) does not load again (case.h: "the text still
+ *     parses");
+ *   - a resolved case has a non-finite number (xd_params_visit).
+ * geometry.table is only stored as a path by the resolver; nothing here
+ * opens it.
+ *
+ * The resolver reads udunits2's XML database on every call (about 5 ms, which
+ * would cap this target near 100 executions/s). This file interposes
+ * ut_read_xml/ut_free_system so that the database is read once per process
+ * and kept; set XD_FUZZ_FRESH_UNITS=1 to read it afresh each time. */
+#include <dlfcn.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <udunits2.h>
+
+#include "crossdyn/case.h"
+#include "xd_fuzz.h"
+
+#define XD_FUZZ_SEPARATOR "--SET--"
+#define XD_FUZZ_MAX_SETS 16
+
+/* ---- one udunits2 system per process ---------------------------------- */
+
+static ut_system *cached_units;
+
+static int fresh_units(void) {
+  static int fresh = -1;
+  if (fresh < 0) {
+    const char *e = getenv("XD_FUZZ_FRESH_UNITS");
+    fresh = e && e[0] == '1';
+  }
+  return fresh;
+}
+
+ut_system *ut_read_xml(const char *path) {
+  static ut_system *(*real)(const char *);
+  if (!real) {
+    *(void **)&real = dlsym(RTLD_NEXT, "ut_read_xml");
+    if (!real) abort();
+  }
+  if (path || fresh_units()) return real(path);
+  if (!cached_units) cached_units = real(NULL);
+  return cached_units;
+}
+
+void ut_free_system(ut_system *sys) {
+  static void (*real)(ut_system *);
+  if (!real) {
+    *(void **)&real = dlsym(RTLD_NEXT, "ut_free_system");
+    if (!real) abort();
+  }
+  if (sys && sys == cached_units) return; /* kept for the next input */
+  real(sys);
+}
+
+/* ---- invariants ---------------------------------------------------------- */
+
+#define TARGET "fuzz_case"
+
+static void fail(const char *tag, const char *what, const char *detail) {
+  xd_fuzz_fail(TARGET, tag, what, detail);
+}
+
+static void check_failure(const char *step, int rc, const xd_error *err) {
+  xd_fuzz_check_failure(TARGET, step, rc, err, 1);
+}
+
+static void finite_visitor(void *ctx, const char *section, const char *key,
+                           int is_number, double value, const char *text,
+                           const char *units) {
+  (void)ctx, (void)text, (void)units;
+  if (is_number && !isfinite(value)) {
+    char what[256];
+    snprintf(what, sizeof what, "%s.%s = %g", section, key, value);
+    fail("nonfinite", "resolved parameter is not finite", what);
+  }
+}
+
+/* ---- the input ----------------------------------------------------------- */
+
+/* The case text ends at a line "--SET--" (or at the end). */
+static size_t case_part(const char *s, size_t n, size_t *rest) {
+  const size_t k = sizeof XD_FUZZ_SEPARATOR - 1;
+  for (size_t i = 0; i + k <= n; ++i) {
+    if ((i == 0 || s[i - 1] == '\n') &&
+        memcmp(s + i, XD_FUZZ_SEPARATOR, k) == 0 &&
+        (i + k == n || s[i + k] == '\n')) {
+      *rest = i + k < n ? i + k + 1 : n;
+      return i;
+    }
+  }
+  *rest = n;
+  return n;
+}
+
+static void run(char *buf, size_t n) {
+  size_t rest = 0;
+  size_t ncase = case_part(buf, n, &rest);
+  char *overrides = buf + rest;
+  size_t nover = n - rest;
+  buf[ncase] = '\0'; /* the text ends there (or at an earlier NUL byte) */
+  overrides[nover] = '\0';
+
+  xd_error err;
+  xd_error_clear(&err);
+  xd_case *c = NULL;
+  int rc = xd_case_load_string("fuzz", buf, "/nonexistent/fuzz", &c, &err);
+  xd_fuzz_trace("load", rc, err.msg);
+  if (rc != XD_OK) {
+    if (c) fail(NULL, "failed load left a case", NULL);
+    check_failure("xd_case_load_string", rc, &err);
+    return;
+  }
+  if (!c) fail(NULL, "load returned XD_OK without a case", NULL);
+
+  char *line = overrides;
+  for (int i = 0; rc == XD_OK && *line && i < XD_FUZZ_MAX_SETS; ++i) {
+    char *eol = strchr(line, '\n');
+    if (eol) *eol = '\0';
+    xd_error_clear(&err);
+    rc = xd_case_set(c, line, &err);
+    xd_fuzz_trace("set", rc, err.msg);
+    if (rc != XD_OK) check_failure("xd_case_set", rc, &err);
+    line = eol ? eol + 1 : line + strlen(line);
+  }
+
+  /* the text with its override comments loads again (it is /input/case) */
+  const char *text = xd_case_text(c);
+  if (!text) fail(NULL, "xd_case_text is NULL", NULL);
+  xd_case *again = NULL;
+  xd_error err2;
+  xd_error_clear(&err2);
+  int rc2 = xd_case_load_string("fuzz", text, "/nonexistent/fuzz", &again,
+                                &err2);
+  if (rc2 == XD_ERR_INPUT) fail("reparse", "xd_case_text does not load again", err2.msg);
+  xd_case_destroy(&again);
+
+  if (rc == XD_OK) {
+    xd_params p;
+    xd_error_clear(&err);
+    rc = xd_case_resolve(c, &p, NULL, &err);
+    xd_fuzz_trace("resolve", rc, err.msg);
+    if (rc == XD_OK) xd_params_visit(&p, finite_visitor, NULL);
+    else check_failure("xd_case_resolve", rc, &err);
+  }
+  xd_case_destroy(&c);
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
+  char *buf = malloc(size + 2); /* two NUL terminators: case and overrides */
+  if (!buf) return 0;
+  memcpy(buf, data, size);
+  buf[size] = buf[size + 1] = '\0';
+  run(buf, size);
+  free(buf);
+  return 0;
+}
