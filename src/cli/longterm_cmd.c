@@ -129,10 +129,10 @@ static int check_case(const xd_cli_run *r, const char *src,
   return xd_error_set(err, XD_ERR_INPUT,
                       "--restart %s: the case differs from the file's in %zu "
                       "key%s (file vs command); only a larger [longterm] "
-                      "cycles and the snapshots may change:\n%s%s",
+                      "cycles and the snapshots may change: %s%s",
                       src, n + (size_t)table_differs,
                       n + (size_t)table_differs == 1 ? "" : "s", diff,
-                      table_differs ? "\n  [geometry] table: its content "
+                      table_differs ? "; [geometry] table: its content "
                                       "differs from /input/geometry_table"
                                     : "");
 }

@@ -17,6 +17,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "cli/converge.h"
 #include "core/clock_impl.h"
@@ -385,5 +386,12 @@ int main(int argc, char **argv) {
     code = strcmp(cmd, "case") == 0 ? print_case(&a)
                                     : do_command(&a, argc, argv);
   free(a.sets);
+  if (code == XD_CLI_EXIT_IO) {
+    /* after a failed write HDF5 may still hold a file it could not close;
+     * its exit handler would flush it again (and HDF5 1.10 crashes there):
+     * the files are already closed or abandoned, so end without it */
+    fflush(NULL);
+    _exit(code);
+  }
   return code;
 }

@@ -283,8 +283,8 @@ size_t xd_params_diff(const xd_params *a, const xd_params *b,
     if (same) continue;
     ++count;
     if (len < n)
-      len += (size_t)snprintf(buf + len, n - len, "%s  [%s] %s: %s%s%s vs %s%s%s",
-                              count > 1 ? "\n" : "", k->section, k->key, ta,
+      len += (size_t)snprintf(buf + len, n - len, "%s[%s] %s: %s%s%s vs %s%s%s",
+                              count > 1 ? "; " : "", k->section, k->key, ta,
                               k->unit[0] && na ? " " : "", na ? k->unit : "",
                               tb, k->unit[0] && nb ? " " : "", nb ? k->unit : "");
   }

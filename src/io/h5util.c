@@ -1,5 +1,7 @@
 /* crossdyn: small HDF5 helpers for io/output. */
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include <hdf5.h>
@@ -208,10 +210,40 @@ static hid_t dcpl_1d(size_t n, int extendible) {
   return dcpl;
 }
 
+int xd_h5_finite(const xd_h5_ctx *c, const char *path, const double *values,
+                 size_t n, int fill, const double **out, double **buf,
+                 int *filled) {
+  *out = values, *buf = NULL, *filled = 0;
+  size_t i = 0;
+  while (i < n && isfinite(values[i])) ++i;
+  if (i == n) return XD_OK;
+  if (!fill)
+    return xd_error_set(c->err, XD_ERR_SOLVER,
+                        "%s: value %zu of %s is %g: not written (no output "
+                        "holds NaN or inf)",
+                        c->file, i, path, values[i]);
+  *buf = malloc(n * sizeof **buf);
+  if (!*buf) return xd_error_set(c->err, XD_ERR_NOMEM, "out of memory");
+  for (size_t k = 0; k < n; ++k)
+    (*buf)[k] = isfinite(values[k]) ? values[k] : XD_FILL_VALUE;
+  *out = *buf, *filled = 1;
+  return XD_OK;
+}
+
+int xd_h5_attr_fill(const xd_h5_ctx *c, hid_t ds, const char *ds_path) {
+  return xd_h5_attr_double(c, ds, ds_path, "_FillValue", XD_FILL_VALUE);
+}
+
 hid_t xd_h5_dataset_1d(const xd_h5_ctx *c, hid_t loc, const char *loc_path,
                        const xd_h5_var *v, size_t n, int extendible) {
   char path[1024];
   xd_h5_join(path, sizeof path, loc_path, v->name);
+  const double *values = NULL;
+  double *buf = NULL;
+  int filled = 0;
+  if (xd_h5_finite(c, path, v->values, n, v->fill, &values, &buf, &filled) !=
+      XD_OK)
+    return -1;
   hsize_t dims = n, maxdims = extendible ? H5S_UNLIMITED : n;
   hid_t sp = H5Screate_simple(1, &dims, &maxdims);
   hid_t dcpl = dcpl_1d(n, extendible);
@@ -226,8 +258,13 @@ hid_t xd_h5_dataset_1d(const xd_h5_ctx *c, hid_t loc, const char *loc_path,
     xd_h5_fail(c, XD_ERR_IO, "create dataset", path, NULL);
     goto done;
   }
+  if ((filled || v->fill) && xd_h5_attr_fill(c, d, path) != XD_OK) {
+    H5Dclose(d);
+    d = -1;
+    goto done;
+  }
   if (n > 0 && H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                        v->values) < 0) {
+                        values) < 0) {
     xd_h5_fail(c, XD_ERR_IO, "write dataset", path, NULL);
     H5Dclose(d);
     d = -1;
@@ -238,6 +275,7 @@ hid_t xd_h5_dataset_1d(const xd_h5_ctx *c, hid_t loc, const char *loc_path,
     d = -1;
   }
 done:
+  free(buf);
   if (dcpl >= 0)
     H5Pclose(dcpl);
   if (sp >= 0)

@@ -70,7 +70,24 @@ typedef struct {
   const double *values; /* n values (may be NULL when n == 0) */
   const char *units;
   const char *long_name;
+  int fill; /* non-finite values are written as XD_FILL_VALUE (an envelope
+             * of a node never reached); 0: a non-finite value is an error */
 } xd_h5_var;
+
+/* The fill value of datasets with missing values (netCDF's default for
+ * doubles), also in their _FillValue attribute (docs/output.md). No other
+ * value in an output is ever NaN or inf. */
+#define XD_FILL_VALUE 9.9692099683868690e+36
+
+/* n values to write: values itself, or a copy with the non-finite ones
+ * replaced by XD_FILL_VALUE when fill is set (*filled = 1; free *buf).
+ * XD_ERR_SOLVER naming path and the index when a value is not finite and
+ * fill is not set. */
+int xd_h5_finite(const xd_h5_ctx *c, const char *path, const double *values,
+                 size_t n, int fill, const double **out, double **buf,
+                 int *filled);
+/* The _FillValue attribute (XD_FILL_VALUE) on ds. */
+int xd_h5_attr_fill(const xd_h5_ctx *c, hid_t ds, const char *ds_path);
 
 /* Create and write loc/name (n values). extendible != 0: maxdims unlimited,
  * chunked (chunk max(1, min(n, 4096))), shuffle + deflate; otherwise a

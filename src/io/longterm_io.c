@@ -6,9 +6,7 @@
  * flushes, so an interrupted run leaves a readable file whose last row is
  * complete: the row count is written last (the `cycle` dataset grows after
  * all others). */
-#include <errno.h>
 #include <math.h>
-#include <sys/statvfs.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -23,52 +21,54 @@
 
 typedef struct {
   const char *name, *units, *long_name;
+  int fill; /* values outside the run are XD_FILL_VALUE */
 } lt_var;
 
 /* Per-node fields, (cycle, x). */
 static const lt_var fields[] = {
-    {"settlement", "m", "total settlement s = s_T1 + s_T2, eq. (47)"},
-    {"plastic_settlement", "m", "plastic settlement s_T1 = c_P1 H, eq. (45)"},
+    {"settlement", "m", "total settlement s = s_T1 + s_T2, eq. (47)", 0},
+    {"plastic_settlement", "m", "plastic settlement s_T1 = c_P1 H, eq. (45)", 0},
     {"viscoplastic_settlement", "m",
-     "viscoplastic settlement s_T2, eq. (46)"},
+     "viscoplastic settlement s_T2, eq. (46)", 0},
     {"curvature", "1/m",
-     "curvature kappa = -s'' of the smoothed settlement line, K3, K7"},
-    {"stiffness", "N/m^2", "bed stiffness k_T for the next pass, eq. (49)"},
+     "curvature kappa = -s'' of the smoothed settlement line, K3, K7", 0},
+    {"stiffness", "N/m^2", "bed stiffness k_T for the next pass, eq. (49)", 0},
     {"load_history_max", "N/m", "load history H = max over passes of q_0, "
-                                "eq. (45)"},
+                                "eq. (45)", 0},
     {"support_load_max", "N/m",
-     "support-load envelope q_0 of the last pass, eq. (44)"},
-    {"geometry_error", "m", "geometry error z_E along the track (G1-G4)"},
+     "support-load envelope q_0 of the last pass, eq. (44)", 0},
+    {"geometry_error", "m", "geometry error z_E along the track (G1-G4)", 0},
     {"wheel_trajectory", "m",
-     "wheel displacement z_U at the contact over x (last pass)"},
+     "wheel displacement z_U at the contact over x (last pass; _FillValue "
+     "outside the pass)", 1},
     {"support_load_prev", "N/m",
-     "envelope of the accepted pass before the last (restart state)"},
+     "envelope of the accepted pass before the last (restart state)", 0},
 };
 enum { N_FIELDS = sizeof fields / sizeof fields[0] };
 
 /* Per-snapshot scalars, (cycle,). "cycle" is last: it is the row count. */
 static const lt_var scalars[] = {
-    {"tonnage", "Mt", "tonnage: cycles x axle load, L6"},
-    {"passes", "1", "dynamic passes so far"},
-    {"rejected", "1", "rejected cycle jumps so far"},
-    {"jumps_logged", "1", "rows of /longterm/jumps so far"},
-    {"contact_force_max", "N", "peak contact force of the last pass"},
-    {"cycle_prev", "1", "previous accepted cycle (restart state)"},
-    {"next_jump", "1", "next cycle jump dN (restart state)"},
-    {"cycle", "1", "load cycles (axle passages) N"},
+    {"tonnage", "Mt", "tonnage: cycles x axle load, L6", 0},
+    {"passes", "1", "dynamic passes so far", 0},
+    {"rejected", "1", "rejected cycle jumps so far", 0},
+    {"jumps_logged", "1", "rows of /longterm/jumps so far", 0},
+    {"contact_force_max", "N", "peak contact force of the last pass", 0},
+    {"cycle_prev", "1", "previous accepted cycle (restart state)", 0},
+    {"next_jump", "1", "next cycle jump dN (restart state)", 0},
+    {"cycle", "1", "load cycles (axle passages) N", 0},
 };
 enum { N_SCALARS = sizeof scalars / sizeof scalars[0] };
 
 static const lt_var jumpvars[] = {
-    {"jump_cycle", "1", "cycle N at the start of the jump"},
-    {"dN", "1", "cycles jumped over"},
-    {"accepted", "1", "1 accepted, 0 rejected"},
+    {"jump_cycle", "1", "cycle N at the start of the jump", 0},
+    {"dN", "1", "cycles jumped over", 0},
+    {"accepted", "1", "1 accepted, 0 rejected", 0},
     {"predicted_change", "1",
-     "predicted change of the support-load envelope, relative"},
+     "predicted change of the support-load envelope, relative", 0},
     {"actual_change", "1",
-     "change of the envelope at the check pass, relative"},
-    {"error", "1", "settlement error of the prediction at the check pass, relative to s_T0"},
-    {"jump", "1", "jump index (dimension scale)"},
+     "change of the envelope at the check pass, relative", 0},
+    {"error", "1", "settlement error of the prediction at the check pass, relative to s_T0", 0},
+    {"jump", "1", "jump index (dimension scale)", 0},
 };
 enum { N_JUMPVARS = sizeof jumpvars / sizeof jumpvars[0] };
 
@@ -103,7 +103,8 @@ static hid_t create_ext(xd_output *o, hid_t g, const char *gpath,
   if (dcpl >= 0) H5Pclose(dcpl);
   if (ds >= 0) {
     xd_h5_ctx c = xd_output_ctx(o, err);
-    if (xd_h5_attr_units(&c, ds, gpath, v->units, v->long_name) != XD_OK) {
+    if (xd_h5_attr_units(&c, ds, gpath, v->units, v->long_name) != XD_OK ||
+        (v->fill && xd_h5_attr_fill(&c, ds, v->name) != XD_OK)) {
       H5Dclose(ds);
       return -1;
     }
@@ -112,8 +113,8 @@ static hid_t create_ext(xd_output *o, hid_t g, const char *gpath,
 }
 
 /* Append one row (ncols values, or one value for rank 1) to g/name. */
-static int append(xd_output *o, hid_t g, const char *name, const double *row,
-                  size_t ncols, xd_error *err) {
+static int append_row(xd_output *o, hid_t g, const char *name,
+                      const double *row, size_t ncols, xd_error *err) {
   hid_t ds = H5Dopen2(g, name, H5P_DEFAULT);
   if (ds < 0) return fail(o, err, "open dataset", name);
   hid_t fs = H5Dget_space(ds);
@@ -137,6 +138,21 @@ static int append(xd_output *o, hid_t g, const char *name, const double *row,
     H5Sclose(fs);
   }
   H5Dclose(ds);
+  return rc;
+}
+
+/* The same after the finiteness check (non-finite: the fill value where
+ * the variable has one, else an error naming the dataset). */
+static int append(xd_output *o, hid_t g, const lt_var *v, const double *row,
+                  size_t ncols, xd_error *err) {
+  xd_h5_ctx c = xd_output_ctx(o, err);
+  const double *vals = NULL;
+  double *buf = NULL;
+  int filled = 0;
+  XD_TRY(xd_h5_finite(&c, v->name, row, ncols ? ncols : 1, v->fill, &vals,
+                      &buf, &filled));
+  int rc = append_row(o, g, v->name, vals, ncols, err);
+  free(buf);
   return rc;
 }
 
@@ -192,23 +208,16 @@ static int layout(xd_output *o, xd_error *err) {
 }
 
 /* A snapshot is written only when the file system has room for it (its
- * rows uncompressed, the jumps and the metadata, twice over): a disk that
- * fills up then stops the run before the snapshot, with nothing written
- * since the last flush, and the file closes cleanly at its last complete
- * snapshot. A disk filled by someone else meanwhile can still fail a
- * write; that is reported as well. */
+ * rows uncompressed, the jumps and the metadata, twice over:
+ * xd_output_reserve): a disk that fills up then stops the run before the
+ * snapshot, with nothing written since the last flush, and the file closes
+ * cleanly at its last complete snapshot. A disk filled by someone else
+ * meanwhile can still fail a write; that is reported as well. */
 static int check_space(xd_output *o, size_t n_jumps, xd_error *err) {
-  struct statvfs fs;
-  if (statvfs(o->path, &fs) != 0) return XD_OK; /* no figure: just try */
-  double avail = (double)fs.f_bavail * (double)fs.f_frsize;
-  double need = 2.0 * ((double)(N_FIELDS * o->n_nodes + N_SCALARS) * 8.0 +
-                       (double)(n_jumps * N_JUMPVARS) * 8.0 + 65536.0);
-  if (avail >= need) return XD_OK;
-  return xd_error_set(err, XD_ERR_IO,
-                      "HDF5 output '%s': %s (%.0f bytes free, the next "
-                      "snapshot needs about %.0f); the file holds the last "
-                      "complete snapshot",
-                      o->path, strerror(ENOSPC), avail, need);
+  return xd_output_reserve(o, (double)(N_FIELDS * o->n_nodes + N_SCALARS) * 8.0 +
+                                  (double)(n_jumps * N_JUMPVARS) * 8.0 +
+                                  65536.0,
+                           err);
 }
 
 int xd_output_longterm_reserve(xd_output *o, size_t n_jumps, xd_error *err) {
@@ -231,12 +240,12 @@ int xd_output_longterm_snapshot(xd_output *o, const xd_longterm_snapshot *s,
       s->history, s->support_load, s->geometry_error, s->wheel_trajectory,
       s->q_prev};
   for (size_t i = 0; rc == XD_OK && i < N_FIELDS; ++i)
-    rc = append(o, g, fields[i].name, rows[i], o->n_nodes, err);
+    rc = append(o, g, &fields[i], rows[i], o->n_nodes, err);
   const double vals[N_SCALARS] = {
       s->tonnage, (double)s->passes, (double)s->rejected, (double)s->jumps,
       s->contact_force_max, s->N_prev, s->dN, s->cycle};
   for (size_t i = 0; rc == XD_OK && i < N_SCALARS; ++i)
-    rc = append(o, g, scalars[i].name, &vals[i], 0, err);
+    rc = append(o, g, &scalars[i], &vals[i], 0, err);
   if (g >= 0) H5Gclose(g);
   if (rc == XD_OK) rc = xd_output_flush(o, err);
   xd_h5_quiet_end(&q);
@@ -262,7 +271,7 @@ int xd_output_longterm_jump(xd_output *o, const xd_longterm_jump *j,
   const double vals[N_JUMPVARS] = {j->cycle, j->dN, (double)j->accepted,
                                    j->predicted, j->actual, j->error, idx};
   for (size_t i = 0; rc == XD_OK && i < N_JUMPVARS; ++i)
-    rc = append(o, g, jumpvars[i].name, &vals[i], 0, err);
+    rc = append(o, g, &jumpvars[i], &vals[i], 0, err);
   if (g >= 0) H5Gclose(g);
   xd_h5_quiet_end(&q);
   return rc;

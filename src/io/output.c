@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/statvfs.h>
 #include <time.h>
 
 #include <hdf5.h>
@@ -46,6 +47,22 @@ static int flush(xd_output *o, xd_error *err) {
 
 static int code_or(const xd_h5_ctx *c, int fallback) {
   return c->err && c->err->code != XD_OK ? c->err->code : fallback;
+}
+
+/* The file system must have room for `bytes` more (twice over, and the
+ * metadata): checked before a write, so that a full disk stops the run
+ * with nothing half-written since the last flush, and the file closes
+ * cleanly. */
+int xd_output_reserve(xd_output *o, double bytes, xd_error *err) {
+  struct statvfs fs;
+  if (statvfs(o->path, &fs) != 0) return XD_OK; /* no figure: just try */
+  double avail = (double)fs.f_bavail * (double)fs.f_frsize;
+  double need = 2.0 * bytes + 131072.0;
+  if (avail >= need) return XD_OK;
+  return xd_error_set(err, XD_ERR_IO,
+                      "HDF5 output '%s': %s (%.0f bytes free, the next "
+                      "write needs about %.0f)",
+                      o->path, strerror(ENOSPC), avail, need);
 }
 
 /* ---- provenance --------------------------------------------------------- */
@@ -138,7 +155,7 @@ static int write_mesh(const xd_h5_ctx *c, hid_t file, const xd_beam *beam,
   if (g < 0) {
     rc = code_or(c, XD_ERR_IO);
   } else {
-    xd_h5_var v = {"x", x, "m", "node position x_p = p dx along the beam"};
+    xd_h5_var v = {"x", x, "m", "node position x_p = p dx along the beam", 0};
     hid_t d = xd_h5_dataset_1d(c, g, "/mesh", &v, n, 0);
     if (d < 0)
       rc = code_or(c, XD_ERR_IO);
@@ -219,6 +236,11 @@ int xd_output_create(const char *path, const char *case_text,
   o->file = create_file(&c, o->path);
   if (o->file < 0) {
     rc = XD_ERR_IO;
+  } else if ((rc = xd_output_reserve(
+                  o, 16.0 * (double)o->n_nodes +
+                         (double)strlen(case_text ? case_text : "") + 65536.0,
+                  err)) != XD_OK) {
+    xd_output_abort(&o, 0);
   } else {
     hid_t root = H5Gopen2(o->file, "/", H5P_DEFAULT);
     if (root < 0)
@@ -293,21 +315,21 @@ static int write_series(const xd_h5_ctx *c, hid_t g, const char *gpath,
                         const xd_pass *p) {
   char tpath[1024];
   xd_h5_join(tpath, sizeof tpath, gpath, "t");
-  xd_h5_var tv = {"t", p->t, "s", "time"};
+  xd_h5_var tv = {"t", p->t, "s", "time", 0};
   hid_t t = xd_h5_dataset_1d(c, g, gpath, &tv, p->n_t, 1);
   if (t < 0)
     return code_or(c, XD_ERR_IO);
   int rc = xd_h5_set_scale(c, t, tpath, "t");
   const xd_h5_var vars[] = {
-      {"x_contact", p->x_contact, "m", "contact point position x_c"},
+      {"x_contact", p->x_contact, "m", "contact point position x_c", 0},
       {"contact_force", p->contact_force, "N",
-       "wheel-rail contact force F_C (positive in compression)"},
+       "wheel-rail contact force F_C (positive in compression)", 0},
       {"wheel_displacement", p->wheel_displacement, "m",
-       "wheel displacement z_U (positive downward)"},
+       "wheel displacement z_U (positive downward)", 0},
       {"rail_displacement", p->rail_displacement, "m",
-       "rail displacement at the contact point z_T(x_c) (positive downward)"},
+       "rail displacement at the contact point z_T(x_c) (positive downward)", 0},
       {"sprung_displacement", p->sprung_displacement, "m",
-       "sprung mass displacement z_S (positive downward)"},
+       "sprung mass displacement z_S (positive downward)", 0},
   };
   xd_h5var_list l = {vars, sizeof vars / sizeof vars[0], p->n_t, 1, t};
   if (rc == XD_OK)
@@ -334,11 +356,11 @@ static int write_envelopes(const xd_h5_ctx *c, hid_t file, hid_t g,
                            const char *gpath, const xd_pass *p) {
   const xd_h5_var vars[] = {
       {"support_load_max", p->support_load_max, "N/m",
-       "maximum support load max_t (k z + eta z_t), eq. (44)"},
+       "maximum support load max_t (k z + eta z_t), eq. (44)", 1},
       {"deflection_max", p->deflection_max, "m",
-       "maximum rail deflection max_t z (positive downward)"},
+       "maximum rail deflection max_t z (positive downward)", 1},
       {"deflection_min", p->deflection_min, "m",
-       "minimum rail deflection min_t z (positive downward)"},
+       "minimum rail deflection min_t z (positive downward)", 1},
   };
   return write_nodal(c, file, g, gpath, vars, sizeof vars / sizeof vars[0],
                      p->n_nodes);
@@ -395,9 +417,9 @@ static int write_events(const xd_h5_ctx *c, hid_t g, const char *gpath,
     else buf[p->n_events + nr++] = p->event_x[i];
   }
   xd_h5_var v[2] = {
-      {"contact_loss_x", buf, "m", "positions where the wheel lost contact"},
+      {"contact_loss_x", buf, "m", "positions where the wheel lost contact", 0},
       {"contact_regain_x", buf ? buf + p->n_events : NULL, "m",
-       "positions where the wheel regained contact"}};
+       "positions where the wheel regained contact", 0}};
   int rc = XD_OK;
   size_t n[2] = {nl, nr};
   for (int k = 0; rc == XD_OK && k < 2; ++k) {
@@ -456,6 +478,10 @@ int xd_output_write_pass(xd_output *o, const char *group, const xd_pass *p,
                         "HDF5 output: pass '%s' has %zu nodes but /mesh/x in "
                         "'%s' has %zu",
                         group, p->n_nodes, o->path, o->n_nodes);
+  XD_TRY(xd_output_reserve(o, 8.0 * (6.0 * (double)p->n_t +
+                                     3.0 * (double)p->n_nodes +
+                                     2.0 * (double)p->n_events) + 65536.0,
+                           err));
   xd_h5_quiet q;
   xd_h5_quiet_begin(&q);
   xd_h5_ctx c = ctx_of(o, err);
@@ -474,6 +500,7 @@ int xd_output_write_field(xd_output *o, const char *group, const char *name,
     return xd_error_set(err, XD_ERR_INPUT,
                         "xd_output_write_field: %s is missing in group '%s'",
                         !values ? "values" : "the name", group);
+  XD_TRY(xd_output_reserve(o, 8.0 * (double)o->n_nodes + 4096.0, err));
   xd_h5_quiet q;
   xd_h5_quiet_begin(&q);
   xd_h5_ctx c = ctx_of(o, err);
@@ -483,7 +510,7 @@ int xd_output_write_field(xd_output *o, const char *group, const char *name,
     rc = code_or(&c, XD_ERR_IO);
   } else {
     xd_h5_var v = {name, values, units ? units : "",
-                   long_name ? long_name : name};
+                   long_name ? long_name : name, 0};
     rc = write_nodal(&c, o->file, g, group, &v, 1, o->n_nodes);
     H5Gclose(g);
   }

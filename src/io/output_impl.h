@@ -24,6 +24,8 @@ int xd_output_close_file(xd_output *o, xd_error *err);
 
 xd_h5_ctx xd_output_ctx(const xd_output *o, xd_error *err);
 int xd_output_flush(xd_output *o, xd_error *err);
+/* XD_ERR_IO (ENOSPC) unless the file system has room for bytes more. */
+int xd_output_reserve(xd_output *o, double bytes, xd_error *err);
 /* The file access property list of every crossdyn output file. */
 hid_t xd_output_fapl(void);
 

@@ -237,8 +237,7 @@ int xd_bsys_record(const xd_bsys *s, double t, const double *y, double *z,
   xd_contact_state c;
   xd_bsys_contact(s, t, y, &c);
   XD_TRY(xd_pass_fold_state(out, s->k, s->eta, z, u, t, c.x_c,
-                            s->hertz ? "hertz contact" : "rigid contact",
-                            err));
+                            s->name ? s->name : "solver", err));
   double zU, F = xd_bsys_contact_force(s, t, y, NULL, &zU);
   return xd_pass_append(out, t, c.x_c, F, zU, c.w,
                         s->veh.sprung ? y[XD_IZS(s)] : 0.0, err);

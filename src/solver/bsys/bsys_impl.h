@@ -30,6 +30,7 @@ typedef struct {
   int hertz;             /* 0 rigid, 1 Hertz */
   double C_H;            /* Hertz constant (N/m^1.5) */
   int side;              /* geometry at the kink: -1 left limit, +1 right */
+  const char *name;      /* the integrator, for messages ("IDA", "CVODE") */
 } xd_bsys;
 
 /* Indices of the vehicle unknowns. */

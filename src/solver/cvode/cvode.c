@@ -164,6 +164,7 @@ int xd_cvode_run(const xd_params *par, const xd_beam *beam,
   memset(&R, 0, sizeof R);
   xd_bsys *s = &R.sys;
   int rc = xd_bsys_init(s, par, beam, geom, err);
+  R.sys.name = "CVODE";
   if (rc == XD_OK && !(s->C_H > 0.0))
     rc = xd_error_set(err, XD_ERR_INPUT,
                       "[vehicle] hertz_stiffness or wheel_radius: must be > 0");

@@ -189,6 +189,7 @@ int xd_ida_run(const xd_params *par, const xd_beam *beam,
   ida_run R;
   memset(&R, 0, sizeof R);
   int rc = xd_bsys_init(&R.sys, par, beam, geom, err);
+  R.sys.name = "IDA";
   xd_bsys *s = &R.sys;
   if (rc == XD_OK && s->hertz && !(s->C_H > 0.0))
     rc = xd_error_set(err, XD_ERR_INPUT,
