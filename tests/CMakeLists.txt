@@ -28,3 +28,17 @@ if(TARGET test_output)
   set_tests_properties(check_output PROPERTIES LABELS unit
                        FIXTURES_REQUIRED xd_output_file)
 endif()
+
+# Fault tests of the crossdyn program (tests/faults/README.md): bad input
+# (exit 2, one message, nothing written) and faults (full and read-only
+# disk, SIGKILL/SIGINT/SIGTERM and --restart, solver failure, no NaN/inf in
+# the outputs). Debian's /usr/bin/python3 (h5py, numpy); the mount checks
+# need root (they SKIP otherwise). faults runs alone: it times signals.
+add_test(NAME faults_bad_inputs
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/faults/bad_inputs.py
+                 $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR})
+set_tests_properties(faults_bad_inputs PROPERTIES LABELS validation TIMEOUT 900)
+add_test(NAME faults
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/faults/faults.py
+                 $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR})
+set_tests_properties(faults PROPERTIES LABELS validation TIMEOUT 900 RUN_SERIAL TRUE)

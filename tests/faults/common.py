@@ -142,10 +142,38 @@ def longterm_arrays(path):
     return out
 
 
+def _array_diff(name, x, y):
+    """None when x and y are identical (NaN where the other has NaN counts as
+    equal), else a description with the max abs difference."""
+    import numpy as np
+    x, y = np.asarray(x), np.asarray(y)
+    if x.shape != y.shape:
+        return "%s: shape %s vs %s" % (name, x.shape, y.shape)
+    if x.dtype.kind in "fc" or y.dtype.kind in "fc":
+        xf, yf = x.astype(float), y.astype(float)
+        if np.array_equal(xf, yf, equal_nan=True):
+            return None
+        nan_x, nan_y = np.isnan(xf), np.isnan(yf)
+        both = ~nan_x & ~nan_y
+        d = float(np.max(np.abs(xf[both] - yf[both]))) if both.any() else 0.0
+        extra = ""
+        if (nan_x != nan_y).any():
+            extra = ", NaN at %d different positions" % int(
+                np.count_nonzero(nan_x != nan_y))
+        return "%s: max abs difference %g%s" % (name, d, extra)
+    if x.dtype.kind in "iub" and y.dtype.kind in "iub":
+        if np.array_equal(x, y):
+            return None
+        d = np.max(np.abs(x.astype(float) - y.astype(float))) if x.size else 0
+        return "%s: max abs difference %g" % (name, d)
+    if not np.array_equal(x, y):
+        return "%s differs" % name
+    return None
+
+
 def compare_longterm(a_path, b_path, skip=()):
     """List of differences between the /longterm datasets of two files
     (empty = identical: same names, shapes and max abs difference 0)."""
-    import numpy as np
     a = longterm_arrays(a_path)
     b = longterm_arrays(b_path)
     diffs = []
@@ -156,28 +184,53 @@ def compare_longterm(a_path, b_path, skip=()):
             diffs.append("%s only in %s" % (n, a_path if n in a else b_path))
             continue
         x, y = a[n], b[n]
-        if x.shape != y.shape:
-            diffs.append("%s: shape %s vs %s" % (n, x.shape, y.shape))
-            continue
-        if x.dtype.names:
+        if x.dtype.names or y.dtype.names:
+            if x.dtype.names != y.dtype.names:
+                diffs.append("%s: fields %s vs %s" % (n, x.dtype.names,
+                                                       y.dtype.names))
+                continue
             for f in x.dtype.names:
-                xf, yf = np.asarray(x[f]), np.asarray(y[f])
-                if xf.dtype.kind in "fiu":
-                    d = np.max(np.abs(xf.astype(float) - yf.astype(float))) \
-                        if xf.size else 0.0
-                    if not (d == 0 or (np.isnan(d) and np.array_equal(
-                            xf, yf, equal_nan=True))):
-                        diffs.append("%s.%s: max abs difference %g" % (n, f, d))
-                elif not np.array_equal(xf, yf):
-                    diffs.append("%s.%s differs" % (n, f))
+                r = _array_diff("%s.%s" % (n, f), x[f], y[f])
+                if r:
+                    diffs.append(r)
             continue
-        if x.dtype.kind in "fiu":
-            d = np.max(np.abs(x.astype(float) - y.astype(float))) \
-                if x.size else 0.0
-            if not d == 0:
-                diffs.append("%s: max abs difference %g" % (n, d))
-        elif not np.array_equal(x, y):
-            diffs.append("%s differs" % n)
+        r = _array_diff(n, x, y)
+        if r:
+            diffs.append(r)
+    return diffs
+
+
+def all_datasets(path, skip_prefixes=()):
+    """{name: numpy array} of every dataset of a file."""
+    import h5py
+    import numpy as np
+    out = {}
+    with h5py.File(path, "r") as f:
+        def visit(name, obj):
+            if isinstance(obj, h5py.Dataset) and not any(
+                    name.startswith(p) for p in skip_prefixes):
+                out[name] = np.asarray(obj[()])
+        f.visititems(visit)
+    return out
+
+
+def compare_datasets_bitwise(a_path, b_path, skip_prefixes=()):
+    """Differences between all datasets of two files, byte for byte."""
+    a = all_datasets(a_path, skip_prefixes)
+    b = all_datasets(b_path, skip_prefixes)
+    diffs = []
+    for n in sorted(set(a) | set(b)):
+        if n not in a or n not in b:
+            diffs.append("%s only in %s" % (n, a_path if n in a else b_path))
+        elif a[n].shape != b[n].shape or a[n].dtype != b[n].dtype:
+            diffs.append("%s: %s %s vs %s %s" % (n, a[n].shape, a[n].dtype,
+                                                b[n].shape, b[n].dtype))
+        elif a[n].dtype.kind == "O":
+            if not all(x == y for x, y in zip(a[n].ravel(), b[n].ravel())):
+                diffs.append("%s differs" % n)
+        elif a[n].tobytes() != b[n].tobytes():
+            r = _array_diff(n, a[n], b[n]) if not a[n].dtype.names else None
+            diffs.append(r or "%s differs (bits)" % n)
     return diffs
 
 
