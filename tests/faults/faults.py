@@ -197,23 +197,66 @@ def test_enospc(ctx):
         finally:
             umount(d)
 
-    # (b) a long-term run that fills the disk mid-run, then restarted after
-    # the tmpfs is enlarged
+    # (a') a disk with room for the file: a single pass on a tmpfs 2.5 times
+    # the size of its file must succeed (a free-space guard must not refuse
+    # a write that fits)
+    ref_pass, why = reference(ctx, "pass-short", pass_short_args(ctx))
+    if ref_pass is not None:
+        kb = int(2.5 * os.path.getsize(ref_pass) / 1024) + 4
+        name = "enospc: single pass on a %dk tmpfs (2.5 x its file) " \
+               "succeeds" % kb
+        d = os.path.join(base, "room")
+        why = mount_tmpfs(d, "size=%dk" % kb)
+        if why:
+            rep.skip(name, "mount not permitted: " + why)
+        else:
+            try:
+                out = os.path.join(d, "out.h5")
+                rc, so, err, to = ctx.run(pass_short_args(ctx) + ["-o", out],
+                                          base)
+                rep.check(name, rc == 0 and os.path.exists(out),
+                          describe(rc, err, to))
+            finally:
+                umount(d)
+
+    # (b) a long-term run that fills the disk mid-run (after at least one
+    # snapshot), then restarted after the tmpfs is enlarged. The file is
+    # about 450 kB; the size that fails mid-run depends on how the program
+    # guards its writes, so sizes are tried in turn.
     ref, wall = reference(ctx, "jumped", jumped_args(ctx))
     name = "enospc: long-term run fills the disk"
     if ref is None:
         rep.check(name, False, wall)
         return
     d = os.path.join(base, "life")
-    why = mount_tmpfs(d, "size=256k")
-    if why:
-        rep.skip(name, "mount not permitted: " + why)
+    out = os.path.join(d, "out.h5")
+    part = out + ".partial"
+    args = jumped_args(ctx) + ["-o", out]
+    tried = []
+    chosen = None
+    for kb in (256, 320, 400, 480, 560, 640, 720):
+        why = mount_tmpfs(d, "size=%dk" % kb)
+        if why:
+            rep.skip(name, "mount not permitted: " + why)
+            return
+        rc, so, err, to = ctx.run(args, base)
+        tried.append("%dk: exit %s%s" % (kb, "timeout" if to else rc,
+                                         ", partial" if os.path.exists(part)
+                                         else ""))
+        if rc != 0 and os.path.exists(part) and _has_snapshot(part):
+            chosen = (kb, rc, err, to)
+            break          # stays mounted for the restart below
+        umount(d)
+        if rc == 0:
+            break
+    if chosen is None:
+        rep.check(name, False, "no tmpfs size made the run fail after a "
+                  "snapshot with OUT.h5.partial left: %s" % "; ".join(tried))
         return
     try:
-        out = os.path.join(d, "out.h5")
-        part = out + ".partial"
-        args = jumped_args(ctx) + ["-o", out]
-        rc, so, err, to = ctx.run(args, base)
+        kb, rc, err, to = chosen
+        print("     enospc: sizes tried: %s" % "; ".join(tried))
+        name += " (%dk tmpfs)" % kb
         problems = check_io_failure(ctx, name, rc, err, to, out,
                                     ["No space left on device"])
         if os.path.exists(out):
@@ -364,6 +407,12 @@ def test_kill(ctx, seed, n_kills):
                         partial_problems.append(
                             "kill %d: partial rows %s vs cycle %d" % (
                                 kills, bad, n))
+                    if not _has_input_case(part):
+                        partial_problems.append(
+                            "kill %d at %.2f s of a %s: out.h5.partial has "
+                            "/longterm but no /input/case" % (
+                                kills, delay,
+                                "restart" if restart else "first run"))
                 except KeyError:
                     pass   # killed before the first snapshot: no /longterm
                 except Exception as e:
@@ -431,6 +480,15 @@ def _last_cycle(path):
             return float(c[-1]) if c.shape[0] else 0.0
     except Exception:
         return 0.0
+
+
+def _has_input_case(path):
+    try:
+        import h5py
+        with h5py.File(path, "r") as f:
+            return "input/case" in f
+    except Exception:
+        return False
 
 
 def _has_snapshot(path):
