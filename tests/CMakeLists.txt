@@ -29,6 +29,13 @@ if(TARGET test_output)
                        FIXTURES_REQUIRED xd_output_file)
 endif()
 
+# A run rebuilt from its file alone (crossdyn case, crossdyn rerun) and a
+# --restart that checks the case (tests/test_reproduce.py, h5py).
+add_test(NAME reproduce
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_reproduce.py
+                 $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR})
+set_tests_properties(reproduce PROPERTIES LABELS validation TIMEOUT 600)
+
 # Fault tests of the crossdyn program (tests/faults/README.md): bad input
 # (exit 2, one message, nothing written) and faults (full and read-only
 # disk, SIGKILL/SIGINT/SIGTERM and --restart, solver failure, no NaN/inf in

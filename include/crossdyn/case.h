@@ -57,8 +57,10 @@ const char *xd_case_value(const xd_case *c, const char *section,
                           const char *key);
 /* The resolved case as INI: every key of the key table in table order with
  * its value as given or its default (required keys not given are left
- * out). It loads to the same parameters. *out is malloc'ed. */
-int xd_case_resolved_text(const xd_case *c, char **out, xd_error *err);
+ * out); file names (geometry.table) as resolved in p (absolute) when p is
+ * given. It loads to the same parameters. *out is malloc'ed. */
+int xd_case_resolved_text(const xd_case *c, const xd_params *p, char **out,
+                          xd_error *err);
 /* Compare two resolved parameter sets key by key, except the keys listed
  * in skip ("section.key", NULL-terminated). Writes one line per difference
  * "section.key: A vs B" into buf; returns the number of differences. */

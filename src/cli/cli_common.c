@@ -57,7 +57,7 @@ int xd_cli_create_output(const char *path, const xd_case *c,
                          const xd_beam *beam, const xd_geometry *g,
                          const char *cmdline, xd_output **out, xd_error *err) {
   char *resolved = NULL;
-  XD_TRY(xd_case_resolved_text(c, &resolved, err));
+  XD_TRY(xd_case_resolved_text(c, p, &resolved, err));
   int rc = xd_output_create(path, resolved, p, beam, cmdline, out, err);
   free(resolved);
   size_t len = 0;
@@ -77,31 +77,27 @@ static int same_file(const char *path, const char *other) {
          a.st_dev == b.st_dev && a.st_ino == b.st_ino;
 }
 
-int xd_cli_check_output_path(const char *path, const char *case_path,
-                             const char *table_path, xd_error *err) {
+int xd_cli_check_output_path(const char *path, const char *label,
+                             const char *case_path, const char *table_path,
+                             xd_error *err) {
   struct stat st;
   if (!path || !path[0])
-    return xd_error_set(err, XD_ERR_INPUT, "-o: no output file name given");
+    return xd_error_set(err, XD_ERR_INPUT, "%s: no output file name given",
+                        label);
   if (strlen(path) + sizeof ".partial" > XD_PATH_MAX)
-    return xd_error_set(err, XD_ERR_INPUT, "-o %.64s...: file name too long",
-                        path);
+    return xd_error_set(err, XD_ERR_INPUT, "%s: file name too long", label);
   size_t n = strlen(path);
+  const char *why = NULL;
   if (path[n - 1] == '/' || (stat(path, &st) == 0 && S_ISDIR(st.st_mode)))
-    return xd_error_set(err, XD_ERR_INPUT,
-                        "-o %s: is a directory; expected an HDF5 file name",
-                        path);
-  if (same_file(path, case_path))
-    return xd_error_set(err, XD_ERR_INPUT,
-                        "-o %s: is the case file itself; expected another "
-                        "name for the HDF5 output",
-                        path);
-  if (same_file(path, table_path))
-    return xd_error_set(err, XD_ERR_INPUT,
-                        "-o %s: is the [geometry] table file; expected "
-                        "another name for the HDF5 output",
-                        path);
-  if (stat(path, &st) == 0 && !S_ISREG(st.st_mode))
-    return xd_error_set(err, XD_ERR_INPUT,
-                        "-o %s: exists and is not a regular file", path);
-  return XD_OK;
+    why = "is a directory";
+  else if (same_file(path, case_path))
+    why = "is the case file itself";
+  else if (same_file(path, table_path))
+    why = "is the [geometry] table file";
+  else if (stat(path, &st) == 0 && !S_ISREG(st.st_mode))
+    why = "exists and is not a regular file";
+  if (!why) return XD_OK;
+  return xd_error_set(err, XD_ERR_INPUT,
+                      "%s: %s; expected another name for the HDF5 output",
+                      label, why);
 }

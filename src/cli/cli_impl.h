@@ -45,9 +45,11 @@ int xd_cli_create_output(const char *path, const xd_case *c,
                          const xd_beam *beam, const xd_geometry *g,
                          const char *cmdline, xd_output **out, xd_error *err);
 /* An output path that is a directory, the case file or the geometry table
- * (or not a regular file) is bad input. */
-int xd_cli_check_output_path(const char *path, const char *case_path,
-                             const char *table_path, xd_error *err);
+ * (or not a regular file) is bad input; label names where the path came
+ * from in the message ("-o x.h5", "case.ini: [output] file = 'x.h5'"). */
+int xd_cli_check_output_path(const char *path, const char *label,
+                             const char *case_path, const char *table_path,
+                             xd_error *err);
 
 /* Print a usage error followed by the command's usage text; returns 2. */
 int xd_cli_usage(const char *what, const char *arg, const char *usage);

@@ -185,7 +185,7 @@ static int open_output(const xd_cli_run *r, restart_kind kind,
                                 r->beam, r->geom, r->cmdline, out, err);
   XD_TRY(xd_output_open_restart(r->path, out, state, err));
   char *text = NULL;
-  int rc = xd_case_resolved_text(r->c, &text, err);
+  int rc = xd_case_resolved_text(r->c, r->params, &text, err);
   if (rc == XD_OK) rc = xd_output_update_case(*out, text, r->params, err);
   free(text);
   if (rc == XD_OK) rc = xd_output_history(*out, r->cmdline, err);

@@ -319,8 +319,16 @@ static int do_command(const cli_args *a, int argc, char **argv) {
   }
   const char *path = a->out_path ? a->out_path
                                  : (a->restart ? a->restart : p.output.file);
-  if (rc == XD_OK && (!a->restart || a->out_path))
-    rc = xd_cli_check_output_path(path, a->case_path, table_path(a, &p), &err);
+  if (rc == XD_OK && (!a->restart || a->out_path)) {
+    char label[2 * XD_PATH_MAX + 64];
+    if (a->out_path)
+      snprintf(label, sizeof label, "-o %s", path);
+    else
+      snprintf(label, sizeof label, "%s: [output] file = '%s'",
+               xd_case_source(s.c), path);
+    rc = xd_cli_check_output_path(path, label, a->case_path,
+                                  table_path(a, &p), &err);
+  }
   if (rc == XD_OK) rc = build_run(&s, &p, &err);
   if (rc == XD_OK && !(s.cmdline = join_args(argc, argv)))
     rc = xd_error_set(&err, XD_ERR_NOMEM, "out of memory");

@@ -163,10 +163,15 @@ static int read_pair(const char *s, double *a, double *b) {
   return *s == '\0' || *s == '\n' || *s == '#';
 }
 
-/* A number that strtod reads but a table must not hold: hexadecimal. */
+/* A number that strtod reads but a table must not hold: hexadecimal (in
+ * either column). */
 static int hex_number(const char *s) {
-  s += strspn(s, " \t+-");
-  return s[0] == '0' && (s[1] == 'x' || s[1] == 'X');
+  for (int col = 0; col < 2; ++col) {
+    s += strspn(s, " \t,;+-");
+    if (s[0] == '0' && (s[1] == 'x' || s[1] == 'X')) return 1;
+    s += strcspn(s, " \t,;");
+  }
+  return 0;
 }
 
 typedef struct {

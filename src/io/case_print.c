@@ -226,7 +226,8 @@ static int grow_text(char **buf, size_t *len, size_t *cap, const char *s,
   return XD_OK;
 }
 
-int xd_case_resolved_text(const xd_case *c, char **out, xd_error *err) {
+int xd_case_resolved_text(const xd_case *c, const xd_params *p, char **out,
+                          xd_error *err) {
   *out = NULL;
   char *buf = NULL;
   size_t len = 0, cap = 0;
@@ -245,6 +246,10 @@ int xd_case_resolved_text(const xd_case *c, char **out, xd_error *err) {
     }
     const char *v = xd_case_value(c, k->section, k->key);
     if (!v) v = k->def;
+    /* a file name as resolved (absolute), so that the text loads to the
+     * same parameters from any directory */
+    if (p && k->kind == XD_KIND_PATH && v && v[0])
+      v = (const char *)p + k->offset;
     if (rc == XD_OK && v) {
       snprintf(line, sizeof line, "%s = %s\n", k->key, v);
       rc = grow_text(&buf, &len, &cap, line, err);

@@ -1,8 +1,10 @@
 /* crossdyn io/case: resolving a case, every key checked for unit dimension
  * and range, converted to SI, defaults filled in; then the checks that
  * involve several keys. */
+#define _XOPEN_SOURCE 700 /* realpath */
 #include <ctype.h>
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -122,6 +124,12 @@ static int store_text(const xd_case *c, const xd_key *k, const char *value,
     return xd_error_set(err, XD_ERR_INPUT,
                         "%s: file name too long (at most %zu characters)",
                         w->where, k->size - 1);
+  /* a file that exists is named by its absolute path, so that the
+   * resolved case means the same file from any directory */
+  char abs[PATH_MAX];
+  if (k->kind == XD_KIND_PATH && dst[0] && realpath(dst, abs) &&
+      strlen(abs) < k->size)
+    memcpy(dst, abs, strlen(abs) + 1);
   return XD_OK;
 }
 
@@ -210,12 +218,12 @@ static int check_grid(const xd_case *c, const xd_params *p, xd_error *err) {
                         "(docs/cases.md, limits)",
                         o, t->dx, cells, t->length, XD_MAX_CELLS);
   }
-  if (fabs(cells - whole) > 1e-9 * cells || whole < 2.0) {
+  if (fabs(cells - whole) > 1e-9 * cells || whole < 4.0) {
     origin_of(c, "track", "dx", o, sizeof o);
     return xd_error_set(err, XD_ERR_INPUT,
                         "%s: [track] dx = %.10g m does not divide length = "
                         "%.10g m into whole cells (%.10g cells); expected "
-                        "length/dx to be a whole number >= 2",
+                        "length/dx to be a whole number >= 4",
                         o, t->dx, t->length, cells);
   }
   return XD_OK;
@@ -320,6 +328,13 @@ static int check_longterm(const xd_case *c, const xd_params *p,
                           xd_error *err) {
   char o[XD_PATH_MAX + 32];
   const xd_longterm_params *lt = &p->longterm;
+  if (lt->cycles != floor(lt->cycles)) {
+    origin_of(c, "longterm", "cycles", o, sizeof o);
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [longterm] cycles = %.10g; expected a whole "
+                        "number of load cycles",
+                        o, lt->cycles);
+  }
   if (lt->cycles > XD_MAX_CYCLES) {
     origin_of(c, "longterm", "cycles", o, sizeof o);
     return xd_error_set(err, XD_ERR_INPUT,
@@ -334,13 +349,25 @@ static int check_longterm(const xd_case *c, const xd_params *p,
                         o, lt->snapshots, XD_MAX_SNAPSHOTS);
   }
   size_t count = 0;
-  for (const char *s = lt->snapshot_cycles; *s;) {
+  const char *s = lt->snapshot_cycles + strspn(lt->snapshot_cycles, " ");
+  while (*s) {
     char *end = NULL;
-    const char *d = s + strspn(s, " +-");
+    const char *d = s + strspn(s, "+-");
     double v = strtod(s, &end);
-    if (end == s || (d[0] == '0' && (d[1] == 'x' || d[1] == 'X')) ||
-        !(v >= 1.0 && v <= XD_MAX_CYCLES) || v != floor(v) ||
-        ++count > XD_MAX_SNAPSHOTS || (*end && !strchr(" ,", *end))) {
+    int ok = end != s && !(d[0] == '0' && (d[1] == 'x' || d[1] == 'X')) &&
+             v >= 1.0 && v <= XD_MAX_CYCLES && v == floor(v) &&
+             ++count <= XD_MAX_SNAPSHOTS;
+    if (ok) { /* then the end, or one comma and the next number */
+      s = end + strspn(end, " ");
+      if (*s == ',') {
+        ++s;
+        s += strspn(s, " ");
+        ok = *s && *s != ',';
+      } else {
+        ok = *s == '\0';
+      }
+    }
+    if (!ok) {
       origin_of(c, "longterm", "snapshot_cycles", o, sizeof o);
       return xd_error_set(err, XD_ERR_INPUT,
                           "%s: [longterm] snapshot_cycles = '%s': expected "
@@ -349,7 +376,6 @@ static int check_longterm(const xd_case *c, const xd_params *p,
                           o, lt->snapshot_cycles, XD_MAX_SNAPSHOTS,
                           XD_MAX_CYCLES);
     }
-    s = end + strspn(end, " ,");
   }
   return XD_OK;
 }
