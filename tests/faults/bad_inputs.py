@@ -192,7 +192,7 @@ ROWS = [
       append("[track]\ndx = 25 mm\n"), ["[track]", "dx"]),
     F("INI syntax error (line without '=')",
       after("track", "dx", "this line has no equals sign\n"), [LINE],
-      line_of="this line has no equals sign"),
+      line_of="this line has no equals sign", old_out=True),
     F("INI syntax error (unterminated section header)",
       append("[solver\nmethod = ida\n"), [LINE], line_of="[solver"),
     F("indented continuation line", after("track", "dx", "    60 mm\n"),
@@ -292,7 +292,7 @@ ROWS = [
     S("1e300 with units (bed_viscosity)",
       "track.bed_viscosity=1e300 kN*s/mm^2", ["[track]", "bed_viscosity"]),
     S("1e300 (dip_depth)", "geometry.dip_depth=1e300 m",
-      ["[geometry]", "dip_depth"]),
+      ["[geometry]", "dip_depth"], old_out=True),
 
     # signs and ranges
     S("negative dx", "track.dx=-50 mm", ["[track]", "dx"]),
@@ -404,7 +404,7 @@ ROWS = [
       files={"table.txt": table(GOOD_TABLE[:5] + ["3 0"] + GOOD_TABLE[5:])}),
     F("geometry table: nan", WITH_TABLE, ["[geometry]", "table", "table.txt"],
       files={"table.txt": table(GOOD_TABLE[:5] + ["4.5 nan"] +
-                                GOOD_TABLE[5:])}),
+                                GOOD_TABLE[5:])}, old_out=True),
     F("geometry table: inf", WITH_TABLE, ["[geometry]", "table", "table.txt"],
       files={"table.txt": table(GOOD_TABLE[:5] + ["4.5 inf"] +
                                 GOOD_TABLE[5:])}),
@@ -439,6 +439,11 @@ ROWS = [
         args=["run", "case.ini", "-o", "case.ini"], expect=["case.ini"]),
     Row("output path is the case file (./case.ini)",
         args=["run", "case.ini", "-o", "./case.ini"], expect=["case.ini"]),
+    Row("output path is the case file (absolute path)",
+        args=["run", "case.ini", "-o", "{dir}/case.ini"], expect=["case.ini"]),
+    Row("output path is the case file (via ../)",
+        args=["run", "case.ini", "-o", "../{base}/case.ini"],
+        expect=["case.ini"]),
     F("output path is the case file (output.file)",
       kv("output", "file", "case.ini"), ["[output]", "file"],
       args=["run", "case.ini"]),
@@ -447,7 +452,7 @@ ROWS = [
         absent=["/tmp.partial"]),
     Row("output path is a directory (-o sub)",
         args=["run", "case.ini", "-o", "sub"], expect=["sub"],
-        setup=lambda d, b: os.mkdir(os.path.join(d, "sub"))),
+        setup=lambda d, b: os.mkdir(os.path.join(d, "sub")), old_out=True),
     Row("output path is the geometry table (-o table.txt)",
         case=WITH_TABLE, args=["run", "case.ini", "-o", "table.txt"],
         expect=["table.txt"], files={"table.txt": table(GOOD_TABLE)}),
@@ -484,6 +489,40 @@ ROWS = [
         expect=["life.h5", "cycles", "100", "200"],
         setup=restart_setup()),
 
+    # case, rerun, converge
+    Row("case: missing file", args=["case", "nothere.h5"],
+        expect=["nothere.h5"]),
+    Row("case: not an HDF5 file", args=["case", "junk.h5"],
+        expect=["junk.h5"], files={"junk.h5": "not HDF5\n" * 50}),
+    Row("case: an HDF5 file that is not a crossdyn output",
+        args=["case", "other.h5"], expect=["other.h5"],
+        setup=lambda d, b: _plain_h5(os.path.join(d, "other.h5"))),
+    Row("rerun: missing file", args=["rerun", "nothere.h5", "-o", "new.h5"],
+        expect=["nothere.h5"]),
+    Row("rerun: not an HDF5 file", args=["rerun", "junk.h5", "-o", "new.h5"],
+        expect=["junk.h5"], files={"junk.h5": "not HDF5\n" * 50}),
+    Row("rerun: output path is the input file",
+        args=["rerun", "out.h5", "-o", "out.h5"], expect=["out.h5"],
+        old_out=True),
+    Row("rerun: output path is a directory",
+        args=["rerun", "out.h5", "-o", "sub"], expect=["sub"], old_out=True,
+        setup=lambda d, b: os.mkdir(os.path.join(d, "sub"))),
+    Row("rerun: bad --set", args=["rerun", "out.h5", "-o", "new.h5", "--set",
+                                  "track.dx=7 mm"],
+        expect=["--set"], old_out=True),
+    Row("converge: --dx not a number",
+        args=["converge", "case.ini", "--dx", "abc", "-o", "conv",
+              "--no-plot", "--quiet"], expect=[("--dx", "[track]"), "dx"]),
+    Row("converge: --dx with fewer than 3 values",
+        args=["converge", "case.ini", "--dx", "0.05,0.025", "-o", "conv",
+              "--no-plot", "--quiet"], expect=[("--dx", "[track]"), "dx"]),
+    Row("converge: --dx with a hex value",
+        args=["converge", "case.ini", "--dx", "0x28 mm,20 mm,10 mm", "-o",
+              "conv", "--no-plot", "--quiet"], expect=[("--dx", "[track]"), "dx"]),
+    Row("converge: --dx with nan",
+        args=["converge", "case.ini", "--dx", "0.05,nan,0.0125", "-o",
+              "conv", "--no-plot", "--quiet"], expect=[("--dx", "[track]"), "dx"]),
+
     # other commands, the embedded default case
     Row("check: dx not dividing length",
         args=["check", "case.ini", "--set", "track.dx=7 mm"],
@@ -499,6 +538,12 @@ ROWS = [
         expect=["--set", "[vehicle]", "x_start"], no_case=True,
         old_out=True),
 ]
+
+
+def _plain_h5(path):
+    import h5py
+    with h5py.File(path, "w") as f:
+        f["data"] = [1.0, 2.0]
 
 
 # --- running -----------------------------------------------------------------
@@ -539,7 +584,8 @@ def check_row(row, binary, src, good_out, base_text):
             row.setup(d, binary)
         before = common.dir_state(d)
         absent_before = {p: os.path.exists(p) for p in row.absent}
-        argv = [binary] + row.argv()
+        argv = [binary] + [a.replace("{dir}", d).replace(
+            "{base}", os.path.basename(d)) for a in row.argv()]
         rc, out, err, timed_out = common.run(argv, d, TIMEOUT)
         errs = common.error_lines(err)
         got = "rc %s; stderr: %s" % ("timeout" if timed_out else rc,

@@ -352,6 +352,10 @@ def popen(ctx, args, cwd):
 
 
 def test_kill(ctx, seed, n_kills):
+    """SIGKILL at n_kills random moments, each followed by --restart (itself
+    killed at the next moment), until a run completes after the last kill.
+    A lifecycle that completes while kills are left is compared and started
+    afresh, so that all n_kills kills land whatever the machine's speed."""
     rep = ctx.rep
     ref, wall = reference(ctx, "life", life_args(ctx))
     name = "SIGKILL: %d kills and restarts equal an uninterrupted run" % n_kills
@@ -361,26 +365,34 @@ def test_kill(ctx, seed, n_kills):
     rng = random.Random(seed)
     print("     SIGKILL: seed %d, uninterrupted run %.2f s" % (seed, wall))
     d = ctx.dir("kill")
+    evidence = ctx.dir("kill-evidence")
     out = os.path.join(d, "out.h5")
     part = out + ".partial"
     args = life_args(ctx) + ["-o", "out.h5"]
     kills = 0
     attempts = 0
-    problems = []          # of the final comparison
+    completed = 0
+    problems = []          # of the comparisons with the reference
     partial_problems = []  # after the kills
     early_restart = []     # restart of a partial without a snapshot
-    started_fresh = True
     log = []
-    while attempts < n_kills + 20:
+    fastest = wall         # the quickest complete run seen: bounds the delays
+    t_attempt = None
+    while attempts < 4 * n_kills + 10:
         attempts += 1
         restart = os.path.exists(out) or os.path.exists(part)
+        if restart and os.path.exists(part):
+            # keep the file this restart starts from, for the report
+            shutil.copy2(part, os.path.join(evidence, "before-%02d.h5"
+                                            % attempts))
         argv = args + (["--restart", "out.h5"] if restart else [])
-        # kill somewhere in what is left of the run: the uninterrupted wall
-        # time scaled by the cycles still to go (one pass per cycle)
+        # kill somewhere in what is left of the run: the quickest complete
+        # run scaled by the cycles still to go (one pass per cycle)
         left = 1.0 - _last_cycle(part if os.path.exists(part) else out) \
             / LIFE_CYCLES
-        delay = rng.uniform(0.02, max(0.05, 0.9 * left * wall)) \
+        delay = rng.uniform(0.02, max(0.05, 0.9 * left * fastest)) \
             if kills < n_kills else None
+        t0 = time.monotonic()
         p = popen(ctx, argv, d)
         try:
             so, err = p.communicate(timeout=delay if delay else TIMEOUT)
@@ -395,10 +407,11 @@ def test_kill(ctx, seed, n_kills):
                 "out" if os.path.exists(out) else "-")
             log.append("%s%.2fs:killed(%s)" % ("R" if restart else "F",
                                                delay, state))
-            if os.path.exists(out):
+            what = "restart" if restart else "first run"
+            if os.path.exists(out) and not completed:
                 partial_problems.append(
                     "out.h5 exists after kill %d at %.2f s of a %s" % (
-                        kills, delay, "restart" if restart else "first run"))
+                        kills, delay, what))
             if os.path.exists(part):
                 try:
                     n, rows = common.snapshot_rows(part)
@@ -410,15 +423,14 @@ def test_kill(ctx, seed, n_kills):
                     if not _has_input_case(part):
                         partial_problems.append(
                             "kill %d at %.2f s of a %s: out.h5.partial has "
-                            "/longterm but no /input/case" % (
-                                kills, delay,
-                                "restart" if restart else "first run"))
+                            "/longterm but no readable /input/case" % (
+                                kills, delay, what))
                 except KeyError:
                     pass   # killed before the first snapshot: no /longterm
                 except Exception as e:
                     partial_problems.append(
-                        "kill %d at %.2f s: out.h5.partial not readable: %s"
-                        % (kills, delay, str(e)[:120]))
+                        "kill %d at %.2f s of a %s: out.h5.partial not "
+                        "readable: %s" % (kills, delay, what, str(e)[:120]))
             continue
         if not finished:
             p.kill()
@@ -428,7 +440,28 @@ def test_kill(ctx, seed, n_kills):
         err = err.decode("utf-8", "replace")
         log.append("%s:exit %d" % ("R" if restart else "F", p.returncode))
         if p.returncode == 0:
-            break
+            if not restart:
+                fastest = min(fastest, time.monotonic() - t0)
+            completed += 1
+            if not os.path.exists(out):
+                problems.append("no out.h5 after exit 0")
+            else:
+                if os.path.exists(part):
+                    problems.append("out.h5.partial left after success")
+                diffs = common.compare_longterm(out, ref)
+                if diffs:
+                    problems.append(
+                        "lifecycle %d differs from the uninterrupted run: %s"
+                        % (completed, "; ".join(diffs[:6])))
+                keep = os.path.join(ctx.dir("good"),
+                                    "killed-restarted-%d.h5" % completed)
+                shutil.copy2(out, keep)
+                ctx.good_files.append(keep)
+            if kills >= n_kills:
+                break
+            os.remove(out)     # kills left: another lifecycle
+            log.append("|")
+            continue
         if restart and not _has_snapshot(part if os.path.exists(part)
                                          else out):
             # the run was killed before its first snapshot: the contract does
@@ -440,35 +473,34 @@ def test_kill(ctx, seed, n_kills):
                 if os.path.exists(f):
                     os.remove(f)
             continue
-        problems.append("crossdyn %s: %s" % (" ".join(argv[-2:]) if restart
-                                             else "run",
-                                             describe(p.returncode, err)))
+        kept = os.path.join(evidence, "before-%02d.h5" % attempts)
+        problems.append("attempt %d, crossdyn %s: %s%s" % (
+            attempts, " ".join(argv[-2:]) if restart else "run",
+            describe(p.returncode, err),
+            " (the file it restarted from: %s, kept with --keep)" % kept
+            if os.path.exists(kept) else ""))
         break
     print("     SIGKILL: %s" % " ".join(log))
     if kills < n_kills:
-        # the run completed before the remaining kill times: not a failure of
-        # the program, but say so
-        print("     SIGKILL: note: only %d of %d kills landed" % (kills,
-                                                                 n_kills))
-    if not problems:
-        if not os.path.exists(out):
-            problems.append("no out.h5 at the end")
-        else:
-            if os.path.exists(part):
-                problems.append("out.h5.partial left after success")
-            diffs = common.compare_longterm(out, ref)
-            if diffs:
-                problems.append("differs from the uninterrupted run: " +
-                                "; ".join(diffs[:6]))
-            keep = os.path.join(ctx.dir("good"), "killed-restarted.h5")
-            shutil.copy2(out, keep)
-            ctx.good_files.append(keep)
+        problems.append("only %d of %d kills landed" % (kills, n_kills))
+    if not completed:
+        problems.append("no lifecycle completed")
     rep.check(name + " (seed %d)" % seed, not problems, "; ".join(problems))
     rep.check("SIGKILL: after each kill, OUT.h5.partial readable with whole "
               "snapshots and no OUT.h5", not partial_problems,
               "; ".join(partial_problems[:5]))
     rep.check("SIGKILL: --restart after a kill before the first snapshot",
               not early_restart, "; ".join(early_restart[:3]))
+
+
+def _has_input_case(path):
+    try:
+        import h5py
+        with h5py.File(path, "r") as f:
+            f["input/case"].asstr()[()]
+            return True
+    except Exception:
+        return False
 
 
 def _last_cycle(path):
@@ -480,15 +512,6 @@ def _last_cycle(path):
             return float(c[-1]) if c.shape[0] else 0.0
     except Exception:
         return 0.0
-
-
-def _has_input_case(path):
-    try:
-        import h5py
-        with h5py.File(path, "r") as f:
-            return "input/case" in f
-    except Exception:
-        return False
 
 
 def _has_snapshot(path):
