@@ -231,6 +231,22 @@ ROWS = [
     Row("-o without its argument", args=["run", "case.ini", "-o"],
         expect=["-o"]),
 
+    S("section in capitals (--set)", "Track.dx=50 mm", ["Track"]),
+    F("section in capitals (file)",
+      lambda t: t.replace("[track]", "[Track]"), ["Track"]),
+    F("empty case file", lambda t: "", [("[track]", "[vehicle]",
+                                         "[geometry]")]),
+    Row("an HDF5 file given as the case",
+        args=["run", "out.h5", "-o", "new.h5"], expect=["out.h5"],
+        old_out=True),
+    Row("empty -o", args=["run", "case.ini", "-o", ""], expect=["-o"]),
+    F("comment glued to the value (no blank before ';')",
+      kv("track", "dx", "50 mm;comment"), ["[track]", "dx"]),
+    F("non-UTF-8 byte in a value",
+      lambda t: t.encode().replace(b"dx                = 50 mm",
+                                   b"dx                = 50 mm\xff"),
+      ["[track]", "dx"]),
+
     # units
     S("unit of the wrong dimension (--set)", "track.dx=5 kN",
       ["[track]", "dx"]),
@@ -294,7 +310,20 @@ ROWS = [
     S("1e300 (dip_depth)", "geometry.dip_depth=1e300 m",
       ["[geometry]", "dip_depth"], old_out=True),
 
+    S("1e300 (axle_load)", "settlement.axle_load=1e300 t",
+      ["[settlement]", "axle_load"]),
+    S("1e300 (gravity)", "vehicle.gravity=1e300 m/s^2",
+      ["[vehicle]", "gravity"]),
+    S("1e300 (atol)", "solver.atol=1e300 m", ["[solver]", "atol"]),
+    S("1e300 (wear_cycles)", "geometry.wear_cycles=1e300",
+      ["[geometry]", "wear_cycles"]),
+    S("1e300 (snapshots)", "longterm.snapshots=1e300",
+      ["[longterm]", "snapshots"]),
+    S("integer beyond 64 bits (every)", "output.every=99999999999999999999",
+      ["[output]", "every"]),
+
     # signs and ranges
+    S("negative speed", "vehicle.speed=-100 km/h", ["[vehicle]", "speed"]),
     S("negative dx", "track.dx=-50 mm", ["[track]", "dx"]),
     S("zero speed", "vehicle.speed=0 km/h", ["[vehicle]", "speed"]),
     S("zero mass_per_length", "track.mass_per_length=0 kg/m",
@@ -570,8 +599,13 @@ def check_row(row, binary, src, good_out, base_text):
         if row.case is not None:
             text = row.case(text)
         if not row.no_case:
-            with open(os.path.join(d, "case.ini"), "w", newline="") as f:
-                f.write(text)
+            if isinstance(text, bytes):
+                with open(os.path.join(d, "case.ini"), "wb") as f:
+                    f.write(text)
+            else:
+                with open(os.path.join(d, "case.ini"), "w",
+                          newline="") as f:
+                    f.write(text)
         for name, content in row.files.items():
             if content is None:
                 content = base_text
