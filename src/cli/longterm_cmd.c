@@ -228,11 +228,14 @@ int xd_cli_run_longterm(const xd_cli_run *r, xd_error *err) {
   int keep = kind == CONTINUE || S.snapshots > 0;
   if (out) {
     xd_output_abort(&out, keep);
-    if (keep)
-      fprintf(stderr,
-              "crossdyn: %s.partial holds the last complete snapshot: "
-              "continue with the same command and --restart %s\n",
-              r->path, r->path);
+    if (keep) { /* say so in the one message of the failure */
+      char msg[XD_ERROR_MSG_MAX];
+      snprintf(msg, sizeof msg, "%s", err->msg);
+      snprintf(err->msg, sizeof err->msg,
+               "%.500s; %.200s.partial holds the last complete snapshot: "
+               "continue with the same command and --restart %.200s",
+               msg, r->path, r->path);
+    }
   }
   xd_longterm_restart_free(&state);
   if (rc == XD_OK && !r->quiet) printf("wrote %s\n", r->path);
