@@ -197,6 +197,35 @@ def test_enospc(ctx):
         finally:
             umount(d)
 
+    # (a'') a full disk that holds an older out.h5: the failed run leaves it
+    # as it was and removes its .partial
+    ref_pass, why = reference(ctx, "pass-short", pass_short_args(ctx))
+    if ref_pass is not None:
+        kb = int(1.3 * os.path.getsize(ref_pass) / 1024) + 4
+        name = "enospc: single pass on a %dk tmpfs holding an older OUT.h5 " \
+               "leaves it unchanged" % kb
+        d = os.path.join(base, "older")
+        why = mount_tmpfs(d, "size=%dk" % kb)
+        if why:
+            rep.skip(name, "mount not permitted: " + why)
+        else:
+            try:
+                out = os.path.join(d, "out.h5")
+                shutil.copy2(ref_pass, out)
+                before = common.file_state(out)
+                rc, so, err, to = ctx.run(pass_short_args(ctx) + [
+                    "--set", "vehicle.speed=90 km/h", "-o", out], base)
+                problems = check_io_failure(ctx, name, rc, err, to, out,
+                                            ["No space left on device"])
+                if common.file_state(out) != before:
+                    problems.append("older out.h5 changed")
+                if os.path.exists(out + ".partial"):
+                    problems.append("out.h5.partial left behind")
+                rep.check(name, not problems, "; ".join(problems) + " (" +
+                          describe(rc, err, to) + ")" if problems else "")
+            finally:
+                umount(d)
+
     # (a') a disk with room for the file: a single pass on a tmpfs 2.5 times
     # the size of its file must succeed (a free-space guard must not refuse
     # a write that fits)
@@ -577,6 +606,34 @@ def test_signals(ctx):
         rep.check(name, not problems, "; ".join(problems) +
                   (" (stderr: %s)" % common.tail(err, 2) if problems else ""))
 
+    # SIGKILL of a single pass cannot be cleaned up after, but the older
+    # out.h5 must stay as it was (the run writes out.h5.partial only)
+    name = "SIGKILL: single pass leaves an older OUT.h5 unchanged"
+    if older is None:
+        rep.check(name, False, why)
+    else:
+        d = ctx.dir("signal-pass-SIGKILL")
+        out = os.path.join(d, "out.h5")
+        shutil.copy2(older, out)
+        before = common.file_state(out)
+        rc, err, early = signal_run(ctx, PASS_SLOW + ["-o", "out.h5"], d,
+                                    signal.SIGKILL, 1.0)
+        problems = []
+        if early:
+            problems.append("the pass finished before the signal (exit %s)"
+                            % rc)
+        if common.file_state(out) != before:
+            problems.append("older out.h5 changed")
+        # a new run afterwards succeeds despite the stale .partial
+        rc2, so, err2, to = ctx.run(pass_short_args(ctx) + ["-o", "out.h5"],
+                                    d)
+        if rc2 != 0:
+            problems.append("the next run with the stale out.h5.partial: " +
+                            describe(rc2, err2, to))
+        elif os.path.exists(out + ".partial"):
+            problems.append("out.h5.partial left after the next run")
+        rep.check(name, not problems, "; ".join(problems))
+
     # a lifecycle (5 s), signalled after 40 %, restarted
     ref, wall = reference(ctx, "life", life_args(ctx))
     for sig, sname, code in sigs:
@@ -616,6 +673,19 @@ def test_signals(ctx):
                     problems.append("partial rows %s vs cycle %d" % (bad, n))
             except Exception as e:
                 problems.append("out.h5.partial not readable: %s" % (e,))
+        if os.path.exists(part):
+            # a restart with a different case must refuse and touch nothing
+            st_part, st_out = common.file_state(part), common.file_state(out)
+            rc3, so3, err3, to3 = ctx.run(
+                args + ["--set", "vehicle.speed=160 km/h",
+                        "--restart", "out.h5"], d)
+            if rc3 != 2:
+                problems.append("a restart with a different speed: %s, "
+                                "expected exit 2" % describe(rc3, err3, to3))
+            if common.file_state(part) != st_part or \
+                    common.file_state(out) != st_out:
+                problems.append("a refused restart (different speed) "
+                                "changed out.h5.partial or out.h5")
         rc2, so, err2, to = ctx.run(args + ["--restart", "out.h5"], d)
         if rc2 != 0:
             problems.append("restart: " + describe(rc2, err2, to))
