@@ -236,6 +236,39 @@ static const bad_row bad_rows[] = {
      {"--set", "[vehicel]", "did you mean '[vehicle]'?"}},
     {"--set no '='", VALID, NULL, "vehicle.speed",
      {"--set", "vehicle.speed", "section.key=value"}},
+    /* the limits of docs/cases.md */
+    {"SI overflow to inf", VALID, NULL, "track.bed_stiffness=1e300 kN/mm^2",
+     {"[track] bed_stiffness", "is inf N/m^2 in SI", "1e+30"}},
+    {"magnitude too large", VALID, NULL, "vehicle.wheel_load=1e300 kN",
+     {"[vehicle] wheel_load", "magnitude within", 0}},
+    {"magnitude too small", VALID, NULL, "geometry.dip_length=1e-300 m",
+     {"[geometry] dip_length", "magnitude within", 0}},
+    {"hexadecimal", VALID, NULL, "track.dx=0x28 m",
+     {"[track] dx", "hexadecimal", 0}},
+    {"nan", VALID, NULL, "track.dx=nan m", {"[track] dx", "not a number", 0}},
+    {"too many cells", VALID, NULL, "track.dx=1e-7 m",
+     {"[track] dx", "3e+08 cells", "at most 4000000"}},
+    {"too few cells", VALID, NULL, "track.dx=10 m",
+     {"[track] dx", ">= 4", 0}},
+    {"too many steps", VALID, NULL, "solver.dt=1e-12 s",
+     {"[solver] dt", "time steps", "between 1 and"}},
+    {"no step", VALID, NULL, "solver.dt=1 s",
+     {"[solver] dt", "0.72 time steps", "between 1"}},
+    {"too many samples", VALID "[solver]\nmethod = ida\n", NULL,
+     "solver.output_interval=1e-12 s",
+     {"[solver] output_interval", "output samples", 0}},
+    {"fractional cycles", VALID, NULL, "longterm.cycles=1.5",
+     {"[longterm] cycles", "whole number", 0}},
+    {"too many cycles", VALID, NULL, "longterm.cycles=2e9",
+     {"[longterm] cycles", "at most 1000000000", 0}},
+    {"too many snapshots", VALID, NULL, "longterm.snapshots=20000",
+     {"[longterm] snapshots", "at most 10000", 0}},
+    {"bad snapshot list", VALID, NULL, "longterm.snapshot_cycles=10,,20",
+     {"[longterm] snapshot_cycles", "separated by commas", 0}},
+    {"inf snapshot", VALID, NULL, "longterm.snapshot_cycles=inf",
+     {"[longterm] snapshot_cycles", "whole decimal", 0}},
+    {"comment in a --set value", VALID, NULL, "output.file=a.h5 ;b",
+     {"--set", "[output]", "comment"}},
 };
 
 static void test_bad_input_table(void **state) {
@@ -278,6 +311,38 @@ static char *read_all(const char *path) {
 
 /* docs/cases.md holds `crossdyn keys` verbatim: no key goes undocumented and
  * no meaning goes stale. */
+/* The resolved text is a case that resolves to the same parameters (every
+ * key compared by xd_params_diff, which must itself see a change). */
+static void test_resolved_text_round_trip(void **state) {
+  (void)state;
+  xd_case *c = load_text(VALID "[solver]\nmethod = ida\n");
+  xd_error err;
+  xd_error_clear(&err);
+  assert_int_equal(xd_case_set(c, "vehicle.speed=160 km/h", &err), XD_OK);
+  assert_int_equal(xd_case_set(c, "longterm.snapshot_cycles=3, 10", &err),
+                   XD_OK);
+  xd_params a, b;
+  resolve_ok(c, &a);
+  char *text = NULL;
+  assert_int_equal(xd_case_resolved_text(c, &a, &text, &err), XD_OK);
+  assert_non_null(strstr(text, "speed = 160 km/h\n"));
+  assert_null(strstr(text, "; --set")); /* overrides are real keys */
+  xd_case *r = load_text(text);
+  resolve_ok(r, &b);
+  char diff[1024];
+  assert_int_equal(xd_params_diff(&a, &b, NULL, diff, sizeof diff), 0);
+  b.vehicle.speed *= 1.0 + 1e-9;
+  b.solver.method = XD_METHOD_CVODE;
+  assert_int_equal(xd_params_diff(&a, &b, NULL, diff, sizeof diff), 2);
+  assert_non_null(strstr(diff, "[vehicle] speed: 44.44444444 m/s vs"));
+  assert_non_null(strstr(diff, "[solver] method: ida vs cvode"));
+  const char *skip[] = {"vehicle.speed", NULL};
+  assert_int_equal(xd_params_diff(&a, &b, skip, diff, sizeof diff), 1);
+  free(text);
+  xd_case_destroy(&r);
+  xd_case_destroy(&c);
+}
+
 static void test_docs_cover_every_key(void **state) {
   (void)state;
   char *doc = read_all(XD_SOURCE_DIR "/docs/cases.md");
@@ -339,6 +404,7 @@ int main(void) {
       cmocka_unit_test(test_file_name_and_table_path),
       cmocka_unit_test(test_critical_speed_warning),
       cmocka_unit_test(test_bad_input_table),
+      cmocka_unit_test(test_resolved_text_round_trip),
       cmocka_unit_test(test_docs_cover_every_key),
       cmocka_unit_test(test_visit_every_key),
   };

@@ -102,6 +102,56 @@ static void test_table(void **state) {
   assert_null(g);
 }
 
+/* A table is refused unless every value is a finite decimal number within
+ * the limits; the same bytes given as text build the same geometry as the
+ * file. */
+static void test_table_values(void **state) {
+  (void)state;
+  static const struct {
+    const char *line, *want;
+  } bad[] = {{"12 nan", "z = nan"},        {"12 inf", "z = inf"},
+             {"nan 0", "x = nan"},         {"12 1e300", "finite values"},
+             {"12 0x1", "decimal numbers"}, {"0x12 0", "decimal numbers"},
+             {"12 0 junk", "decimal numbers"}};
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+    char text[256];
+    snprintf(text, sizeof text, "10 0\n11 0\n%s\n13 0\n14 0\n", bad[i].line);
+    xd_table *t = NULL;
+    xd_error err;
+    xd_error_clear(&err);
+    assert_int_equal(xd_table_parse(text, strlen(text), "g.txt", "case.ini",
+                                    &t, &err),
+                     XD_ERR_INPUT);
+    if (!strstr(err.msg, bad[i].want) || !strstr(err.msg, "line 3") ||
+        !strstr(err.msg, "[geometry] table = 'g.txt'"))
+      fail_msg("'%s': %s", bad[i].line, err.msg);
+    assert_null(t);
+  }
+  const char *path = XD_TEST_TMPDIR "/table-text.txt";
+  const char *good = "# units: m mm\n9 0\n9.5 1.25\n10 2.5; \n10.5,1\n11 0\n";
+  FILE *f = fopen(path, "w");
+  assert_non_null(f);
+  fputs(good, f);
+  fclose(f);
+  xd_geometry_params p = table2();
+  p.dip_depth = 0.0;
+  snprintf(p.table, sizeof p.table, "%s", path);
+  xd_geometry *g1 = NULL, *g2 = NULL;
+  assert_int_equal(xd_geometry_create(&p, "case.ini", &g1, NULL), XD_OK);
+  size_t len = 0;
+  assert_string_equal(xd_geometry_table_text(g1, &len), good);
+  assert_int_equal(len, strlen(good));
+  remove(path); /* the text alone suffices */
+  assert_int_equal(
+      xd_geometry_create_text(&p, "case.ini", good, strlen(good), &g2, NULL),
+      XD_OK);
+  XD_ASSERT_REL(xd_geometry_eval(g2, 10.0), 2.5e-3, 1e-12);
+  for (double x = 8.5; x < 11.5; x += 0.0317)
+    assert_true(xd_geometry_eval(g1, x) == xd_geometry_eval(g2, x));
+  xd_geometry_destroy(&g1);
+  xd_geometry_destroy(&g2);
+}
+
 /* Linear data is reproduced exactly by the spline. */
 static void test_spline_linear(void **state) {
   (void)state;
@@ -124,6 +174,7 @@ int main(void) {
       cmocka_unit_test(test_design_dip),
       cmocka_unit_test(test_wear),
       cmocka_unit_test(test_table),
+      cmocka_unit_test(test_table_values),
       cmocka_unit_test(test_spline_linear),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

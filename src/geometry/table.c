@@ -159,7 +159,7 @@ static int read_pair(const char *s, double *a, double *b) {
   s += sep;
   *b = strtod(s, &end);
   if (end == s) return 0;
-  s = end + strspn(end, " \t\r");
+  s = end + strspn(end, " \t\r,;");
   return *s == '\0' || *s == '\n' || *s == '#';
 }
 
