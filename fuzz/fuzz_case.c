@@ -9,10 +9,14 @@
  * xd_case_resolve. It aborts when
  *   - a failure is not XD_ERR_INPUT or XD_ERR_NOMEM, or err.code differs
  *     from the return code, or err.msg is empty or spans several lines;
- *   - a loaded case's text with its override comments (xd_case_text, which
- *     goes to /input/case) does not load again (case.h: "the text still
- *     parses");
- *   - a resolved case has a non-finite number (xd_params_visit).
+ *   - a loaded case's text with its override comments (xd_case_text) does
+ *     not load again (case.h: "the text still parses"; tag "reparse");
+ *   - a resolved case has a non-finite number (xd_params_visit; tag
+ *     "nonfinite");
+ *   - the resolved case as INI (xd_case_resolved_text: /input/case, which a
+ *     --restart loads and compares) does not load and resolve to the same
+ *     parameters (xd_params_diff; case.h: "It loads to the same
+ *     parameters"; tag "roundtrip").
  * geometry.table is only stored as a path by the resolver; nothing here
  * opens it.
  *
@@ -91,6 +95,31 @@ static void finite_visitor(void *ctx, const char *section, const char *key,
   }
 }
 
+/* The resolved text loads and resolves to the same parameters. */
+static void check_roundtrip(const xd_case *c, const xd_params *p) {
+  char *text = NULL;
+  xd_error err;
+  xd_error_clear(&err);
+  int rc = xd_case_resolved_text(c, p, &text, &err);
+  xd_case *again = NULL;
+  xd_params q;
+  if (rc == XD_OK) {
+    rc = xd_case_load_string("fuzz", text, ".", &again, &err);
+    if (rc == XD_OK) rc = xd_case_resolve(again, &q, NULL, &err);
+  }
+  xd_fuzz_trace("roundtrip", rc, err.msg);
+  if (rc == XD_ERR_NOMEM) {
+  } else if (rc != XD_OK) {
+    fail("roundtrip", "the resolved text does not load and resolve", err.msg);
+  } else {
+    char diff[2048];
+    if (xd_params_diff(p, &q, NULL, diff, sizeof diff) != 0)
+      fail("roundtrip", "the resolved text resolves to other parameters", diff);
+  }
+  xd_case_destroy(&again);
+  free(text);
+}
+
 /* ---- the input ----------------------------------------------------------- */
 
 /* The case text ends at a line "--SET--" (or at the end). */
@@ -145,9 +174,10 @@ static void run(char *buf, size_t n) {
   xd_case *again = NULL;
   xd_error err2;
   xd_error_clear(&err2);
-  int rc2 = xd_case_load_string("fuzz", text, "/nonexistent/fuzz", &again,
-                                &err2);
-  if (rc2 == XD_ERR_INPUT) fail("reparse", "xd_case_text does not load again", err2.msg);
+  int rc2 =
+      xd_case_load_string("fuzz", text, "/nonexistent/fuzz", &again, &err2);
+  if (rc2 == XD_ERR_INPUT)
+    fail("reparse", "xd_case_text does not load again", err2.msg);
   xd_case_destroy(&again);
 
   if (rc == XD_OK) {
@@ -155,8 +185,12 @@ static void run(char *buf, size_t n) {
     xd_error_clear(&err);
     rc = xd_case_resolve(c, &p, NULL, &err);
     xd_fuzz_trace("resolve", rc, err.msg);
-    if (rc == XD_OK) xd_params_visit(&p, finite_visitor, NULL);
-    else check_failure("xd_case_resolve", rc, &err);
+    if (rc == XD_OK) {
+      xd_params_visit(&p, finite_visitor, NULL);
+      check_roundtrip(c, &p);
+    } else {
+      check_failure("xd_case_resolve", rc, &err);
+    }
   }
   xd_case_destroy(&c);
 }

@@ -32,8 +32,8 @@ static void eval_finite(const xd_table *t, double x) {
   xd_table_eval(t, x, &z, &dz, &d2z);
   if (!isfinite(z) || !isfinite(dz) || !isfinite(d2z)) {
     char what[160];
-    snprintf(what, sizeof what, "at x = %.17g: z = %g, dz = %g, d2z = %g", x,
-             z, dz, d2z);
+    snprintf(what, sizeof what, "at x = %.17g: z = %g, dz = %g, d2z = %g", x, z,
+             dz, d2z);
     fail("nonfinite", "spline not finite", what);
   }
 }
@@ -51,7 +51,8 @@ static size_t numbers(const char *s, double *out, size_t max) {
       continue;
     }
     if (isfinite(v))
-      for (size_t k = 0; k < 4; ++k) out[n++] = v * scale[k];
+      for (size_t k = 0; k < 4; ++k)
+        out[n++] = v * scale[k];
     s = end;
   }
   return n;
@@ -68,8 +69,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   xd_error err;
   xd_error_clear(&err);
   xd_table *t = NULL;
-  int rc = xd_table_parse((const char *)data, size, "fuzz.txt", "fuzz.ini",
-                          &t, &err);
+  int rc = xd_table_parse((const char *)data, size, "fuzz.txt", "fuzz.ini", &t,
+                          &err);
   xd_fuzz_trace("parse", rc, err.msg);
   if (rc != XD_OK) {
     if (t) fail(NULL, "failed parse left a table", NULL);
@@ -78,8 +79,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   }
   if (!t) fail(NULL, "parse returned XD_OK without a table", NULL);
 
-  static const double fixed[] = {-INFINITY, -1e6, -1.0, 0.0, 0.5, 1.0,
-                                 10.0,      1e6,  INFINITY};
+  static const double fixed[] = {-INFINITY, -1e6, -1.0, 0.0,     0.5,
+                                 1.0,       10.0, 1e6,  INFINITY};
   for (size_t i = 0; i < sizeof fixed / sizeof fixed[0]; ++i)
     eval_finite(t, fixed[i]);
 

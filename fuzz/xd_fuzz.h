@@ -28,8 +28,8 @@ static int xd_fuzz_known(const char *tag) {
 }
 
 /* An invariant does not hold: abort, unless its tag is known. */
-static void xd_fuzz_fail(const char *target, const char *tag,
-                         const char *what, const char *detail) {
+static void xd_fuzz_fail(const char *target, const char *tag, const char *what,
+                         const char *detail) {
   int known = tag && xd_fuzz_known(tag);
   static const char *seen[16];
   for (size_t i = 0; known && i < 16; ++i) {
@@ -43,8 +43,10 @@ static void xd_fuzz_fail(const char *target, const char *tag,
           tag ? " [" : "", tag ? tag : "", tag ? "]" : "", what,
           detail ? ": " : "", detail ? detail : "");
   if (known) {
-    fprintf(stderr, "%s: [%s] is in XD_FUZZ_KNOWN: going on (reported "
-                    "once)\n", target, tag);
+    fprintf(stderr,
+            "%s: [%s] is in XD_FUZZ_KNOWN: going on (reported "
+            "once)\n",
+            target, tag);
     return;
   }
   abort();
@@ -63,21 +65,19 @@ static void xd_fuzz_trace(const char *step, int rc, const char *msg) {
 /* A failure as the conventions want it: a negative code (input_or_nomem:
  * XD_ERR_INPUT or XD_ERR_NOMEM), err.code the same, and one non-empty line
  * of text. */
-static void xd_fuzz_check_failure(const char *target, const char *step,
-                                  int rc, const xd_error *err,
-                                  int input_or_nomem) {
+static void xd_fuzz_check_failure(const char *target, const char *step, int rc,
+                                  const xd_error *err, int input_or_nomem) {
   char why[XD_ERROR_MSG_MAX + 96];
   snprintf(why, sizeof why, "%s returned %d, err.code %d, msg '%s'", step, rc,
            err->code, err->msg);
   if (input_or_nomem && rc != XD_ERR_INPUT && rc != XD_ERR_NOMEM)
-    xd_fuzz_fail(target, NULL, "failure is not XD_ERR_INPUT/XD_ERR_NOMEM",
-                 why);
+    xd_fuzz_fail(target, NULL, "failure is not XD_ERR_INPUT/XD_ERR_NOMEM", why);
   if (rc >= 0) xd_fuzz_fail(target, NULL, "failure code is not negative", why);
   if (err->code != rc)
     xd_fuzz_fail(target, NULL, "err.code differs from the return code", why);
   if (!err->msg[0]) xd_fuzz_fail(target, NULL, "empty error message", why);
   if (strchr(err->msg, '\n'))
-    xd_fuzz_fail(target, NULL, "error message spans several lines", why);
+    xd_fuzz_fail(target, "multiline", "error message spans several lines", why);
 }
 
 #endif
