@@ -2,6 +2,7 @@
  * differences of the residual (rigid and Hertz contact, with suspension),
  * a slow moving force against Hetenyi, and IDA against newmark-paper on a
  * straight track (a second solver). */
+#include <math.h>
 #include <stdlib.h>
 
 #include <sundials/sundials_types.h>
@@ -202,6 +203,51 @@ static void test_cvode_vs_ida_hertz(void **state) {
   xd_free_run(&b);
 }
 
+/* The wheel acceleration written from the state (m_U a_U = F_susp - F_C)
+ * against an independent estimate: the central second difference of the
+ * wheel displacement samples, over a smoothed crossing (no kink, so z_U is
+ * smooth). The difference is the second difference's O(h^2) error and the
+ * tolerances' (atol / h^2): at most 2 % of the largest |a_U| at h = 0.2 ms
+ * with atol 1e-12 m. */
+static void check_wheel_accel(xd_method method, xd_contact contact) {
+  xd_params p = xd_paper_params(20.0, 0.04, 100.0 / 3.6);
+  p.vehicle.x_start = 8.5;
+  p.vehicle.x_end = 11.5;
+  p.geometry.dip_depth = 3e-3;
+  p.geometry.nose_smoothing_length = 0.2;
+  p.solver.method = method;
+  p.solver.contact = contact;
+  p.solver.rtol = 1e-8;
+  p.solver.atol = 1e-12;
+  p.solver.atol_velocity = 1e-9;
+  p.solver.output_interval = 2e-4;
+  xd_run_t r;
+  xd_run_pass(&p, &r);
+  const xd_pass *ps = r.pass;
+  double a_max = 0.0, d_max = 0.0;
+  for (size_t k = 1; k + 1 < ps->n_t; ++k) {
+    double h0 = ps->t[k] - ps->t[k - 1], h1 = ps->t[k + 1] - ps->t[k];
+    if (fabs(h0 - h1) > 1e-3 * h1) continue; /* an event sample */
+    double fd = (ps->wheel_displacement[k + 1] - 2.0 * ps->wheel_displacement[k] +
+                 ps->wheel_displacement[k - 1]) / (h0 * h1);
+    a_max = fmax(a_max, fabs(ps->wheel_acceleration[k]));
+    d_max = fmax(d_max, fabs(fd - ps->wheel_acceleration[k]));
+  }
+  print_message("method %d contact %d: max |a_U| %.3g m/s^2, max |a_U - "
+                "second difference| %.3g m/s^2\n",
+                (int)method, (int)contact, a_max, d_max);
+  assert_true(a_max > 1.0); /* the dip excites the wheel */
+  assert_true(d_max <= 2e-2 * a_max);
+  xd_free_run(&r);
+}
+
+static void test_wheel_acceleration(void **state) {
+  (void)state;
+  check_wheel_accel(XD_METHOD_IDA, XD_CONTACT_RIGID);
+  check_wheel_accel(XD_METHOD_IDA, XD_CONTACT_HERTZ);
+  check_wheel_accel(XD_METHOD_CVODE, XD_CONTACT_HERTZ);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_jacobian_rigid),
@@ -209,6 +255,7 @@ int main(void) {
       cmocka_unit_test(test_ida_slow_force),
       cmocka_unit_test(test_ida_vs_newmark_straight),
       cmocka_unit_test(test_cvode_vs_ida_hertz),
+      cmocka_unit_test(test_wheel_acceleration),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -30,6 +30,7 @@ static double fc_k(size_t k) { return 1.0e5 + 2.5e3 * sin(0.01 * (double)k); }
 static double zu_k(size_t k) { return 1.0e-3 + 1.0e-5 * cos(0.02 * (double)k); }
 static double zr_k(size_t k) { return 0.9e-3 + 1.0e-6 * (double)(k % 7); }
 static double zs_k(size_t k) { return -2.0e-4 * (double)k / N_T; }
+static double au_k(size_t k) { return 3.5 * sin(0.03 * (double)k); }
 
 static xd_beam *make_beam(void) {
   xd_beam *b = NULL;
@@ -46,7 +47,7 @@ static xd_pass *make_pass(size_t n_t) {
   assert_int_equal(xd_pass_create(N_NODES, &p, &err), XD_OK);
   for (size_t k = 0; k < n_t; ++k)
     assert_int_equal(xd_pass_append(p, t_k(k), xc_k(k), fc_k(k), zu_k(k),
-                                    zr_k(k), zs_k(k), &err),
+                                    zr_k(k), zs_k(k), au_k(k), &err),
                      XD_OK);
   for (size_t i = 0; i < N_NODES; ++i) {
     p->support_load_max[i] = 1.0e4 * (double)i;
@@ -233,9 +234,10 @@ static void check_series(hid_t f) {
                          "contact_force",
                          "wheel_displacement",
                          "rail_displacement",
-                         "sprung_displacement"};
-  double (*truth[])(size_t) = {t_k, xc_k, fc_k, zu_k, zr_k, zs_k};
-  for (size_t s = 0; s < 6; ++s) {
+                         "sprung_displacement",
+                         "wheel_acceleration"};
+  double (*truth[])(size_t) = {t_k, xc_k, fc_k, zu_k, zr_k, zs_k, au_k};
+  for (size_t s = 0; s < 7; ++s) {
     char path[128];
     snprintf(path, sizeof path, "/pass/%s", names[s]);
     double *v = NULL;

@@ -44,7 +44,7 @@ static const char usage_text[] =
     "                 differences and observed orders (converge --help)\n"
     "  keys           print the Markdown reference of every case key\n"
     "\n"
-    "options (run, check, static, rerun):\n"
+    "options (run, check, static; rerun takes -o and --quiet only):\n"
     "  --set section.key=value   override a key (repeatable), e.g.\n"
     "                            --set \"vehicle.speed=120 km/h\"\n"
     "  -o FILE                   output file (default: output.file of the "
@@ -282,9 +282,9 @@ static int print_case(const cli_args *a) {
     return xd_cli_fail(&err);
   fputs(rec.case_text, stdout);
   if (rec.table_text)
-    printf("; [geometry] table: its content is embedded in %s as "
-           "/input/geometry_table (sha256 %s); `crossdyn rerun` uses it\n",
-           a->case_path, rec.table_sha256);
+    printf("; [geometry] table: embedded as /input/geometry_table, sha256\n"
+           "; %s\n",
+           rec.table_sha256);
   xd_input_free(&rec);
   return 0;
 }

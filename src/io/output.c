@@ -57,7 +57,7 @@ int xd_output_reserve(xd_output *o, double bytes, xd_error *err) {
   struct statvfs fs;
   if (statvfs(o->path, &fs) != 0) return XD_OK; /* no figure: just try */
   double avail = (double)fs.f_bavail * (double)fs.f_frsize;
-  double need = 2.0 * bytes + 131072.0;
+  double need = 1.25 * bytes + 98304.0;
   if (avail >= need) return XD_OK;
   return xd_error_set(err, XD_ERR_IO,
                       "HDF5 output '%s': %s (%.0f bytes free, the next "
@@ -198,9 +198,26 @@ static hid_t create_file(const xd_h5_ctx *c, const char *path) {
       H5Pclose(fapl);
     return -1;
   }
-  hid_t f = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+  /* No free-space reuse: space that a change frees (a replaced /input/case,
+   * a truncated dataset) is never written again before the next flush, so
+   * the metadata on disk from the last flush always points to intact data
+   * and a run killed between two flushes leaves the file of the first. */
+  hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
+  if (fcpl >= 0 &&
+      H5Pset_file_space_strategy(fcpl, H5F_FSPACE_STRATEGY_NONE, 0, 1) < 0) {
+    H5Pclose(fcpl);
+    fcpl = -1;
+  }
+  if (fcpl < 0) {
+    H5Pclose(fapl);
+    xd_h5_fail(c, XD_ERR_LIB, "make a file creation property list for", NULL,
+               NULL);
+    return -1;
+  }
+  hid_t f = H5Fcreate(path, H5F_ACC_TRUNC, fcpl, fapl);
   if (f < 0)
     xd_h5_fail(c, XD_ERR_IO, "create the file", NULL, NULL);
+  H5Pclose(fcpl);
   H5Pclose(fapl);
   return f;
 }
@@ -330,6 +347,10 @@ static int write_series(const xd_h5_ctx *c, hid_t g, const char *gpath,
        "rail displacement at the contact point z_T(x_c) (positive downward)", 0},
       {"sprung_displacement", p->sprung_displacement, "m",
        "sprung mass displacement z_S (positive downward)", 0},
+      {"wheel_acceleration", p->wheel_acceleration, "m/s^2",
+       "wheel acceleration d2 z_U / dt2 (positive downward), from the "
+       "solver's state: what an axle-box sensor measures",
+       0},
   };
   xd_h5var_list l = {vars, sizeof vars / sizeof vars[0], p->n_t, 1, t};
   if (rc == XD_OK)

@@ -46,7 +46,7 @@ void xd_pass_reset(xd_pass *p) {
   }
 }
 
-enum { XD_PASS_SERIES = 6 };
+enum { XD_PASS_SERIES = 7 };
 
 static int grow(xd_pass *p, xd_error *err) {
   size_t cap = p->cap_t ? 2 * p->cap_t : 1024;
@@ -63,18 +63,19 @@ static int grow(xd_pass *p, xd_error *err) {
   p->wheel_displacement = buf + 3 * cap;
   p->rail_displacement = buf + 4 * cap;
   p->sprung_displacement = buf + 5 * cap;
+  p->wheel_acceleration = buf + 6 * cap;
   p->cap_t = cap;
   return XD_OK;
 }
 
 int xd_pass_append(xd_pass *p, double t, double x_c, double F_C, double z_U,
-                   double z_R, double z_S, xd_error *err) {
-  if (!isfinite(t + x_c + F_C + z_U + z_R + z_S))
+                   double z_R, double z_S, double a_U, xd_error *err) {
+  if (!isfinite(t + x_c + F_C + z_U + z_R + z_S + a_U))
     return xd_error_set(err, XD_ERR_SOLVER,
                         "the pass turned non-finite at t = %.9g s, contact "
                         "at x = %.6g m (F_C = %g N, z_U = %g m, z_T = %g m, "
-                        "z_S = %g m)",
-                        t, x_c, F_C, z_U, z_R, z_S);
+                        "z_S = %g m, a_U = %g m/s^2)",
+                        t, x_c, F_C, z_U, z_R, z_S, a_U);
   if (p->n_t == p->cap_t) XD_TRY(grow(p, err));
   size_t i = p->n_t++;
   p->t[i] = t;
@@ -83,6 +84,7 @@ int xd_pass_append(xd_pass *p, double t, double x_c, double F_C, double z_U,
   p->wheel_displacement[i] = z_U;
   p->rail_displacement[i] = z_R;
   p->sprung_displacement[i] = z_S;
+  p->wheel_acceleration[i] = a_U;
   return XD_OK;
 }
 

@@ -116,6 +116,22 @@ static double rail_load(const xd_bsys *s, const double *y, size_t i) {
   return s->eta[i + 1] * u[i] + Kz;
 }
 
+/* The same equation's wheel acceleration, a_U = a0 + z_E'' + flex F_C. */
+static double rigid_accel(const xd_bsys *s, const xd_contact_state *c,
+                          const double *y, double F_C) {
+  const double *z = y, *u = y + s->n, v = s->v;
+  double flex = 0.0, a0 = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    long i = c->idx[k];
+    if (i < 0) continue;
+    double m = s->m[i + 1];
+    flex += c->B[k] * c->B[k] / (s->dx * m);
+    a0 += -c->B[k] * rail_load(s, y, (size_t)i) / m +
+          2.0 * v * c->dB[k] * u[i] + v * v * c->d2B[k] * z[i];
+  }
+  return a0 + c->zEdd + flex * F_C;
+}
+
 /* The rigid contact force from the state alone: the rail rows give
  * u'_i = (B_i F_C / dx - eta u - K z)_i / m_i at the four contact nodes, and
  * F_C = F_susp - m_U (sum B_i u'_i + convective + v^2 z_E''), a scalar
@@ -230,8 +246,9 @@ double xd_bsys_kink_impulse(const xd_bsys *s, double t, double jump,
   return J;
 }
 
-int xd_bsys_record(const xd_bsys *s, double t, const double *y, double *z,
-                   double *u, xd_pass *out, xd_error *err) {
+int xd_bsys_record(const xd_bsys *s, double t, const double *y,
+                   const double *yp, double *z, double *u, xd_pass *out,
+                   xd_error *err) {
   for (size_t i = 0; i < s->n; ++i) z[i + 1] = y[i], u[i + 1] = y[s->n + i];
   z[0] = z[s->N] = u[0] = u[s->N] = 0.0;
   xd_contact_state c;
@@ -240,7 +257,25 @@ int xd_bsys_record(const xd_bsys *s, double t, const double *y, double *z,
                             s->name ? s->name : "solver", err));
   double zU, F = xd_bsys_contact_force(s, t, y, NULL, &zU);
   return xd_pass_append(out, t, c.x_c, F, zU, c.w,
-                        s->veh.sprung ? y[XD_IZS(s)] : 0.0, err);
+                        s->veh.sprung ? y[XD_IZS(s)] : 0.0,
+                        xd_bsys_wheel_accel(s, t, y, yp), err);
+}
+
+/* The wheel's acceleration from the state (Newton for the wheel, m_U a_U =
+ * F_susp - F_C, S4), not from the integrator's interpolated y': the same
+ * order as the state. A massless Hertz wheel has no such equation: y'. */
+double xd_bsys_wheel_accel(const xd_bsys *s, double t, const double *y,
+                           const double *yp) {
+  xd_contact_state c;
+  xd_bsys_contact(s, t, y, &c);
+  double zU, zdU;
+  wheel(s, &c, y, &zU, &zdU);
+  double Fs = xd_vehicle_suspension_force(&s->veh, y[XD_IZS(s)],
+                                          y[XD_IUS(s)], zU, zdU);
+  if (!s->hertz) return rigid_accel(s, &c, y, rigid_force(s, &c, y, Fs));
+  double F_C = hertz_force(s, xd_bsys_penetration(s, &c, y), NULL);
+  if (s->veh.m_U > 0.0) return (Fs - F_C) / s->veh.m_U;
+  return yp ? yp[XD_IUU(s)] : 0.0;
 }
 
 double xd_bsys_mass(const xd_bsys *s, sunindextype i) {

@@ -98,8 +98,13 @@ double xd_bsys_kink_impulse(const xd_bsys *s, double t, double jump,
 
 /* Fold the state at t into the pass: envelopes and one sample. z, u are
  * scratch arrays of N + 1 entries. */
-int xd_bsys_record(const xd_bsys *s, double t, const double *y, double *z,
-                   double *u, xd_pass *out, xd_error *err);
+int xd_bsys_record(const xd_bsys *s, double t, const double *y,
+                   const double *yp, double *z, double *u, xd_pass *out,
+                   xd_error *err);
+/* The wheel's acceleration d2 z_U / dt2 from the state (yp: the
+ * integrator's y', used only for a massless Hertz wheel; may be NULL). */
+double xd_bsys_wheel_accel(const xd_bsys *s, double t, const double *y,
+                           const double *yp);
 
 /* The time line of a pass: its end, the output interval (solver.
  * output_interval, or dx/v: every node crossing), the number of outputs,

@@ -189,7 +189,8 @@ int xd_cvode_run(const xd_params *par, const xd_beam *beam,
   if (rc == XD_OK && t_k > 0.0)
     rc = check(&R, CVodeSetStopTime(R.mem, t_k), "CVodeSetStopTime", err);
   if (rc == XD_OK)
-    rc = xd_bsys_record(s, 0.0, N_VGetArrayPointer(R.y), R.z, R.u, out, err);
+    rc = xd_bsys_record(s, 0.0, N_VGetArrayPointer(R.y), NULL, R.z, R.u, out,
+                        err);
   for (long k = 1; rc == XD_OK && k <= n_out; ++k) {
     double tout = (double)k * dt_out, tret = 0.0;
     int flag = CVode(R.mem, tout, R.y, &tret, CV_NORMAL);
@@ -216,8 +217,8 @@ int xd_cvode_run(const xd_params *par, const xd_beam *beam,
       continue;
     }
     if (rc == XD_OK)
-      rc = xd_bsys_record(s, tret, N_VGetArrayPointer(R.y), R.z, R.u, out,
-                          err);
+      rc = xd_bsys_record(s, tret, N_VGetArrayPointer(R.y), NULL, R.z, R.u,
+                          out, err);
   }
   if (R.mem) stats(&R, out);
   out->n_steps = out->stats.steps;

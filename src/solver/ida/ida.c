@@ -164,7 +164,8 @@ static double kink_impulse(ida_run *R, double t, double jump) {
 }
 
 static int record(ida_run *R, xd_pass *out, double t, xd_error *err) {
-  return xd_bsys_record(&R->sys, t, N_VGetArrayPointer(R->y), R->z, R->u,
+  return xd_bsys_record(&R->sys, t, N_VGetArrayPointer(R->y),
+                        N_VGetArrayPointer(R->yp), R->z, R->u,
                         out, err);
 }
 

@@ -142,11 +142,14 @@ static int nm_step(nm_state *s, size_t j, double *F_out, xd_error *err) {
   return XD_OK;
 }
 
+/* The wheel follows node j: z_U = z_j + z_E, and its acceleration is the
+ * scheme's own, zdd_j + v^2 z_E'' (S4, S6). */
 static int nm_record(nm_state *s, xd_pass *out, double t, double x_c,
                      size_t j, double F, xd_error *err) {
-  double zE = s->zE[j];
+  double zE, zEd, zEdd;
+  nm_geometry(s, j, &zE, &zEd, &zEdd);
   return xd_pass_append(out, t, x_c, F, s->z[j] + zE, s->z[j],
-                        s->veh.sprung ? s->z_S : 0.0, err);
+                        s->veh.sprung ? s->z_S : 0.0, s->zdd[j] + zEdd, err);
 }
 
 int xd_newmark_run(const xd_params *par, const xd_beam *beam,
