@@ -37,6 +37,9 @@ typedef struct {
   double *wheel_displacement; /* z_U (m), downward */
   double *rail_displacement;  /* z_T at the contact (m), downward */
   double *sprung_displacement; /* z_S (m), downward (0 without suspension) */
+  double *wheel_acceleration;  /* d2 z_U / dt2 (m/s^2), downward, from the
+                                * solver's state (what an axle-box sensor
+                                * measures) */
   /* per-node envelopes (n_nodes), over the whole pass */
   size_t n_nodes;
   double *support_load_max; /* max_t (k z + eta z_t) (N/m), eq. (44) */
@@ -63,7 +66,7 @@ void xd_pass_destroy(xd_pass **p);
 /* Forget samples and reset envelopes (max = -inf, min = +inf). */
 void xd_pass_reset(xd_pass *p);
 int xd_pass_append(xd_pass *p, double t, double x_c, double F_C, double z_U,
-                   double z_R, double z_S, xd_error *err);
+                   double z_R, double z_S, double a_U, xd_error *err);
 /* Record a loss (kind -1) or regain (+1) of contact at time t, place x. */
 int xd_pass_add_event(xd_pass *p, double t, double x, int kind,
                       xd_error *err);
