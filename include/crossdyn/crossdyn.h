@@ -8,6 +8,7 @@
 #include "crossdyn/error.h"
 #include "crossdyn/geometry.h"
 #include "crossdyn/longterm.h"
+#include "crossdyn/measure.h"
 #include "crossdyn/output.h"
 #include "crossdyn/contact.h"
 #include "crossdyn/params.h"

@@ -151,6 +151,38 @@ typedef struct {
                              to k_B0) (-) */
 } xd_longterm_params;
 
+/* [sensor]: the virtual axle-box sensor (`crossdyn sensor`,
+ * docs/measurements.md). */
+typedef struct {
+  double sample_rate; /* Hz */
+  double noise;       /* white noise, rms (m/s^2) */
+  double bias;        /* constant offset (m/s^2) */
+  double scale_error; /* relative gain error (-) */
+  double anti_alias;  /* low-pass cut-off (Hz); 0 = none */
+  double speed_error; /* relative error of the odometer (-): the position
+                         channel runs at (1 + e) times the true speed */
+  long seed;          /* of the noise */
+} xd_sensor_params;
+
+/* [trajectory]: axle-box acceleration -> wheel trajectory (`crossdyn
+ * trajectory`, docs/measurements.md). */
+typedef struct {
+  double lambda_min; /* shortest wavelength kept (m): f_hi = v / lambda_min */
+  double lambda_max; /* longest wavelength kept (m): f_lo = v / lambda_max */
+  long order;        /* Butterworth order of each band-pass stage */
+  double taper;      /* Tukey taper: fraction of the record at each end */
+  double dx;         /* output grid spacing along x (m) */
+} xd_trajectory_params;
+
+/* [record]: attributes of a record given on the command line (CSV import,
+ * or to override a file's). Strings empty / numbers NAN = not given. */
+typedef struct {
+  char crossing[XD_NAME_MAX];
+  double tonnage;       /* kg */
+  char date[64];
+  double nose_position; /* m */
+} xd_record_params;
+
 typedef struct {
   char name[XD_NAME_MAX]; /* case name (file stem) */
   xd_track_params track;
@@ -160,6 +192,9 @@ typedef struct {
   xd_output_params output;
   xd_settlement_params settlement;
   xd_longterm_params longterm;
+  xd_sensor_params sensor;
+  xd_trajectory_params trajectory;
+  xd_record_params record;
 } xd_params;
 
 #ifdef __cplusplus

@@ -22,8 +22,8 @@ static const char *const onoff_words[] = {"off", "on", NULL};
 static const char *const jump_words[] = {"off", "adaptive", "settled", NULL};
 
 const char *const xd_case_sections[] = {
-    "track", "vehicle", "geometry", "solver", "output", "settlement",
-    "longterm", NULL};
+    "track",    "vehicle", "geometry",   "solver", "output", "settlement",
+    "longterm", "sensor",  "trajectory", "record", NULL};
 
 #define OFF(member) offsetof(xd_params, member)
 #define SZ(member) sizeof(((xd_params *)0)->member)
@@ -248,6 +248,70 @@ const xd_key xd_case_keys[] = {
      0.0, OFF(longterm.snapshots), 0, NULL,
      "number of snapshot cycles, log-spaced from 1 to cycles",
      "docs/settlement.md"},
+    /* [sensor] (issue #9; docs/measurements.md) */
+    Q("sensor", "sample_rate", "Hz", "20 kHz", XD_RANGE_POSITIVE, 0.0,
+      sensor.sample_rate, "sample rate of the virtual axle-box sensor",
+      "docs/measurements.md"),
+    Q("sensor", "noise", "m/s^2", "0 m/s^2", XD_RANGE_NONNEG, 0.0,
+      sensor.noise, "white noise added to the acceleration, rms",
+      "docs/measurements.md"),
+    Q("sensor", "bias", "m/s^2", "0 m/s^2", XD_RANGE_ANY, 0.0, sensor.bias,
+      "constant offset of the acceleration", "docs/measurements.md"),
+    {"sensor", "scale_error", XD_KIND_REAL, "", "0", 0, XD_RANGE_CLOSED, -0.5,
+     0.5, OFF(sensor.scale_error), 0, NULL,
+     "relative gain error of the sensor: a_rec = (1 + e) a",
+     "docs/measurements.md"},
+    Q("sensor", "anti_alias", "Hz", "0 Hz", XD_RANGE_NONNEG, 0.0,
+      sensor.anti_alias,
+      "cut-off of the sensor's low-pass (0 = none; below sample_rate/2)",
+      "docs/measurements.md"),
+    {"sensor", "speed_error", XD_KIND_REAL, "", "0", 0, XD_RANGE_CLOSED, -0.2,
+     0.2, OFF(sensor.speed_error), 0, NULL,
+     "relative error of the odometer: the position channel advances at "
+     "(1 + e) times the true speed",
+     "docs/measurements.md"},
+    {"sensor", "seed", XD_KIND_INT, "", "1", 0, XD_RANGE_AT_LEAST, 0.0, 0.0,
+     OFF(sensor.seed), 0, NULL, "seed of the noise", "docs/measurements.md"},
+    /* [trajectory] (issue #9) */
+    Q("trajectory", "lambda_min", "m", "0.2 m", XD_RANGE_POSITIVE, 0.0,
+      trajectory.lambda_min,
+      "shortest wavelength of the band: f_hi = v / lambda_min",
+      "docs/measurements.md"),
+    Q("trajectory", "lambda_max", "m", "10 m", XD_RANGE_POSITIVE, 0.0,
+      trajectory.lambda_max,
+      "longest wavelength of the band: f_lo = v / lambda_max",
+      "docs/measurements.md"),
+    {"trajectory", "order", XD_KIND_INT, "", "4", 0, XD_RANGE_CLOSED, 1.0,
+     8.0, OFF(trajectory.order), 0, NULL,
+     "Butterworth order of each band-pass stage (applied forward and "
+     "backward)",
+     "docs/measurements.md"},
+    {"trajectory", "taper", XD_KIND_REAL, "", "0.05", 0, XD_RANGE_CLOSED, 0.0,
+     0.5, OFF(trajectory.taper), 0, NULL,
+     "Tukey taper: the fraction of the record tapered at each end",
+     "docs/measurements.md"},
+    Q("trajectory", "dx", "m", "10 mm", XD_RANGE_POSITIVE, 0.0,
+      trajectory.dx, "spacing of the trajectory's x grid",
+      "docs/measurements.md"),
+    /* [record] (issue #9): a record's attributes from the command line */
+    {"record", "crossing", XD_KIND_STRING, "", "", 0, XD_RANGE_ANY, 0.0, 0.0,
+     OFF(record.crossing), SZ(record.crossing), NULL,
+     "name of the crossing (CSV import; overrides the file's)",
+     "docs/measurements.md"},
+    {"record", "tonnage", XD_KIND_QUANTITY, "kg", "auto", 1, XD_RANGE_NONNEG,
+     0.0, 0.0, OFF(record.tonnage), 0, NULL,
+     "traffic carried by the crossing when recorded, e.g. `12.4 Mt` (auto = "
+     "the file's)",
+     "docs/measurements.md"},
+    {"record", "date", XD_KIND_STRING, "", "", 0, XD_RANGE_ANY, 0.0, 0.0,
+     OFF(record.date), SZ(record.date), NULL,
+     "date of the record, ISO 8601 (overrides the file's)",
+     "docs/measurements.md"},
+    {"record", "nose_position", XD_KIND_QUANTITY, "m", "auto", 1,
+     XD_RANGE_ANY, 0.0, 0.0, OFF(record.nose_position), 0, NULL,
+     "position of the crossing nose in the record's x (auto = the file's, "
+     "if any)",
+     "docs/measurements.md"},
 };
 
 const size_t xd_case_num_keys = sizeof xd_case_keys / sizeof xd_case_keys[0];

@@ -283,7 +283,8 @@ size_t xd_params_diff(const xd_params *a, const xd_params *b,
     int na, nb;
     xd_case_key_value_text(k, a, ta, sizeof ta, &va, &na);
     xd_case_key_value_text(k, b, tb, sizeof tb, &vb, &nb);
-    int same = na ? (va == vb || fabs(va - vb) <= 1e-12 * fmax(fabs(va), fabs(vb)))
+    int same = na ? (va == vb || (isnan(va) && isnan(vb)) ||
+                     fabs(va - vb) <= 1e-12 * fmax(fabs(va), fabs(vb)))
                   : strcmp(ta, tb) == 0;
     if (same) continue;
     ++count;

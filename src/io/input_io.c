@@ -4,6 +4,7 @@
  * /input/case_file (the case file as given), /input/geometry_table (the
  * measured table's bytes, with their SHA-256) and the root attribute
  * `history`, one line per command that wrote or extended the file. */
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -259,10 +260,13 @@ static void put_param(void *data, const char *section, const char *key,
     return;
   }
   if (H5Lexists(g, key, H5P_DEFAULT) > 0) H5Ldelete(g, key, H5P_DEFAULT);
-  pv->rc = is_number ? xd_h5_dataset_scalar(&c, g, gpath, key, value,
-                                            units ? units : "", long_name)
-                     : xd_h5_dataset_string(&c, g, gpath, key, text,
-                                            long_name);
+  if (is_number && !isfinite(value)) /* a key left to "auto" */
+    pv->rc = xd_h5_dataset_string(&c, g, gpath, key, "auto", long_name);
+  else
+    pv->rc = is_number ? xd_h5_dataset_scalar(&c, g, gpath, key, value,
+                                              units ? units : "", long_name)
+                       : xd_h5_dataset_string(&c, g, gpath, key, text,
+                                              long_name);
   H5Gclose(g);
 }
 

@@ -6,6 +6,7 @@
  * handle it opened and flushes the file before returning, so that an
  * interrupted run leaves a readable file. */
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -119,7 +120,9 @@ static void write_param(void *data, const char *section, const char *key,
     pv->rc = code_or(pv->c, XD_ERR_IO);
     return;
   }
-  if (is_number)
+  if (is_number && !isfinite(value)) /* a key left to "auto" */
+    pv->rc = xd_h5_dataset_string(pv->c, g, gpath, key, "auto", long_name);
+  else if (is_number)
     pv->rc = xd_h5_dataset_scalar(pv->c, g, gpath, key, value,
                                   units ? units : "", long_name);
   else
