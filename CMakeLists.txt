@@ -29,6 +29,10 @@ pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-serial)
 find_library(HDF5_HL_LIB NAMES hdf5_serial_hl hdf5_hl
              HINTS ${HDF5_LIBRARY_DIRS} REQUIRED)
 find_library(MATH_LIB m REQUIRED)
+find_library(LIQUID_LIB liquid REQUIRED) # liquid-dsp (libliquid-dev): filter design
+# liquid-dsp (MIT): Butterworth design and resampling for the measurements
+find_path(LIQUID_INCLUDE_DIR liquid/liquid.h REQUIRED)
+find_library(LIQUID_LIB liquid REQUIRED)
 
 set(XD_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
 set(XD_SANITIZE_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -75,7 +79,7 @@ target_link_libraries(crossdyn
           SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial
           PkgConfig::INIH PkgConfig::UDUNITS PkgConfig::LIBMD
           PkgConfig::HDF5 ${HDF5_HL_LIB}
-          LAPACK::LAPACK ${MATH_LIB})
+          LAPACK::LAPACK ${LIQUID_LIB} ${MATH_LIB})
 target_compile_definitions(crossdyn PRIVATE _POSIX_C_SOURCE=200809L)
 set_target_properties(crossdyn PROPERTIES VERSION ${PROJECT_VERSION}
                       SOVERSION ${PROJECT_VERSION_MAJOR})

@@ -13,6 +13,7 @@
 
 #include "crossdyn/error.h"
 #include "crossdyn/params.h"
+#include "crossdyn/pass.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -54,6 +55,43 @@ double xd_record_speed(const xd_record *r, size_t k);
 /* The positions of all n samples into x (m): the position channel, else
  * the integral of the speed from x = 0 at the first sample (trapezoid). */
 void xd_record_positions(const xd_record *r, double *x);
+
+/* Where and when the pass that a sensor records ran. */
+typedef struct {
+  double dt;            /* the pass's regular output interval (s) */
+  double x_start;       /* contact point at t = 0 (m) */
+  double speed;         /* m/s */
+  double nose_position; /* m, in the pass's x */
+  double tonnage;       /* kg carried before this pass */
+  char crossing[XD_NAME_MAX];
+} xd_sensor_frame;
+
+/* The virtual sensor: the pass's wheel_acceleration (its samples on the
+ * regular grid of interval fr->dt) at [sensor] sample_rate (taken as it is
+ * when dt is 1/sample_rate, else resampled band-limited by liquid-dsp's
+ * polyphase resampler), low-passed (anti_alias, causal Butterworth of
+ * order 4), with gain (1 + scale_error), bias and seeded white noise; the
+ * position channel is the odometer's x_start + (1 + speed_error) v t, and
+ * the record's nose_position the nose in that channel. */
+int xd_sensor_record(const xd_pass *p, const xd_sensor_params *sp,
+                     const xd_sensor_frame *fr, xd_record **out,
+                     xd_error *err);
+
+/* Read a record: HDF5 (/record/t, /record/acceleration, /record/position
+ * or /record/speed, each with a units attribute; root attributes crossing,
+ * tonnage, date, nose_position) or CSV (header "t [s], acceleration
+ * [m/s^2], position [m]" or "..., speed [m/s]"), docs/measurements.md.
+ * Values are converted to SI (udunits2; "g" is standard gravity), an
+ * acceleration with the attribute positive = "up" is flipped; the given
+ * attributes of overrides (may be NULL: [record] keys, NAN / "" = not
+ * given) replace the file's. Then xd_record_check. */
+int xd_record_read(const char *path, const xd_record_params *overrides,
+                   xd_record **out, xd_error *err);
+
+/* Write a record as HDF5 (PATH.partial, renamed on success), SI units,
+ * positive downward. */
+int xd_record_write(const char *path, const xd_record *r,
+                    const char *command_line, xd_error *err);
 
 #ifdef __cplusplus
 }

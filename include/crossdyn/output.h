@@ -89,6 +89,13 @@ int xd_output_history(xd_output *o, const char *command_line, xd_error *err);
 int xd_output_update_case(xd_output *o, const char *case_text,
                           const xd_params *params, xd_error *err);
 
+/* The snapshot of a long-term file nearest cycle `wanted`: its cycle and
+ * the per-node bed stiffness for the next pass and settlement (n_nodes
+ * values each). */
+int xd_output_read_snapshot(const char *path, double wanted, size_t n_nodes,
+                            double *cycle, double *stiffness,
+                            double *settlement, xd_error *err);
+
 /* Flush, close and rename PATH.partial to PATH (the commit); *o = NULL.
  * Returns the first error; after any failed write no rename is made. */
 int xd_output_close(xd_output **o, xd_error *err);

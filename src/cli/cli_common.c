@@ -101,3 +101,15 @@ int xd_cli_check_output_path(const char *path, const char *label,
                       "%s: %s; expected another name for the HDF5 output",
                       label, why);
 }
+
+char *xd_cli_join_args(int argc, char **argv) {
+  size_t n = 1;
+  for (int i = 0; i < argc; ++i) n += strlen(argv[i]) + 1;
+  char *s = calloc(n, 1);
+  if (!s) return NULL;
+  for (int i = 0; i < argc; ++i) {
+    if (i) strcat(s, " ");
+    strcat(s, argv[i]);
+  }
+  return s;
+}

@@ -51,6 +51,9 @@ int xd_cli_check_output_path(const char *path, const char *label,
                              const char *case_path, const char *table_path,
                              xd_error *err);
 
+/* The command line as one string (malloc'ed; NULL when out of memory). */
+char *xd_cli_join_args(int argc, char **argv);
+
 /* Print a usage error followed by the command's usage text; returns 2. */
 int xd_cli_usage(const char *what, const char *arg, const char *usage);
 

@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include "cli/converge.h"
+#include "cli/measure_cmd.h"
 #include "core/clock_impl.h"
 #include "cli/cli_impl.h"
 #include "crossdyn/crossdyn.h"
@@ -42,6 +43,9 @@ static const char usage_text[] =
     "  converge [CASE] --dx|--dt|--rtol LIST\n"
     "                 one pass per value; CSV, Markdown and PNG of the\n"
     "                 differences and observed orders (converge --help)\n"
+    "  sensor SIM.h5 -o REC.h5 [--cycle N]\n"
+    "                 the virtual axle-box sensor: a pass as a measured\n"
+    "                 record (sensor --help)\n"
     "  keys           print the Markdown reference of every case key\n"
     "\n"
     "options (run, check, static; rerun takes -o and --quiet only):\n"
@@ -131,17 +135,6 @@ static int check_args(const cli_args *a) {
   return 0;
 }
 
-static char *join_args(int argc, char **argv) {
-  size_t n = 1;
-  for (int i = 0; i < argc; ++i) n += strlen(argv[i]) + 1;
-  char *s = calloc(n, 1);
-  if (!s) return NULL;
-  for (int i = 0; i < argc; ++i) {
-    if (i) strcat(s, " ");
-    strcat(s, argv[i]);
-  }
-  return s;
-}
 
 typedef struct {
   xd_case *c;
@@ -330,7 +323,7 @@ static int do_command(const cli_args *a, int argc, char **argv) {
                                   table_path(a, &p), &err);
   }
   if (rc == XD_OK) rc = build_run(&s, &p, &err);
-  if (rc == XD_OK && !(s.cmdline = join_args(argc, argv)))
+  if (rc == XD_OK && !(s.cmdline = xd_cli_join_args(argc, argv)))
     rc = xd_error_set(&err, XD_ERR_NOMEM, "out of memory");
   if (rc == XD_OK) {
     xd_cli_catch_signals();
@@ -348,6 +341,8 @@ static int do_command(const cli_args *a, int argc, char **argv) {
   cleanup(&s);
   return rc == XD_OK ? 0 : xd_cli_fail(&err);
 }
+
+static int xd_cli_exit(int code);
 
 static int is_help(const char *s) {
   return strcmp(s, "--help") == 0 || strcmp(s, "-h") == 0;
@@ -369,7 +364,8 @@ int main(int argc, char **argv) {
     xd_case_keys_markdown(stdout);
     return 0;
   }
-  if (strcmp(cmd, "converge") == 0) return xd_cli_converge(argc, argv);
+  if (strcmp(cmd, "converge") == 0) return xd_cli_exit(xd_cli_converge(argc, argv));
+  if (strcmp(cmd, "sensor") == 0) return xd_cli_exit(xd_cli_sensor(argc, argv));
   static const char *const commands[] = {"run", "check", "static", "case",
                                          "rerun", NULL};
   int known = 0;
@@ -394,6 +390,11 @@ int main(int argc, char **argv) {
     code = strcmp(cmd, "case") == 0 ? print_case(&a)
                                     : do_command(&a, argc, argv);
   free(a.sets);
+  return xd_cli_exit(code);
+}
+
+/* The process's end: after an I/O failure without HDF5's exit handler. */
+static int xd_cli_exit(int code) {
   if (code == XD_CLI_EXIT_IO) {
     /* after a failed write HDF5 may still hold a file it could not close;
      * its exit handler would flush it again (and HDF5 1.10 crashes there):

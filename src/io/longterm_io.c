@@ -399,3 +399,47 @@ int xd_output_open_restart(const char *path, xd_output **out,
   *out = o;
   return XD_OK;
 }
+
+/* ---- reading a snapshot back (crossdyn sensor) ---- */
+
+int xd_output_read_snapshot(const char *path, double wanted, size_t n_nodes,
+                            double *cycle, double *stiffness,
+                            double *settlement, xd_error *err) {
+  xd_output o;
+  memset(&o, 0, sizeof o);
+  snprintf(o.path, sizeof o.path, "%s", path);
+  o.n_nodes = n_nodes;
+  xd_h5_quiet q;
+  xd_h5_quiet_begin(&q);
+  int rc = XD_OK;
+  o.file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+  hid_t g = o.file >= 0 ? H5Gopen2(o.file, LT, H5P_DEFAULT) : -1;
+  if (g < 0)
+    rc = xd_error_set(err, XD_ERR_INPUT, "%s: no /longterm snapshot", path);
+  hsize_t n = 0;
+  double *cyc = NULL;
+  if (rc == XD_OK) {
+    hid_t ds = H5Dopen2(g, "cycle", H5P_DEFAULT);
+    hid_t fs = ds >= 0 ? H5Dget_space(ds) : -1;
+    if (fs >= 0) H5Sget_simple_extent_dims(fs, &n, NULL), H5Sclose(fs);
+    cyc = n ? xd_calloc((size_t)n, sizeof *cyc, err) : NULL;
+    if (!cyc || H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                        cyc) < 0)
+      rc = xd_error_set(err, XD_ERR_INPUT, "%s: /longterm/cycle unreadable",
+                        path);
+    if (ds >= 0) H5Dclose(ds);
+  }
+  hsize_t best = 0;
+  for (hsize_t k = 1; rc == XD_OK && k < n; ++k)
+    if (fabs(cyc[k] - wanted) < fabs(cyc[best] - wanted)) best = k;
+  if (rc == XD_OK) *cycle = cyc[best];
+  if (rc == XD_OK)
+    rc = read_row(&o, g, "stiffness", best, stiffness, n_nodes, err);
+  if (rc == XD_OK)
+    rc = read_row(&o, g, "settlement", best, settlement, n_nodes, err);
+  free(cyc);
+  if (g >= 0) H5Gclose(g);
+  if (o.file >= 0) H5Fclose(o.file);
+  xd_h5_quiet_end(&q);
+  return rc;
+}
