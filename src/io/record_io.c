@@ -18,16 +18,18 @@
 #include "io/units_impl.h"
 
 /* "g" is the gram to udunits; an accelerometer's g is standard gravity. */
-static const char *accel_unit(const char *u) {
-  if (strcmp(u, "g") == 0 || strcmp(u, "g0") == 0 || strcmp(u, "gn") == 0)
-    return "9.80665 m/s^2";
-  return u;
+static int is_gravity(const char *u) {
+  return strcmp(u, "g") == 0 || strcmp(u, "g0") == 0 || strcmp(u, "gn") == 0;
 }
 
 /* The factor from unit `from` to si (the units here have no offset). */
 static int unit_factor(xd_units *u, const char *from, const char *si,
                        const char *where, double *f, xd_error *err) {
   char why[512];
+  if (strcmp(si, "m/s^2") == 0 && is_gravity(from)) {
+    *f = 9.80665;
+    return XD_OK;
+  }
   if (xd_units_convert(u, 1.0, from, si, f, why, sizeof why) != XD_OK)
     return xd_error_set(err, XD_ERR_INPUT, "%s: %s", where, why);
   return XD_OK;
@@ -46,6 +48,7 @@ static int attr_text(hid_t obj, const char *name, char *buf, size_t n) {
     if (H5Tis_variable_str(ft) > 0) {
       hid_t mt = H5Tcopy(H5T_C_S1);
       H5Tset_size(mt, H5T_VARIABLE);
+      H5Tset_cset(mt, H5Tget_cset(ft));
       char *v = NULL;
       if (H5Aread(a, mt, &v) >= 0 && v) {
         snprintf(buf, n, "%s", v);
@@ -58,6 +61,7 @@ static int attr_text(hid_t obj, const char *name, char *buf, size_t n) {
       char *tmp = calloc(sz + 1, 1);
       hid_t mt = H5Tcopy(H5T_C_S1);
       H5Tset_size(mt, sz);
+      H5Tset_cset(mt, H5Tget_cset(ft));
       if (tmp && H5Aread(a, mt, tmp) >= 0) {
         snprintf(buf, n, "%s", tmp);
         rc = 1;
@@ -114,9 +118,7 @@ static int read_channel(hid_t f, xd_units *u, const char *path,
                       where, si);
   double factor = 1.0;
   if (rc == XD_OK)
-    rc = unit_factor(u, strcmp(name, "acceleration") == 0 ? accel_unit(units)
-                                                          : units,
-                     si, where, &factor, err);
+    rc = unit_factor(u, units, si, where, &factor, err);
   double *v = rc == XD_OK ? xd_calloc((size_t)n, sizeof *v, err) : NULL;
   if (rc == XD_OK && !v) rc = XD_ERR_NOMEM;
   if (rc == XD_OK &&
@@ -304,9 +306,8 @@ static int csv_header(const char *path, char *line, xd_units *u, csv_data *d,
     char where[XD_PATH_MAX + 96];
     snprintf(where, sizeof where, "%s: line 1: column '%s [%s]'", path,
              cols[idx[k]].name, cols[idx[k]].unit);
-    XD_TRY(unit_factor(u, k == 1 ? accel_unit(cols[idx[k]].unit)
-                                 : cols[idx[k]].unit,
-                       si[k], where, &d->factor[k], err));
+    XD_TRY(unit_factor(u, cols[idx[k]].unit, si[k], where, &d->factor[k],
+                       err));
   }
   return nc == 3 ? XD_OK
                  : xd_error_set(err, XD_ERR_INPUT,
