@@ -29,7 +29,6 @@ pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-serial)
 find_library(HDF5_HL_LIB NAMES hdf5_serial_hl hdf5_hl
              HINTS ${HDF5_LIBRARY_DIRS} REQUIRED)
 find_library(MATH_LIB m REQUIRED)
-find_library(LIQUID_LIB liquid REQUIRED) # liquid-dsp (libliquid-dev): filter design
 # liquid-dsp (MIT): Butterworth design and resampling for the measurements
 find_path(LIQUID_INCLUDE_DIR liquid/liquid.h REQUIRED)
 find_library(LIQUID_LIB liquid REQUIRED)

@@ -3,7 +3,7 @@
  * axle-box methods, docs/trajectory.md):
  *
  *   linear detrend, Tukey taper, decimation to a working rate fs_work of
- *   10..20 f_hi (zero-phase anti-alias FIR), zero-phase Butterworth
+ *   16..32 f_hi (zero-phase anti-alias FIR), zero-phase Butterworth
  *   band-pass, integrate, band-pass, integrate, band-pass, cubic spline
  *   onto a uniform x grid over the part of the record away from its ends.
  *
@@ -38,7 +38,7 @@ typedef struct {
   double dx;            /* m, the grid spacing */
   double fs;            /* Hz, the record's rate */
   size_t decimation;    /* M: fs_work = fs / M */
-  double settle_length; /* m dropped beyond each taper (= lambda_max) */
+  double settle_length; /* m dropped beyond each taper (2 lambda_max) */
   double deviation;     /* max | |H| - |H_ideal| | of one band-pass (-) */
   double antialias_ripple; /* max | |H_aa| - 1 | for f <= f_hi (-) */
   char kept[XD_NAME_MAX];  /* one sentence: which part of the record is kept */
@@ -48,21 +48,25 @@ typedef struct {
 /* The trajectory of record r with the band and grid of p. XD_ERR_INPUT
  * (naming r->source and the [trajectory] key) when lambda_min >=
  * lambda_max, when f_hi reaches the Nyquist frequency of the record, or
- * when the record is too short to keep anything (it must cover 2 lambda_max
- * beyond its tapers and the settling lengths at both ends). */
+ * when the record is too short: shorter than 2 lambda_max (2 periods of
+ * f_lo), or nothing left beyond its tapers and a settling length of
+ * 2 lambda_max at each end (so it must cover more than 4 lambda_max / (1 -
+ * 2 taper)). */
 int xd_trajectory_compute(const xd_record *r, const xd_trajectory_params *p,
                           xd_trajectory **out, xd_error *err);
 void xd_trajectory_destroy(xd_trajectory **t);
 
-/* The same band-pass (the design, and its zero-phase application three
- * times, as in the chain) applied to z[0..n-1] given on a uniform x grid of
- * spacing dx, treating x as time at speed v: for putting a simulated
- * trajectory through the band of a measured one. out may equal z. No
- * detrend, no taper, no anti-alias filter (its ripple is below 1e-5 in the
- * band). XD_ERR_INPUT when the band does not fit the grid (lambda_min <
- * 2.5 dx, n dx < 2 lambda_max) or when the design deviates from the ideal
- * Butterworth by more than 1e-3 (dx too fine for the single-precision
- * design: use a coarser grid). */
+/* The same band-pass as the chain applied to z[0..n-1] given on a uniform
+ * x grid of spacing dx, treating x as time at speed v: for putting a
+ * simulated trajectory through the band of a measured one. As in the
+ * chain: decimation to 16..32 samples per lambda_min (zero-phase
+ * anti-alias FIR), the band-pass three times forward and backward, then
+ * the cubic spline back onto the n samples; no detrend, no taper. The
+ * first and last 2 lambda_max carry the filters' edge transients (drop
+ * them as xd_trajectory_compute does). out may equal z. XD_ERR_INPUT when
+ * the band does not fit the grid (lambda_min < 2.5 dx, n dx < 2
+ * lambda_max) or the single-precision design deviates from the ideal
+ * Butterworth by more than 1e-3. */
 int xd_trajectory_bandpass_x(const double *z, size_t n, double dx,
                              const xd_trajectory_params *p, double v,
                              double *out, xd_error *err);
