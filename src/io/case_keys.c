@@ -23,7 +23,7 @@ static const char *const jump_words[] = {"off", "adaptive", "settled", NULL};
 
 const char *const xd_case_sections[] = {
     "track",    "vehicle", "geometry",   "solver", "output", "settlement",
-    "longterm", "sensor",  "trajectory", "record", NULL};
+    "longterm", "sensor",  "trajectory", "record", "campaign", NULL};
 
 #define OFF(member) offsetof(xd_params, member)
 #define SZ(member) sizeof(((xd_params *)0)->member)
@@ -277,7 +277,7 @@ const xd_key xd_case_keys[] = {
       trajectory.lambda_min,
       "shortest wavelength of the band: f_hi = v / lambda_min",
       "docs/measurements.md"),
-    Q("trajectory", "lambda_max", "m", "10 m", XD_RANGE_POSITIVE, 0.0,
+    Q("trajectory", "lambda_max", "m", "3 m", XD_RANGE_POSITIVE, 0.0,
       trajectory.lambda_max,
       "longest wavelength of the band: f_lo = v / lambda_max",
       "docs/measurements.md"),
@@ -312,6 +312,24 @@ const xd_key xd_case_keys[] = {
      "position of the crossing nose in the record's x (auto = the file's, "
      "if any)",
      "docs/measurements.md"},
+    /* [campaign] (issue #9): trajectories over a crossing's lifecycle */
+    Q("campaign", "reference_start", "m", "6 m", XD_RANGE_ANY, 0.0,
+      campaign.reference_start,
+      "start of the levelling zone, from the nose (each trajectory less its "
+      "mean over the zone)",
+      "docs/campaign.md"),
+    Q("campaign", "reference_end", "m", "9 m", XD_RANGE_ANY, 0.0,
+      campaign.reference_end, "end of the levelling zone, from the nose",
+      "docs/campaign.md"),
+    Q("campaign", "search_half_width", "m", "3 m", XD_RANGE_POSITIVE, 0.0,
+      campaign.search_half_width,
+      "the trough is the largest growth within this distance of the nose",
+      "docs/campaign.md"),
+    {"campaign", "wave_fraction", XD_KIND_REAL, "", "0.1", 0, XD_RANGE_CLOSED,
+     0.01, 0.99, OFF(campaign.wave_fraction), 0, NULL,
+     "the settlement wave is where the growth exceeds this fraction of its "
+     "depth at the trough",
+     "docs/campaign.md"},
 };
 
 const size_t xd_case_num_keys = sizeof xd_case_keys / sizeof xd_case_keys[0];
