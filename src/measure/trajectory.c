@@ -30,6 +30,49 @@ static const char *src(const xd_record *r) {
   return r->source[0] ? r->source : "record";
 }
 
+/* ------------------------------------------------------- positions */
+
+/* Positions at the few samples the chain needs, in one pass and without a
+ * full-rate array: every M-th sample into xd, and samples 0, m, n-1-m,
+ * n-1 into ends[0..3]. The same numbers as xd_record_positions: the
+ * position channel, else the trapezoid of the speed from x = 0. */
+static double speed_at(const xd_record *r, size_t k) {
+  return r->n_v == 1 ? r->v[0] : r->v[k];
+}
+
+static void positions(const xd_record *r, size_t M, size_t m, double *xd,
+                      double ends[4]) {
+  const size_t n = r->n, idx[4] = {0, m, n - 1 - m, n - 1};
+  if (r->x) {
+    for (size_t j = 0; j * M < n; ++j) xd[j] = r->x[j * M];
+    for (size_t i = 0; i < 4; ++i) ends[i] = r->x[idx[i]];
+    return;
+  }
+  double x = 0.0;
+  size_t next = 0, j = 0;
+  for (size_t k = 0; k < n; ++k) {
+    if (k > 0)
+      x += 0.5 * (speed_at(r, k) + speed_at(r, k - 1)) * (r->t[k] - r->t[k - 1]);
+    if (k == next) xd[j++] = x, next += M;
+    for (size_t i = 0; i < 4; ++i)
+      if (k == idx[i]) ends[i] = x;
+  }
+}
+
+/* The distance covered (x at the last sample minus the first). */
+static double distance(const xd_record *r) {
+  if (r->x) return r->x[r->n - 1] - r->x[0];
+  if (r->n_v == 1) {
+    double x = 0.0;
+    for (size_t k = 1; k < r->n; ++k) x += r->v[0] * (r->t[k] - r->t[k - 1]);
+    return x;
+  }
+  double x = 0.0;
+  for (size_t k = 1; k < r->n; ++k)
+    x += 0.5 * (r->v[k] + r->v[k - 1]) * (r->t[k] - r->t[k - 1]);
+  return x;
+}
+
 /* ------------------------------------------------------------ the plan */
 
 static int check_params(const xd_record *r, const xd_trajectory_params *p,
@@ -56,8 +99,8 @@ static int check_params(const xd_record *r, const xd_trajectory_params *p,
 
 /* Band, working rate and decimation from the mean speed. */
 static int plan(const xd_record *r, const xd_trajectory_params *p,
-                const double *x, xd_trajectory *t, xd_error *err) {
-  const double T = r->t[r->n - 1] - r->t[0], L = x[r->n - 1] - x[0];
+                xd_trajectory *t, xd_error *err) {
+  const double T = r->t[r->n - 1] - r->t[0], L = distance(r);
   t->fs = 1.0 / (r->t[1] - r->t[0]);
   t->v_mean = L / T;
   t->f_lo = t->v_mean / p->lambda_max;
@@ -120,44 +163,71 @@ static double tukey(size_t k, size_t n, double m) {
   return d >= m ? 1.0 : 0.5 * (1.0 - cos(M_PI * d / m));
 }
 
-/* xp[pad + k] = taper(k) (a_k - linear fit), odd reflection in the pads. */
-static void detrend_taper(const xd_record *r, double taper, size_t pad,
-                          double *xp) {
+/* The record detrended and tapered, sample by sample: a_k minus its least
+ * squares line, times the Tukey window; odd reflection beyond both ends. */
+typedef struct {
+  const double *a;
+  size_t n;
+  double mean, slope, c, m; /* line a = mean + slope (k - c); taper m */
+} prepared;
+
+static prepared prepare(const xd_record *r, double taper) {
   const size_t n = r->n;
   const double c = 0.5 * (double)(n - 1), nn = (double)n;
   double sa = 0.0, sua = 0.0;
   for (size_t k = 0; k < n; ++k)
     sa += r->a[k], sua += ((double)k - c) * r->a[k];
-  const double mean = sa / nn, slope = sua / (nn * (nn * nn - 1.0) / 12.0);
-  const double m = taper * (double)(n - 1);
-  double *w = xp + pad;
-  for (size_t k = 0; k < n; ++k) {
-    double v = r->a[k] - mean - slope * ((double)k - c);
-    if ((double)k < m || (double)(n - 1 - k) < m) v *= tukey(k, n, m);
-    w[k] = v;
-  }
-  pad_odd(w, n, pad);
+  prepared q = {r->a, n, sa / nn, sua / (nn * (nn * nn - 1.0) / 12.0), c,
+                taper * (double)(n - 1)};
+  return q;
 }
 
-/* The prepared record decimated to fs_work: y[0..n_dec-1] at samples j M. */
+static double prepared_in(const prepared *q, size_t k) {
+  double v = q->a[k] - q->mean - q->slope * ((double)k - q->c);
+  if ((double)k < q->m || (double)(q->n - 1 - k) < q->m)
+    v *= tukey(k, q->n, q->m);
+  return v;
+}
+
+static double prepared_at(const prepared *q, ptrdiff_t k) {
+  const ptrdiff_t last = (ptrdiff_t)q->n - 1;
+  if (k < 0) return 2.0 * prepared_in(q, 0) - prepared_in(q, (size_t)-k);
+  if (k > last)
+    return 2.0 * prepared_in(q, (size_t)last) -
+           prepared_in(q, (size_t)(2 * last - k));
+  return prepared_in(q, (size_t)k);
+}
+
+#define XD_TRAJ_BLOCK 4096 /* outputs per block of the decimation */
+
+/* The prepared record decimated to fs_work: y[0..n_dec-1] at samples j M,
+ * block by block (no full-rate copy). */
 static int decimate(const xd_record *r, const xd_trajectory *t, double *y,
                     size_t n_dec, xd_error *err) {
   const xd_fir_decim *aa = &t->filters->aa;
-  const size_t pad = aa->len ? (aa->len - 1) / 2 : 0;
-  if (pad + 1 > r->n)
+  const prepared q = prepare(r, t->taper);
+  if (!aa->len) {
+    for (size_t k = 0; k < r->n; ++k) y[k] = prepared_in(&q, k);
+    return XD_OK;
+  }
+  const size_t half = (aa->len - 1) / 2, M = aa->M;
+  if (half + 1 > r->n)
     return xd_error_set(err, XD_ERR_INPUT,
                         "%s: %zu samples are fewer than the anti-alias "
                         "filter's %zu taps",
                         src(r), r->n, aa->len);
-  if (!aa->len) {
-    detrend_taper(r, t->taper, 0, y);
-    return XD_OK;
+  double *buf = xd_calloc((XD_TRAJ_BLOCK - 1) * M + 2 * half + 1,
+                          sizeof *buf, err);
+  if (!buf) return XD_ERR_NOMEM;
+  for (size_t j0 = 0; j0 < n_dec; j0 += XD_TRAJ_BLOCK) {
+    const size_t nb = n_dec - j0 < XD_TRAJ_BLOCK ? n_dec - j0 : XD_TRAJ_BLOCK;
+    const ptrdiff_t k0 = (ptrdiff_t)(j0 * M) - (ptrdiff_t)half;
+    const size_t len = (nb - 1) * M + 2 * half + 1;
+    for (size_t i = 0; i < len; ++i)
+      buf[i] = prepared_at(&q, k0 + (ptrdiff_t)i);
+    xd_fir_decim_apply(aa, buf, nb, y + j0);
   }
-  double *xp = xd_calloc(r->n + 2 * pad, sizeof *xp, err);
-  if (!xp) return XD_ERR_NOMEM;
-  detrend_taper(r, t->taper, pad, xp);
-  xd_fir_decim_apply(aa, xp, n_dec, y);
-  free(xp);
+  free(buf);
   return XD_OK;
 }
 
@@ -200,12 +270,11 @@ static int chain(const xd_trajectory *t, double *y, size_t n, xd_error *err) {
 
 /* The kept part on the grid k dx: beyond the tapers and one settling
  * length at each end. */
-static int kept_part(const xd_record *r, const double *x, xd_trajectory *t,
+static int kept_part(const xd_record *r, const double x[4], xd_trajectory *t,
                      long *k0, size_t *count, xd_error *err) {
-  const size_t m = (size_t)ceil(t->taper * (double)(r->n - 1));
   t->settle_length = XD_TRAJ_SETTLE * t->lambda_max;
-  const double xa = x[m] + t->settle_length;
-  const double xb = x[r->n - 1 - m] - t->settle_length;
+  const double xa = x[1] + t->settle_length;
+  const double xb = x[2] - t->settle_length;
   const double ka = ceil(xa / t->dx), kb = floor(xb / t->dx);
   if (!(kb >= ka))
     return xd_error_set(
@@ -213,8 +282,8 @@ static int kept_part(const xd_record *r, const double *x, xd_trajectory *t,
         "%s: nothing is kept: the record covers %.6g m, its tapers ([trajectory] "
         "taper = %g) take %.6g m and %.6g m, and one settling length "
         "[trajectory] lambda_max = %g m is dropped beyond each",
-        src(r), x[r->n - 1] - x[0], t->taper, x[m] - x[0],
-        x[r->n - 1] - x[r->n - 1 - m], t->lambda_max);
+        src(r), x[3] - x[0], t->taper, x[1] - x[0], x[3] - x[2],
+        t->lambda_max);
   *k0 = (long)ka;
   *count = (size_t)(kb - ka) + 1;
   snprintf(t->kept, sizeof t->kept,
@@ -306,21 +375,24 @@ static int finish(const xd_record *r, xd_trajectory *t, xd_error *err) {
   return XD_OK;
 }
 
-/* The steps after the plan: filters, decimation, chain, grid. */
-static int compute(const xd_record *r, const double *x, xd_trajectory *t,
-                   xd_error *err) {
+/* The steps after the plan: filters, positions, decimation, chain, grid. */
+static int compute(const xd_record *r, xd_trajectory *t, xd_error *err) {
   XD_TRY(design(t, err));
-  long k0 = 0;
-  XD_TRY(kept_part(r, x, t, &k0, &t->n, err));
   const size_t n_dec = (r->n - 1) / t->decimation + 1;
-  double *y = xd_calloc(2 * n_dec, sizeof *y, err);
-  t->x = xd_calloc(2 * t->n, sizeof *t->x, err);
-  int rc = y && t->x ? XD_OK : XD_ERR_NOMEM;
+  const size_t m = (size_t)ceil(t->taper * (double)(r->n - 1));
+  double *y = xd_calloc(2 * n_dec, sizeof *y, err), *xd = y + n_dec;
+  double ends[4];
+  if (!y) return XD_ERR_NOMEM;
+  positions(r, t->decimation, m, xd, ends);
+  long k0 = 0;
+  int rc = kept_part(r, ends, t, &k0, &t->n, err);
+  if (rc == XD_OK) {
+    t->x = xd_calloc(2 * t->n, sizeof *t->x, err);
+    rc = t->x ? XD_OK : XD_ERR_NOMEM;
+  }
   if (rc == XD_OK) {
     t->z = t->x + t->n;
     for (size_t j = 0; j < t->n; ++j) t->x[j] = (double)(k0 + (long)j) * t->dx;
-    double *xd = y + n_dec;
-    for (size_t j = 0; j < n_dec; ++j) xd[j] = x[j * t->decimation];
     rc = decimate(r, t, y, n_dec, err);
     if (rc == XD_OK) rc = chain(t, y, n_dec, err);
     if (rc == XD_OK) rc = resample(t, xd, y, n_dec, err);
@@ -337,16 +409,9 @@ int xd_trajectory_compute(const xd_record *r, const xd_trajectory_params *p,
   XD_TRY(xd_record_check(r, err));
   xd_trajectory *t = NULL;
   XD_TRY(alloc_traj(p, &t, err));
-  double *x = xd_calloc(r->n, sizeof *x, err);
-  int rc = x ? XD_OK : XD_ERR_NOMEM;
-  if (rc == XD_OK) {
-    xd_record_positions(r, x);
-    rc = plan(r, p, x, t, err);
-  }
-  if (rc == XD_OK) rc = compute(r, x, t, err);
-  free(x);
-  if (rc != XD_OK)
-    xd_trajectory_destroy(&t);
+  int rc = plan(r, p, t, err);
+  if (rc == XD_OK) rc = compute(r, t, err);
+  if (rc != XD_OK) xd_trajectory_destroy(&t);
   *out = t;
   return rc;
 }
@@ -425,7 +490,7 @@ int xd_trajectory_bandpass_x(const double *z, size_t n, double dx,
                              const xd_trajectory_params *p, double v,
                              double *out, xd_error *err) {
   XD_TRY(check_x(n, dx, p, v, err));
-  /* as in the chain: decimate to about 10..20 samples per lambda_min */
+  /* as in the chain: decimate to 16..32 samples per lambda_min */
   double Dr = floor(p->lambda_min / (XD_TRAJ_WORK_RATIO * dx));
   const size_t D = Dr >= 1.0 ? (size_t)Dr : 1;
   const size_t m = (n - 1) / D + 1;
