@@ -183,6 +183,15 @@ typedef struct {
   double nose_position; /* m */
 } xd_record_params;
 
+/* [campaign]: trajectories of one crossing at growing tonnage (`crossdyn
+ * campaign`, docs/campaign.md). Positions relative to the nose. */
+typedef struct {
+  double reference_start;   /* m: levelling zone [start, end] from the nose */
+  double reference_end;     /* m */
+  double search_half_width; /* m: the trough is sought within +- this */
+  double wave_fraction;     /* the wave: where d > this fraction of its depth */
+} xd_campaign_params;
+
 typedef struct {
   char name[XD_NAME_MAX]; /* case name (file stem) */
   xd_track_params track;
@@ -195,6 +204,7 @@ typedef struct {
   xd_sensor_params sensor;
   xd_trajectory_params trajectory;
   xd_record_params record;
+  xd_campaign_params campaign;
 } xd_params;
 
 #ifdef __cplusplus
