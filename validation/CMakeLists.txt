@@ -41,3 +41,18 @@ foreach(entry ${XD_VALIDATION_STUDIES})
   set_tests_properties(validation_${name} PROPERTIES LABELS "${labels}"
                        TIMEOUT ${timeout})
 endforeach()
+
+# The trajectory chain on closed-form records (issue #9, docs/trajectory.md);
+# it reads the private filter header (src/measure/filter_impl.h) for the
+# design study.
+add_executable(validate_trajectory_closed_form trajectory_closed_form.c)
+target_compile_options(validate_trajectory_closed_form PRIVATE ${XD_WARNINGS})
+target_include_directories(validate_trajectory_closed_form PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_compile_definitions(validate_trajectory_closed_form PRIVATE
+  XD_VALIDATION_DIR="${CMAKE_BINARY_DIR}/validation/trajectory_closed_form")
+target_link_libraries(validate_trajectory_closed_form PRIVATE xdval)
+add_test(NAME validation_trajectory_closed_form
+         COMMAND validate_trajectory_closed_form
+                 ${CMAKE_BINARY_DIR}/validation/trajectory_closed_form)
+set_tests_properties(validation_trajectory_closed_form PROPERTIES
+                     LABELS validation TIMEOUT 300)
