@@ -14,6 +14,8 @@
 #include "crossdyn/params.h"
 #include "crossdyn/pass.h"
 #include "crossdyn/settlement.h"
+#include "crossdyn/trajectory.h"
+#include "crossdyn/trajectory_io.h"
 #include "crossdyn/vehicle.h"
 #include "crossdyn/version.h"
 
