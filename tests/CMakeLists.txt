@@ -22,6 +22,7 @@ if(TARGET test_output)
   target_link_libraries(test_output PRIVATE PkgConfig::HDF5 ${HDF5_HL_LIB})
   target_link_libraries(test_longterm PRIVATE PkgConfig::HDF5)
   target_link_libraries(test_record PRIVATE PkgConfig::HDF5)
+  target_link_libraries(test_campaign PRIVATE PkgConfig::HDF5)
   set_tests_properties(test_output PROPERTIES FIXTURES_SETUP xd_output_file)
   add_test(NAME check_output
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_output.py

@@ -29,6 +29,7 @@ int xd_cli_apply_sets(xd_case *c, const xd_cli_measure_args *a,
                       const char *const *sections, xd_error *err);
 
 int xd_cli_sensor(int argc, char **argv);
+int xd_cli_campaign(int argc, char **argv);
 int xd_cli_trajectory(int argc, char **argv);
 
 #endif
