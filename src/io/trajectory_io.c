@@ -30,8 +30,8 @@ static int group_attrs(const xd_h5_ctx *c, hid_t g, const xd_trajectory *t,
            {"taper", t->taper},           {"dx", t->dx},
            {"f_lo", t->f_lo},             {"f_hi", t->f_hi},
            {"v_mean", t->v_mean},         {"fs_work", t->fs_work},
-           {"x_first_valid", t->x_first_valid},
-           {"x_last_valid", t->x_last_valid},
+           {"x_first_valid", t->x_first_valid + m->shift},
+           {"x_last_valid", t->x_last_valid + m->shift},
            {"alignment_shift", m->shift}};
   int rc = XD_OK;
   for (size_t i = 0; rc == XD_OK && i < sizeof d / sizeof d[0]; ++i)
