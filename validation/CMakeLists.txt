@@ -56,3 +56,12 @@ add_test(NAME validation_trajectory_closed_form
                  ${CMAKE_BINARY_DIR}/validation/trajectory_closed_form)
 set_tests_properties(validation_trajectory_closed_form PROPERTIES
                      LABELS validation TIMEOUT 300)
+
+# The campaign round trip (a Python driver of the crossdyn program): an IDA
+# lifecycle, five synthetic campaigns, campaign --compare (about 8 minutes).
+add_test(NAME validation_campaign_roundtrip
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/campaign_roundtrip.py
+                 $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR}/validation/campaign_roundtrip)
+set_tests_properties(validation_campaign_roundtrip PROPERTIES
+                     LABELS "validation;slow" TIMEOUT 3600)
