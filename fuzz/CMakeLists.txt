@@ -13,7 +13,7 @@ set(XD_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined
 target_compile_options(crossdyn PRIVATE -fsanitize=fuzzer-no-link ${XD_FUZZ_FLAGS})
 target_link_options(crossdyn PRIVATE -fsanitize=address,undefined)
 
-set(XD_FUZZ_TARGETS fuzz_case fuzz_table fuzz_restart)
+set(XD_FUZZ_TARGETS fuzz_case fuzz_table fuzz_restart fuzz_record)
 foreach(t IN LISTS XD_FUZZ_TARGETS)
   add_executable(${t} ${t}.c)
   target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR}/src)
@@ -23,12 +23,22 @@ foreach(t IN LISTS XD_FUZZ_TARGETS)
   target_link_options(${t} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(${t} PRIVATE crossdyn ${CMAKE_DL_LIBS} ${MATH_LIB})
 endforeach()
-# the harness interposes these (see the files): export them to libcrossdyn
-target_link_options(fuzz_case PRIVATE -Wl,--export-dynamic-symbol=ut_read_xml
-                    -Wl,--export-dynamic-symbol=ut_free_system)
-target_link_libraries(fuzz_case PRIVATE PkgConfig::UDUNITS)
-target_link_options(fuzz_restart PRIVATE
-                    -Wl,--export-dynamic-symbol=H5Sget_simple_extent_dims)
-target_link_libraries(fuzz_restart PRIVATE PkgConfig::HDF5)
+# shared parts: one udunits2 system per process (xd_fuzz_units.c), HDF5
+# files from fuzz bytes and checked HDF5 calls (xd_fuzz_h5.c); the functions
+# they interpose are exported so that libcrossdyn's calls reach them
+foreach(t fuzz_case fuzz_record)
+  target_sources(${t} PRIVATE xd_fuzz_units.c)
+  target_link_libraries(${t} PRIVATE PkgConfig::UDUNITS)
+  target_link_options(${t} PRIVATE -Wl,--export-dynamic-symbol=ut_read_xml
+                      -Wl,--export-dynamic-symbol=ut_free_system)
+endforeach()
+foreach(t fuzz_restart fuzz_record)
+  target_sources(${t} PRIVATE xd_fuzz_h5.c)
+  target_link_libraries(${t} PRIVATE PkgConfig::HDF5)
+  target_link_options(${t} PRIVATE
+                      -Wl,--export-dynamic-symbol=H5Sget_simple_extent_dims
+                      -Wl,--export-dynamic-symbol=H5Dread
+                      -Wl,--export-dynamic-symbol=H5Aread)
+endforeach()
 
 add_custom_target(fuzzers DEPENDS ${XD_FUZZ_TARGETS})

@@ -20,57 +20,18 @@
  * geometry.table is only stored as a path by the resolver; nothing here
  * opens it.
  *
- * The resolver reads udunits2's XML database on every call (about 5 ms, which
- * would cap this target near 100 executions/s). This file interposes
- * ut_read_xml/ut_free_system so that the database is read once per process
- * and kept; set XD_FUZZ_FRESH_UNITS=1 to read it afresh each time. */
-#include <dlfcn.h>
+ * The udunits2 database is read once per process (xd_fuzz_units.c). */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <udunits2.h>
 
 #include "crossdyn/case.h"
 #include "xd_fuzz.h"
 
 #define XD_FUZZ_SEPARATOR "--SET--"
 #define XD_FUZZ_MAX_SETS 16
-
-/* ---- one udunits2 system per process ---------------------------------- */
-
-static ut_system *cached_units;
-
-static int fresh_units(void) {
-  static int fresh = -1;
-  if (fresh < 0) {
-    const char *e = getenv("XD_FUZZ_FRESH_UNITS");
-    fresh = e && e[0] == '1';
-  }
-  return fresh;
-}
-
-ut_system *ut_read_xml(const char *path) {
-  static ut_system *(*real)(const char *);
-  if (!real) {
-    *(void **)&real = dlsym(RTLD_NEXT, "ut_read_xml");
-    if (!real) abort();
-  }
-  if (path || fresh_units()) return real(path);
-  if (!cached_units) cached_units = real(NULL);
-  return cached_units;
-}
-
-void ut_free_system(ut_system *sys) {
-  static void (*real)(ut_system *);
-  if (!real) {
-    *(void **)&real = dlsym(RTLD_NEXT, "ut_free_system");
-    if (!real) abort();
-  }
-  if (sys && sys == cached_units) return; /* kept for the next input */
-  real(sys);
-}
 
 /* ---- invariants ---------------------------------------------------------- */
 

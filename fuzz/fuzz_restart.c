@@ -1,8 +1,8 @@
 /* crossdyn fuzz target: the readers of an output file, the long-term
- * restart (xd_output_open_restart, src/io/longterm_io.c) and the run's
- * record (xd_input_read, src/io/input_io.c: what --restart checks the case
- * against and `crossdyn case`/`rerun` read); layout docs/output.md,
- * docs/fuzzing.md.
+ * restart (xd_output_open_restart, src/io/longterm_io.c), a snapshot
+ * (xd_output_read_snapshot, same file) and the run's record (xd_input_read,
+ * src/io/input_io.c: what --restart checks the case against and `crossdyn
+ * case`/`rerun` read); layout docs/output.md, docs/fuzzing.md.
  *
  * Structure-aware: the fuzz bytes are never given to libhdf5 as a file
  * (libhdf5's own parser is not ours and does not survive garbage). They
@@ -19,33 +19,27 @@
  * pick the well-formed choice everywhere: the empty input is a complete
  * file with one snapshot (fuzz/make_restart_seeds.py writes the seeds).
  *
- * The target calls xd_input_read, then xd_output_open_restart, and aborts
- * when
+ * The target calls xd_input_read, xd_output_read_snapshot (for a cycle
+ * the input picks), then xd_output_open_restart, and aborts when
  *   - a failure is not negative (xd_input_read: not XD_ERR_INPUT or
  *     XD_ERR_NOMEM), err.code differs, err.msg is empty or spans several
  *     lines, or a handle, string or state array is left;
  *   - xd_input_read accepts a record without case text, with a fixed-size
  *     string not terminated, a wrong table_len or a non-finite
  *     cycles_reached;
+ *   - xd_output_read_snapshot gives a non-finite cycle, stiffness or
+ *     settlement;
  *   - the restart accepts a non-finite state (history, q_last, q_prev,
  *     cycle, N_prev, dN), n_nodes differs from /mesh/x, or the file after
  *     xd_output_close does not hold exactly the restart's rows (the reader
  *     cuts what was written after the last complete snapshot);
  *   - any HDF5 object is still open after either reader.
  *
- * libhdf5 is not instrumented, so its writes into our buffers are invisible
- * to ASan. This file interposes the calls that write into the caller's
- * memory: H5Sget_simple_extent_dims stores the dimensions from instrumented
- * code (a caller's array too small for the rank is an ASan
- * stack-buffer-overflow); H5Dread and H5Aread check that the whole buffer
- * the selection needs is the caller's (ASan shadow memory) before reading.
+ * HDF5's writes into the readers' memory are checked (xd_fuzz_h5.c).
  *
  * The restart reader is called in one place, open_restart(). */
-#include <dlfcn.h>
 #include <hdf5.h>
 #include <math.h>
-#include <sanitizer/asan_interface.h>
-#include <sanitizer/common_interface_defs.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -55,85 +49,9 @@
 #include "core/hash_impl.h"
 #include "crossdyn/output.h"
 #include "xd_fuzz.h"
+#include "xd_fuzz_h5.h"
 
 extern const char xd_default_case_text[]; /* cases/paper-consistent.ini */
-
-/* ---- checked HDF5 calls that write into the caller's memory ------------ */
-
-static void *real_fn(const char *name) {
-  void *f = dlsym(RTLD_NEXT, name);
-  if (!f) abort();
-  return f;
-}
-
-int H5Sget_simple_extent_dims(hid_t space_id, hsize_t dims[],
-                              hsize_t maxdims[]) {
-  static int (*real)(hid_t, hsize_t *, hsize_t *);
-  if (!real) *(void **)&real = real_fn("H5Sget_simple_extent_dims");
-  hsize_t d[H5S_MAX_RANK], m[H5S_MAX_RANK];
-  int rank = real(space_id, d, m);
-  for (int i = 0; i < rank; ++i) {
-    if (dims) dims[i] = d[i]; /* instrumented: ASan checks the caller's array */
-    if (maxdims) maxdims[i] = m[i];
-  }
-  return rank;
-}
-
-/* A read of n elements of type into buf: the whole of it must be memory the
- * caller owns (ASan: not poisoned), else report where the call came from. */
-static void check_buffer(const char *fn, hid_t type, hssize_t n, void *buf) {
-  size_t size = H5Tget_size(type);
-  if (n <= 0 || size == 0 || !buf) return;
-  size_t bytes = (size_t)n * size;
-  void *bad = __asan_region_is_poisoned(buf, bytes);
-  if (!bad) return;
-  fprintf(stderr,
-          "fuzz_restart: %s writes %zu bytes (%lld elements of %zu) into a "
-          "buffer that ends %td bytes in; the caller:\n",
-          fn, bytes, (long long)n, size, (char *)bad - (char *)buf);
-  __sanitizer_print_stack_trace();
-  abort();
-}
-
-herr_t H5Dread(hid_t dset_id, hid_t mem_type_id, hid_t mem_space_id,
-               hid_t file_space_id, hid_t plist_id, void *buf) {
-  static herr_t (*real)(hid_t, hid_t, hid_t, hid_t, hid_t, void *);
-  if (!real) *(void **)&real = real_fn("H5Dread");
-  hssize_t n = -1;
-  if (mem_space_id != H5S_ALL) {
-    n = H5Sget_simple_extent_npoints(mem_space_id);
-  } else if (file_space_id != H5S_ALL) {
-    n = H5Sget_select_npoints(file_space_id);
-  } else {
-    hid_t sp = H5Dget_space(dset_id);
-    if (sp >= 0) n = H5Sget_simple_extent_npoints(sp), H5Sclose(sp);
-  }
-  check_buffer("H5Dread", mem_type_id, n, buf);
-  return real(dset_id, mem_type_id, mem_space_id, file_space_id, plist_id, buf);
-}
-
-herr_t H5Aread(hid_t attr_id, hid_t type_id, void *buf) {
-  static herr_t (*real)(hid_t, hid_t, void *);
-  if (!real) *(void **)&real = real_fn("H5Aread");
-  hssize_t n = -1;
-  hid_t sp = H5Aget_space(attr_id);
-  if (sp >= 0) n = H5Sget_simple_extent_npoints(sp), H5Sclose(sp);
-  check_buffer("H5Aread", type_id, n, buf);
-  return real(attr_id, type_id, buf);
-}
-
-/* ---- the fuzz bytes ------------------------------------------------------ */
-
-typedef struct {
-  const uint8_t *p;
-  size_t n;
-} bytes;
-
-static unsigned take(bytes *b) { /* 0 once the input is used up */
-  if (!b->n) return 0;
-  b->n--;
-  return *b->p++;
-}
 
 #define TARGET "fuzz_restart"
 
@@ -156,8 +74,8 @@ typedef enum {
   SH_N
 } shape;
 
-static shape take_shape(bytes *b) {
-  unsigned v = take(b);
+static shape take_shape(xd_fuzz_bytes *b) {
+  unsigned v = xd_fuzz_take(b);
   return v < 128 ? SH_GOOD : (shape)(1 + (v - 128) % (SH_N - 1));
 }
 
@@ -169,17 +87,17 @@ typedef struct {
   double raw;
 } values;
 
-static values take_values(bytes *b) {
+static values take_values(xd_fuzz_bytes *b) {
   values v = {0, 0, 0, 0.0};
-  unsigned k = take(b);
+  unsigned k = xd_fuzz_take(b);
   if (k < 160) return v;
   v.kind = k < 224 ? 1 : 2;
-  v.which = (int)(take(b) % 8);
-  v.at = take(b);
+  v.which = (int)(xd_fuzz_take(b) % 8);
+  v.at = xd_fuzz_take(b);
   if (v.which == 7) {
     uint64_t u = 0;
     for (int i = 0; i < 8; ++i)
-      u = u << 8 | take(b);
+      u = u << 8 | xd_fuzz_take(b);
     memcpy(&v.raw, &u, sizeof u);
   }
   return v;
@@ -241,7 +159,8 @@ static int limits(int rank_limited, int value_limited) {
 
 /* Write loc/name: rank 1 (ncols 0) or 2, rows x ncols as shape sh says. */
 static void write_dataset(hid_t loc, const char *name, shape sh, size_t rows,
-                          size_t ncols, plausible_fn fn, bytes *b, int lim) {
+                          size_t ncols, plausible_fn fn, xd_fuzz_bytes *b,
+                          int lim) {
   if (sh == SH_ABSENT) return;
   if (sh == SH_GROUP) {
     hid_t g = H5Gcreate2(loc, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -251,13 +170,13 @@ static void write_dataset(hid_t loc, const char *name, shape sh, size_t rows,
   int rank = ncols ? 2 : 1;
   hsize_t dims[H5S_MAX_RANK], maxd[H5S_MAX_RANK], chunk[H5S_MAX_RANK];
   dims[0] = rows, dims[1] = ncols;
-  if (sh == SH_ROWS) dims[0] = take(b) % 6;
-  if (sh == SH_COLS) dims[1] = take(b) % 10;
+  if (sh == SH_ROWS) dims[0] = xd_fuzz_take(b) % 6;
+  if (sh == SH_COLS) dims[1] = xd_fuzz_take(b) % 10;
   if (sh == SH_COLS && !(lim & LIM_RANK1)) rank = 2;
   if (sh == SH_RANK) {
-    rank = (int)(take(b) % (lim & LIM_RANK1 ? 2 : H5S_MAX_RANK + 1));
+    rank = (int)(xd_fuzz_take(b) % (lim & LIM_RANK1 ? 2 : H5S_MAX_RANK + 1));
     for (int i = 0; i < rank; ++i)
-      dims[i] = i < 2 ? take(b) % 4 : 1;
+      dims[i] = i < 2 ? xd_fuzz_take(b) % 4 : 1;
   }
   size_t count = 1;
   for (int i = 0; i < rank; ++i) {
@@ -300,128 +219,36 @@ static void write_dataset(hid_t loc, const char *name, shape sh, size_t rows,
 
 /* ---- /input and the root attributes (src/io/input_io.c) ----------------- */
 
-typedef enum {
-  ST_GOOD,   /* a scalar variable-length UTF-8 string, as crossdyn writes */
-  ST_ABSENT, /* none */
-  ST_FUZZ,   /* the same holding up to 255 bytes of the input */
-  ST_EMPTY,  /* the same holding "" */
-  ST_LONG,   /* the same holding 5000 characters */
-  ST_FIXED,  /* a fixed-length string */
-  ST_ARRAY,  /* 1-4 variable-length strings (rank 1) */
-  ST_INT,    /* an integer */
-  ST_GROUP,  /* a group of that name (an attribute: an integer) */
-  ST_N
-} str_kind;
-
-static str_kind take_str_kind(bytes *b) {
-  unsigned v = take(b);
-  return v < 128 ? ST_GOOD : (str_kind)(1 + (v - 128) % (ST_N - 1));
-}
-
-/* Up to 255 bytes of the input (a length byte, then the bytes) as text. */
-static char *take_text(bytes *b) {
-  size_t n = take(b);
-  if (n > b->n) n = b->n;
-  char *t = calloc(n + 1, 1);
-  if (t) memcpy(t, b->p, n);
-  b->p += n, b->n -= n;
-  return t;
-}
-
-/* Write loc/name, a dataset or (attr) an attribute, of type over space. */
-static void put(hid_t loc, const char *name, int attr, hid_t type, hid_t space,
-                const void *buf) {
-  if (attr) {
-    hid_t a = H5Acreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
-    if (a >= 0) H5Awrite(a, type, buf), H5Aclose(a);
-    return;
-  }
-  hid_t ds =
-      H5Dcreate2(loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  /* a small conversion buffer: the default (1 MiB, calloc'ed per write) is
-   * most of an execution's time under ASan */
-  hid_t dxpl = H5Pcreate(H5P_DATASET_XFER);
-  H5Pset_buffer(dxpl, 4096, NULL, NULL);
-  if (ds >= 0) H5Dwrite(ds, type, H5S_ALL, H5S_ALL, dxpl, buf), H5Dclose(ds);
-  H5Pclose(dxpl);
-}
-
-/* loc/name holding text as kind k says. *written (if not NULL) receives a
- * copy of what a reader of a scalar string gets, or NULL. */
-static void write_text(hid_t loc, const char *name, int attr, str_kind k,
-                       const char *text, bytes *b, char **written) {
-  if (written) *written = NULL;
-  if (k == ST_ARRAY && xd_fuzz_known("strings")) k = ST_GOOD; /* reported */
-  if (k == ST_ABSENT) return;
-  if (k == ST_GROUP && !attr) {
-    hid_t g = H5Gcreate2(loc, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    if (g >= 0) H5Gclose(g);
-    return;
-  }
-  char *own = NULL;
-  if (k == ST_FUZZ) text = own = take_text(b);
-  if (k == ST_EMPTY) text = "";
-  if (k == ST_LONG && (own = malloc(5001)))
-    memset(own, 'a', 5000), own[5000] = '\0', text = own;
-  if (!text) return;
-  hid_t sp = H5Screate(H5S_SCALAR);
-  if (k == ST_INT || k == ST_GROUP) {
-    int v = 7;
-    put(loc, name, attr, H5T_NATIVE_INT, sp, &v);
-  } else if (k == ST_FIXED) {
-    hid_t t = H5Tcopy(H5T_C_S1);
-    H5Tset_size(t, strlen(text) + 1);
-    put(loc, name, attr, t, sp, text);
-    H5Tclose(t);
-  } else {
-    hid_t t = H5Tcopy(H5T_C_S1);
-    H5Tset_size(t, H5T_VARIABLE);
-    H5Tset_cset(t, H5T_CSET_UTF8);
-    if (k == ST_ARRAY) {
-      hsize_t n = 1 + take(b) % 4;
-      const char *v[4] = {text, text, text, text};
-      hid_t sa = H5Screate_simple(1, &n, NULL);
-      put(loc, name, attr, t, sa, v);
-      H5Sclose(sa);
-    } else {
-      put(loc, name, attr, t, sp, &text);
-      if (written && (*written = malloc(strlen(text) + 1)))
-        memcpy(*written, text, strlen(text) + 1);
-    }
-    H5Tclose(t);
-  }
-  H5Sclose(sp);
-  free(own);
-}
-
 static const char default_table[] = "# units: m mm\n0 0\n1 -0.5\n2 -1.5\n3 0\n";
 
 /* /input/case, /input/case_file, /input/geometry_table with its sha256,
  * the root attributes case_name and history. */
-static void write_input(hid_t f, bytes *b) {
-  unsigned v = take(b);
+static void write_input(hid_t f, xd_fuzz_bytes *b) {
+  unsigned v = xd_fuzz_take(b);
   if (v >= 240) write_dataset(f, "input", SH_GOOD, 1, 0, v_zero, b, 0);
   if (v < 224) {
     hid_t in = H5Gcreate2(f, "input", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    write_text(in, "case", 0, take_str_kind(b), xd_default_case_text, b, NULL);
-    write_text(in, "case_file", 0, take_str_kind(b), xd_default_case_text, b,
-               NULL);
+    xd_fuzz_write_text(in, "case", 0, xd_fuzz_take_str_kind(b),
+                       xd_default_case_text, b, NULL);
+    xd_fuzz_write_text(in, "case_file", 0, xd_fuzz_take_str_kind(b),
+                       xd_default_case_text, b, NULL);
     char *table = NULL;
-    write_text(in, "geometry_table", 0, take_str_kind(b), default_table, b,
-               &table);
+    xd_fuzz_write_text(in, "geometry_table", 0, xd_fuzz_take_str_kind(b),
+                       default_table, b, &table);
     hid_t d = H5Dopen2(in, "geometry_table", H5P_DEFAULT);
     if (d >= 0) { /* its hash, or something else */
       char h[XD_SHA256_HEX];
       xd_sha256_hex(table ? table : "", table ? strlen(table) : 0, h);
-      write_text(d, "sha256", 1, take_str_kind(b), h, b, NULL);
+      xd_fuzz_write_text(d, "sha256", 1, xd_fuzz_take_str_kind(b), h, b, NULL);
       H5Dclose(d);
     }
     free(table);
     H5Gclose(in);
   }
-  write_text(f, "case_name", 1, take_str_kind(b), "paper-consistent", b, NULL);
-  write_text(f, "history", 1, take_str_kind(b),
-             "2026-01-01T00:00:00Z: crossdyn run", b, NULL);
+  xd_fuzz_write_text(f, "case_name", 1, xd_fuzz_take_str_kind(b),
+                     "paper-consistent", b, NULL);
+  xd_fuzz_write_text(f, "history", 1, xd_fuzz_take_str_kind(b),
+                     "2026-01-01T00:00:00Z: crossdyn run", b, NULL);
 }
 
 /* /longterm datasets in the writer's order (src/io/longterm_io.c). */
@@ -439,8 +266,8 @@ static const char *const jumpvars[] = {
 #define COUNT(a) (sizeof a / sizeof a[0])
 
 /* A group (returned), or instead of it nothing or a dataset (-1). */
-static hid_t make_group(hid_t loc, const char *name, bytes *b) {
-  unsigned v = take(b);
+static hid_t make_group(hid_t loc, const char *name, xd_fuzz_bytes *b) {
+  unsigned v = xd_fuzz_take(b);
   if (v < 224)
     return H5Gcreate2(loc, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   if (v >= 240) write_dataset(loc, name, SH_GOOD, 1, 0, v_zero, b, 0);
@@ -450,13 +277,15 @@ static hid_t make_group(hid_t loc, const char *name, bytes *b) {
 /* What the file was made with, for the checks after the reader. */
 typedef struct {
   size_t n_nodes; /* /mesh/x length when it is rank 1, else 0 */
+  size_t nodes;   /* what the case would give (the fields' columns) */
+  double wanted;  /* the cycle asked of xd_output_read_snapshot */
 } made;
 
 static int write_file(const char *path, const uint8_t *data, size_t size,
                       made *m) {
-  bytes b = {data, size};
-  size_t n_nodes = 1 + take(&b) % 8, n_rows = 1 + take(&b) % 4,
-         n_jumps = take(&b) % 4;
+  xd_fuzz_bytes b = {data, size};
+  size_t n_nodes = 1 + xd_fuzz_take(&b) % 8, n_rows = 1 + xd_fuzz_take(&b) % 4,
+         n_jumps = xd_fuzz_take(&b) % 4;
   hid_t f = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (f < 0) return -1;
   hid_t mesh = H5Gcreate2(f, "mesh", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -465,6 +294,7 @@ static int write_file(const char *path, const uint8_t *data, size_t size,
   write_dataset(mesh, "x", sh == SH_GOOD ? SH_FIXED : sh, n_nodes, 0, v_mesh,
                 &b, limits(1, 0));
   m->n_nodes = sh == SH_GOOD ? n_nodes : 0;
+  m->nodes = n_nodes;
   H5Gclose(mesh);
 
   hid_t lt = make_group(f, "longterm", &b);
@@ -488,6 +318,8 @@ static int write_file(const char *path, const uint8_t *data, size_t size,
   }
 
   write_input(f, &b);
+  static const double wanted[] = {INFINITY, 0.0, 1.0, 10.0, 1e3, -1.0, NAN};
+  m->wanted = wanted[xd_fuzz_take(&b) % 7];
   return H5Fclose(f) < 0 ? -1 : 0;
 }
 
@@ -547,35 +379,6 @@ static void check_cut(const char *path, const xd_longterm_restart *r) {
   H5Fclose(f);
 }
 
-/* Close what a reader left open (after a known "handles" finding), so that
- * the next input can write the file again. */
-static void close_all(void) {
-  hid_t ids[256];
-  ssize_t n = H5Fget_obj_ids((hid_t)H5F_OBJ_ALL, H5F_OBJ_ALL, 256, ids);
-  for (ssize_t i = 0; i < n; ++i) {
-    H5I_type_t t = H5Iget_type(ids[i]);
-    if (t == H5I_ATTR)
-      H5Aclose(ids[i]);
-    else if (t == H5I_DATATYPE)
-      H5Tclose(ids[i]);
-    else if (t != H5I_FILE)
-      H5Oclose(ids[i]);
-  }
-  n = H5Fget_obj_ids((hid_t)H5F_OBJ_ALL, H5F_OBJ_FILE, 256, ids);
-  for (ssize_t i = 0; i < n; ++i)
-    H5Fclose(ids[i]);
-}
-
-static void check_no_open_objects(const char *when) {
-  ssize_t n = H5Fget_obj_count((hid_t)H5F_OBJ_ALL, H5F_OBJ_ALL);
-  if (n != 0) {
-    char d[96];
-    snprintf(d, sizeof d, "%zd HDF5 objects open %s", n, when);
-    fail("handles", "HDF5 handle leak", d);
-    close_all();
-  }
-}
-
 /* xd_input_read (the record a --restart checks its case against, and
  * `crossdyn case`/`rerun` print and rebuild from) on the same file. */
 static void check_input_read(const char *path) {
@@ -606,7 +409,34 @@ static void check_input_read(const char *path) {
   xd_input_free(&in);
   if (in.case_text || in.case_file || in.table_text || in.history)
     fail(NULL, "xd_input_free left pointers", NULL);
-  check_no_open_objects("after xd_input_read");
+  xd_fuzz_h5_check_closed(TARGET, "after xd_input_read");
+}
+
+/* xd_output_read_snapshot (`crossdyn sensor --cycle`: a lifecycle's bed
+ * and settlement at the snapshot nearest a cycle) on the same file. */
+static void check_read_snapshot(const char *path, const made *m) {
+  double *k = calloc(m->nodes, sizeof *k), *s = calloc(m->nodes, sizeof *s);
+  if (!k || !s) {
+    free(k), free(s);
+    return;
+  }
+  double cycle = NAN;
+  xd_error err;
+  xd_error_clear(&err);
+  int rc =
+      xd_output_read_snapshot(path, m->wanted, m->nodes, &cycle, k, s, &err);
+  xd_fuzz_trace("read_snapshot", rc, err.msg);
+  if (rc != XD_OK) {
+    xd_fuzz_check_failure(TARGET, "xd_output_read_snapshot", rc, &err, 0);
+  } else {
+    const double c[1] = {cycle};
+    check_finite("read_snapshot: cycle", c, 1);
+    check_finite("read_snapshot: stiffness", k, m->nodes);
+    check_finite("read_snapshot: settlement", s, m->nodes);
+  }
+  free(k);
+  free(s);
+  xd_fuzz_h5_check_closed(TARGET, "after xd_output_read_snapshot");
 }
 
 /* The one call of the reader (its signature may grow a case check). */
@@ -621,40 +451,24 @@ static int open_restart(const char *path, xd_output **out,
  * reader opens one or the other (an interrupted run's file is PATH.partial
  * since the output is committed by a rename; before that it was PATH), and
  * after xd_output_close the file is at PATH either way. */
-static char tmp_path[512], tmp_partial[512 + 16];
-
-static void remove_tmp(void) {
-  if (tmp_path[0]) unlink(tmp_path), unlink(tmp_partial);
-}
-
-static const char *tmp_file(void) {
-  if (tmp_path[0]) return tmp_path;
-  const char *dir = getenv("XD_FUZZ_TMPDIR");
-  if (!dir || !dir[0]) dir = access("/dev/shm", W_OK) == 0 ? "/dev/shm" : NULL;
-  if (!dir) dir = getenv("TMPDIR");
-  if (!dir || !dir[0]) dir = "/tmp";
-  snprintf(tmp_path, sizeof tmp_path, "%s/xd_fuzz_restart.%ld.h5", dir,
-           (long)getpid());
-  snprintf(tmp_partial, sizeof tmp_partial, "%s.partial", tmp_path);
-  atexit(remove_tmp);
-  H5Eset_auto2(H5E_DEFAULT, NULL, NULL); /* our own writes fail quietly */
-  /* keep HDF5's freed blocks for reuse (the metadata cache of every file
-   * open is a 0.5 MiB calloc, fresh pages each time under ASan otherwise) */
-  H5set_free_list_limits(-1, -1, -1, -1, -1, -1);
-  return tmp_path;
+static void remove_files(const char *path, const char *partial) {
+  unlink(path);
+  unlink(partial);
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
-  const char *path = tmp_file();
+  xd_fuzz_h5_init();
+  const char *path = xd_fuzz_tmp("restart.h5");
+  const char *partial = xd_fuzz_tmp("restart.h5.partial");
   made m;
-  remove_tmp();
-  if (write_file(tmp_partial, data, size, &m) != 0 ||
-      link(tmp_partial, path) != 0)
-    fail(NULL, "cannot write", tmp_partial);
-  check_no_open_objects("after writing the file");
+  remove_files(path, partial);
+  if (write_file(partial, data, size, &m) != 0 || link(partial, path) != 0)
+    fail(NULL, "cannot write", partial);
+  xd_fuzz_h5_check_closed(TARGET, "after writing the file");
   check_input_read(path);
+  check_read_snapshot(path, &m);
 
   xd_error err;
   xd_error_clear(&err);
@@ -668,7 +482,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     if (out) fail(NULL, "failed restart left an output handle", NULL);
     if (r.history || r.q_last || r.q_prev)
       fail(NULL, "failed restart left state arrays", NULL);
-    check_no_open_objects("after a failed restart");
+    xd_fuzz_h5_check_closed(TARGET, "after a failed restart");
     return 0;
   }
   if (!out) fail(NULL, "restart returned XD_OK without a handle", NULL);
@@ -688,7 +502,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   if (rc != XD_OK)
     xd_fuzz_check_failure(TARGET, "xd_output_close", rc, &err, 0);
   if (out) fail(NULL, "xd_output_close did not clear the handle", NULL);
-  check_no_open_objects("after xd_output_close");
+  xd_fuzz_h5_check_closed(TARGET, "after xd_output_close");
   if (rc == XD_OK) check_cut(path, &r);
   xd_longterm_restart_free(&r);
   if (r.history || r.q_last || r.q_prev)

@@ -5,7 +5,8 @@ The bytes follow write_file() in fuzz/fuzz_restart.c, in order: a header
 (nodes, rows, jumps), /mesh/x, the /longterm group byte, 10 fields,
 8 scalars, the /longterm/jumps group byte, 7 jump datasets, the /input group
 byte, /input/case, case_file, geometry_table, its sha256, the root
-attributes case_name and history. A dataset is a shape byte (< 128: as
+attributes case_name and history, and the cycle asked of
+xd_output_read_snapshot (0: the last). A dataset is a shape byte (< 128: as
 crossdyn writes it) and a values byte (< 160: plausible values); a string is
 one kind byte (< 128: as crossdyn writes it). Input that runs out reads as
 zero bytes, so the empty input is a complete, well-formed file. Run it again

@@ -16,7 +16,7 @@
 #include "crossdyn/error.h"
 
 /* 1 when tag is in XD_FUZZ_KNOWN. */
-static int xd_fuzz_known(const char *tag) {
+static inline int xd_fuzz_known(const char *tag) {
   const char *list = getenv("XD_FUZZ_KNOWN");
   size_t n = strlen(tag);
   while (tag[0] && list && *list) {
@@ -28,8 +28,8 @@ static int xd_fuzz_known(const char *tag) {
 }
 
 /* An invariant does not hold: abort, unless its tag is known. */
-static void xd_fuzz_fail(const char *target, const char *tag, const char *what,
-                         const char *detail) {
+static inline void xd_fuzz_fail(const char *target, const char *tag,
+                                const char *what, const char *detail) {
   int known = tag && xd_fuzz_known(tag);
   static const char *seen[16];
   for (size_t i = 0; known && i < 16; ++i) {
@@ -53,7 +53,7 @@ static void xd_fuzz_fail(const char *target, const char *tag, const char *what,
 }
 
 /* XD_FUZZ_VERBOSE=1: print each step's outcome (for making seeds). */
-static void xd_fuzz_trace(const char *step, int rc, const char *msg) {
+static inline void xd_fuzz_trace(const char *step, int rc, const char *msg) {
   static int verbose = -1;
   if (verbose < 0) {
     const char *e = getenv("XD_FUZZ_VERBOSE");
@@ -65,8 +65,9 @@ static void xd_fuzz_trace(const char *step, int rc, const char *msg) {
 /* A failure as the conventions want it: a negative code (input_or_nomem:
  * XD_ERR_INPUT or XD_ERR_NOMEM), err.code the same, and one non-empty line
  * of text. */
-static void xd_fuzz_check_failure(const char *target, const char *step, int rc,
-                                  const xd_error *err, int input_or_nomem) {
+static inline void xd_fuzz_check_failure(const char *target, const char *step,
+                                         int rc, const xd_error *err,
+                                         int input_or_nomem) {
   char why[XD_ERROR_MSG_MAX + 96];
   snprintf(why, sizeof why, "%s returned %d, err.code %d, msg '%s'", step, rc,
            err->code, err->msg);
