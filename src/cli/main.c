@@ -46,7 +46,8 @@ static const char usage_text[] =
     "  sensor SIM.h5 -o REC.h5 [--cycle N]\n"
     "                 the virtual axle-box sensor: a pass as a measured\n"
     "                 record (sensor --help)\n"
-    "  campaign TRAJ1.h5 TRAJ2.h5 ... -o CAMP.h5 [--compare LIFE.h5]  settlement growth over tonnage (campaign --help)\n"
+    "  campaign TRAJ1.h5 TRAJ2.h5 ... -o CAMP.h5 [--compare LIFE.h5]\n"
+    "                 settlement growth over tonnage (campaign --help)\n"
     "  trajectory REC.h5|REC.csv -o TRAJ.h5 [--case CASE]\n"
     "                 the wheel trajectory of an axle-box record\n"
     "  keys           print the Markdown reference of every case key\n"
@@ -369,7 +370,8 @@ int main(int argc, char **argv) {
   }
   if (strcmp(cmd, "converge") == 0) return xd_cli_exit(xd_cli_converge(argc, argv));
   if (strcmp(cmd, "sensor") == 0) return xd_cli_exit(xd_cli_sensor(argc, argv));
-  if (strcmp(cmd, "campaign") == 0) return xd_cli_exit(xd_cli_campaign(argc, argv));
+  if (strcmp(cmd, "campaign") == 0)
+    return xd_cli_exit(xd_cli_campaign(argc, argv));
   if (strcmp(cmd, "trajectory") == 0)
     return xd_cli_exit(xd_cli_trajectory(argc, argv));
   static const char *const commands[] = {"run", "check", "static", "case",

@@ -96,8 +96,8 @@ int xd_cli_apply_sets(xd_case *c, const xd_cli_measure_args *a,
     if (!ok)
       return xd_error_set(err, XD_ERR_INPUT,
                           "--set '%s': this command takes only the keys of "
-                          "[%s]%s%s; the rest of the case is the file's",
-                          s, sections[0], sections[1] ? " and [" : "",
+                          "[%s%s%s]",
+                          s, sections[0], sections[1] ? "] and [" : "",
                           sections[1] ? sections[1] : "");
     XD_TRY(xd_case_set(c, s, err));
   }
