@@ -67,17 +67,6 @@ static double now_s(void) { return clock_s(CLOCK_MONOTONIC); }
 static double cpu_s(void) { return clock_s(CLOCK_PROCESS_CPUTIME_ID); }
 
 
-static char *join_args(int argc, char **argv) {
-  size_t n = 1;
-  for (int i = 0; i < argc; ++i) n += strlen(argv[i]) + 3;
-  char *s = calloc(n, 1);
-  if (!s) return NULL;
-  for (int i = 0; i < argc; ++i) {
-    if (i) strcat(s, " ");
-    strcat(s, argv[i]);
-  }
-  return s;
-}
 
 static int parse(int argc, char **argv, cv_args *a) {
   a->kind = -1;
@@ -517,7 +506,7 @@ int xd_cli_converge(int argc, char **argv) {
   cv_args a;
   memset(&a, 0, sizeof a);
   a.sets = calloc((size_t)argc, sizeof *a.sets);
-  a.cmdline = join_args(argc, argv);
+  a.cmdline = xd_cli_join_args(argc, argv);
   if (!a.sets || !a.cmdline) {
     free(a.sets), free(a.cmdline);
     fprintf(stderr, "crossdyn: error: out of memory\n");

@@ -270,6 +270,13 @@ static void put_param(void *data, const char *section, const char *key,
   H5Gclose(g);
 }
 
+int xd_output_write_params(xd_output *o, const xd_params *params,
+                           xd_error *err) {
+  pv_ctx pv = {o, err, XD_OK};
+  xd_params_visit(params, put_param, &pv);
+  return pv.rc;
+}
+
 int xd_output_update_case(xd_output *o, const char *case_text,
                           const xd_params *params, xd_error *err) {
   xd_h5_quiet q;
@@ -284,9 +291,7 @@ int xd_output_update_case(xd_output *o, const char *case_text,
                         "given or its default (INI)",
                         err);
   if (g >= 0) H5Gclose(g);
-  pv_ctx pv = {o, err, rc};
-  if (rc == XD_OK) xd_params_visit(params, put_param, &pv);
-  rc = pv.rc;
+  if (rc == XD_OK) rc = xd_output_write_params(o, params, err);
   if (rc == XD_OK) rc = xd_output_flush(o, err);
   else o->failed = 1;
   xd_h5_quiet_end(&q);

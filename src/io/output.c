@@ -98,41 +98,9 @@ static int write_root_attrs(const xd_h5_ctx *c, hid_t root,
                            params ? params->name : "");
 }
 
-/* xd_params_visit context: the first failure stops further writes. */
-typedef struct {
-  const xd_h5_ctx *c;
-  hid_t file;
-  int rc;
-} param_visit;
-
-static void write_param(void *data, const char *section, const char *key,
-                        int is_number, double value, const char *text,
-                        const char *units) {
-  param_visit *pv = data;
-  if (pv->rc != XD_OK)
-    return;
-  char gpath[512], long_name[512];
-  snprintf(gpath, sizeof gpath, "/input/parameters/%s", section);
-  snprintf(long_name, sizeof long_name, "resolved parameter %s.%s (SI)",
-           section, key);
-  hid_t g = xd_h5_group(pv->c, pv->file, gpath);
-  if (g < 0) {
-    pv->rc = code_or(pv->c, XD_ERR_IO);
-    return;
-  }
-  if (is_number && !isfinite(value)) /* a key left to "auto" */
-    pv->rc = xd_h5_dataset_string(pv->c, g, gpath, key, "auto", long_name);
-  else if (is_number)
-    pv->rc = xd_h5_dataset_scalar(pv->c, g, gpath, key, value,
-                                  units ? units : "", long_name);
-  else
-    pv->rc = xd_h5_dataset_string(pv->c, g, gpath, key, text, long_name);
-  H5Gclose(g);
-}
-
-static int write_input(const xd_h5_ctx *c, hid_t file, const char *case_text,
+static int write_input(xd_output *o, const xd_h5_ctx *c, const char *case_text,
                        const xd_params *params) {
-  hid_t g = xd_h5_group(c, file, "/input");
+  hid_t g = xd_h5_group(c, o->file, "/input");
   if (g < 0)
     return code_or(c, XD_ERR_IO);
   int rc = xd_h5_dataset_string(c, g, "/input", "case", case_text,
@@ -141,9 +109,7 @@ static int write_input(const xd_h5_ctx *c, hid_t file, const char *case_text,
   H5Gclose(g);
   if (rc != XD_OK || !params)
     return rc;
-  param_visit pv = {c, file, XD_OK};
-  xd_params_visit(params, write_param, &pv);
-  return pv.rc;
+  return xd_output_write_params(o, params, c->err);
 }
 
 static int write_mesh(const xd_h5_ctx *c, hid_t file, const xd_beam *beam,
@@ -272,7 +238,7 @@ int xd_output_create(const char *path, const char *case_text,
     if (rc == XD_OK)
       rc = write_mesh(&c, o->file, beam, o->n_nodes);
     if (rc == XD_OK)
-      rc = write_input(&c, o->file, case_text, params);
+      rc = write_input(o, &c, case_text, params);
     if (rc == XD_OK)
       rc = flush(o, err);
     if (rc != XD_OK) {

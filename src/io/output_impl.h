@@ -24,6 +24,11 @@ int xd_output_close_file(xd_output *o, xd_error *err);
 
 xd_h5_ctx xd_output_ctx(const xd_output *o, xd_error *err);
 int xd_output_flush(xd_output *o, xd_error *err);
+/* /input/parameters/<section>/<key>: every resolved parameter (SI double
+ * with units, a string for words and paths, "auto" for an unset auto key);
+ * an existing dataset is replaced. */
+int xd_output_write_params(xd_output *o, const xd_params *params,
+                           xd_error *err);
 /* XD_ERR_IO (ENOSPC) unless the file system has room for bytes more. */
 int xd_output_reserve(xd_output *o, double bytes, xd_error *err);
 /* The file access property list of every crossdyn output file. */

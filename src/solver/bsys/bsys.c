@@ -116,40 +116,41 @@ static double rail_load(const xd_bsys *s, const double *y, size_t i) {
   return s->eta[i + 1] * u[i] + Kz;
 }
 
-/* The same equation's wheel acceleration, a_U = a0 + z_E'' + flex F_C. */
-static double rigid_accel(const xd_bsys *s, const xd_contact_state *c,
-                          const double *y, double F_C) {
+/* The rigid wheel's equation from the state alone: the rail rows give
+ * u'_i = (B_i F_C / dx - eta u - K z)_i / m_i at the four contact nodes, so
+ * the wheel's acceleration along the path is a_U = a0 + z_E'' + flex F_C
+ * (a0: the rail's acceleration at the contact without the contact force,
+ * with the convective terms; flex = sum B_i^2 / (dx m_i)). */
+static void rigid_terms(const xd_bsys *s, const xd_contact_state *c,
+                        const double *y, double *a0, double *flex) {
   const double *z = y, *u = y + s->n, v = s->v;
-  double flex = 0.0, a0 = 0.0;
+  *a0 = *flex = 0.0;
   for (int k = 0; k < 4; ++k) {
     long i = c->idx[k];
     if (i < 0) continue;
     double m = s->m[i + 1];
-    flex += c->B[k] * c->B[k] / (s->dx * m);
-    a0 += -c->B[k] * rail_load(s, y, (size_t)i) / m +
-          2.0 * v * c->dB[k] * u[i] + v * v * c->d2B[k] * z[i];
+    *flex += c->B[k] * c->B[k] / (s->dx * m);
+    *a0 += -c->B[k] * rail_load(s, y, (size_t)i) / m +
+           2.0 * v * c->dB[k] * u[i] + v * v * c->d2B[k] * z[i];
   }
+}
+
+/* The wheel acceleration of that equation for a given F_C. */
+static double rigid_accel(const xd_bsys *s, const xd_contact_state *c,
+                          const double *y, double F_C) {
+  double a0, flex;
+  rigid_terms(s, c, y, &a0, &flex);
   return a0 + c->zEdd + flex * F_C;
 }
 
-/* The rigid contact force from the state alone: the rail rows give
- * u'_i = (B_i F_C / dx - eta u - K z)_i / m_i at the four contact nodes, and
- * F_C = F_susp - m_U (sum B_i u'_i + convective + v^2 z_E''), a scalar
- * equation in F_C (the Sherman-Morrison form of M + m_U B B^T / dx). This
- * avoids the interpolated y' of the integrator, which is one order less
- * accurate than y. */
+/* The rigid contact force from the state alone: F_C = F_susp - m_U a_U, a
+ * scalar equation in F_C (the Sherman-Morrison form of M + m_U B B^T / dx).
+ * This avoids the interpolated y' of the integrator, which is one order
+ * less accurate than y. */
 static double rigid_force(const xd_bsys *s, const xd_contact_state *c,
                           const double *y, double Fs) {
-  const double *z = y, *u = y + s->n, v = s->v;
-  double flex = 0.0, a0 = 0.0;
-  for (int k = 0; k < 4; ++k) {
-    long i = c->idx[k];
-    if (i < 0) continue;
-    double m = s->m[i + 1];
-    flex += c->B[k] * c->B[k] / (s->dx * m);
-    a0 += -c->B[k] * rail_load(s, y, (size_t)i) / m +
-          2.0 * v * c->dB[k] * u[i] + v * v * c->d2B[k] * z[i];
-  }
+  double a0, flex;
+  rigid_terms(s, c, y, &a0, &flex);
   const double mU = s->veh.m_U;
   return (Fs - mU * (a0 + c->zEdd)) / (1.0 + mU * flex);
 }
@@ -276,6 +277,18 @@ double xd_bsys_wheel_accel(const xd_bsys *s, double t, const double *y,
   double F_C = hertz_force(s, xd_bsys_penetration(s, &c, y), NULL);
   if (s->veh.m_U > 0.0) return (Fs - F_C) / s->veh.m_U;
   return yp ? yp[XD_IUU(s)] : 0.0;
+}
+
+int xd_bsys_fail(const xd_bsys *s, const char *what, double t,
+                 char *flag_name, const char *msg, xd_error *err) {
+  int rc = xd_error_set(err, XD_ERR_SOLVER,
+                        "%s: %s failed at t = %.9g s, contact at x = %.6g m "
+                        "(%s)%s%s",
+                        s->name ? s->name : "solver", what, t, s->x0 + s->v * t,
+                        flag_name ? flag_name : "?", msg && msg[0] ? ": " : "",
+                        msg ? msg : "");
+  free(flag_name);
+  return rc;
 }
 
 double xd_bsys_mass(const xd_bsys *s, sunindextype i) {

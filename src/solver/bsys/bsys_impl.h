@@ -101,6 +101,10 @@ double xd_bsys_kink_impulse(const xd_bsys *s, double t, double jump,
 int xd_bsys_record(const xd_bsys *s, double t, const double *y,
                    const double *yp, double *z, double *u, xd_pass *out,
                    xd_error *err);
+/* XD_ERR_SOLVER: "<name>: <what> failed at t = .., contact at x = .. (flag):
+ * msg"; frees flag_name (SUNDIALS' *GetReturnFlagName allocates it). */
+int xd_bsys_fail(const xd_bsys *s, const char *what, double t,
+                 char *flag_name, const char *msg, xd_error *err);
 /* The wheel's acceleration d2 z_U / dt2 from the state (yp: the
  * integrator's y', used only for a massless Hertz wheel; may be NULL). */
 double xd_bsys_wheel_accel(const xd_bsys *s, double t, const double *y,

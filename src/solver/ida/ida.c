@@ -91,15 +91,8 @@ static int check(ida_run *R, int flag, const char *what, xd_error *err) {
   if (flag >= 0) return XD_OK;
   sunrealtype t = 0.0;
   if (R->mem) IDAGetCurrentTime(R->mem, &t);
-  char *flag_name = IDAGetReturnFlagName(flag); /* malloc'ed by SUNDIALS */
-  int rc = xd_error_set(err, XD_ERR_SOLVER,
-                        "IDA: %s failed at t = %.9g s, contact at x = %.6g m "
-                        "(%s)%s%s",
-                        what, t, R->sys.x0 + R->sys.v * t,
-                        flag_name ? flag_name : "?", R->msg[0] ? ": " : "",
-                        R->msg);
-  free(flag_name);
-  return rc;
+  /* the flag's name is malloc'ed by SUNDIALS: bsys frees it */
+  return xd_bsys_fail(&R->sys, what, t, IDAGetReturnFlagName(flag), R->msg, err);
 }
 
 /* Initial state (shared with CVODE): solver/bsys. */
