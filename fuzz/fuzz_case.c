@@ -28,6 +28,7 @@
 #include <string.h>
 
 #include "crossdyn/case.h"
+#include "io/case_impl.h"
 #include "xd_fuzz.h"
 
 #define XD_FUZZ_SEPARATOR "--SET--"
@@ -49,6 +50,10 @@ static void finite_visitor(void *ctx, const char *section, const char *key,
                            int is_number, double value, const char *text,
                            const char *units) {
   (void)ctx, (void)text, (void)units;
+  /* a key that accepts "auto" and was left to it (e.g. [record] tonnage)
+   * is NAN, "not given": /input/parameters writes it as "auto" */
+  const xd_key *k = xd_case_find_key(section, key);
+  if (is_number && isnan(value) && k && k->allow_auto) return;
   if (is_number && !isfinite(value)) {
     char what[256];
     snprintf(what, sizeof what, "%s.%s = %g", section, key, value);
