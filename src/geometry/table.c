@@ -226,6 +226,13 @@ static int parse_line(const char *s, size_t line_no, const char *origin,
                         "%s: [geometry] table = '%s', line %zu: x = %g, z = "
                         "%g: expected finite values within +-%g m",
                         case_file, origin, line_no, a, b, XD_TABLE_MAX_ABS);
+  if (p->n > 0 && x > p->x[p->n - 1] && x - p->x[p->n - 1] < XD_TABLE_MIN_DX)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [geometry] table = '%s', line %zu: x = %g is "
+                        "%.3g m after the previous point; expected points at "
+                        "least %g m apart",
+                        case_file, origin, line_no, a, x - p->x[p->n - 1],
+                        XD_TABLE_MIN_DX);
   if (p->n > 0 && !(x > p->x[p->n - 1]))
     return xd_error_set(err, XD_ERR_INPUT,
                         "%s: [geometry] table = '%s', line %zu: x = %g does "
@@ -265,6 +272,14 @@ int xd_table_parse(const char *text, size_t len, const char *origin,
                       "least 4",
                       case_file, origin, p.n);
   if (rc == XD_OK) rc = xd_table_create(p.n, p.x, p.z, out, err);
+  for (size_t i = 0; rc == XD_OK && i < p.n; ++i)
+    if (!isfinite((*out)->m[i])) {
+      xd_table_destroy(out);
+      rc = xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [geometry] table = '%s': the spline through its "
+                        "points is not finite near x = %g m",
+                        case_file, origin, p.x[i]);
+    }
   free(p.x);
   free(p.z);
   return rc;

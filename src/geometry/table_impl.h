@@ -21,6 +21,7 @@ int xd_table_parse(const char *text, size_t len, const char *origin,
                    const char *case_file, xd_table **out, xd_error *err);
 
 #define XD_TABLE_MAX_ABS 1e6        /* m: beyond any track */
+#define XD_TABLE_MIN_DX 1e-6        /* m: the closest two points may be */
 #define XD_TABLE_MAX_BYTES (64 << 20) /* a table file's size */
 /* Build from arrays in SI (copied). */
 int xd_table_create(size_t n, const double *x, const double *z,

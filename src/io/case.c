@@ -14,7 +14,8 @@ extern const char xd_default_case_text[];
 #define XD_DEFAULT_SOURCE "<embedded default>"
 /* libinih (Debian) reads at most INI_MAX_LINE - 1 characters a line and
  * treats the rest as a new line: refuse longer lines instead. */
-#define XD_LINE_MAX (INI_MAX_LINE - 2)
+#define XD_LINE_MAX XD_CASE_LINE_MAX
+_Static_assert(XD_CASE_LINE_MAX == INI_MAX_LINE - 2, "libinih line length");
 
 static char *dup_str(const char *s, xd_error *err) {
   size_t n = strlen(s) + 1;
@@ -393,10 +394,14 @@ int xd_case_set(xd_case *c, const char *assignment, xd_error *err) {
   if (!c || !assignment)
     return xd_error_set(err, XD_ERR_INPUT, "--set: nothing given");
   char buf[1024];
-  if (strlen(assignment) >= sizeof buf || strchr(assignment, '\n'))
+  /* it must fit a case line, as itself ("; --set ..." in the case text)
+   * and as "key = value" in the resolved case */
+  if (strlen(assignment) + 8 > XD_LINE_MAX || strchr(assignment, '\n') ||
+      strchr(assignment, '\r'))
     return xd_error_set(err, XD_ERR_INPUT,
-                        "--set '%.64s...': too long or multi-line",
-                        assignment);
+                        "--set '%.64s...': too long (at most %d characters) "
+                        "or multi-line",
+                        assignment, XD_LINE_MAX - 8);
   snprintf(buf, sizeof buf, "%s", assignment);
   char *eq = strchr(buf, '=');
   char *dot = strchr(buf, '.');

@@ -11,6 +11,10 @@
 
 #include "crossdyn/case.h"
 
+/* The longest line of a case file (libinih, as Debian builds it, reads at
+ * most INI_MAX_LINE - 1 = 199 characters a line). */
+#define XD_CASE_LINE_MAX 198
+
 typedef enum {
   XD_KIND_QUANTITY, /* number with a unit, converted to the row's SI unit */
   XD_KIND_REAL,     /* dimensionless real number */

@@ -251,7 +251,10 @@ int xd_case_resolved_text(const xd_case *c, const xd_params *p, char **out,
     if (p && k->kind == XD_KIND_PATH && v && v[0])
       v = (const char *)p + k->offset;
     if (rc == XD_OK && v) {
-      snprintf(line, sizeof line, "%s = %s\n", k->key, v);
+      /* a resolved file name is quoted: it keeps its blanks */
+      int quote = p && k->kind == XD_KIND_PATH && v[0];
+      snprintf(line, sizeof line, quote ? "%s = \"%s\"\n" : "%s = %s\n",
+               k->key, v);
       rc = grow_text(&buf, &len, &cap, line, err);
     }
   }

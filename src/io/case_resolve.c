@@ -130,6 +130,14 @@ static int store_text(const xd_case *c, const xd_key *k, const char *value,
   if (k->kind == XD_KIND_PATH && dst[0] && realpath(dst, abs) &&
       strlen(abs) < k->size)
     memcpy(dst, abs, strlen(abs) + 1);
+  /* the resolved case holds it on one line: key = "path" */
+  if (k->kind == XD_KIND_PATH && strlen(dst) + strlen(k->key) + 6 > XD_CASE_LINE_MAX)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: the file name resolves to '%.60s...' (%zu "
+                        "characters); expected at most %zu: move the file "
+                        "or the case nearer the root",
+                        w->where, dst, strlen(dst),
+                        XD_CASE_LINE_MAX - strlen(k->key) - 6);
   return XD_OK;
 }
 

@@ -298,3 +298,12 @@ int xd_h5_attach(const xd_h5_ctx *c, hid_t ds, const char *ds_path,
                       NULL);
   return XD_OK;
 }
+
+int xd_h5_dims(hid_t ds, int rank, hsize_t *dims) {
+  hid_t sp = H5Dget_space(ds);
+  if (sp < 0) return -1;
+  int ok = H5Sget_simple_extent_ndims(sp) == rank &&
+           H5Sget_simple_extent_dims(sp, dims, NULL) == rank;
+  H5Sclose(sp);
+  return ok ? 0 : -1;
+}

@@ -96,6 +96,10 @@ int xd_h5_attr_fill(const xd_h5_ctx *c, hid_t ds, const char *ds_path);
 hid_t xd_h5_dataset_1d(const xd_h5_ctx *c, hid_t loc, const char *loc_path,
                        const xd_h5_var *v, size_t n, int extendible);
 
+/* The extents of dataset ds into dims[0..rank-1]: 0, or -1 when ds is not
+ * of that rank (a file made elsewhere). */
+int xd_h5_dims(hid_t ds, int rank, hsize_t *dims);
+
 /* Make ds a dimension scale called name. */
 int xd_h5_set_scale(const xd_h5_ctx *c, hid_t ds, const char *ds_path,
                     const char *name);

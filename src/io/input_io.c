@@ -28,6 +28,10 @@ static void utc_now(char *buf, size_t n) {
  * 1 read, a negative value on failure. *out is malloc'ed. */
 static int read_string_obj(hid_t id, int is_attr, char **out) {
   *out = NULL;
+  hid_t sp = is_attr ? H5Aget_space(id) : H5Dget_space(id);
+  int scalar = sp >= 0 && H5Sget_simple_extent_type(sp) == H5S_SCALAR;
+  if (sp >= 0) H5Sclose(sp);
+  if (!scalar) return -1; /* one string, not an array of them */
   hid_t ft = is_attr ? H5Aget_type(id) : H5Dget_type(id);
   if (ft < 0) return -1;
   int rc = -1;
@@ -130,6 +134,12 @@ static int read_record(hid_t f, const char *path, xd_input_record *in,
       snprintf(in->table_sha256, sizeof in->table_sha256, "%s", h);
     free(h);
     if (d >= 0) H5Dclose(d);
+    if (strlen(in->table_sha256) != 64 ||
+        strspn(in->table_sha256, "0123456789abcdef") != 64)
+      return xd_error_set(err, XD_ERR_INPUT,
+                          "%s: /input/geometry_table has no sha256 attribute "
+                          "of 64 hex digits: the file is damaged",
+                          path);
     char actual[XD_SHA256_HEX];
     xd_sha256_hex(in->table_text, in->table_len, actual);
     if (strcmp(actual, in->table_sha256) != 0)
@@ -140,6 +150,11 @@ static int read_record(hid_t f, const char *path, xd_input_record *in,
                           path, in->table_sha256, actual);
   }
   in->cycles_reached = last_cycle(f);
+  if (!isfinite(in->cycles_reached))
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: the last /longterm/cycle is not finite: the file "
+                        "is damaged",
+                        path);
   return XD_OK;
 }
 

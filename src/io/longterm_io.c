@@ -117,10 +117,13 @@ static int append_row(xd_output *o, hid_t g, const char *name,
                       const double *row, size_t ncols, xd_error *err) {
   hid_t ds = H5Dopen2(g, name, H5P_DEFAULT);
   if (ds < 0) return fail(o, err, "open dataset", name);
-  hid_t fs = H5Dget_space(ds);
   hsize_t dims[2] = {0, 0};
-  H5Sget_simple_extent_dims(fs, dims, NULL);
-  H5Sclose(fs);
+  if (xd_h5_dims(ds, ncols ? 2 : 1, dims) != 0 || (ncols && dims[1] != ncols)) {
+    H5Dclose(ds);
+    return xd_error_set(err, XD_ERR_INPUT, "%s: dataset %s has another shape "
+                        "than this run's", o->path, name);
+  }
+  hid_t fs;
   hsize_t nd[2] = {dims[0] + 1, ncols};
   hsize_t start[2] = {dims[0], 0}, count[2] = {1, ncols};
   int rc = XD_OK;
@@ -262,9 +265,8 @@ int xd_output_longterm_jump(xd_output *o, const xd_longterm_jump *j,
   double idx = 0.0;
   if (rc == XD_OK) {
     hid_t ds = H5Dopen2(g, "jump", H5P_DEFAULT);
-    hid_t fs = ds >= 0 ? H5Dget_space(ds) : -1;
     hsize_t n = 0;
-    if (fs >= 0) H5Sget_simple_extent_dims(fs, &n, NULL), H5Sclose(fs);
+    if (ds >= 0 && xd_h5_dims(ds, 1, &n) != 0) n = 0;
     if (ds >= 0) H5Dclose(ds);
     idx = (double)n;
   }
@@ -316,9 +318,7 @@ static int restart_read(xd_output *o, xd_longterm_restart *r, xd_error *err) {
   hid_t ds = H5Dopen2(g, "cycle", H5P_DEFAULT);
   hsize_t n = 0;
   if (ds >= 0) {
-    hid_t fs = H5Dget_space(ds);
-    H5Sget_simple_extent_dims(fs, &n, NULL);
-    H5Sclose(fs);
+    if (xd_h5_dims(ds, 1, &n) != 0) n = 0;
     H5Dclose(ds);
   }
   int rc = XD_OK;
@@ -340,6 +340,20 @@ static int restart_read(xd_output *o, xd_longterm_restart *r, xd_error *err) {
   if (rc == XD_OK) rc = read_row(o, g, "load_history_max", n - 1, r->history, nn, err);
   if (rc == XD_OK) rc = read_row(o, g, "support_load_max", n - 1, r->q_last, nn, err);
   if (rc == XD_OK) rc = read_row(o, g, "support_load_prev", n - 1, r->q_prev, nn, err);
+  for (size_t i = 0; rc == XD_OK && i < N_SCALARS; ++i)
+    if (!isfinite(v[i]) || v[i] < 0.0 ||
+        (i != 0 && i != 4 && v[i] > XD_MAX_CYCLES * 16.0)) /* counts */
+      rc = xd_error_set(err, XD_ERR_INPUT,
+                        "--restart %s: /longterm/%s of the last snapshot is "
+                        "%g: not a state this program writes",
+                        o->path, scalars[i].name, v[i]);
+  for (size_t k = 0; rc == XD_OK && k < nn; ++k)
+    if (!isfinite(r->history[k]) || !isfinite(r->q_last[k]) ||
+        !isfinite(r->q_prev[k]))
+      rc = xd_error_set(err, XD_ERR_INPUT,
+                        "--restart %s: the last snapshot's load history or "
+                        "envelopes are not finite at node %zu",
+                        o->path, k);
   if (rc == XD_OK) {
     r->passes = (long)v[1], r->rejected = (long)v[2], r->jumps = (long)v[3];
     r->N_prev = v[5], r->dN = v[6], r->cycle = v[7];
@@ -379,9 +393,7 @@ int xd_output_open_restart(const char *path, xd_output **out,
     hid_t x = H5Dopen2(o->file, "/mesh/x", H5P_DEFAULT);
     hsize_t n = 0;
     if (x >= 0) {
-      hid_t fs = H5Dget_space(x);
-      H5Sget_simple_extent_dims(fs, &n, NULL);
-      H5Sclose(fs);
+      if (xd_h5_dims(x, 1, &n) != 0) n = 0;
       H5Dclose(x);
     }
     o->n_nodes = (size_t)n;
@@ -420,8 +432,7 @@ int xd_output_read_snapshot(const char *path, double wanted, size_t n_nodes,
   double *cyc = NULL;
   if (rc == XD_OK) {
     hid_t ds = H5Dopen2(g, "cycle", H5P_DEFAULT);
-    hid_t fs = ds >= 0 ? H5Dget_space(ds) : -1;
-    if (fs >= 0) H5Sget_simple_extent_dims(fs, &n, NULL), H5Sclose(fs);
+    if (ds >= 0 && xd_h5_dims(ds, 1, &n) != 0) n = 0;
     cyc = n ? xd_calloc((size_t)n, sizeof *cyc, err) : NULL;
     if (!cyc || H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
                         cyc) < 0)
@@ -437,6 +448,15 @@ int xd_output_read_snapshot(const char *path, double wanted, size_t n_nodes,
     rc = read_row(&o, g, "stiffness", best, stiffness, n_nodes, err);
   if (rc == XD_OK)
     rc = read_row(&o, g, "settlement", best, settlement, n_nodes, err);
+  for (size_t k = 0; rc == XD_OK && k < n_nodes; ++k)
+    if (!isfinite(stiffness[k]) || stiffness[k] < 0.0 || !isfinite(settlement[k]))
+      rc = xd_error_set(err, XD_ERR_INPUT,
+                        "%s: the snapshot at cycle %g holds a non-finite or "
+                        "negative stiffness or settlement at node %zu",
+                        path, *cycle, k);
+  if (rc == XD_OK && !(isfinite(*cycle) && *cycle >= 0.0))
+    rc = xd_error_set(err, XD_ERR_INPUT, "%s: /longterm/cycle is %g", path,
+                      *cycle);
   free(cyc);
   if (g >= 0) H5Gclose(g);
   if (o.file >= 0) H5Fclose(o.file);

@@ -42,6 +42,13 @@ static int attr_text(hid_t obj, const char *name, char *buf, size_t n) {
   if (H5Aexists(obj, name) <= 0) return 0;
   hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
   if (a < 0) return -1;
+  hid_t sp = H5Aget_space(a); /* one value only, not an array */
+  int scalar = sp >= 0 && H5Sget_simple_extent_type(sp) == H5S_SCALAR;
+  if (sp >= 0) H5Sclose(sp);
+  if (!scalar) {
+    H5Aclose(a);
+    return -1;
+  }
   hid_t ft = H5Aget_type(a);
   int rc = -1;
   if (ft >= 0 && H5Tget_class(ft) == H5T_STRING) {
@@ -182,6 +189,10 @@ static int build_record(const char *path, double *t, size_t nt, double *a,
                         size_t na, double *x, size_t nx, int has_x, double *v,
                         size_t nv, int has_v, xd_record **out,
                         xd_error *err) {
+  if (nt < 2)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: /record/t: %zu samples; expected at least 2",
+                        path, nt);
   if (na != nt)
     return xd_error_set(err, XD_ERR_INPUT,
                         "%s: /record/acceleration has %zu rows, /record/t %zu",
@@ -409,8 +420,8 @@ int xd_record_read(const char *path, const xd_record_params *overrides,
   xd_units_destroy(&u);
   if (rc == XD_OK) {
     apply_overrides(*out, overrides);
-    (*out)->fs = 1.0 / ((*out)->t[(*out)->n > 1 ? 1 : 0] - (*out)->t[0]);
-    rc = xd_record_check(*out, err);
+    rc = xd_record_check(*out, err); /* at least 2 samples, t increasing */
+    if (rc == XD_OK) (*out)->fs = 1.0 / ((*out)->t[1] - (*out)->t[0]);
   }
   if (rc != XD_OK) xd_record_destroy(out);
   return rc;
