@@ -30,7 +30,8 @@ typedef struct xd_error {
 /* Clear an error context (code XD_OK, empty message). */
 void xd_error_clear(xd_error *err);
 
-/* Record a failure: sets code and a printf-formatted message; returns code.
+/* Record a failure: sets code and a printf-formatted message (one line:
+ * control characters become blanks); returns code.
  * err may be NULL (then only the code is returned). */
 int xd_error_set(xd_error *err, int code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));

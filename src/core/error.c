@@ -20,6 +20,10 @@ int xd_error_set(xd_error *err, int code, const char *fmt, ...) {
   va_start(ap, fmt);
   vsnprintf(err->msg, sizeof err->msg, fmt, ap);
   va_end(ap);
+  /* one message is one line: control characters from the input (a unit or
+   * a value with a line break) become blanks */
+  for (char *c = err->msg; *c; ++c)
+    if ((unsigned char)*c < 0x20 || *c == 0x7f) *c = ' ';
   return code;
 }
 

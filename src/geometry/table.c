@@ -263,6 +263,7 @@ int xd_table_parse(const char *text, size_t len, const char *origin,
     }
     memcpy(line, text + pos, n);
     line[n] = '\0';
+    if (n && line[n - 1] == '\r') line[n - 1] = '\0'; /* CRLF */
     pos += n + 1;
     rc = parse_line(line, line_no, origin, case_file, &sx, &sz, &p, err);
   }

@@ -336,9 +336,11 @@ static int csv_row(const char *path, size_t line_no, char *line, csv_data *d,
     if (end == s || (dg[0] == '0' && (dg[1] == 'x' || dg[1] == 'X')) ||
         !isfinite(v[k]))
       return xd_error_set(err, XD_ERR_INPUT,
-                          "%s: line %zu (data row %zu), column %d: '%.30s' is "
+                          "%s: line %zu (data row %zu), column %d: '%.*s' is "
                           "not a finite decimal number",
-                          path, line_no, d->n + 1, k + 1, s);
+                          path, line_no, d->n + 1, k + 1,
+                          (int)(strcspn(s, ",\r\n") < 30 ? strcspn(s, ",\r\n") : 30),
+                          s);
     s = end + strspn(end, " \t");
     if (k < 2 && *s++ != ',')
       return xd_error_set(err, XD_ERR_INPUT,
