@@ -4,6 +4,7 @@
 #define CROSSDYN_CROSSDYN_H
 
 #include "crossdyn/beam.h"
+#include "crossdyn/campaign.h"
 #include "crossdyn/case.h"
 #include "crossdyn/error.h"
 #include "crossdyn/geometry.h"

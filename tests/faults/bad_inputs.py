@@ -566,6 +566,48 @@ ROWS = [
         args=["run", "-o", "out.h5", "--set", "vehicle.x_start=0x5 m"],
         expect=["--set", "[vehicle]", "x_start"], no_case=True,
         old_out=True),
+    # --- the measurement commands (docs/measurements.md) ---
+    Row("trajectory: CSV time not increasing",
+        args=["trajectory", "rec.csv", "-o", "out.h5"],
+        files={"rec.csv": "t [s], acceleration [m/s^2], position [m]\n"
+                          "0, 1, 1\n0.001, 1, 2\n0.001, 1, 3\n"},
+        expect=["rec.csv", "/record/t", "row 2"]),
+    Row("trajectory: CSV unit of the wrong dimension",
+        args=["trajectory", "rec.csv", "-o", "out.h5"],
+        files={"rec.csv": "t [s], acceleration [m/s], position [m]\n0, 1, 1\n"},
+        expect=["rec.csv", "acceleration [m/s]", "dimension"]),
+    Row("trajectory: CSV with a NaN",
+        args=["trajectory", "rec.csv", "-o", "out.h5"],
+        files={"rec.csv": "t [s], acceleration [m/s^2], position [m]\n"
+                          "0, 1, 1\n0.001, nan, 2\n"},
+        expect=["rec.csv", "line 3", "column 2"]),
+    Row("trajectory: neither position nor speed",
+        args=["trajectory", "rec.csv", "-o", "out.h5"],
+        files={"rec.csv": "t [s], acceleration [m/s^2]\n0, 1\n0.001, 1\n"},
+        expect=["rec.csv", "position"]),
+    Row("trajectory: too short for the band",
+        args=["trajectory", "rec.csv", "-o", "out.h5"],
+        files={"rec.csv": "t [s], acceleration [m/s^2], speed [m/s]\n" +
+                          "".join("%g, 0, 27.8\n" % (5e-5 * k) for k in range(2000))},
+        expect=["rec.csv", "[trajectory]", "lambda_max"]),
+    Row("trajectory: a key outside [trajectory] and [record]",
+        args=["trajectory", "rec.csv", "-o", "out.h5", "--set", "track.dx=1 mm"],
+        files={"rec.csv": "t [s], acceleration [m/s^2], position [m]\n0, 1, 1\n"},
+        expect=["--set", "track.dx", "[trajectory]"]),
+    Row("sensor: not a simulation file",
+        args=["sensor", "case.ini", "-o", "out.h5"],
+        expect=["case.ini"]),
+    Row("sensor: --cycle of a single pass",
+        args=["sensor", "sim.h5", "-o", "out.h5", "--cycle", "100"],
+        setup=lambda d, b: common.run([b, "run", "case.ini", "-o", "sim.h5",
+                                       "--quiet", "--set", "longterm.cycles=0"],
+                                      d, TIMEOUT),
+        expect=["--cycle", "sim.h5", "single pass"]),
+    Row("campaign: one trajectory only",
+        args=["campaign", "t1.h5", "-o", "out.h5"],
+        files={"t1.h5": b"not hdf5"},
+        expect=[("t1.h5", "at least 2", "two")]),
+
 ]
 
 
