@@ -251,8 +251,11 @@ int xd_case_resolved_text(const xd_case *c, const xd_params *p, char **out,
     if (p && k->kind == XD_KIND_PATH && v && v[0])
       v = (const char *)p + k->offset;
     if (rc == XD_OK && v) {
-      /* a resolved file name is quoted: it keeps its blanks */
-      int quote = p && k->kind == XD_KIND_PATH && v[0];
+      /* a resolved file name is quoted: it keeps its blanks; so is a text
+       * that would start a comment after the blank of "key = " */
+      int quote = (p && k->kind == XD_KIND_PATH && v[0]) ||
+                  ((k->kind == XD_KIND_STRING || k->kind == XD_KIND_PATH) &&
+                   (v[0] == ';' || v[0] == '#'));
       snprintf(line, sizeof line, quote ? "%s = \"%s\"\n" : "%s = %s\n",
                k->key, v);
       rc = grow_text(&buf, &len, &cap, line, err);
