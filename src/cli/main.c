@@ -19,6 +19,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "cli/compare_cmd.h"
 #include "cli/converge.h"
 #include "cli/measure_cmd.h"
 #include "core/clock_impl.h"
@@ -50,6 +51,9 @@ static const char usage_text[] =
     "                 settlement growth over tonnage (campaign --help)\n"
     "  trajectory REC.h5|REC.csv -o TRAJ.h5 [--case CASE]\n"
     "                 the wheel trajectory of an axle-box record\n"
+    "  compare REF.h5 OTHER [-o CMP.h5] [--tolerance KEY=VALUE]...\n"
+    "                 norms of a pass (crossdyn HDF5 or CSV) against a\n"
+    "                 reference (compare --help)\n"
     "  keys           print the Markdown reference of every case key\n"
     "\n"
     "options (run, check, static; rerun takes -o and --quiet only):\n"
@@ -370,6 +374,7 @@ int main(int argc, char **argv) {
   }
   if (strcmp(cmd, "converge") == 0) return xd_cli_exit(xd_cli_converge(argc, argv));
   if (strcmp(cmd, "sensor") == 0) return xd_cli_exit(xd_cli_sensor(argc, argv));
+  if (strcmp(cmd, "compare") == 0) return xd_cli_exit(xd_cli_compare(argc, argv));
   if (strcmp(cmd, "campaign") == 0)
     return xd_cli_exit(xd_cli_campaign(argc, argv));
   if (strcmp(cmd, "trajectory") == 0)

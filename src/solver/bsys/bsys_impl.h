@@ -11,6 +11,7 @@
 #ifndef CROSSDYN_BSYS_IMPL_H
 #define CROSSDYN_BSYS_IMPL_H
 
+#include <sundials/sundials_nvector.h>
 #include <sundials/sundials_types.h>
 
 #include "crossdyn/contact.h"
@@ -124,5 +125,14 @@ void xd_bsys_schedule_of(const xd_bsys *s, const xd_params *par,
 /* Diagonal of dF/dy' for Hertz contact (the constant mass matrix of the
  * ODE form M y' = -F(t, y, 0)), entry i. */
 double xd_bsys_mass(const xd_bsys *s, sunindextype i);
+
+/* Point the operations of serial vector v (and of its future clones) at
+ * the kernels of bsys_nvec.c, bitwise equal to SUNDIALS' own but compiled
+ * with optimisation (Debian's libraries are not). Call it on every vector
+ * made by N_VNew_Serial for the integrator (y, y', atol, id, ...) before
+ * IDAInit/CVodeInit: operations dispatch on the output vector's table, so
+ * IDAGetSolution(.., yp) runs the library's own loops unless yp is done
+ * too. 0, or -1 if v is not a serial vector (left unchanged). */
+int xd_bsys_nvector_fast(N_Vector v);
 
 #endif

@@ -1,0 +1,313 @@
+/* crossdyn: compiled kernels for the serial N_Vector of IDA and CVODE
+ * (issue #10 item 4).
+ *
+ * Debian 12's SUNDIALS 6.4.1 libraries are built without optimisation
+ * (disassembly of N_VWSqrSumLocal_Serial: the accumulator goes through the
+ * stack on every element); on the 2n + 4 unknowns of the beam a weighted
+ * RMS norm took 41 us at n = 3000, and the vector operations were over half
+ * of an IDA step. xd_bsys_nvector_fast() points the operations of one
+ * serial vector at the same loops compiled with the project's flags;
+ * N_VClone copies the table, so every work vector of the integrator cloned
+ * from it inherits them.
+ *
+ * Each kernel does the arithmetic of its SUNDIALS counterpart in the same
+ * order, the special cases of N_VLinearSum included (a (x + y) and
+ * a (x - y) round differently from a x + b y), so results are bitwise those
+ * of the library (C11 mode: no contraction to FMA). The fused operations
+ * compute what the library's fallbacks compute when they are disabled (the
+ * default): N_VScale, then N_VLinearSum term by term, per element here. */
+#include <math.h>
+
+#include <nvector/nvector_serial.h>
+
+/* The element-wise loops vectorised (the same operations per element, so
+ * the same results; reductions stay sequential without -ffast-math). */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("tree-vectorize")
+#endif
+
+#include "solver/bsys/bsys_impl.h"
+
+static sunindextype len(N_Vector v) { return NV_LENGTH_S(v); }
+static double *dat(N_Vector v) { return NV_DATA_S(v); }
+
+/* y += a x (SUNDIALS' axpy, with its a = +-1 cases). */
+static void axpy(double a, N_Vector x, N_Vector y) {
+  const double *xd = dat(x);
+  double *yd = dat(y);
+  const sunindextype n = len(x);
+  if (a == 1.0)
+    for (sunindextype i = 0; i < n; ++i) yd[i] += xd[i];
+  else if (a == -1.0)
+    for (sunindextype i = 0; i < n; ++i) yd[i] -= xd[i];
+  else
+    for (sunindextype i = 0; i < n; ++i) yd[i] += a * xd[i];
+}
+
+/* The forms of N_VLinearSum's special cases: z = c v1 + v2, c v1 - v2,
+ * c (v1 + v2), c (v1 - v2). */
+enum { XD_LIN_PLUS, XD_LIN_MINUS, XD_LIN_SUM, XD_LIN_DIFF };
+static void lin(int form, double c, N_Vector v1, N_Vector v2, N_Vector z) {
+  const double *a = dat(v1), *b = dat(v2);
+  double *zd = dat(z);
+  const sunindextype n = len(z);
+  switch (form) {
+  case XD_LIN_PLUS:
+    for (sunindextype i = 0; i < n; ++i) zd[i] = c * a[i] + b[i];
+    break;
+  case XD_LIN_MINUS:
+    for (sunindextype i = 0; i < n; ++i) zd[i] = c * a[i] - b[i];
+    break;
+  case XD_LIN_SUM:
+    for (sunindextype i = 0; i < n; ++i) zd[i] = c * (a[i] + b[i]);
+    break;
+  default:
+    for (sunindextype i = 0; i < n; ++i) zd[i] = c * (a[i] - b[i]);
+  }
+}
+
+/* N_VLinearSum's cases, in its order. */
+static void linear_sum(double a, N_Vector x, double b, N_Vector y,
+                       N_Vector z) {
+  if (b == 1.0 && z == y) axpy(a, x, y);
+  else if (a == 1.0 && z == x) axpy(b, y, x);
+  else if (a == 1.0 && b == 1.0) lin(XD_LIN_PLUS, 1.0, x, y, z);
+  else if (a == 1.0 && b == -1.0) lin(XD_LIN_MINUS, 1.0, x, y, z);
+  else if (a == -1.0 && b == 1.0) lin(XD_LIN_MINUS, 1.0, y, x, z);
+  else if (a == 1.0) lin(XD_LIN_PLUS, b, y, x, z);
+  else if (b == 1.0) lin(XD_LIN_PLUS, a, x, y, z);
+  else if (a == -1.0) lin(XD_LIN_MINUS, b, y, x, z);
+  else if (b == -1.0) lin(XD_LIN_MINUS, a, x, y, z);
+  else if (a == b) lin(XD_LIN_SUM, a, x, y, z);
+  else if (a == -b) lin(XD_LIN_DIFF, a, x, y, z);
+  else {
+    const double *xd = dat(x), *yd = dat(y);
+    double *zd = dat(z);
+    for (sunindextype i = 0; i < len(z); ++i) zd[i] = a * xd[i] + b * yd[i];
+  }
+}
+
+static void vconst(double c, N_Vector z) {
+  double *zd = dat(z);
+  for (sunindextype i = 0; i < len(z); ++i) zd[i] = c;
+}
+
+static void prod(N_Vector x, N_Vector y, N_Vector z) {
+  const double *xd = dat(x), *yd = dat(y);
+  double *zd = dat(z);
+  for (sunindextype i = 0; i < len(z); ++i) zd[i] = xd[i] * yd[i];
+}
+
+static void vdiv(N_Vector x, N_Vector y, N_Vector z) {
+  const double *xd = dat(x), *yd = dat(y);
+  double *zd = dat(z);
+  for (sunindextype i = 0; i < len(z); ++i) zd[i] = xd[i] / yd[i];
+}
+
+static void scale(double c, N_Vector x, N_Vector z) {
+  const double *xd = dat(x);
+  double *zd = dat(z);
+  const sunindextype n = len(z);
+  if (c == 1.0 && z != x)
+    for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i];
+  else if (c == -1.0 && z != x)
+    for (sunindextype i = 0; i < n; ++i) zd[i] = -xd[i];
+  else
+    for (sunindextype i = 0; i < n; ++i) zd[i] = c * xd[i];
+}
+
+static void vabs(N_Vector x, N_Vector z) {
+  const double *xd = dat(x);
+  double *zd = dat(z);
+  for (sunindextype i = 0; i < len(z); ++i) zd[i] = fabs(xd[i]);
+}
+
+static void inv(N_Vector x, N_Vector z) {
+  const double *xd = dat(x);
+  double *zd = dat(z);
+  for (sunindextype i = 0; i < len(z); ++i) zd[i] = 1.0 / xd[i];
+}
+
+static void add_const(N_Vector x, double b, N_Vector z) {
+  const double *xd = dat(x);
+  double *zd = dat(z);
+  for (sunindextype i = 0; i < len(z); ++i) zd[i] = xd[i] + b;
+}
+
+static double dot(N_Vector x, N_Vector y) {
+  const double *xd = dat(x), *yd = dat(y);
+  double s = 0.0;
+  for (sunindextype i = 0; i < len(x); ++i) s += xd[i] * yd[i];
+  return s;
+}
+
+static double max_norm(N_Vector x) {
+  const double *xd = dat(x);
+  double m = 0.0;
+  for (sunindextype i = 0; i < len(x); ++i)
+    if (fabs(xd[i]) > m) m = fabs(xd[i]);
+  return m;
+}
+
+static double wsqr_sum(N_Vector x, N_Vector w) {
+  const double *xd = dat(x), *wd = dat(w);
+  double s = 0.0;
+  for (sunindextype i = 0; i < len(x); ++i) {
+    double p = xd[i] * wd[i];
+    s += p * p;
+  }
+  return s;
+}
+
+static double wsqr_sum_mask(N_Vector x, N_Vector w, N_Vector id) {
+  const double *xd = dat(x), *wd = dat(w), *m = dat(id);
+  double s = 0.0;
+  for (sunindextype i = 0; i < len(x); ++i)
+    if (m[i] > 0.0) {
+      double p = xd[i] * wd[i];
+      s += p * p;
+    }
+  return s;
+}
+
+static double wrms_norm(N_Vector x, N_Vector w) {
+  return sqrt(wsqr_sum(x, w) / (double)len(x));
+}
+
+static double wrms_norm_mask(N_Vector x, N_Vector w, N_Vector id) {
+  return sqrt(wsqr_sum_mask(x, w, id) / (double)len(x));
+}
+
+static double wl2_norm(N_Vector x, N_Vector w) { return sqrt(wsqr_sum(x, w)); }
+
+static double vmin(N_Vector x) {
+  const double *xd = dat(x);
+  double m = xd[0];
+  for (sunindextype i = 1; i < len(x); ++i)
+    if (xd[i] < m) m = xd[i];
+  return m;
+}
+
+static double l1_norm(N_Vector x) {
+  const double *xd = dat(x);
+  double s = 0.0;
+  for (sunindextype i = 0; i < len(x); ++i) s += fabs(xd[i]);
+  return s;
+}
+
+static void compare(double c, N_Vector x, N_Vector z) {
+  const double *xd = dat(x);
+  double *zd = dat(z);
+  for (sunindextype i = 0; i < len(z); ++i)
+    zd[i] = fabs(xd[i]) >= c ? 1.0 : 0.0;
+}
+
+static booleantype inv_test(N_Vector x, N_Vector z) {
+  const double *xd = dat(x);
+  double *zd = dat(z);
+  booleantype ok = SUNTRUE;
+  for (sunindextype i = 0; i < len(x); ++i) {
+    if (xd[i] == 0.0) ok = SUNFALSE;
+    else zd[i] = 1.0 / xd[i];
+  }
+  return ok;
+}
+
+/* Fused: z = c_0 X_0, then z += c_k X_k (the fallback's order), in one
+ * sweep; sequentially as the fallback if z is one of X_1.. (its result
+ * then depends on the order). */
+static int linear_combination(int nvec, double *c, N_Vector *X, N_Vector z) {
+  int alias = 0;
+  for (int k = 1; k < nvec; ++k) alias |= X[k] == z;
+  if (alias || nvec > 4) {
+    scale(c[0], X[0], z);
+    for (int k = 1; k < nvec; ++k) axpy(c[k], X[k], z);
+    return 0;
+  }
+  const double *x[4] = {dat(X[0]), NULL, NULL, NULL};
+  for (int k = 1; k < nvec; ++k) x[k] = dat(X[k]);
+  double *zd = dat(z);
+  const sunindextype n = len(z);
+  if (nvec == 1) scale(c[0], X[0], z);
+  else if (nvec == 2)
+    for (sunindextype i = 0; i < n; ++i) zd[i] = c[0] * x[0][i] + c[1] * x[1][i];
+  else if (nvec == 3)
+    for (sunindextype i = 0; i < n; ++i)
+      zd[i] = c[0] * x[0][i] + c[1] * x[1][i] + c[2] * x[2][i];
+  else
+    for (sunindextype i = 0; i < n; ++i)
+      zd[i] = c[0] * x[0][i] + c[1] * x[1][i] + c[2] * x[2][i] +
+              c[3] * x[3][i];
+  return 0;
+}
+
+static int scale_add_multi(int nvec, double *a, N_Vector x, N_Vector *Y,
+                           N_Vector *Z) {
+  for (int k = 0; k < nvec; ++k) linear_sum(a[k], x, 1.0, Y[k], Z[k]);
+  return 0;
+}
+
+static int dot_multi(int nvec, N_Vector x, N_Vector *Y, double *d) {
+  for (int k = 0; k < nvec; ++k) d[k] = dot(x, Y[k]);
+  return 0;
+}
+
+static int linear_sum_array(int nvec, double a, N_Vector *X, double b,
+                            N_Vector *Y, N_Vector *Z) {
+  for (int k = 0; k < nvec; ++k) linear_sum(a, X[k], b, Y[k], Z[k]);
+  return 0;
+}
+
+static int scale_array(int nvec, double *c, N_Vector *X, N_Vector *Z) {
+  for (int k = 0; k < nvec; ++k) scale(c[k], X[k], Z[k]);
+  return 0;
+}
+
+static int const_array(int nvec, double c, N_Vector *Z) {
+  for (int k = 0; k < nvec; ++k) vconst(c, Z[k]);
+  return 0;
+}
+
+static int wrms_array(int nvec, N_Vector *X, N_Vector *W, double *nrm) {
+  for (int k = 0; k < nvec; ++k) nrm[k] = wrms_norm(X[k], W[k]);
+  return 0;
+}
+
+static int wrms_mask_array(int nvec, N_Vector *X, N_Vector *W, N_Vector id,
+                           double *nrm) {
+  for (int k = 0; k < nvec; ++k) nrm[k] = wrms_norm_mask(X[k], W[k], id);
+  return 0;
+}
+
+int xd_bsys_nvector_fast(N_Vector v) {
+  if (!v || !v->ops || N_VGetVectorID(v) != SUNDIALS_NVEC_SERIAL) return -1;
+  N_Vector_Ops o = v->ops;
+  o->nvlinearsum = linear_sum;
+  o->nvconst = vconst;
+  o->nvprod = prod;
+  o->nvdiv = vdiv;
+  o->nvscale = scale;
+  o->nvabs = vabs;
+  o->nvinv = inv;
+  o->nvaddconst = add_const;
+  o->nvdotprod = o->nvdotprodlocal = dot;
+  o->nvmaxnorm = o->nvmaxnormlocal = max_norm;
+  o->nvwrmsnorm = wrms_norm;
+  o->nvwrmsnormmask = wrms_norm_mask;
+  o->nvmin = o->nvminlocal = vmin;
+  o->nvwl2norm = wl2_norm;
+  o->nvl1norm = o->nvl1normlocal = l1_norm;
+  o->nvcompare = compare;
+  o->nvinvtest = o->nvinvtestlocal = inv_test;
+  o->nvwsqrsumlocal = wsqr_sum;
+  o->nvwsqrsummasklocal = wsqr_sum_mask;
+  o->nvlinearcombination = linear_combination;
+  o->nvscaleaddmulti = scale_add_multi;
+  o->nvdotprodmulti = dot_multi;
+  o->nvlinearsumvectorarray = linear_sum_array;
+  o->nvscalevectorarray = scale_array;
+  o->nvconstvectorarray = const_array;
+  o->nvwrmsnormvectorarray = wrms_array;
+  o->nvwrmsnormmaskvectorarray = wrms_mask_array;
+  return 0;
+}
