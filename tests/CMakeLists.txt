@@ -38,6 +38,13 @@ add_test(NAME reproduce
                  $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR})
 set_tests_properties(reproduce PROPERTIES LABELS validation TIMEOUT 600)
 
+# crossdyn compare from the command line: CSV round trip, probes,
+# tolerance exit codes (tests/test_compare.py, h5py).
+add_test(NAME compare_cli
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_compare.py
+                 $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR})
+set_tests_properties(compare_cli PROPERTIES LABELS unit TIMEOUT 300)
+
 # Fault tests of the crossdyn program (tests/faults/README.md): bad input
 # (exit 2, one message, nothing written) and faults (full and read-only
 # disk, SIGKILL/SIGINT/SIGTERM and --restart, solver failure, no NaN/inf in

@@ -90,7 +90,7 @@ static int header_cell(csv_in *c, char *cell, csv_col *col) {
                         "[unit]', e.g. 't [s], contact_force [kN]'",
                         c->path, cell);
   *lb = '\0', *rb = '\0';
-  XD_TRY(column_quantity(c, cell, col));
+  XD_TRY(column_quantity(c, trim(cell), col));
   const char *si = col->q == COL_T   ? "s"
                    : col->q == COL_X ? "m"
                                      : xd_cmp_quantities[col->q].si;

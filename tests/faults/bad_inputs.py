@@ -607,8 +607,66 @@ ROWS = [
         args=["campaign", "t1.h5", "-o", "out.h5"],
         files={"t1.h5": b"not hdf5"},
         expect=[("t1.h5", "at least 2", "two")]),
+    # --- compare (docs/compare.md): REF ref.h5 made by the setup ---
+    Row("compare: CSV header cell without a unit",
+        args=["compare", "ref.h5", "o.csv", "-o", "out.h5"],
+        setup=lambda d, b: _ref_run(d, b),
+        files={"o.csv": "t [s], contact_force\n0, 1\n0.1, 2\n"},
+        expect=["o.csv", "line 1", "contact_force"]),
+    Row("compare: CSV unit of the wrong dimension",
+        args=["compare", "ref.h5", "o.csv", "-o", "out.h5"],
+        setup=lambda d, b: _ref_run(d, b),
+        files={"o.csv": "t [s], contact_force [kN/m]\n0, 1\n0.1, 2\n"},
+        expect=["o.csv", "contact_force [kN/m]", "dimension"]),
+    Row("compare: CSV unknown column",
+        args=["compare", "ref.h5", "o.csv", "-o", "out.h5"],
+        setup=lambda d, b: _ref_run(d, b),
+        files={"o.csv": "t [s], contact_forse [kN]\n0, 1\n0.1, 2\n"},
+        expect=["o.csv", "contact_forse"]),
+    Row("compare: CSV non-numeric cell",
+        args=["compare", "ref.h5", "o.csv", "-o", "out.h5"],
+        setup=lambda d, b: _ref_run(d, b),
+        files={"o.csv": "t [s], contact_force [kN]\n0, 1\n0.1, 2\n0.2, abc\n"},
+        expect=["o.csv", "line 4", "data row 3", "contact_force [kN]", "abc"]),
+    Row("compare: CSV time not increasing",
+        args=["compare", "ref.h5", "o.csv", "-o", "out.h5"],
+        setup=lambda d, b: _ref_run(d, b),
+        files={"o.csv": "t [s], contact_force [kN]\n0, 1\n0.1, 2\n0.1, 3\n"},
+        expect=["o.csv", "line 4", "t [s]", "increase"]),
+    Row("compare: probe column without a position unit",
+        args=["compare", "ref.h5", "o.csv", "-o", "out.h5"],
+        setup=lambda d, b: _ref_run(d, b),
+        files={"o.csv": "t [s], z@15 [mm]\n0, 1\n0.1, 2\n"},
+        expect=["o.csv", "z@15 [mm]", "position"]),
+    Row("compare: missing OTHER",
+        args=["compare", "ref.h5", "nothere.csv", "-o", "out.h5"],
+        setup=lambda d, b: _ref_run(d, b),
+        expect=["nothere.csv", "no such file"]),
+    Row("compare: REF not HDF5",
+        args=["compare", "o.csv", "o.csv", "-o", "out.h5"],
+        files={"o.csv": "t [s], contact_force [kN]\n0, 1\n0.1, 2\n"},
+        expect=["o.csv", "HDF5"]),
+    Row("compare: REF without /pass",
+        args=["compare", "other.h5", "other.h5", "-o", "out.h5"],
+        setup=lambda d, b: _plain_h5(os.path.join(d, "other.h5")),
+        expect=["other.h5", "/pass"]),
+    Row("compare: unknown tolerance key",
+        args=["compare", "ref.h5", "ref.h5", "-o", "out.h5",
+              "--tolerance", "contact_force.rms=1"],
+        setup=lambda d, b: _ref_run(d, b),
+        expect=["--tolerance", "rms"]),
 
 ]
+
+
+def _ref_run(d, binary):
+    """A single pass ref.h5 for the compare rows."""
+    rc, out, err, to = common.run([binary, "run", "case.ini", "-o", "ref.h5",
+                                   "--quiet", "--set", "longterm.cycles=0"],
+                                  d, TIMEOUT)
+    if rc != 0:
+        raise RuntimeError("setup run failed (rc %s): %s"
+                           % (rc, common.tail(err)))
 
 
 def _plain_h5(path):
