@@ -65,3 +65,12 @@ add_test(NAME validation_campaign_roundtrip
                  ${CMAKE_BINARY_DIR}/validation/campaign_roundtrip)
 set_tests_properties(validation_campaign_roundtrip PROPERTIES
                      LABELS "validation;slow" TIMEOUT 3600)
+
+# crossdyn compare reproduces the work-precision figures of
+# docs/convergence.md from the command line (IDA reference: ~40 s).
+add_test(NAME validation_compare_workprecision
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_workprecision.py
+                 $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR}/validation/compare_workprecision)
+set_tests_properties(validation_compare_workprecision PROPERTIES
+                     LABELS "validation;slow" TIMEOUT 1800)
