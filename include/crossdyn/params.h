@@ -22,6 +22,7 @@ extern "C" {
 #define XD_MAX_STEPS 1e9       /* time steps (or output samples) of a pass */
 #define XD_MAX_CYCLES 1e9      /* load cycles of a lifecycle (22500 Mt) */
 #define XD_MAX_SNAPSHOTS 10000 /* snapshot cycles of a lifecycle */
+#define XD_MAX_PROBES 64       /* [output] probes of a pass */
 
 typedef enum {
   XD_BOUNDARY_SIMPLY_SUPPORTED = 0, /* z = 0, z_xx = 0 at both ends */
@@ -104,6 +105,11 @@ typedef struct {
 typedef struct {
   char file[XD_PATH_MAX]; /* HDF5 output file (may be overridden by -o) */
   long every;             /* record every n-th time step in /pass (>= 1) */
+  char probes[XD_NAME_MAX]; /* probe positions as given ("15 m, 17 m") */
+  double field_interval;  /* field snapshots of the pass (s); 0 = none */
+  /* resolved from `probes` (case_resolve.c): positions in m */
+  size_t n_probes;
+  double probe_x[XD_MAX_PROBES];
 } xd_output_params;
 
 /* [settlement] and [longterm] (issue #4): defined below this line by the

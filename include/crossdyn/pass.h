@@ -59,6 +59,22 @@ typedef struct {
   /* set by the caller: a flag (a signal handler's) that, once non-zero,
    * stops the solver with XD_ERR_INTERRUPTED; NULL = never */
   const volatile sig_atomic_t *stop;
+  /* probes (xd_pass_set_probes): z, z_t and the support load at fixed x,
+   * one row per time sample, row-major (sample, probe) */
+  size_t n_probes;
+  double *probe_x;     /* m */
+  long *probe_node;    /* first of the four nodes of each probe */
+  double *probe_w;     /* their weights (4 per probe), cubic Lagrange */
+  double *probe_z;     /* m */
+  double *probe_zt;    /* m/s */
+  double *probe_q;     /* N/m */
+  /* fields (xd_pass_set_field_interval): snapshots of z and the support
+   * load over all nodes every field_interval, row-major (snapshot, node) */
+  double field_interval; /* s; 0 = none */
+  size_t n_fields, cap_fields;
+  double *field_t;     /* s */
+  double *field_z;     /* m */
+  double *field_q;     /* N/m */
 } xd_pass;
 
 int xd_pass_create(size_t n_nodes, xd_pass **out, xd_error *err);
@@ -73,6 +89,52 @@ int xd_pass_add_event(xd_pass *p, double t, double x, int kind,
 /* Fold one state z, zd (N + 1 nodes) into the envelopes. */
 void xd_pass_update_envelopes(xd_pass *p, const double *k, const double *eta,
                               const double *z, const double *zd);
+
+/* One integrator step as the envelopes see it: for `count` nodes from node
+ * `first`, the values and time derivatives at both ends of [t_a, t_a + h]
+ * of the displacement z and of the velocity unknown u (arrays indexed
+ * from 0 = node `first`). The support load is q = k z + eta u, with
+ * q_t = k z_t + eta u_t. */
+typedef struct {
+  size_t first, count;
+  double h; /* s */
+  const double *z[2], *z_t[2], *u[2], *u_t[2]; /* [0]: t_a, [1]: t_a + h */
+} xd_pass_span;
+
+/* Fold the whole span into the envelopes: each quantity is the cubic
+ * Hermite interpolant of its end values and slopes in t, whose maximum and
+ * minimum over the span are found in closed form (the zeros of its
+ * derivative, a quadratic). Exact for an integrator's interpolant of
+ * degree <= 3 (IDA and CVODE at BDF order <= 3); docs/output.md,
+ * "Envelopes". */
+void xd_pass_fold_span(xd_pass *p, const double *k, const double *eta,
+                       const xd_pass_span *sp);
+
+/* The largest and smallest value over s in [0, 1] of the cubic Hermite
+ * polynomial with p(0) = q0, p(1) = q1, p'(0) = h d0, p'(1) = h d1. */
+void xd_hermite_extrema(double q0, double d0, double q1, double d1, double h,
+                        double *max, double *min);
+
+/* Probes at x[0..n-1] (within the beam): each reads the cubic Lagrange
+ * interpolant through the four nearest nodes (exact at a node). */
+int xd_pass_set_probes(xd_pass *p, const xd_beam *beam, const double *x,
+                       size_t n, xd_error *err);
+/* Snapshots of the whole rail every dt seconds (0 = none). */
+int xd_pass_set_field_interval(xd_pass *p, double dt, xd_error *err);
+/* The probes of the last sample appended, from the nodal state z, zd
+ * (N + 1 nodes); a no-op without probes. */
+void xd_pass_sample_probes(xd_pass *p, const double *k, const double *eta,
+                           const double *z, const double *zd);
+/* Append one field snapshot at t from the nodal state. */
+int xd_pass_add_field(xd_pass *p, double t, const double *k,
+                      const double *eta, const double *z, const double *zd,
+                      xd_error *err);
+
+/* The finiteness and stop checks of xd_pass_fold_state without the
+ * envelopes. */
+int xd_pass_check_state(const xd_pass *p, const double *z, const double *zd,
+                        double t, double x_c, const char *solver,
+                        xd_error *err);
 
 /* What every solver calls on each new state (t, contact at x_c): folds
  * it into the envelopes, then returns XD_ERR_SOLVER when a value of z, zd

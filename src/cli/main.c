@@ -216,6 +216,9 @@ static int run_pass(cli_state *s, const xd_params *p, const char *path,
                     int quiet, xd_error *err) {
   XD_TRY(xd_pass_create(xd_beam_num_nodes(s->beam), &s->pass, err));
   s->pass->stop = xd_cli_stop_flag();
+  XD_TRY(xd_pass_set_probes(s->pass, s->beam, p->output.probe_x,
+                            p->output.n_probes, err));
+  XD_TRY(xd_pass_set_field_interval(s->pass, p->output.field_interval, err));
   XD_TRY(create_output(s, p, path, err));
   double t0 = xd_wall_seconds();
   XD_TRY(xd_pass_run(p, s->beam, s->geom, s->pass, err));

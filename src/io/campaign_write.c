@@ -45,29 +45,8 @@ static int put_1d(wr *w, hid_t g, const char *gp, const char *name,
 static int put_2d(wr *w, hid_t g, const char *gp, const char *name,
                   const double *v, size_t n0, size_t n1, const char *units,
                   const char *long_name) {
-  char p[256];
-  xd_h5_join(p, sizeof p, gp, name);
-  const double *vals;
-  double *buf = NULL;
-  int filled = 0;
-  XD_TRY(xd_h5_finite(&w->c, p, v, n0 * n1, 0, &vals, &buf, &filled));
-  hsize_t dims[2] = {n0, n1};
-  hid_t sp = H5Screate_simple(2, dims, NULL);
-  hid_t d = sp >= 0 ? H5Dcreate2(g, name, H5T_IEEE_F64LE, sp, H5P_DEFAULT,
-                                 H5P_DEFAULT, H5P_DEFAULT)
-                    : -1;
-  int rc = XD_OK;
-  if (d < 0 || H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                        vals) < 0)
-    rc = xd_h5_fail(&w->c, XD_ERR_IO, "write dataset", p, NULL);
-  if (rc == XD_OK) rc = xd_h5_attr_units(&w->c, d, p, units, long_name);
-  if (rc == XD_OK && (H5DSattach_scale(d, w->ton, 0) < 0 ||
-                      H5DSattach_scale(d, w->x, 1) < 0))
-    rc = xd_h5_fail(&w->c, XD_ERR_LIB, "attach the dimension scales to", p,
-                    NULL);
-  if (d >= 0) H5Dclose(d);
-  if (sp >= 0) H5Sclose(sp);
-  return rc;
+  const xd_h5_var var = {name, v, units, long_name, 0};
+  return xd_h5_dataset_2d(&w->c, g, gp, &var, n0, n1, 0, w->ton, w->x);
 }
 
 /* A 1-D string dataset over tonnage. */

@@ -169,6 +169,17 @@ const xd_key xd_case_keys[] = {
     {"output", "every", XD_KIND_INT, "", "1", 0, XD_RANGE_AT_LEAST, 1.0, 0.0,
      OFF(output.every), 0, NULL, "record every n-th time step in /pass",
      "docs/output.md"},
+    {"output", "probes", XD_KIND_STRING, "", "", 0, XD_RANGE_ANY, 0.0, 0.0,
+     OFF(output.probes), SZ(output.probes), NULL,
+     "positions x of time-history probes of z, z_t and the support load "
+     "(/pass/probes), comma-separated quantities, e.g. 15 m, 17 m; empty = "
+     "none",
+     "docs/output.md, probes"},
+    Q("output", "field_interval", "s", "0 s", XD_RANGE_NONNEG, 0.0,
+      output.field_interval,
+      "interval of the snapshots of z and the support load over x "
+      "(/pass/fields); 0 = none",
+      "docs/output.md, fields"),
     /* [settlement] (issue #4; docs/settlement.md) */
     Q("settlement", "ballast_stiffness", "N/m^2", "0.048 kN/mm^2",
       XD_RANGE_POSITIVE, 0.0, settlement.ballast_stiffness,

@@ -388,6 +388,59 @@ static int check_longterm(const xd_case *c, const xd_params *p,
   return XD_OK;
 }
 
+/* One probe position "15 m" of the list: within the beam. */
+static int probe_at(const xd_case *c, xd_units *u, const xd_params *p,
+                    const char *text, double *x, xd_error *err) {
+  char why[256] = "", o[XD_PATH_MAX + 32];
+  double v = NAN;
+  int rc = xd_units_parse_quantity(u, text, "m", &v, why, sizeof why);
+  if (rc == XD_OK && !(v >= 0.0 && v <= p->track.length))
+    snprintf(why, sizeof why, "outside the beam [0, %.6g] m", p->track.length);
+  if (rc == XD_OK && !why[0]) {
+    *x = v;
+    return XD_OK;
+  }
+  origin_of(c, "output", "probes", o, sizeof o);
+  return xd_error_set(err, XD_ERR_INPUT,
+                      "%s: [output] probes: '%s' %s; expected at most %d "
+                      "positions such as '15 m, 17.5 m' within the beam",
+                      o, text, why[0] ? why : "is not a length", XD_MAX_PROBES);
+}
+
+/* [output] probes: comma-separated lengths into probe_x. */
+static int resolve_probes(const xd_case *c, xd_params *p, xd_error *err) {
+  xd_output_params *op = &p->output;
+  op->n_probes = 0;
+  const char *s = op->probes + strspn(op->probes, " \t");
+  if (!*s) return XD_OK;
+  xd_units *u = NULL;
+  XD_TRY(xd_units_create(&u, err));
+  int rc = XD_OK;
+  while (rc == XD_OK) {
+    size_t len = strcspn(s, ",");
+    char item[XD_NAME_MAX];
+    snprintf(item, sizeof item, "%.*s", (int)len, s);
+    char *e = item + strlen(item);
+    while (e > item && isspace((unsigned char)e[-1])) *--e = '\0';
+    if (op->n_probes == XD_MAX_PROBES) {
+      char o[XD_PATH_MAX + 32];
+      origin_of(c, "output", "probes", o, sizeof o);
+      rc = xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [output] probes: more than %d positions", o,
+                        XD_MAX_PROBES);
+      break;
+    }
+    rc = probe_at(c, u, p, item, &op->probe_x[op->n_probes], err);
+    if (rc != XD_OK) break;
+    op->n_probes++;
+    if (!s[len]) break;
+    s += len + 1;
+    s += strspn(s, " \t");
+  }
+  xd_units_destroy(&u);
+  return rc;
+}
+
 /* The memory a run needs, estimated before anything is allocated: per
  * node (the beam, the solver's state, Jacobian and factors; the long-term
  * fields) and per retained time sample (six series). */
@@ -403,7 +456,13 @@ double xd_params_memory_estimate(const xd_params *p) {
   else
     samples = T / (p->solver.output_interval > 0.0 ? p->solver.output_interval
                                                    : p->track.dx / p->vehicle.speed);
-  return nodes * per_node + (samples + 1.0) * 6.0 * sizeof(double);
+  double fields = p->output.field_interval > 0.0
+                      ? floor(T / p->output.field_interval) + 1.0
+                      : 0.0;
+  return nodes * per_node +
+         (samples + 1.0) * (7.0 + 3.0 * (double)p->output.n_probes) *
+             sizeof(double) +
+         fields * (2.0 * nodes + 1.0) * sizeof(double);
 }
 
 static int check_memory(const xd_case *c, const xd_params *p, xd_error *err) {
@@ -442,6 +501,7 @@ int xd_case_resolve(const xd_case *c, xd_params *out, FILE *warn,
   XD_TRY(check_vehicle(c, &p, err));
   XD_TRY(check_solver(c, &p, err));
   XD_TRY(check_longterm(c, &p, err));
+  XD_TRY(resolve_probes(c, &p, err));
   XD_TRY(check_memory(c, &p, err));
   if (!p.output.file[0]) {
     int n = snprintf(p.output.file, sizeof p.output.file, "%s.h5", p.name);

@@ -154,6 +154,8 @@ hid_t xd_h5_group(const xd_h5_ctx *c, hid_t file, const char *path) {
   return g;
 }
 
+enum { XD_H5_CONV_BUFFER = 64 * 1024 };
+
 /* Create a scalar dataset of ftype, write *buf, add units and long_name. */
 static int scalar_dataset(const xd_h5_ctx *c, hid_t loc, const char *loc_path,
                           const char *name, hid_t ftype, hid_t mtype,
@@ -167,8 +169,17 @@ static int scalar_dataset(const xd_h5_ctx *c, hid_t loc, const char *loc_path,
   int rc = XD_OK;
   hid_t d =
       H5Dcreate2(loc, name, ftype, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  if (d < 0 || H5Dwrite(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0)
+  /* HDF5's type-conversion buffer (a string is converted) is 1 MiB by
+   * default, zeroed on every write: 64 KiB is plenty for one element */
+  hid_t xfer = H5Pcreate(H5P_DATASET_XFER);
+  if (xfer < 0 || H5Pset_buffer(xfer, XD_H5_CONV_BUFFER, NULL, NULL) < 0)
+    rc = xd_h5_fail(c, XD_ERR_LIB, "make a transfer property list for", path,
+                    NULL);
+  if (rc == XD_OK &&
+      (d < 0 || H5Dwrite(d, mtype, H5S_ALL, H5S_ALL, xfer, buf) < 0))
     rc = xd_h5_fail(c, XD_ERR_IO, "write dataset", path, NULL);
+  if (xfer >= 0)
+    H5Pclose(xfer);
   if (rc == XD_OK)
     rc = xd_h5_attr_units(c, d, path, units, long_name);
   if (d >= 0)
@@ -281,6 +292,55 @@ done:
   if (sp >= 0)
     H5Sclose(sp);
   return d;
+}
+
+/* Chunks of whole rows, about 256 KiB each, shuffled and deflated. */
+static hid_t dcpl_2d(size_t n0, size_t n1) {
+  hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  if (dcpl < 0) return dcpl;
+  size_t rows = (256u * 1024u / sizeof(double)) / (n1 ? n1 : 1);
+  hsize_t chunk[2] = {rows < 1 ? 1 : (rows > n0 ? (n0 ? n0 : 1) : rows),
+                      n1 ? n1 : 1};
+  if (H5Pset_chunk(dcpl, 2, chunk) < 0 || H5Pset_shuffle(dcpl) < 0 ||
+      H5Pset_deflate(dcpl, 4) < 0) {
+    H5Pclose(dcpl);
+    return -1;
+  }
+  return dcpl;
+}
+
+int xd_h5_dataset_2d(const xd_h5_ctx *c, hid_t loc, const char *loc_path,
+                     const xd_h5_var *v, size_t n0, size_t n1, int compress,
+                     hid_t scale0, hid_t scale1) {
+  char p[1024];
+  xd_h5_join(p, sizeof p, loc_path, v->name);
+  const double *vals;
+  double *buf = NULL;
+  int filled = 0;
+  XD_TRY(xd_h5_finite(c, p, v->values, n0 * n1, v->fill, &vals, &buf,
+                      &filled));
+  hsize_t dims[2] = {n0, n1};
+  hid_t sp = H5Screate_simple(2, dims, NULL);
+  hid_t dcpl = compress && n0 * n1 > 0 ? dcpl_2d(n0, n1)
+                                   : H5Pcreate(H5P_DATASET_CREATE);
+  hid_t d = sp >= 0 && dcpl >= 0
+                ? H5Dcreate2(loc, v->name, H5T_IEEE_F64LE, sp, H5P_DEFAULT,
+                             dcpl, H5P_DEFAULT)
+                : -1;
+  int rc = XD_OK;
+  if (d < 0 || (n0 * n1 > 0 && H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL,
+                                    H5P_DEFAULT, vals) < 0))
+    rc = xd_h5_fail(c, XD_ERR_IO, "write dataset", p, NULL);
+  if (rc == XD_OK) rc = xd_h5_attr_units(c, d, p, v->units, v->long_name);
+  if (rc == XD_OK && (filled || v->fill)) rc = xd_h5_attr_fill(c, d, p);
+  if (rc == XD_OK && (H5DSattach_scale(d, scale0, 0) < 0 ||
+                      H5DSattach_scale(d, scale1, 1) < 0))
+    rc = xd_h5_fail(c, XD_ERR_LIB, "attach the dimension scales to", p, NULL);
+  if (d >= 0) H5Dclose(d);
+  if (dcpl >= 0) H5Pclose(dcpl);
+  if (sp >= 0) H5Sclose(sp);
+  free(buf);
+  return rc;
 }
 
 int xd_h5_set_scale(const xd_h5_ctx *c, hid_t ds, const char *ds_path,

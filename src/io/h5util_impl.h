@@ -96,6 +96,13 @@ int xd_h5_attr_fill(const xd_h5_ctx *c, hid_t ds, const char *ds_path);
 hid_t xd_h5_dataset_1d(const xd_h5_ctx *c, hid_t loc, const char *loc_path,
                        const xd_h5_var *v, size_t n, int extendible);
 
+/* Create and write loc/name, n0 x n1 values (row-major), over the dimension
+ * scales scale0 and scale1; compress != 0: chunks of whole rows (about
+ * 256 KiB), shuffle + deflate 4. XD_OK or an error set in c->err. */
+int xd_h5_dataset_2d(const xd_h5_ctx *c, hid_t loc, const char *loc_path,
+                     const xd_h5_var *v, size_t n0, size_t n1, int compress,
+                     hid_t scale0, hid_t scale1);
+
 /* The extents of dataset ds into dims[0..rank-1]: 0, or -1 when ds is not
  * of that rank (a file made elsewhere). */
 int xd_h5_dims(hid_t ds, int rank, hsize_t *dims);

@@ -428,6 +428,87 @@ static int write_events(const xd_h5_ctx *c, hid_t g, const char *gpath,
   return rc;
 }
 
+/* A new rank-1 dimension scale loc/name (caller closes). */
+static hid_t new_scale(const xd_h5_ctx *c, hid_t loc, const char *loc_path,
+                       const xd_h5_var *v, size_t n) {
+  char path[1024];
+  xd_h5_join(path, sizeof path, loc_path, v->name);
+  hid_t d = xd_h5_dataset_1d(c, loc, loc_path, v, n, 0);
+  if (d >= 0 && xd_h5_set_scale(c, d, path, v->name) != XD_OK) {
+    H5Dclose(d);
+    return -1;
+  }
+  return d;
+}
+
+/* Three quantities over (scale0, scale1), n0 x n1 each. */
+static int write_grid3(const xd_h5_ctx *c, hid_t g, const char *gpath,
+                       const xd_h5_var vars[3], size_t n0, size_t n1,
+                       hid_t scale0, hid_t scale1) {
+  int rc = XD_OK;
+  for (int i = 0; rc == XD_OK && i < 3; ++i)
+    rc = xd_h5_dataset_2d(c, g, gpath, &vars[i], n0, n1, 1, scale0, scale1);
+  return rc;
+}
+
+/* group/probes: time histories at fixed x, over (/pass/t, x_probe). */
+static int write_probes(const xd_h5_ctx *c, hid_t file, hid_t g,
+                        const char *group, const xd_pass *p) {
+  if (!p->n_probes) return XD_OK;
+  char path[512];
+  xd_h5_join(path, sizeof path, group, "probes");
+  hid_t pg = xd_h5_group(c, file, path);
+  if (pg < 0) return code_or(c, XD_ERR_IO);
+  const xd_h5_var xv = {"x_probe", p->probe_x, "m",
+                        "probe position x (cubic Lagrange interpolation "
+                        "through the four nearest nodes)", 0};
+  const xd_h5_var vars[3] = {
+      {"z", p->probe_z, "m", "rail deflection z at the probe (positive "
+       "downward)", 0},
+      {"z_t", p->probe_zt, "m/s", "rail velocity z_t at the probe", 0},
+      {"support_load", p->probe_q, "N/m",
+       "support load k z + eta z_t at the probe, eq. (44)", 0}};
+  hid_t xs = new_scale(c, pg, path, &xv, p->n_probes);
+  hid_t ts = H5Dopen2(g, "t", H5P_DEFAULT);
+  int rc = xs < 0 ? code_or(c, XD_ERR_IO)
+           : ts < 0 ? xd_h5_fail(c, XD_ERR_IO, "open", group, "t")
+                    : write_grid3(c, pg, path, vars, p->n_t, p->n_probes, ts,
+                                  xs);
+  if (xs >= 0) H5Dclose(xs);
+  if (ts >= 0) H5Dclose(ts);
+  H5Gclose(pg);
+  return rc;
+}
+
+/* group/fields: snapshots over (t_field, /mesh/x). */
+static int write_fields(const xd_h5_ctx *c, hid_t file, const char *group,
+                        const xd_pass *p) {
+  if (!(p->field_interval > 0.0)) return XD_OK;
+  char path[512];
+  xd_h5_join(path, sizeof path, group, "fields");
+  hid_t fg = xd_h5_group(c, file, path);
+  if (fg < 0) return code_or(c, XD_ERR_IO);
+  const xd_h5_var tv = {"t_field", p->field_t, "s",
+                        "time of the field snapshots", 0};
+  const xd_h5_var vars[2] = {
+      {"z", p->field_z, "m", "rail deflection z over x (positive downward)",
+       0},
+      {"support_load", p->field_q, "N/m",
+       "support load k z + eta z_t over x, eq. (44)", 0}};
+  hid_t ts = new_scale(c, fg, path, &tv, p->n_fields);
+  int rc = ts < 0 ? code_or(c, XD_ERR_IO) : link_mesh_x(c, file, fg, path);
+  hid_t xs = rc == XD_OK ? H5Dopen2(file, XD_MESH_X, H5P_DEFAULT) : -1;
+  if (rc == XD_OK && xs < 0)
+    rc = xd_h5_fail(c, XD_ERR_IO, "open", XD_MESH_X, NULL);
+  for (int i = 0; rc == XD_OK && i < 2; ++i)
+    rc = xd_h5_dataset_2d(c, fg, path, &vars[i], p->n_fields, p->n_nodes, 1,
+                          ts, xs);
+  if (xs >= 0) H5Dclose(xs);
+  if (ts >= 0) H5Dclose(ts);
+  H5Gclose(fg);
+  return rc;
+}
+
 static int write_pass_group(const xd_h5_ctx *c, hid_t file, const char *group,
                             const xd_pass *p) {
   hid_t g = xd_h5_group(c, file, group);
@@ -444,6 +525,8 @@ static int write_pass_group(const xd_h5_ctx *c, hid_t file, const char *group,
     rc = xd_h5_attr_string(c, g, group, "wall_time_units", "s");
   if (rc == XD_OK) rc = write_solver_stats(c, file, group, p);
   if (rc == XD_OK) rc = write_events(c, g, group, p);
+  if (rc == XD_OK) rc = write_probes(c, file, g, group, p);
+  if (rc == XD_OK) rc = write_fields(c, file, group, p);
   H5Gclose(g);
   return rc;
 }
@@ -468,9 +551,12 @@ int xd_output_write_pass(xd_output *o, const char *group, const xd_pass *p,
                         "HDF5 output: pass '%s' has %zu nodes but /mesh/x in "
                         "'%s' has %zu",
                         group, p->n_nodes, o->path, o->n_nodes);
-  XD_TRY(xd_output_reserve(o, 8.0 * (6.0 * (double)p->n_t +
+  XD_TRY(xd_output_reserve(o, 8.0 * ((7.0 + 3.0 * (double)p->n_probes) *
+                                         (double)p->n_t +
                                      3.0 * (double)p->n_nodes +
-                                     2.0 * (double)p->n_events) + 65536.0,
+                                     2.0 * (double)p->n_events +
+                                     (2.0 * (double)p->n_nodes + 1.0) *
+                                         (double)p->n_fields) + 65536.0,
                            err));
   xd_h5_quiet q;
   xd_h5_quiet_begin(&q);

@@ -28,6 +28,10 @@ void xd_pass_destroy(xd_pass **p) {
   free((*p)->support_load_max);
   free((*p)->event_t);
   free((*p)->event_kind);
+  free((*p)->probe_x);
+  free((*p)->probe_node);
+  free((*p)->probe_z);
+  free((*p)->field_t);
   free(*p);
   *p = NULL;
 }
@@ -39,6 +43,7 @@ void xd_pass_reset(xd_pass *p) {
   memset(&p->stats, 0, sizeof p->stats);
   p->nose_impulse = p->nose_x = 0.0;
   p->n_events = 0;
+  p->n_fields = 0;
   for (size_t i = 0; i < p->n_nodes; ++i) {
     p->support_load_max[i] = -INFINITY;
     p->deflection_max[i] = -INFINITY;
@@ -64,6 +69,19 @@ static int grow(xd_pass *p, xd_error *err) {
   p->rail_displacement = buf + 4 * cap;
   p->sprung_displacement = buf + 5 * cap;
   p->wheel_acceleration = buf + 6 * cap;
+  if (p->n_probes) {
+    double *pb = realloc(p->probe_z, 3 * p->n_probes * cap * sizeof *pb);
+    if (!pb)
+      return xd_error_set(err, XD_ERR_NOMEM,
+                          "out of memory for %zu probe samples", cap);
+    const size_t old = p->n_probes * p->cap_t, now = p->n_probes * cap;
+    for (size_t s = 3; s-- > 1;)
+      for (size_t i = p->n_probes * p->n_t; i-- > 0;)
+        pb[s * now + i] = pb[s * old + i];
+    p->probe_z = pb;
+    p->probe_zt = pb + now;
+    p->probe_q = pb + 2 * now;
+  }
   p->cap_t = cap;
   return XD_OK;
 }
@@ -85,6 +103,9 @@ int xd_pass_append(xd_pass *p, double t, double x_c, double F_C, double z_U,
   p->rail_displacement[i] = z_R;
   p->sprung_displacement[i] = z_S;
   p->wheel_acceleration[i] = a_U;
+  for (size_t j = 0; j < p->n_probes; ++j) /* until sampled */
+    p->probe_z[i * p->n_probes + j] = p->probe_zt[i * p->n_probes + j] =
+        p->probe_q[i * p->n_probes + j] = NAN;
   return XD_OK;
 }
 
@@ -124,6 +145,12 @@ int xd_pass_fold_state(xd_pass *p, const double *k, const double *eta,
                        const double *z, const double *zd, double t,
                        double x_c, const char *solver, xd_error *err) {
   xd_pass_update_envelopes(p, k, eta, z, zd);
+  return xd_pass_check_state(p, z, zd, t, x_c, solver, err);
+}
+
+int xd_pass_check_state(const xd_pass *p, const double *z, const double *zd,
+                        double t, double x_c, const char *solver,
+                        xd_error *err) {
   double sum = 0.0;
   for (size_t i = 0; i < p->n_nodes; ++i) sum += z[i] + zd[i];
   if (!isfinite(sum)) {

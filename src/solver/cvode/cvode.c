@@ -15,7 +15,7 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include "core/clock_impl.h"
-#include "solver/bsys/bsys_impl.h"
+#include "solver/dense/dense_impl.h"
 
 typedef struct {
   xd_bsys sys;
@@ -25,7 +25,7 @@ typedef struct {
   SUNMatrix J;
   SUNLinearSolver LS;
   char msg[512];
-  double *z, *u;
+  double *z; /* scratch (N + 1): the initial static deflection */
 } cv_run;
 
 static int rhs_fn(sunrealtype t, N_Vector y, N_Vector ydot, void *data) {
@@ -102,6 +102,11 @@ static int setup(cv_run *R, const xd_params *par, xd_error *err) {
   R->mem = CVodeCreate(CV_BDF, R->ctx);
   if (!R->y || !R->atol || !R->zero || !R->minv || !R->J || !R->mem)
     return xd_error_set(err, XD_ERR_NOMEM, "CVODE: out of memory");
+  /* the library's vector loops are built at -O0 on Debian 12 (bsys_nvec.c) */
+  xd_bsys_nvector_fast(R->y);
+  xd_bsys_nvector_fast(R->atol);
+  xd_bsys_nvector_fast(R->zero);
+  xd_bsys_nvector_fast(R->minv);
   R->LS = SUNLinSol_KLU(R->y, R->J, R->ctx);
   if (!R->LS) return xd_error_set(err, XD_ERR_LIB, "SUNLinSol_KLU failed");
   N_VConst(0.0, R->zero);
@@ -148,6 +153,55 @@ static void stats(cv_run *R, xd_pass *out) {
   CVodeGetLastOrder(R->mem, &st->last_order);
 }
 
+/* The ops of the shared loop (solver/dense). */
+static int op_step(void *ctx, double t_out, double *t_ret, xd_step_result *what,
+                   xd_error *err) {
+  cv_run *R = ctx;
+  int flag = CVode(R->mem, t_out, R->y, t_ret, CV_ONE_STEP);
+  XD_TRY(check(R, flag, "CVode", err));
+  *what = flag == CV_ROOT_RETURN   ? XD_STEP_ROOT
+          : flag == CV_TSTOP_RETURN ? XD_STEP_STOP
+                                    : XD_STEP_DONE;
+  return XD_OK;
+}
+
+static int op_dky(void *ctx, double t, int k, N_Vector v, xd_error *err) {
+  cv_run *R = ctx;
+  return check(R, CVodeGetDky(R->mem, t, k, v), "CVodeGetDky", err);
+}
+
+static double op_time(void *ctx) {
+  sunrealtype t = 0.0;
+  CVodeGetCurrentTime(((cv_run *)ctx)->mem, &t);
+  return t;
+}
+
+static int op_stop(void *ctx, double t, xd_error *err) {
+  cv_run *R = ctx;
+  return check(R, CVodeSetStopTime(R->mem, t), "CVodeSetStopTime", err);
+}
+
+static int op_root_dir(void *ctx) {
+  int dir = 0;
+  CVodeGetRootInfo(((cv_run *)ctx)->mem, &dir);
+  return dir;
+}
+
+static int op_restart(void *ctx, double t, double t_next, xd_error *err) {
+  (void)t_next;
+  cv_run *R = ctx;
+  return check(R, CVodeReInit(R->mem, t, R->y), "CVodeReInit", err);
+}
+
+static void op_stats(void *ctx, xd_pass *out) { stats(ctx, out); }
+
+static N_Vector op_state(void *ctx) { return ((cv_run *)ctx)->y; }
+
+/* Hertz contact only: no impulse at the kink */
+static const xd_adaptive_ops cvode_ops = {
+    op_step, op_dky,     op_time,  op_stop, op_root_dir,
+    NULL,    op_restart, op_stats, op_state};
+
 int xd_cvode_run(const xd_params *par, const xd_beam *beam,
                  const xd_geometry *geom, xd_pass *out, xd_error *err) {
   double t_wall = xd_wall_seconds();
@@ -165,54 +219,17 @@ int xd_cvode_run(const xd_params *par, const xd_beam *beam,
     rc = xd_error_set(err, XD_ERR_INPUT,
                       "[vehicle] hertz_stiffness or wheel_radius: must be > 0");
   if (rc == XD_OK) {
-    R.z = xd_calloc(2 * (s->N + 1), sizeof(double), err);
+    R.z = xd_calloc(s->N + 1, sizeof(double), err);
     rc = R.z ? XD_OK : XD_ERR_NOMEM;
-    if (R.z) R.u = R.z + s->N + 1;
   }
   if (rc == XD_OK) rc = setup(&R, par, err);
-  xd_bsys_schedule sch;
-  xd_bsys_schedule_of(s, par, beam, geom, &sch);
-  const double v = s->v, dt_out = sch.dt_out;
-  const long n_out = sch.n_out;
-  double t_k = sch.t_kink;
   s->side = -1;
   if (rc == XD_OK)
     rc = xd_bsys_initial_state(s, par, beam, N_VGetArrayPointer(R.y), R.z, err);
   if (rc == XD_OK) rc = start(&R, par, 0.0, err);
-  if (rc == XD_OK && t_k > 0.0)
-    rc = check(&R, CVodeSetStopTime(R.mem, t_k), "CVodeSetStopTime", err);
   if (rc == XD_OK)
-    rc = xd_bsys_record(s, 0.0, N_VGetArrayPointer(R.y), NULL, R.z, R.u, out,
-                        err);
-  for (long k = 1; rc == XD_OK && k <= n_out; ++k) {
-    double tout = (double)k * dt_out, tret = 0.0;
-    int flag = CVode(R.mem, tout, R.y, &tret, CV_NORMAL);
-    rc = check(&R, flag, "CVode", err);
-    if (rc != XD_OK) break;
-    int again = 0;
-    if (flag == CV_TSTOP_RETURN && t_k > 0.0) { /* the kink: restart */
-      stats(&R, out);
-      s->side = +1;
-      out->nose_x = s->x0 + v * tret;
-      out->stats.restarts++;
-      rc = check(&R, CVodeReInit(R.mem, tret, R.y), "CVodeReInit", err);
-      t_k = -1.0;
-      again = 1;
-    } else if (flag == CV_ROOT_RETURN) {
-      int dir = 0;
-      CVodeGetRootInfo(R.mem, &dir);
-      rc = xd_pass_add_event(out, tret, s->x0 + v * tret, dir > 0 ? 1 : -1,
-                             err);
-      again = 1;
-    }
-    if (rc == XD_OK && again && tout - tret > 1e-6 * dt_out) {
-      --k; /* this output time again */
-      continue;
-    }
-    if (rc == XD_OK)
-      rc = xd_bsys_record(s, tret, N_VGetArrayPointer(R.y), NULL, R.z, R.u,
-                          out, err);
-  }
+    rc = xd_dense_integrate(&cvode_ops, &R, s, par, beam, geom, NULL, out,
+                            err);
   if (R.mem) stats(&R, out);
   out->n_steps = out->stats.steps;
   cv_free(&R);

@@ -17,7 +17,7 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include "core/clock_impl.h"
-#include "solver/bsys/bsys_impl.h"
+#include "solver/dense/dense_impl.h"
 
 typedef struct {
   xd_bsys sys;
@@ -27,7 +27,8 @@ typedef struct {
   SUNMatrix J;
   SUNLinearSolver LS;
   char msg[512]; /* last message of IDA */
-  double *z, *u; /* nodal state for the envelopes (N + 1) */
+  xd_error_weights ew;
+  double *z;     /* scratch (N + 1): the initial static deflection */
 } ida_run;
 
 static int res_fn(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r,
@@ -65,6 +66,12 @@ static int root_fn(sunrealtype t, N_Vector y, N_Vector yp, sunrealtype *g,
   xd_bsys_contact(&R->sys, t, yy, &c);
   g[0] = xd_bsys_penetration(&R->sys, &c, yy);
   return 0;
+}
+
+static int ewt_fn(N_Vector y, N_Vector ewt, void *data) {
+  ida_run *R = data;
+  return xd_error_weights_eval(&R->ew, &R->sys, N_VGetArrayPointer(y),
+                               N_VGetArrayPointer(ewt));
 }
 
 static void err_fn(int code, const char *module, const char *function,
@@ -117,6 +124,11 @@ static int setup(ida_run *R, const xd_params *par, xd_error *err) {
   if (!R->y || !R->yp || !R->atol || !R->id || !R->J || !R->mem)
     return xd_error_set(err, XD_ERR_NOMEM, "IDA: out of memory (%ld unknowns)",
                         (long)nv);
+  /* the library's vector loops are built at -O0 on Debian 12 (bsys_nvec.c) */
+  xd_bsys_nvector_fast(R->y);
+  xd_bsys_nvector_fast(R->yp);
+  xd_bsys_nvector_fast(R->atol);
+  xd_bsys_nvector_fast(R->id);
   R->LS = SUNLinSol_KLU(R->y, R->J, R->ctx);
   if (!R->LS) return xd_error_set(err, XD_ERR_LIB, "SUNLinSol_KLU failed");
   double *a = N_VGetArrayPointer(R->atol);
@@ -128,8 +140,8 @@ static int setup(ida_run *R, const xd_params *par, xd_error *err) {
   XD_TRY(check(R, IDASetErrHandlerFn(R->mem, err_fn, R), "set-up", err));
   XD_TRY(check(R, IDAInit(R->mem, res_fn, 0.0, R->y, R->yp), "IDAInit", err));
   XD_TRY(check(R, IDASetUserData(R->mem, R), "IDASetUserData", err));
-  XD_TRY(check(R, IDASVtolerances(R->mem, par->solver.rtol, R->atol),
-               "IDASVtolerances", err));
+  xd_error_weights_init(&R->ew, s, par->solver.rtol, a);
+  XD_TRY(check(R, IDAWFtolerances(R->mem, ewt_fn), "IDAWFtolerances", err));
   XD_TRY(check(R, IDASetLinearSolver(R->mem, R->LS, R->J),
                "IDASetLinearSolver", err));
   XD_TRY(check(R, IDASetJacFn(R->mem, jac_fn), "IDASetJacFn", err));
@@ -152,16 +164,6 @@ static int restart(ida_run *R, double t, double t_next, xd_error *err) {
                "IDAGetConsistentIC", err);
 }
 
-static double kink_impulse(ida_run *R, double t, double jump) {
-  return xd_bsys_kink_impulse(&R->sys, t, jump, N_VGetArrayPointer(R->y));
-}
-
-static int record(ida_run *R, xd_pass *out, double t, xd_error *err) {
-  return xd_bsys_record(&R->sys, t, N_VGetArrayPointer(R->y),
-                        N_VGetArrayPointer(R->yp), R->z, R->u,
-                        out, err);
-}
-
 static void stats(ida_run *R, xd_pass *out) {
   xd_solver_stats *st = &out->stats;
   long nli = 0, nst = 0, nre = 0, nje = 0, nls = 0, ncf = 0, net = 0;
@@ -180,6 +182,57 @@ static void stats(ida_run *R, xd_pass *out) {
   IDAGetLastOrder(R->mem, &st->last_order);
 }
 
+/* The ops of the shared loop (solver/dense). */
+static int op_step(void *ctx, double t_out, double *t_ret, xd_step_result *what,
+                   xd_error *err) {
+  ida_run *R = ctx;
+  int flag = IDASolve(R->mem, t_out, t_ret, R->y, R->yp, IDA_ONE_STEP);
+  XD_TRY(check(R, flag, "IDASolve", err));
+  *what = flag == IDA_ROOT_RETURN   ? XD_STEP_ROOT
+          : flag == IDA_TSTOP_RETURN ? XD_STEP_STOP
+                                     : XD_STEP_DONE;
+  return XD_OK;
+}
+
+static int op_dky(void *ctx, double t, int k, N_Vector v, xd_error *err) {
+  ida_run *R = ctx;
+  return check(R, IDAGetDky(R->mem, t, k, v), "IDAGetDky", err);
+}
+
+static double op_time(void *ctx) {
+  sunrealtype t = 0.0;
+  IDAGetCurrentTime(((ida_run *)ctx)->mem, &t);
+  return t;
+}
+
+static int op_stop(void *ctx, double t, xd_error *err) {
+  ida_run *R = ctx;
+  return check(R, IDASetStopTime(R->mem, t), "IDASetStopTime", err);
+}
+
+static int op_root_dir(void *ctx) {
+  int dir = 0;
+  IDAGetRootInfo(((ida_run *)ctx)->mem, &dir);
+  return dir;
+}
+
+static double op_impulse(void *ctx, double t, double jump) {
+  ida_run *R = ctx;
+  return xd_bsys_kink_impulse(&R->sys, t, jump, N_VGetArrayPointer(R->y));
+}
+
+static int op_restart(void *ctx, double t, double t_next, xd_error *err) {
+  return restart(ctx, t, t_next, err);
+}
+
+static void op_stats(void *ctx, xd_pass *out) { stats(ctx, out); }
+
+static N_Vector op_state(void *ctx) { return ((ida_run *)ctx)->y; }
+
+static const xd_adaptive_ops ida_ops = {
+    op_step,    op_dky,     op_time,  op_stop, op_root_dir,
+    op_impulse, op_restart, op_stats, op_state};
+
 int xd_ida_run(const xd_params *par, const xd_beam *beam,
                const xd_geometry *geom, xd_pass *out, xd_error *err) {
   double t_wall = xd_wall_seconds();
@@ -193,52 +246,18 @@ int xd_ida_run(const xd_params *par, const xd_beam *beam,
                       "[vehicle] hertz_stiffness or wheel_radius: must be "
                       "> 0 for hertz contact");
   if (rc == XD_OK) {
-    R.z = xd_calloc(2 * (s->N + 1), sizeof(double), err);
+    R.z = xd_calloc(s->N + 1, sizeof(double), err);
     rc = R.z ? XD_OK : XD_ERR_NOMEM;
-    if (R.z) R.u = R.z + s->N + 1;
   }
   if (rc == XD_OK) rc = setup(&R, par, err);
   xd_bsys_schedule sch;
   xd_bsys_schedule_of(s, par, beam, geom, &sch);
-  const double v = s->v, t_end = sch.t_end, dt_out = sch.dt_out,
-               jump = sch.jump;
-  const long n_out = sch.n_out;
-  double t_k = sch.t_kink;
   s->side = -1;
   if (rc == XD_OK) rc = initial_state(&R, par, beam, err);
-  if (rc == XD_OK) rc = restart(&R, 0.0, fmin(dt_out, t_end), err);
-  if (rc == XD_OK && t_k > 0.0)
-    rc = check(&R, IDASetStopTime(R.mem, t_k), "IDASetStopTime", err);
-  if (rc == XD_OK) rc = record(&R, out, 0.0, err);
-  for (long k = 1; rc == XD_OK && k <= n_out; ++k) {
-    double tout = (double)k * dt_out, tret = 0.0;
-    int flag = IDASolve(R.mem, tout, &tret, R.y, R.yp, IDA_NORMAL);
-    rc = check(&R, flag, "IDASolve", err);
-    if (rc == XD_OK && flag == IDA_TSTOP_RETURN && t_k > 0.0) {
-      /* at the kink: impulse, then the right-hand geometry, restart */
-      stats(&R, out);
-      s->side = +1;
-      out->nose_impulse = kink_impulse(&R, tret, jump);
-      out->nose_x = s->x0 + v * tret;
-      out->stats.restarts++;
-      rc = restart(&R, tret, tret + dt_out, err);
-      t_k = -1.0;
-      /* this output time again, unless the kink is (nearly) on it */
-      if (rc == XD_OK && tout - tret > 1e-6 * dt_out) --k;
-      else if (rc == XD_OK) rc = record(&R, out, tret, err);
-      continue;
-    }
-    if (rc == XD_OK && flag == IDA_ROOT_RETURN) {
-      int dir = 0;
-      IDAGetRootInfo(R.mem, &dir);
-      rc = xd_pass_add_event(out, tret, s->x0 + v * tret, dir > 0 ? 1 : -1,
-                             err);
-      if (rc == XD_OK && tout - tret > 1e-6 * dt_out) --k;
-      else if (rc == XD_OK) rc = record(&R, out, tret, err);
-      continue;
-    }
-    if (rc == XD_OK) rc = record(&R, out, tret, err);
-  }
+  if (rc == XD_OK) rc = restart(&R, 0.0, fmin(sch.dt_out, sch.t_end), err);
+  if (rc == XD_OK)
+    rc = xd_dense_integrate(&ida_ops, &R, s, par, beam, geom,
+                            N_VGetArrayPointer(R.yp), out, err);
   if (R.mem) stats(&R, out);
   out->n_steps = out->stats.steps;
   ida_free(&R);

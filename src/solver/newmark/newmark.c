@@ -148,8 +148,23 @@ static int nm_record(nm_state *s, xd_pass *out, double t, double x_c,
                      size_t j, double F, xd_error *err) {
   double zE, zEd, zEdd;
   nm_geometry(s, j, &zE, &zEd, &zEdd);
-  return xd_pass_append(out, t, x_c, F, s->z[j] + zE, s->z[j],
-                        s->veh.sprung ? s->z_S : 0.0, s->zdd[j] + zEdd, err);
+  XD_TRY(xd_pass_append(out, t, x_c, F, s->z[j] + zE, s->z[j],
+                        s->veh.sprung ? s->z_S : 0.0, s->zdd[j] + zEdd, err));
+  xd_pass_sample_probes(out, xd_beam_stiffness_c(s->beam),
+                        xd_beam_viscosity_c(s->beam), s->z, s->zd);
+  return XD_OK;
+}
+
+/* A fixed-step scheme has no dense output: the snapshot of each multiple
+ * of field_interval is the step nearest to it (at most one per step), at
+ * that step's own time. */
+static int nm_field(nm_state *s, xd_pass *out, double t, long *next,
+                    xd_error *err) {
+  const double df = out->field_interval;
+  if (!(df > 0.0) || (double)*next * df > t + 0.5 * s->dt) return XD_OK;
+  while ((double)*next * df <= t + 0.5 * s->dt) ++*next;
+  return xd_pass_add_field(out, t, xd_beam_stiffness_c(s->beam),
+                           xd_beam_viscosity_c(s->beam), s->z, s->zd, err);
 }
 
 int xd_newmark_run(const xd_params *par, const xd_beam *beam,
@@ -174,6 +189,8 @@ int xd_newmark_run(const xd_params *par, const xd_beam *beam,
     rc = xd_pass_fold_state(out, k, eta, s.z, s.zd, 0.0, x0, "newmark-paper",
                             err);
   if (rc == XD_OK) rc = nm_record(&s, out, 0.0, x0, j, s.veh.F_0, err);
+  long next_field = 0;
+  if (rc == XD_OK) rc = nm_field(&s, out, 0.0, &next_field, err);
   for (long step = 1; rc == XD_OK && step <= n_steps; ++step) {
     double t = (double)step * s.dt, x_c = x0 + v * t, F = 0.0;
     j = xd_beam_nearest_node(beam, x_c);
@@ -189,6 +206,7 @@ int xd_newmark_run(const xd_params *par, const xd_beam *beam,
     if (rc != XD_OK) break;
     if (step % every == 0 || step == n_steps)
       rc = nm_record(&s, out, t, x_c, j, F, err);
+    if (rc == XD_OK) rc = nm_field(&s, out, t, &next_field, err);
   }
   out->n_steps = n_steps;
   out->stats.steps = n_steps;

@@ -1,0 +1,207 @@
+/* crossdyn: what a pass records besides its series: the envelopes over
+ * whole integrator steps (exact between samples), probes at fixed x and
+ * snapshots of the rail (docs/output.md, "Envelopes", "Probes and
+ * fields"). */
+#include <math.h>
+#include <stdlib.h>
+
+#include "crossdyn/pass.h"
+
+/* p(s) = q0 + s (c1 + s (c2 + s c3)), the cubic Hermite form. */
+static double cubic(double q0, double c1, double c2, double c3, double s) {
+  return q0 + s * (c1 + s * (c2 + s * c3));
+}
+
+void xd_hermite_extrema(double q0, double d0, double q1, double d1, double h,
+                        double *max, double *min) {
+  const double D = q1 - q0, c1 = h * d0, e1 = h * d1;
+  const double c2 = 3.0 * D - 2.0 * c1 - e1, c3 = c1 + e1 - 2.0 * D;
+  double hi = fmax(q0, q1), lo = fmin(q0, q1);
+  /* zeros of p'(s) = c1 + 2 c2 s + 3 c3 s^2 in (0, 1) */
+  double s[2];
+  int n = 0;
+  const double scale = fabs(c1) + fabs(c2) + fabs(c3);
+  if (fabs(c3) <= 1e-14 * scale) {
+    if (c2 != 0.0) s[n++] = -c1 / (2.0 * c2);
+  } else {
+    double disc = c2 * c2 - 3.0 * c3 * c1;
+    if (disc >= 0.0) {
+      double r = -(c2 + copysign(sqrt(disc), c2));
+      s[n++] = r / (3.0 * c3);
+      if (r != 0.0) s[n++] = c1 / r;
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!(s[i] > 0.0 && s[i] < 1.0)) continue;
+    double v = cubic(q0, c1, c2, c3, s[i]);
+    hi = fmax(hi, v);
+    lo = fmin(lo, v);
+  }
+  *max = hi;
+  *min = lo;
+}
+
+/* How far the Hermite cubic can leave its chord: p - chord =
+ * s (1 - s) (a (1 - s) - b s) with a = h d0 - D, b = h d1 - D, so at most
+ * max(|a|, |b|) / 4. Spans that cannot reach past an envelope are skipped. */
+static double bulge(double q0, double d0, double q1, double d1, double h) {
+  const double D = q1 - q0;
+  return 0.25 * fmax(fabs(h * d0 - D), fabs(h * d1 - D));
+}
+
+static void fold_one(double *env_max, double *env_min, double q0, double d0,
+                     double q1, double d1, double h) {
+  const double b = bulge(q0, d0, q1, d1, h);
+  const int up = env_max && fmax(q0, q1) + b > *env_max;
+  const int down = env_min && fmin(q0, q1) - b < *env_min;
+  if (!up && !down) return;
+  double hi, lo;
+  xd_hermite_extrema(q0, d0, q1, d1, h, &hi, &lo);
+  if (up && hi > *env_max) *env_max = hi;
+  if (down && lo < *env_min) *env_min = lo;
+}
+
+void xd_pass_fold_span(xd_pass *p, const double *k, const double *eta,
+                       const xd_pass_span *sp) {
+  const double h = sp->h;
+  for (size_t i = 0; i < sp->count; ++i) {
+    const size_t node = sp->first + i;
+    const double kk = k[node], ee = eta[node];
+    const double z0 = sp->z[0][i], z1 = sp->z[1][i];
+    const double zt0 = sp->z_t[0][i], zt1 = sp->z_t[1][i];
+    const double q0 = kk * z0 + ee * sp->u[0][i];
+    const double q1 = kk * z1 + ee * sp->u[1][i];
+    const double qt0 = kk * zt0 + ee * sp->u_t[0][i];
+    const double qt1 = kk * zt1 + ee * sp->u_t[1][i];
+    fold_one(&p->support_load_max[node], NULL, q0, qt0, q1, qt1, h);
+    fold_one(&p->deflection_max[node], &p->deflection_min[node], z0, zt0, z1,
+             zt1, h);
+  }
+}
+
+/* Cubic Lagrange weights through nodes j0 .. j0 + 3 at xi = x / dx - j0. */
+static void lagrange4(double xi, double w[4]) {
+  for (int k = 0; k < 4; ++k) {
+    double l = 1.0;
+    for (int m = 0; m < 4; ++m)
+      if (m != k) l *= (xi - m) / (double)(k - m);
+    w[k] = l;
+  }
+}
+
+int xd_pass_set_probes(xd_pass *p, const xd_beam *beam, const double *x,
+                       size_t n, xd_error *err) {
+  if (p->n_t)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "xd_pass_set_probes: the pass already has samples");
+  free(p->probe_x);
+  p->probe_x = NULL;
+  p->n_probes = 0;
+  if (n == 0) return XD_OK;
+  const size_t N = xd_beam_num_nodes(beam) - 1;
+  const double dx = xd_beam_dx(beam), L = (double)N * dx;
+  if (N < 3)
+    return xd_error_set(err, XD_ERR_INPUT, "probes need at least 3 cells");
+  double *buf = xd_calloc(6 * n, sizeof *buf, err);
+  if (!buf) return XD_ERR_NOMEM;
+  long *node = (long *)xd_calloc(n, sizeof *node, err);
+  if (!node) {
+    free(buf);
+    return XD_ERR_NOMEM;
+  }
+  for (size_t j = 0; j < n; ++j) {
+    if (!(x[j] >= 0.0 && x[j] <= L)) {
+      free(buf);
+      free(node);
+      return xd_error_set(err, XD_ERR_INPUT,
+                          "probe at x = %.6g m: outside the beam [0, %.6g] m",
+                          x[j], L);
+    }
+    double r = x[j] / dx, nr = round(r);
+    long j0 = (long)floor(r) - 1;
+    if (j0 < 0) j0 = 0;
+    if (j0 > (long)N - 3) j0 = (long)N - 3;
+    buf[j] = x[j];
+    double *w = buf + n + 4 * j;
+    if (fabs(r - nr) <= 1e-9 * fmax(1.0, r)) { /* on a node: its value */
+      w[0] = w[1] = w[2] = w[3] = 0.0;
+      w[(long)nr - j0] = 1.0;
+    } else {
+      lagrange4(r - (double)j0, w);
+    }
+    node[j] = j0;
+  }
+  p->probe_x = buf;
+  p->probe_w = buf + n;
+  p->probe_node = node;
+  p->n_probes = n;
+  /* the sample buffers grow with the series: start them afresh */
+  free(p->t);
+  p->t = NULL;
+  p->cap_t = 0;
+  free(p->probe_z);
+  p->probe_z = NULL;
+  return XD_OK;
+}
+
+int xd_pass_set_field_interval(xd_pass *p, double dt, xd_error *err) {
+  if (!(dt >= 0.0) || !isfinite(dt))
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "field interval %g s: expected >= 0", dt);
+  p->field_interval = dt;
+  return XD_OK;
+}
+
+void xd_pass_sample_probes(xd_pass *p, const double *k, const double *eta,
+                           const double *z, const double *zd) {
+  if (!p->n_probes || !p->n_t) return;
+  const size_t row = (p->n_t - 1) * p->n_probes;
+  for (size_t j = 0; j < p->n_probes; ++j) {
+    const double *w = p->probe_w + 4 * j;
+    const long j0 = p->probe_node[j];
+    double a = 0.0, b = 0.0, q = 0.0;
+    for (int m = 0; m < 4; ++m) {
+      size_t i = (size_t)(j0 + m);
+      a += w[m] * z[i];
+      b += w[m] * zd[i];
+      q += w[m] * (k[i] * z[i] + eta[i] * zd[i]);
+    }
+    p->probe_z[row + j] = a;
+    p->probe_zt[row + j] = b;
+    p->probe_q[row + j] = q;
+  }
+}
+
+static int grow_fields(xd_pass *p, xd_error *err) {
+  size_t cap = p->cap_fields ? 2 * p->cap_fields : 64;
+  const size_t n = p->n_nodes;
+  double *buf = realloc(p->field_t, cap * (1 + 2 * n) * sizeof *buf);
+  if (!buf)
+    return xd_error_set(err, XD_ERR_NOMEM,
+                        "out of memory for %zu field snapshots of %zu nodes",
+                        cap, n);
+  const size_t old = p->cap_fields;
+  /* layout [t: cap][z: cap n][q: cap n]; move q, then z, last first */
+  for (size_t i = p->n_fields * n; i-- > 0;)
+    buf[cap + cap * n + i] = buf[old + old * n + i];
+  for (size_t i = p->n_fields * n; i-- > 0;) buf[cap + i] = buf[old + i];
+  p->field_t = buf;
+  p->field_z = buf + cap;
+  p->field_q = buf + cap + cap * n;
+  p->cap_fields = cap;
+  return XD_OK;
+}
+
+int xd_pass_add_field(xd_pass *p, double t, const double *k,
+                      const double *eta, const double *z, const double *zd,
+                      xd_error *err) {
+  if (p->n_fields == p->cap_fields) XD_TRY(grow_fields(p, err));
+  const size_t n = p->n_nodes, row = p->n_fields * n;
+  p->field_t[p->n_fields] = t;
+  for (size_t i = 0; i < n; ++i) {
+    p->field_z[row + i] = z[i];
+    p->field_q[row + i] = k[i] * z[i] + eta[i] * zd[i];
+  }
+  p->n_fields++;
+  return XD_OK;
+}
