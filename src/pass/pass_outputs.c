@@ -41,24 +41,28 @@ void xd_hermite_extrema(double q0, double d0, double q1, double d1, double h,
   *min = lo;
 }
 
-/* How far the Hermite cubic can leave its chord: p - chord =
- * s (1 - s) (a (1 - s) - b s) with a = h d0 - D, b = h d1 - D, so at most
- * max(|a|, |b|) / 4. Spans that cannot reach past an envelope are skipped. */
-static double bulge(double q0, double d0, double q1, double d1, double h) {
-  const double D = q1 - q0;
-  return 0.25 * fmax(fabs(h * d0 - D), fabs(h * d1 - D));
+/* Whether p'(s) = c1 + 2 c2 s + 3 c3 s^2 can change sign inside (0, 1):
+ * surely when p'(0) = c1 and p'(1) = e1 differ in sign; when they share
+ * one, only if the vertex of p', s_v = -c2 / (3 c3), lies inside and
+ * p'(s_v) = c1 - c2^2 / (3 c3) has the other sign (c2^2 > 3 c3 c1 with c3
+ * of c1's sign). Written without branches: most spans are monotone. */
+static int may_turn(double c1, double e1, double D) {
+  const double c2 = 3.0 * D - 2.0 * c1 - e1, c3 = c1 + e1 - 2.0 * D;
+  const int opposite = !(c1 * e1 > 0.0);
+  const int vertex_in = (c1 * c3 > 0.0) & (c1 * c2 < 0.0) &
+                        (fabs(c2) < 3.0 * fabs(c3));
+  return opposite | (vertex_in & (c2 * c2 > 3.0 * c3 * c1));
 }
 
-static void fold_one(double *env_max, double *env_min, double q0, double d0,
-                     double q1, double d1, double h) {
-  const double b = bulge(q0, d0, q1, d1, h);
-  const int up = env_max && fmax(q0, q1) + b > *env_max;
-  const int down = env_min && fmin(q0, q1) - b < *env_min;
-  if (!up && !down) return;
-  double hi, lo;
-  xd_hermite_extrema(q0, d0, q1, d1, h, &hi, &lo);
-  if (up && hi > *env_max) *env_max = hi;
-  if (down && lo < *env_min) *env_min = lo;
+/* Fold one quantity's span: monotone spans by their ends, the others
+ * through the closed form. */
+static inline void fold_one(double *env_max, double *env_min, double q0,
+                            double d0, double q1, double d1, double h) {
+  double hi = q0 > q1 ? q0 : q1, lo = q0 > q1 ? q1 : q0;
+  if (may_turn(h * d0, h * d1, q1 - q0))
+    xd_hermite_extrema(q0, d0, q1, d1, h, &hi, &lo);
+  if (hi > *env_max) *env_max = hi;
+  if (env_min && lo < *env_min) *env_min = lo;
 }
 
 void xd_pass_fold_span(xd_pass *p, const double *k, const double *eta,

@@ -46,6 +46,17 @@ static int field(dense_run *d, double t, const double *y, xd_error *err) {
                            err);
 }
 
+/* The end of a span: finite (else the message names the node), and the
+ * stop flag. */
+static int check_end(dense_run *d, const double *y, double t, xd_error *err) {
+  double sum = 0.0;
+  for (sunindextype i = 0; i < d->sys->nv; ++i) sum += y[i];
+  if (isfinite(sum) && !(d->out->stop && *d->out->stop)) return XD_OK;
+  nodal(d, y);
+  return xd_pass_check_state(d->out, d->z, d->u, t, d->sys->x0 + d->sys->v * t,
+                             d->sys->name, err);
+}
+
 /* Everything of (t_done, b] from the interpolant of the last step. */
 static int advance(dense_run *d, double t_hi, xd_error *err) {
   const double a = d->t_done, b = fmin(t_hi, d->t_last);
@@ -60,9 +71,7 @@ static int advance(dense_run *d, double t_hi, xd_error *err) {
   const size_t n = d->sys->n;
   xd_pass_span sp = {1, n, b - a, {ya, yb}, {yta, ytb}, {ya + n, yb + n},
                      {yta + n, ytb + n}};
-  nodal(d, yb);
-  XD_TRY(xd_pass_check_state(d->out, d->z, d->u, b, d->sys->x0 + d->sys->v * b,
-                             d->sys->name, err));
+  XD_TRY(check_end(d, yb, b, err));
   xd_pass_fold_span(d->out, d->sys->k, d->sys->eta, &sp);
   /* the samples and snapshots inside the span: ya, yta serve as scratch */
   for (; d->k_out <= d->n_out; ++d->k_out) {
