@@ -74,3 +74,12 @@ add_test(NAME validation_compare_workprecision
                  ${CMAKE_BINARY_DIR}/validation/compare_workprecision)
 set_tests_properties(validation_compare_workprecision PROPERTIES
                      LABELS "validation;slow" TIMEOUT 1800)
+
+# Exact envelopes (issue #10): the support-load envelope of ida and cvode
+# Hertz passes converging in dx at default settings (about 2 minutes).
+add_test(NAME validation_envelope_convergence
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/envelope_convergence.py
+                 $<TARGET_FILE:crossdyn_cli>
+                 ${CMAKE_BINARY_DIR}/validation/envelope_convergence)
+set_tests_properties(validation_envelope_convergence PROPERTIES
+                     LABELS "validation;slow" TIMEOUT 3600)

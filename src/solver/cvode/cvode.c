@@ -25,6 +25,7 @@ typedef struct {
   SUNMatrix J;
   SUNLinearSolver LS;
   char msg[512];
+  xd_error_weights ew;
   double *z; /* scratch (N + 1): the initial static deflection */
 } cv_run;
 
@@ -60,6 +61,12 @@ static int root_fn(sunrealtype t, N_Vector y, sunrealtype *g, void *data) {
   xd_bsys_contact(&R->sys, t, yy, &c);
   g[0] = xd_bsys_penetration(&R->sys, &c, yy);
   return 0;
+}
+
+static int ewt_fn(N_Vector y, N_Vector ewt, void *data) {
+  cv_run *R = data;
+  return xd_error_weights_eval(&R->ew, &R->sys, N_VGetArrayPointer(y),
+                               N_VGetArrayPointer(ewt));
 }
 
 static void err_fn(int code, const char *module, const char *function,
@@ -125,8 +132,9 @@ static int start(cv_run *R, const xd_params *par, double t0, xd_error *err) {
   XD_TRY(check(R, CVodeInit(m, rhs_fn, t0, R->y), "CVodeInit", err));
   XD_TRY(check(R, CVodeSetErrHandlerFn(m, err_fn, R), "set-up", err));
   XD_TRY(check(R, CVodeSetUserData(m, R), "CVodeSetUserData", err));
-  XD_TRY(check(R, CVodeSVtolerances(m, par->solver.rtol, R->atol),
-               "CVodeSVtolerances", err));
+  xd_error_weights_init(&R->ew, &R->sys, par->solver.rtol,
+                        N_VGetArrayPointer(R->atol));
+  XD_TRY(check(R, CVodeWFtolerances(m, ewt_fn), "CVodeWFtolerances", err));
   XD_TRY(check(R, CVodeSetLinearSolver(m, R->LS, R->J), "linear solver", err));
   XD_TRY(check(R, CVodeSetJacFn(m, jac_fn), "CVodeSetJacFn", err));
   XD_TRY(check(R, CVodeSetMaxOrd(m, (int)par->solver.max_order), "max order",
