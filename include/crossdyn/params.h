@@ -22,7 +22,7 @@ extern "C" {
 #define XD_MAX_STEPS 1e9       /* time steps (or output samples) of a pass */
 #define XD_MAX_CYCLES 1e9      /* load cycles of a lifecycle (22500 Mt) */
 #define XD_MAX_SNAPSHOTS 10000 /* snapshot cycles of a lifecycle */
-#define XD_MAX_PROBES 64       /* [output] probes of a pass */
+#define XD_MAX_PROBES 32       /* [output] probes of a pass */
 
 typedef enum {
   XD_BOUNDARY_SIMPLY_SUPPORTED = 0, /* z = 0, z_xx = 0 at both ends */

@@ -150,8 +150,9 @@ const xd_key xd_case_keys[] = {
      "docs/model.md"},
     {"solver", "output_interval", XD_KIND_QUANTITY, "s", "auto", 1,
      XD_RANGE_POSITIVE, 0.0, 0.0, OFF(solver.output_interval), 0, NULL,
-     "sampling interval of /pass for adaptive solvers; auto = dx/v (every "
-     "node crossing)",
+     "sampling interval of the /pass series and probes for adaptive "
+     "solvers (the envelopes are exact between samples); auto = dx/v "
+     "(every node crossing)",
      "docs/output.md"},
     E("solver", "contact", contact_words, "rigid", solver.contact,
       "wheel-rail contact: rigid (the paper's) or a Hertz spring with loss of "

@@ -472,6 +472,17 @@ static int check_memory(const xd_case *c, const xd_params *p, xd_error *err) {
   double need = xd_params_memory_estimate(p);
   if (need <= avail) return XD_OK;
   char o[XD_PATH_MAX + 32];
+  xd_params q = *p;
+  q.output.field_interval = 0.0;
+  if (xd_params_memory_estimate(&q) <= 0.5 * need) { /* the fields, mostly */
+    origin_of(c, "output", "field_interval", o, sizeof o);
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [output] field_interval = %.6g s: the snapshots "
+                        "of the pass need about %.3g GiB, more than 3/4 of "
+                        "this machine's %.3g GiB; expected a larger interval",
+                        o, p->output.field_interval, need / 1073741824.0,
+                        avail / 0.75 / 1073741824.0);
+  }
   origin_of(c, "track", "dx", o, sizeof o);
   return xd_error_set(err, XD_ERR_INPUT,
                       "%s: [track] dx = %.6g m with [solver] dt/output_interval "

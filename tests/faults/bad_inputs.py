@@ -382,6 +382,23 @@ ROWS = [
     S("output_interval 1e-300 s (ida)", "solver.output_interval=1e-300 s",
       ["[solver]", "output_interval"]),
 
+    # probes and fields (issue #10)
+    S("probe outside the beam", "output.probes=15 m, 1e3 m",
+      ["[output]", "probes", "1e3 m", "outside"]),
+    S("probe without a unit", "output.probes=15", ["[output]", "probes", "'15'"]),
+    S("probe not a length", "output.probes=15 s", ["[output]", "probes", "15 s"]),
+    S("probe list with an empty item", "output.probes=15 m,,16 m",
+      ["[output]", "probes"]),
+    S("probe list ends in a comma", "output.probes=15 m,", ["[output]", "probes"]),
+    S("more than 32 probes", "output.probes=" + ",".join(["1m"] * 33),
+      ["[output]", "probes", "32"]),
+    S("field_interval negative", "output.field_interval=-1 ms",
+      ["[output]", "field_interval"]),
+    S("field_interval without a unit", "output.field_interval=1",
+      ["[output]", "field_interval"]),
+    S("field snapshots beyond memory", "output.field_interval=1e-12 s",
+      ["[output]", "field_interval", "GiB"]),
+
     # positions and cross-key checks
     S("x_start outside the beam", "vehicle.x_start=-1 m",
       ["[vehicle]", "x_start"]),
