@@ -441,6 +441,24 @@ static int resolve_probes(const xd_case *c, xd_params *p, xd_error *err) {
   return rc;
 }
 
+/* Probes and fields belong to a single pass: a lifecycle writes no /pass. */
+static int check_pass_outputs(const xd_case *c, const xd_params *p,
+                              xd_error *err) {
+  if (!(p->longterm.cycles > 0.0)) return XD_OK;
+  const char *key = p->output.n_probes ? "probes"
+                    : p->output.field_interval > 0.0 ? "field_interval"
+                                                     : NULL;
+  if (!key) return XD_OK;
+  char o[XD_PATH_MAX + 32];
+  origin_of(c, "output", key, o, sizeof o);
+  return xd_error_set(err, XD_ERR_INPUT,
+                      "%s: [output] %s: probes and fields are written for a "
+                      "single pass; [longterm] cycles = %.6g runs a "
+                      "lifecycle, which writes no /pass (expected cycles = "
+                      "0, or no %s)",
+                      o, key, p->longterm.cycles, key);
+}
+
 /* The memory a run needs, estimated before anything is allocated: per
  * node (the beam, the solver's state, Jacobian and factors; the long-term
  * fields) and per retained time sample (six series). */
@@ -513,6 +531,7 @@ int xd_case_resolve(const xd_case *c, xd_params *out, FILE *warn,
   XD_TRY(check_solver(c, &p, err));
   XD_TRY(check_longterm(c, &p, err));
   XD_TRY(resolve_probes(c, &p, err));
+  XD_TRY(check_pass_outputs(c, &p, err));
   XD_TRY(check_memory(c, &p, err));
   if (!p.output.file[0]) {
     int n = snprintf(p.output.file, sizeof p.output.file, "%s.h5", p.name);

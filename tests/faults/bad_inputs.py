@@ -396,8 +396,11 @@ ROWS = [
       ["[output]", "field_interval"]),
     S("field_interval without a unit", "output.field_interval=1",
       ["[output]", "field_interval"]),
-    S("field snapshots beyond memory", "output.field_interval=1e-12 s",
-      ["[output]", "field_interval", "GiB"]),
+    Row("field snapshots beyond memory",
+        sets=["output.field_interval=1e-12 s", "longterm.cycles=0"],
+        expect=["[output]", "field_interval", "GiB"]),
+    Row("probes in a lifecycle", sets=["output.probes=15 m", "longterm.cycles=10"],
+        expect=["[output]", "probes", "lifecycle"]),
 
     # positions and cross-key checks
     S("x_start outside the beam", "vehicle.x_start=-1 m",
