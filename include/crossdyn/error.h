@@ -36,11 +36,28 @@ void xd_error_clear(xd_error *err);
 int xd_error_set(xd_error *err, int code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
+/* Add where a failure happened to its message, outermost first: "ctx:
+ * <message so far>" (the innermost cause stays at the end; a message that
+ * no longer fits loses the middle, marked "..."). A no-op when err holds no
+ * failure or is NULL. Returns err's code. */
+int xd_error_context(xd_error *err, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
+
 /* Propagate a failure: evaluate expr, return its code when it is not XD_OK. */
 #define XD_TRY(expr)                                                           \
   do {                                                                         \
     int xd_try_rc_ = (expr);                                                   \
     if (xd_try_rc_ != XD_OK) return xd_try_rc_;                                \
+  } while (0)
+
+/* XD_TRY with a context: on failure the message gets "ctx: " in front. */
+#define XD_TRY_CTX(err, expr, ...)                                             \
+  do {                                                                         \
+    int xd_try_rc_ = (expr);                                                   \
+    if (xd_try_rc_ != XD_OK) {                                                 \
+      xd_error_context((err), __VA_ARGS__);                                    \
+      return xd_try_rc_;                                                       \
+    }                                                                          \
   } while (0)
 
 /* Allocate n zeroed elements of size sz; on failure set err and return NULL. */

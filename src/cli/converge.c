@@ -171,12 +171,9 @@ static int prepare(const cv_args *a, xd_cv_list *l, xd_params *base,
     xd_params p;
     rc = load_item(a, l->item[i], base, &c, &p, err);
     xd_case_destroy(&c);
-    if (rc != XD_OK) {
-      char why[XD_ERROR_MSG_MAX];
-      snprintf(why, sizeof why, "%s", err->msg);
-      return xd_error_set(err, XD_ERR_INPUT, "%s value '%s': %s",
-                          cv_option[a->kind], l->item[i], why);
-    }
+    if (rc != XD_OK)
+      return xd_error_context(err, "%s value %zu of %zu ('%s')",
+                              cv_option[a->kind], i + 1, l->n, l->item[i]);
     l->value[i] = swept_value(a->kind, &p);
   }
   XD_TRY(xd_cv_check(l, 3, cv_option[a->kind], err));
@@ -249,6 +246,9 @@ static int run_one(const cv_args *a, const char *item, const xd_params *base,
   xd_geometry_destroy(&geom);
   xd_beam_destroy(&beam);
   xd_case_destroy(&c);
+  if (rc != XD_OK)
+    xd_error_context(err, "converge: the run %s = %s (%s)", cv_option[a->kind],
+                     item, r->file);
   return rc;
 }
 

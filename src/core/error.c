@@ -2,8 +2,15 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "crossdyn/error.h"
+
+/* Control characters (from the input) become blanks: one line. */
+static void one_line(char *s) {
+  for (; *s; ++s)
+    if ((unsigned char)*s < 0x20 || *s == 0x7f) *s = ' ';
+}
 
 void xd_error_clear(xd_error *err) {
   if (!err) return;
@@ -22,9 +29,30 @@ int xd_error_set(xd_error *err, int code, const char *fmt, ...) {
   va_end(ap);
   /* one message is one line: control characters from the input (a unit or
    * a value with a line break) become blanks */
-  for (char *c = err->msg; *c; ++c)
-    if ((unsigned char)*c < 0x20 || *c == 0x7f) *c = ' ';
+  one_line(err->msg);
   return code;
+}
+
+int xd_error_context(xd_error *err, const char *fmt, ...) {
+  if (!err || err->code == XD_OK) return err ? err->code : XD_OK;
+  char ctx[XD_ERROR_MSG_MAX];
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(ctx, sizeof ctx, fmt, ap);
+  va_end(ap);
+  one_line(ctx);
+  const size_t nc = strlen(ctx), nm = strlen(err->msg), room = XD_ERROR_MSG_MAX - 1;
+  char out[XD_ERROR_MSG_MAX];
+  if (nc + 2 + nm <= room) {
+    snprintf(out, sizeof out, "%s: %s", ctx, err->msg);
+  } else { /* keep the context's start and the cause's end */
+    size_t keep_c = nc < room / 2 ? nc : room / 2;
+    size_t keep_m = room - keep_c - 5;
+    snprintf(out, sizeof out, "%.*s: ...%s", (int)keep_c, ctx,
+             err->msg + (nm > keep_m ? nm - keep_m : 0));
+  }
+  memcpy(err->msg, out, sizeof out);
+  return err->code;
 }
 
 void *xd_calloc(size_t n, size_t sz, xd_error *err) {
