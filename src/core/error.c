@@ -41,16 +41,20 @@ int xd_error_context(xd_error *err, const char *fmt, ...) {
   vsnprintf(ctx, sizeof ctx, fmt, ap);
   va_end(ap);
   one_line(ctx);
-  const size_t nc = strlen(ctx), nm = strlen(err->msg), room = XD_ERROR_MSG_MAX - 1;
-  char out[XD_ERROR_MSG_MAX];
-  if (nc + 2 + nm <= room) {
-    snprintf(out, sizeof out, "%s: %s", ctx, err->msg);
-  } else { /* keep the context's start and the cause's end */
-    size_t keep_c = nc < room / 2 ? nc : room / 2;
-    size_t keep_m = room - keep_c - 5;
-    snprintf(out, sizeof out, "%.*s: ...%s", (int)keep_c, ctx,
-             err->msg + (nm > keep_m ? nm - keep_m : 0));
+  const size_t room = XD_ERROR_MSG_MAX - 1;
+  size_t nc = strlen(ctx), nm = strlen(err->msg), skip = 0;
+  const char *sep = ": ";
+  if (nc + 2 + nm > room) { /* keep the context's start and the cause's end */
+    if (nc > room / 2) nc = room / 2;
+    sep = ": ...";
+    skip = nm - (room - nc - 5);
   }
+  char out[XD_ERROR_MSG_MAX];
+  const size_t ns = strlen(sep), nr = nm - skip;
+  memcpy(out, ctx, nc);
+  memcpy(out + nc, sep, ns);
+  memcpy(out + nc + ns, err->msg + skip, nr);
+  out[nc + ns + nr] = '\0';
   memcpy(err->msg, out, sizeof out);
   return err->code;
 }
