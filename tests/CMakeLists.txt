@@ -45,6 +45,15 @@ add_test(NAME compare_cli
                  $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR})
 set_tests_properties(compare_cli PROPERTIES LABELS unit TIMEOUT 300)
 
+# Every label the code and the docs cite (S1-S7, G1-G4, K1-K8, L1-L7, eq. (n),
+# anchor n) is defined in docs/model-notes.md, its map names functions and
+# tests that exist, and no file names a path of this machine
+# (tests/test_labels.py; no build products needed).
+add_test(NAME labels
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_labels.py
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(labels PROPERTIES LABELS unit TIMEOUT 120)
+
 # Fault tests of the crossdyn program (tests/faults/README.md): bad input
 # (exit 2, one message, nothing written) and faults (full and read-only
 # disk, SIGKILL/SIGINT/SIGTERM and --restart, solver failure, no NaN/inf in

@@ -1,10 +1,10 @@
 /* crossdyn validation: shared helpers of the studies in validation/.
  *
- * The closed forms of /work/shared/validation-anchors.md (sections 1-3) are
- * implemented here, in the validation code, never in the solver; plus a small
- * complex polynomial root finder (Aberth-Ehrlich with Newton polishing) for
- * the characteristic quartic of anchor 2, runners for a pass built by hand,
- * and report/CSV/plot plumbing. */
+ * The closed forms of anchors 1-3 (docs/model-notes.md, "Validation
+ * anchors") are implemented here, in the validation code, never in the
+ * solver; plus a small complex polynomial root finder (Aberth-Ehrlich with
+ * Newton polishing) for the characteristic quartic of anchor 2, runners for
+ * a pass built by hand, and report/CSV/plot plumbing. */
 #ifndef XDVAL_H
 #define XDVAL_H
 
