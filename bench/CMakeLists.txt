@@ -8,5 +8,9 @@ foreach(src ${XD_BENCH_SOURCES})
   target_link_libraries(${name} PRIVATE crossdyn m)
   if(name STREQUAL "bench_solvers") # reads /pass wall_time of its runs
     target_link_libraries(${name} PRIVATE PkgConfig::HDF5)
+    # and times the linear solvers on a Newton matrix of the system itself
+    target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/src)
+    target_link_libraries(${name} PRIVATE SUNDIALS::sunlinsolklu
+                          SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial)
   endif()
 endforeach()

@@ -1,11 +1,14 @@
 /* Benchmark (issue #10 items 4 and 5), side by side in one run:
  *
  * 1. one pass in this process: newmark-paper (dt = dx/v) and ida with Hertz
- *    contact at rtol 1e-6, both on the default case (paper-consistent) at
- *    dx = 10 mm: wall and CPU time per pass (best of repeats), the
- *    integrator's statistics, the time per step and the ratio ida/newmark
- *    (goal: <= 5);
- * 2. the whole `crossdyn run` process against its solve: the process's wall
+ *    contact at rtol 1e-6 with each linear solver (band, klu), all on the
+ *    default case (paper-consistent) at dx = 10 mm: wall and CPU time per
+ *    pass (best of repeats), the integrator's statistics, the time per step
+ *    and the ratio ida/newmark (goal: <= 5);
+ * 2. the linear solvers alone on one Newton matrix of that pass (IDA's
+ *    dF/dy + c_j dF/dy', Hertz contact at x_start, c_j = 1.5 / 0.1 ms):
+ *    time per setup (factorisation) and per solve, band against klu;
+ * 3. the whole `crossdyn run` process against its solve: the process's wall
  *    and CPU time (best of repeats) and the solve's wall time (attribute
  *    wall_time of /pass in the file written), for the default case and for
  *    ida Hertz (goal: process <= 1.3 x solve for the default case).
@@ -17,6 +20,7 @@
  * wall time. Prints figures; never fails on time. */
 #include <fcntl.h>
 #include <hdf5.h>
+#include <math.h>
 #include <libgen.h>
 #include <spawn.h>
 #include <stdio.h>
@@ -27,8 +31,14 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
 #include "bench_clock.h"
 #include "crossdyn/crossdyn.h"
+#include "solver/bsys/bsys_impl.h"
+#include "solver/linsol/linsol_impl.h"
 
 extern char **environ;
 
@@ -49,9 +59,13 @@ static const bench_cfg cfg_newmark = {
     "newmark-paper, dt = dx/v",
     {"solver.method=newmark-paper", "track.dx=10 mm", NULL}};
 static const bench_cfg cfg_ida = {
-    "ida hertz, rtol 1e-6",
+    "ida hertz, rtol 1e-6, band",
     {"solver.method=ida", "solver.contact=hertz", "solver.rtol=1e-6",
-     "track.dx=10 mm", NULL}};
+     "track.dx=10 mm", "solver.linear_solver=band", NULL}};
+static const bench_cfg cfg_ida_klu = {
+    "ida hertz, rtol 1e-6, klu",
+    {"solver.method=ida", "solver.contact=hertz", "solver.rtol=1e-6",
+     "track.dx=10 mm", "solver.linear_solver=klu", NULL}};
 
 /* Case, beam and geometry of one configuration. */
 typedef struct {
@@ -120,7 +134,7 @@ static void print_pass(const char *label, const pass_figures *f) {
 static int bench_passes(int repeats) {
   xd_error err;
   xd_error_clear(&err);
-  pass_figures nm, ida;
+  pass_figures nm, ida, klu;
   printf("## One pass in this process (dx = 10 mm; best of %d)\n\n", repeats);
   printf("| solver                     | wall (s) | cpu (s) | steps  | res    "
          "| jac  | lin_setups | nl_iters | err_fails | cpu/step (us) |\n");
@@ -128,14 +142,118 @@ static int bench_passes(int repeats) {
   int rc = time_pass(&cfg_newmark, repeats, &nm, &err);
   if (rc == XD_OK) print_pass(cfg_newmark.label, &nm);
   if (rc == XD_OK) rc = time_pass(&cfg_ida, repeats, &ida, &err);
+  if (rc == XD_OK) print_pass(cfg_ida.label, &ida);
+  if (rc == XD_OK) rc = time_pass(&cfg_ida_klu, repeats, &klu, &err);
   if (rc != XD_OK) {
     fprintf(stderr, "bench_solvers: %s\n", err.msg);
     return 1;
   }
-  print_pass(cfg_ida.label, &ida);
-  printf("\nratio ida / newmark-paper: wall %.2f, cpu %.2f (goal <= 5)\n\n",
-         ida.wall / nm.wall, ida.cpu / nm.cpu);
+  print_pass(cfg_ida_klu.label, &klu);
+  printf("\nratio ida / newmark-paper (goal <= 5): band wall %.2f, cpu %.2f; "
+         "klu wall %.2f, cpu %.2f\n\n",
+         ida.wall / nm.wall, ida.cpu / nm.cpu, klu.wall / nm.wall,
+         klu.cpu / nm.cpu);
   return 0;
+}
+
+/* The linear solvers on one Newton matrix of the ida hertz pass. */
+typedef struct {
+  SUNContext ctx;
+  N_Vector y, x, b;
+  SUNMatrix J;
+} bench_matrix;
+
+static int matrix_of(const bench_setup *bs, xd_bsys *s, bench_matrix *m,
+                     xd_error *err) {
+  XD_TRY(xd_bsys_init(s, &bs->p, bs->beam, bs->geom, err));
+  if (SUNContext_Create(NULL, &m->ctx) != 0)
+    return xd_error_set(err, XD_ERR_LIB, "SUNContext_Create failed");
+  m->y = N_VNew_Serial(s->nv, m->ctx);
+  m->x = N_VNew_Serial(s->nv, m->ctx);
+  m->b = N_VNew_Serial(s->nv, m->ctx);
+  m->J = SUNSparseMatrix(s->nv, s->nv, xd_bsys_nnz(s), CSC_MAT, m->ctx);
+  double *zbuf = calloc(s->N + 1, sizeof *zbuf);
+  if (!m->y || !m->x || !m->b || !m->J || !zbuf) {
+    free(zbuf);
+    return xd_error_set(err, XD_ERR_NOMEM, "bench: out of memory");
+  }
+  double *y = N_VGetArrayPointer(m->y), *b = N_VGetArrayPointer(m->b);
+  int rc = xd_bsys_initial_state(s, &bs->p, bs->beam, y, zbuf, err);
+  free(zbuf);
+  sunindextype *cp = SUNSparseMatrix_IndexPointers(m->J);
+  sunindextype *ri = SUNSparseMatrix_IndexValues(m->J);
+  xd_bsys_pattern(s, cp, ri);
+  xd_bsys_jacobian(s, 0.0, 1.5 / 1e-4, y, y, cp, ri, SUNSparseMatrix_Data(m->J));
+  for (sunindextype i = 0; i < s->nv; ++i) b[i] = 1e-6 * sin(0.37 * (double)i);
+  return rc;
+}
+
+static void matrix_free(bench_matrix *m) {
+  if (m->J) SUNMatDestroy(m->J);
+  N_Vector v[] = {m->y, m->x, m->b};
+  for (int i = 0; i < 3; ++i)
+    if (v[i]) N_VDestroy(v[i]);
+  if (m->ctx) SUNContext_Free(&m->ctx);
+}
+
+/* Best of repeats of the mean over k setups, then over k solves (us). */
+static int time_linsol(xd_linear_solver kind, const xd_bsys *s,
+                       bench_matrix *m, int repeats, double *t_setup,
+                       double *t_solve, xd_error *err) {
+  SUNLinearSolver LS = NULL;
+  XD_TRY(xd_linsol_create(kind, s, m->y, m->J, m->ctx, &LS, err));
+  const int k_setup = 20, k_solve = 1000;
+  *t_setup = *t_solve = 1e300;
+  int rc = SUNLinSolSetup(LS, m->J); /* KLU: the symbolic analysis */
+  for (int r = 0; rc == 0 && r < repeats; ++r) {
+    double c0 = bench_clock(CLOCK_PROCESS_CPUTIME_ID);
+    for (int k = 0; rc == 0 && k < k_setup; ++k) rc = SUNLinSolSetup(LS, m->J);
+    double c1 = bench_clock(CLOCK_PROCESS_CPUTIME_ID);
+    for (int k = 0; rc == 0 && k < k_solve; ++k)
+      rc = SUNLinSolSolve(LS, m->J, m->x, m->b, 0.0);
+    double c2 = bench_clock(CLOCK_PROCESS_CPUTIME_ID);
+    double ts = 1e6 * (c1 - c0) / k_setup, tv = 1e6 * (c2 - c1) / k_solve;
+    *t_setup = ts < *t_setup ? ts : *t_setup;
+    *t_solve = tv < *t_solve ? tv : *t_solve;
+  }
+  SUNLinSolFree(LS);
+  return rc == 0 ? XD_OK
+                 : xd_error_set(err, XD_ERR_SOLVER, "linear solver: flag %d",
+                                rc);
+}
+
+static int bench_linsol(int repeats) {
+  xd_error err;
+  xd_error_clear(&err);
+  bench_setup bs;
+  xd_bsys s;
+  bench_matrix m;
+  memset(&s, 0, sizeof s);
+  memset(&m, 0, sizeof m);
+  double band[2] = {0.0, 0.0}, klu[2] = {0.0, 0.0};
+  int rc = setup_of(&cfg_ida, &bs, &err);
+  if (rc == XD_OK) rc = matrix_of(&bs, &s, &m, &err);
+  if (rc == XD_OK)
+    rc = time_linsol(XD_LINEAR_SOLVER_BAND, &s, &m, repeats, &band[0],
+                     &band[1], &err);
+  if (rc == XD_OK)
+    rc = time_linsol(XD_LINEAR_SOLVER_KLU, &s, &m, repeats, &klu[0], &klu[1],
+                     &err);
+  if (rc == XD_OK) {
+    printf("## The linear solvers on one Newton matrix (%ld unknowns; cpu, "
+           "best of %d)\n\n", (long)s.nv, repeats);
+    printf("| linear solver | setup (us) | solve (us) |\n|---|---|---|\n");
+    printf("| band          | %10.1f | %10.1f |\n", band[0], band[1]);
+    printf("| klu           | %10.1f | %10.1f |\n\n", klu[0], klu[1]);
+    printf("klu / band: setup %.2f, solve %.2f\n\n", klu[0] / band[0],
+           klu[1] / band[1]);
+  } else {
+    fprintf(stderr, "bench_solvers: %s\n", err.msg);
+  }
+  matrix_free(&m);
+  xd_bsys_free(&s);
+  setup_free(&bs);
+  return rc == XD_OK ? 0 : 1;
 }
 
 /* The solve's wall time: attribute wall_time of /pass. */
@@ -252,6 +370,7 @@ int main(int argc, char **argv) {
   if (repeats < 1) repeats = 1;
   printf("paper-consistent case (the embedded default)\n\n");
   int rc = bench_passes(repeats);
+  if (rc == 0) rc = bench_linsol(repeats);
   if (rc == 0 && process) rc = bench_processes(exe, repeats);
   return rc;
 }

@@ -15,6 +15,11 @@ foreach(src ${XD_TEST_SOURCES})
   set_tests_properties(${name} PROPERTIES LABELS unit
     ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")
 endforeach()
+# test_linsol sets up the band solver and KLU itself (vectors, CSC matrices)
+if(TARGET test_linsol)
+  target_link_libraries(test_linsol PRIVATE SUNDIALS::sunlinsolklu
+                        SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial)
+endif()
 
 # test_output reads its file back with the HDF5 C API (HL: dimension scales)
 # and leaves test_output.h5 for tests/check_output.py (h5py, optional xarray).

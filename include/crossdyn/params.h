@@ -45,6 +45,11 @@ typedef enum {
   XD_INIT_REST = 1    /* z = z_t = z_tt = 0, eq. (29) */
 } xd_initial_state;
 
+typedef enum {
+  XD_LINEAR_SOLVER_BAND = 0, /* the beam's bordered band LU (ida, cvode) */
+  XD_LINEAR_SOLVER_KLU = 1   /* SuiteSparse KLU on the CSC matrix */
+} xd_linear_solver;
+
 /* [track] */
 typedef struct {
   double length;            /* beam length L (m) */
@@ -99,6 +104,7 @@ typedef struct {
                              crossings) */
   xd_contact contact;
   xd_initial_state initial_state;
+  xd_linear_solver linear_solver; /* Newton matrix of ida and cvode */
 } xd_solver_params;
 
 /* [output] */

@@ -10,6 +10,8 @@ _Static_assert(sizeof(xd_method) == sizeof(int), "enums are stored as int");
 _Static_assert(sizeof(xd_contact) == sizeof(int), "enums are stored as int");
 _Static_assert(sizeof(xd_initial_state) == sizeof(int),
                "enums are stored as int");
+_Static_assert(sizeof(xd_linear_solver) == sizeof(int),
+               "enums are stored as int");
 
 /* Word lists: the index is the enum value (params.h). */
 static const char *const boundary_words[] = {"simply-supported", "clamped",
@@ -18,6 +20,7 @@ static const char *const method_words[] = {"newmark-paper", "ida", "cvode",
                                            NULL};
 static const char *const contact_words[] = {"rigid", "hertz", NULL};
 static const char *const initial_words[] = {"static", "rest", NULL};
+static const char *const linsol_words[] = {"band", "klu", NULL};
 static const char *const onoff_words[] = {"off", "on", NULL};
 static const char *const jump_words[] = {"off", "adaptive", "settled", NULL};
 
@@ -161,6 +164,11 @@ const xd_key xd_case_keys[] = {
     E("solver", "initial_state", initial_words, "static", solver.initial_state,
       "start from the static deflection at x_start, or from rest (29)",
       "eq. (29), model-notes S7"),
+    E("solver", "linear_solver", linsol_words, "band", solver.linear_solver,
+      "linear solver of ida and cvode: band (the beam's bordered band LU "
+      "with a Schur complement for the vehicle) or klu (sparse LU); the "
+      "same solutions to rounding",
+      "docs/model.md"),
     /* [output] */
     {"output", "file", XD_KIND_STRING, "", "", 0, XD_RANGE_ANY, 0.0, 0.0,
      OFF(output.file), SZ(output.file), NULL,

@@ -11,11 +11,11 @@
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include "core/clock_impl.h"
 #include "solver/dense/dense_impl.h"
+#include "solver/linsol/linsol_impl.h"
 
 typedef struct {
   xd_bsys sys;
@@ -114,8 +114,8 @@ static int setup(cv_run *R, const xd_params *par, xd_error *err) {
   xd_bsys_nvector_fast(R->atol);
   xd_bsys_nvector_fast(R->zero);
   xd_bsys_nvector_fast(R->minv);
-  R->LS = SUNLinSol_KLU(R->y, R->J, R->ctx);
-  if (!R->LS) return xd_error_set(err, XD_ERR_LIB, "SUNLinSol_KLU failed");
+  XD_TRY(xd_linsol_create(par->solver.linear_solver, s, R->y, R->J, R->ctx,
+                          &R->LS, err));
   N_VConst(0.0, R->zero);
   double *a = N_VGetArrayPointer(R->atol), *mi = N_VGetArrayPointer(R->minv);
   for (sunindextype i = 0; i < nv; ++i) {

@@ -13,11 +13,11 @@
 #include <ida/ida.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include "core/clock_impl.h"
 #include "solver/dense/dense_impl.h"
+#include "solver/linsol/linsol_impl.h"
 
 typedef struct {
   xd_bsys sys;
@@ -129,8 +129,8 @@ static int setup(ida_run *R, const xd_params *par, xd_error *err) {
   xd_bsys_nvector_fast(R->yp);
   xd_bsys_nvector_fast(R->atol);
   xd_bsys_nvector_fast(R->id);
-  R->LS = SUNLinSol_KLU(R->y, R->J, R->ctx);
-  if (!R->LS) return xd_error_set(err, XD_ERR_LIB, "SUNLinSol_KLU failed");
+  XD_TRY(xd_linsol_create(par->solver.linear_solver, s, R->y, R->J, R->ctx,
+                          &R->LS, err));
   double *a = N_VGetArrayPointer(R->atol);
   const double az = par->solver.atol, av = par->solver.atol_velocity;
   for (size_t i = 0; i < s->n; ++i) a[i] = az, a[s->n + i] = av;
