@@ -4,6 +4,7 @@ project(crossdyn VERSION 0.1.0 LANGUAGES C)
 option(CROSSDYN_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(CROSSDYN_BUILD_TESTS "Build the cmocka tests" ON)
 option(CROSSDYN_FUZZ "Build the libFuzzer targets (clang)" OFF)
+option(CROSSDYN_MPI "Sweeps over MPI ranks when CMake finds MPI" ON)
 
 set(CMAKE_C_STANDARD 11)
 set(CMAKE_C_STANDARD_REQUIRED ON)
@@ -62,6 +63,7 @@ add_custom_command(
 file(GLOB XD_LIB_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/src/*/*.c ${CMAKE_SOURCE_DIR}/src/*/*/*.c)
 list(FILTER XD_LIB_SOURCES EXCLUDE REGEX ".*/src/cli/.*")
+list(FILTER XD_LIB_SOURCES EXCLUDE REGEX ".*/src/sweep/mpi/.*")
 
 add_library(crossdyn SHARED ${XD_LIB_SOURCES}
             ${CMAKE_BINARY_DIR}/generated/version.c
@@ -95,6 +97,28 @@ target_include_directories(crossdyn_cli PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_compile_options(crossdyn_cli PRIVATE ${XD_WARNINGS})
 target_compile_definitions(crossdyn_cli PRIVATE _POSIX_C_SOURCE=200809L)
 target_link_libraries(crossdyn_cli PRIVATE crossdyn ${MATH_LIB})
+
+# --- the sweep's MPI work queue (optional): a small static library, so that
+# libcrossdyn itself does not link MPI (docs/sweeps.md) ------------------------
+if(CROSSDYN_MPI)
+  find_package(MPI COMPONENTS C)
+  find_package(Threads)
+endif()
+if(CROSSDYN_MPI AND MPI_C_FOUND AND Threads_FOUND)
+  add_library(crossdyn_mpi STATIC ${CMAKE_SOURCE_DIR}/src/sweep/mpi/sweep_mpi.c)
+  add_library(crossdyn::crossdyn_mpi ALIAS crossdyn_mpi)
+  target_include_directories(crossdyn_mpi PRIVATE ${CMAKE_SOURCE_DIR}/src)
+  target_compile_options(crossdyn_mpi PRIVATE ${XD_WARNINGS})
+  target_compile_definitions(crossdyn_mpi PRIVATE _POSIX_C_SOURCE=200809L)
+  target_link_libraries(crossdyn_mpi PUBLIC crossdyn MPI::MPI_C Threads::Threads)
+  target_link_libraries(crossdyn_cli PRIVATE crossdyn_mpi)
+  target_compile_definitions(crossdyn_cli PRIVATE XD_HAVE_MPI=1)
+  set(XD_MPIEXEC ${MPIEXEC_EXECUTABLE})
+  message(STATUS "crossdyn sweep: MPI work queue (${MPIEXEC_EXECUTABLE})")
+else()
+  set(XD_MPIEXEC "")
+  message(STATUS "crossdyn sweep: serial only (no MPI)")
+endif()
 
 # --- install and package config ----------------------------------------------
 install(TARGETS crossdyn EXPORT crossdynTargets

@@ -72,3 +72,13 @@ add_test(NAME faults
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/faults/faults.py
                  $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR})
 set_tests_properties(faults PROPERTIES LABELS validation TIMEOUT 900 RUN_SERIAL TRUE)
+
+# crossdyn sweep from the command line: serial and `mpirun -n 2` runs of a
+# tiny sweep compared file by file, restart, --case, --index, SIGINT and a
+# killed rank (tests/test_sweep.py, h5py). Not under the sanitizers (label
+# validation): Open MPI's own allocations would count as leaks there.
+add_test(NAME sweep_cli
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep.py
+                 $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR} "${XD_MPIEXEC}")
+set_tests_properties(sweep_cli PROPERTIES LABELS validation TIMEOUT 900
+                     PROCESSORS 2)

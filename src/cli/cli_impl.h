@@ -20,6 +20,25 @@ typedef struct {
 
 int xd_cli_run_longterm(const xd_cli_run *r, xd_error *err);
 
+/* One resolved case to a file, the path of `crossdyn run` (main.c): one
+ * pass, or the long-term loop when [longterm] cycles > 0 or restart_path is
+ * given; messages on stdout unless quiet. The sweep's runner. */
+typedef struct {
+  const xd_case *c;
+  const char *case_file;  /* the case file as given when not c's (rerun) */
+  const char *table_text; /* rerun: the file's geometry table, or NULL */
+  size_t table_len;
+  const char *path;         /* the result (written as PATH.partial) */
+  const char *cmdline;
+  const char *restart_path; /* --restart FILE, or NULL */
+  const char *case_path;    /* the case file named on the command line */
+  int quiet;
+} xd_cli_case_run;
+int xd_cli_run_case(const xd_cli_case_run *r, xd_params *p, xd_error *err);
+
+/* crossdyn sweep (sweep_cmd.c); returns the exit status. */
+int xd_cli_sweep(int argc, char **argv);
+
 #include <signal.h>
 
 /* Exit status: 0 ok, 1 internal error, 2 bad input or usage, 3 solver

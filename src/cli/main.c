@@ -7,6 +7,7 @@
  *   crossdyn case   FILE.h5
  *   crossdyn rerun  FILE.h5 -o NEW.h5 [--quiet]
  *   crossdyn converge [CASE] --dx|--dt|--rtol LIST [...] (src/cli/converge.c)
+ *   crossdyn sweep SWEEP.ini -o DIR [--list] [--case N] (src/cli/sweep_cmd.c)
  *   crossdyn keys
  *   crossdyn --help | --version
  *
@@ -54,6 +55,9 @@ static const char usage_text[] =
     "  compare REF.h5 OTHER [-o CMP.h5] [--tolerance KEY=VALUE]...\n"
     "                 norms of a pass (crossdyn HDF5 or CSV) against a\n"
     "                 reference (compare --help)\n"
+    "  sweep SWEEP.ini -o DIR [--list] [--case N]\n"
+    "                 many cases from a sweep file, serial or under mpirun\n"
+    "                 (sweep --help; docs/sweeps.md)\n"
     "  keys           print the Markdown reference of every case key\n"
     "\n"
     "options (run, check, static; rerun takes -o and --quiet only):\n"
@@ -144,13 +148,18 @@ static int check_args(const cli_args *a) {
 }
 
 
+/* What one run builds: the beam, the geometry, the pass, the file. */
 typedef struct {
-  xd_case *c;
-  xd_input_record rec; /* rerun: what the file records */
   xd_beam *beam;
   xd_geometry *geom;
   xd_pass *pass;
   xd_output *out;
+} run_objs;
+
+typedef struct {
+  xd_case *c;
+  xd_input_record rec; /* rerun: what the file records */
+  run_objs o;
   double *z;
   char *cmdline;
 } cli_state;
@@ -195,11 +204,15 @@ static void print_summary(const xd_pass *pass, const xd_beam *beam,
   printf("wrote %s\n", path);
 }
 
+static void objs_free(run_objs *o) {
+  xd_output_abort(&o->out, 0); /* only a failed run still has it open */
+  xd_pass_destroy(&o->pass);
+  xd_geometry_destroy(&o->geom);
+  xd_beam_destroy(&o->beam);
+}
+
 static void cleanup(cli_state *s) {
-  xd_output_abort(&s->out, 0); /* only a failed run still has it open */
-  xd_pass_destroy(&s->pass);
-  xd_geometry_destroy(&s->geom);
-  xd_beam_destroy(&s->beam);
+  objs_free(&s->o);
   xd_case_destroy(&s->c);
   xd_input_free(&s->rec);
   free(s->z);
@@ -208,53 +221,55 @@ static void cleanup(cli_state *s) {
 
 static int create_output(cli_state *s, const xd_params *p, const char *path,
                          xd_error *err) {
-  return xd_cli_create_output(path, s->c, s->rec.case_file, p, s->beam,
-                              s->geom, s->cmdline, &s->out, err);
+  return xd_cli_create_output(path, s->c, s->rec.case_file, p, s->o.beam,
+                              s->o.geom, s->cmdline, &s->o.out, err);
 }
 
-static int run_pass(cli_state *s, const xd_params *p, const char *path,
-                    int quiet, xd_error *err) {
-  XD_TRY(xd_pass_create(xd_beam_num_nodes(s->beam), &s->pass, err));
-  s->pass->stop = xd_cli_stop_flag();
-  XD_TRY(xd_pass_set_probes(s->pass, s->beam, p->output.probe_x,
+static int run_pass(const xd_cli_case_run *r, const xd_params *p,
+                    run_objs *o, xd_error *err) {
+  XD_TRY(xd_pass_create(xd_beam_num_nodes(o->beam), &o->pass, err));
+  o->pass->stop = xd_cli_stop_flag();
+  XD_TRY(xd_pass_set_probes(o->pass, o->beam, p->output.probe_x,
                             p->output.n_probes, err));
-  XD_TRY(xd_pass_set_field_interval(s->pass, p->output.field_interval, err));
-  XD_TRY(create_output(s, p, path, err));
+  XD_TRY(xd_pass_set_field_interval(o->pass, p->output.field_interval, err));
+  XD_TRY(xd_cli_create_output(r->path, r->c, r->case_file, p, o->beam,
+                              o->geom, r->cmdline, &o->out, err));
   double t0 = xd_wall_seconds();
-  XD_TRY(xd_pass_run(p, s->beam, s->geom, s->pass, err));
+  XD_TRY(xd_pass_run(p, o->beam, o->geom, o->pass, err));
   double wall = xd_wall_seconds() - t0;
-  XD_TRY(xd_output_write_pass(s->out, "/pass", s->pass, err));
-  XD_TRY(xd_output_close(&s->out, err));
-  if (!quiet) print_summary(s->pass, s->beam, wall, path);
+  XD_TRY(xd_output_write_pass(o->out, "/pass", o->pass, err));
+  XD_TRY(xd_output_close(&o->out, err));
+  if (!r->quiet) print_summary(o->pass, o->beam, wall, r->path);
   return XD_OK;
 }
 
 static int run_static(cli_state *s, const xd_params *p, const char *path,
                       int quiet, xd_error *err) {
-  size_t n = xd_beam_num_nodes(s->beam);
+  xd_beam *beam = s->o.beam;
+  size_t n = xd_beam_num_nodes(beam);
   s->z = xd_calloc(n, sizeof *s->z, err);
   if (!s->z) return XD_ERR_NOMEM;
-  size_t node = xd_beam_nearest_node(s->beam, p->vehicle.x_start);
+  size_t node = xd_beam_nearest_node(beam, p->vehicle.x_start);
   double w = 1.0;
-  XD_TRY(xd_beam_static(s->beam, 1, &node, &w, p->vehicle.wheel_load, s->z,
+  XD_TRY(xd_beam_static(beam, 1, &node, &w, p->vehicle.wheel_load, s->z,
                         err));
   size_t i_max = 0;
   for (size_t i = 0; i < n; ++i) {
     if (!isfinite(s->z[i]))
       return xd_error_set(err, XD_ERR_SOLVER,
                           "static: the deflection is not finite at x = %.6g m",
-                          xd_beam_x(s->beam, i));
+                          xd_beam_x(beam, i));
     if (s->z[i] > s->z[i_max]) i_max = i;
   }
   XD_TRY(create_output(s, p, path, err));
-  XD_TRY(xd_output_write_field(s->out, "/static", "deflection", s->z, "m",
+  XD_TRY(xd_output_write_field(s->o.out, "/static", "deflection", s->z, "m",
                                "static deflection under the wheel load", err));
-  XD_TRY(xd_output_close(&s->out, err));
+  XD_TRY(xd_output_close(&s->o.out, err));
   if (!quiet) {
     printf("w0 = %.4f mm (max static deflection, at x = %.3f m; load %.2f kN "
            "at x = %.3f m)\n",
-           1e3 * s->z[i_max], xd_beam_x(s->beam, i_max),
-           1e-3 * p->vehicle.wheel_load, xd_beam_x(s->beam, node));
+           1e3 * s->z[i_max], xd_beam_x(beam, i_max),
+           1e-3 * p->vehicle.wheel_load, xd_beam_x(beam, node));
     printf("wrote %s\n", path);
   }
   return XD_OK;
@@ -298,13 +313,32 @@ static const char *table_path(const cli_args *a, const xd_params *p) {
   return strcmp(a->command, "rerun") == 0 ? NULL : p->geometry.table;
 }
 
-static int build_run(cli_state *s, xd_params *p, xd_error *err) {
-  XD_TRY(xd_beam_create_from_params(&p->track, &s->beam, err));
-  XD_TRY(xd_geometry_create_text(&p->geometry, xd_case_source(s->c),
-                                 s->rec.table_text, s->rec.table_len,
-                                 &s->geom, err));
-  xd_geometry_set_cycles(s->geom, p->geometry.wear_cycles);
+static int build_run(const xd_case *c, const char *table_text,
+                     size_t table_len, xd_params *p, run_objs *o,
+                     xd_error *err) {
+  XD_TRY(xd_beam_create_from_params(&p->track, &o->beam, err));
+  XD_TRY(xd_geometry_create_text(&p->geometry, xd_case_source(c), table_text,
+                                 table_len, &o->geom, err));
+  xd_geometry_set_cycles(o->geom, p->geometry.wear_cycles);
   return XD_OK;
+}
+
+/* The path of `crossdyn run` (and rerun, and each case of a sweep): one
+ * pass, or the long-term loop (cli_impl.h). */
+int xd_cli_run_case(const xd_cli_case_run *r, xd_params *p, xd_error *err) {
+  run_objs o;
+  memset(&o, 0, sizeof o);
+  int rc = build_run(r->c, r->table_text, r->table_len, p, &o, err);
+  if (rc == XD_OK && (p->longterm.cycles > 0 || r->restart_path)) {
+    xd_cli_run lt = {p,       o.beam,     o.geom,          r->c,
+                     r->case_file, r->path, r->cmdline, r->restart_path,
+                     r->case_path, r->quiet};
+    rc = xd_cli_run_longterm(&lt, err);
+  } else if (rc == XD_OK) {
+    rc = run_pass(r, p, &o, err);
+  }
+  objs_free(&o);
+  return rc;
 }
 
 static int do_command(const cli_args *a, int argc, char **argv) {
@@ -333,21 +367,19 @@ static int do_command(const cli_args *a, int argc, char **argv) {
     rc = xd_cli_check_output_path(path, label, a->case_path,
                                   table_path(a, &p), &err);
   }
-  if (rc == XD_OK) rc = build_run(&s, &p, &err);
   if (rc == XD_OK && !(s.cmdline = xd_cli_join_args(argc, argv)))
     rc = xd_error_set(&err, XD_ERR_NOMEM, "out of memory");
   if (rc == XD_OK) {
     xd_cli_catch_signals();
-    int is_run = strcmp(a->command, "static") != 0;
-    if (is_run && (p.longterm.cycles > 0 || a->restart)) {
-      xd_cli_run r = {&p,        s.beam,     s.geom,  s.c,     s.rec.case_file,
-                      path,      s.cmdline,  a->restart, a->case_path,
-                      a->quiet};
-      rc = xd_cli_run_longterm(&r, &err);
-    } else if (is_run)
-      rc = run_pass(&s, &p, path, a->quiet, &err);
-    else
-      rc = run_static(&s, &p, path, a->quiet, &err);
+    if (strcmp(a->command, "static") != 0) {
+      xd_cli_case_run r = {s.c,       s.rec.case_file, s.rec.table_text,
+                           s.rec.table_len, path,     s.cmdline,
+                           a->restart, a->case_path,   a->quiet};
+      rc = xd_cli_run_case(&r, &p, &err);
+    } else {
+      rc = build_run(s.c, s.rec.table_text, s.rec.table_len, &p, &s.o, &err);
+      if (rc == XD_OK) rc = run_static(&s, &p, path, a->quiet, &err);
+    }
   }
   cleanup(&s);
   return rc == XD_OK ? 0 : xd_cli_fail(&err);
@@ -377,6 +409,7 @@ int main(int argc, char **argv) {
   }
   if (strcmp(cmd, "converge") == 0) return xd_cli_exit(xd_cli_converge(argc, argv));
   if (strcmp(cmd, "sensor") == 0) return xd_cli_exit(xd_cli_sensor(argc, argv));
+  if (strcmp(cmd, "sweep") == 0) return xd_cli_exit(xd_cli_sweep(argc, argv));
   if (strcmp(cmd, "compare") == 0) return xd_cli_exit(xd_cli_compare(argc, argv));
   if (strcmp(cmd, "campaign") == 0)
     return xd_cli_exit(xd_cli_campaign(argc, argv));

@@ -339,6 +339,17 @@ ROWS = [
     S("viscoplastic_constant out of [-1, 0]",
       "settlement.viscoplastic_constant=0.5",
       ["[settlement]", "viscoplastic_constant"]),
+    S("unknown settlement law", "settlement.law=hooke",
+      ["[settlement]", "law"]),
+    S("negative sato_alpha", "settlement.sato_alpha=-1e-4",
+      ["[settlement]", "sato_alpha"]),
+    S("zero plastic_cycles", "settlement.plastic_cycles=0",
+      ["[settlement]", "plastic_cycles"]),
+    S("varandas_reference_cycles below 1",
+      "settlement.varandas_reference_cycles=0.5",
+      ["[settlement]", "varandas_reference_cycles"]),
+    S("negative li_selig_strength", "settlement.li_selig_strength=-1 kPa",
+      ["[settlement]", "li_selig_strength"]),
     S("max_order 9", "solver.max_order=9", ["[solver]", "max_order"]),
     S("max_order 0", "solver.max_order=0", ["[solver]", "max_order"]),
     S("output.every 0", "output.every=0", ["[output]", "every"]),
@@ -798,6 +809,83 @@ def check_row(row, binary, src, good_out, base_text):
 
 def _q(a):
     return a if re.match(r"^[\w./:=,+-]+$", a) else "'%s'" % a
+
+# --- crossdyn sweep (docs/sweeps.md): the sweep file s.ini on case.ini ---
+
+def SW(name, body, expect, args=None, **kw):
+    """A sweep-file row: expects the file name 's.ini' and the words."""
+    return Row(name, args=args or ["sweep", "s.ini", "-o", "out"],
+               files=dict({"s.ini": "[sweep]\nbase = case.ini\n" + body},
+                          **kw.pop("files", {})),
+               expect=["s.ini"] + list(expect), **kw)
+
+
+def _sweep_run(d, binary):
+    """A finished one-case sweep in d/out (speed 100 km/h)."""
+    with open(os.path.join(d, "s0.ini"), "w") as f:
+        f.write("[sweep]\nbase = case.ini\n[set]\nlongterm.cycles = 0\n"
+                "[axes]\nvehicle.speed = 100 km/h\n")
+    rc, out, err = common.run([binary, "sweep", "s0.ini", "-o", "out",
+                               "--quiet"], d, TIMEOUT)[:3]
+    if rc != 0:
+        raise RuntimeError("setup sweep failed (rc %s): %s"
+                           % (rc, common.tail(err)))
+
+
+ROWS += [
+    SW("sweep: unknown section", "[axis]\nvehicle.speed = 80 km/h\n",
+       ["axis", "section"]),
+    SW("sweep: unknown [sweep] key", "bas = case.ini\n", ["[sweep]", "bas"]),
+    Row("sweep: no base", args=["sweep", "s.ini", "-o", "out"],
+        files={"s.ini": "[sweep]\ncombine = zip\n"},
+        expect=["s.ini", "[sweep]", "base"]),
+    SW("sweep: base case file missing", "", ["[sweep]", "base", "nothere.ini"],
+       files={"s.ini": "[sweep]\nbase = nothere.ini\n"}),
+    SW("sweep: combine neither product nor zip", "combine = cross\n",
+       ["[sweep]", "combine", "cross"]),
+    SW("sweep: [set] unknown key", "[set]\nvehicle.sped = 100 km/h\n",
+       ["[set]", "sped", "did you mean"]),
+    SW("sweep: [axes] unknown key", "[axes]\nvehicle.sped = 80 km/h\n",
+       ["[axes]", "vehicle.sped", "did you mean"]),
+    SW("sweep: range without its count",
+       "[axes]\nvehicle.speed = linear(80 km/h, 160 km/h)\n",
+       ["[axes]", "vehicle.speed", "count"]),
+    SW("sweep: range ends in two units",
+       "[axes]\nvehicle.speed = linear(80 km/h, 44 m/s, 3)\n",
+       ["[axes]", "vehicle.speed", "unit"]),
+    SW("sweep: log range through 0",
+       "[axes]\ntrack.bed_stiffness = log(0 kN/mm^2, 0.02 kN/mm^2, 3)\n",
+       ["[axes]", "track.bed_stiffness", "> 0"]),
+    SW("sweep: lhs without samples",
+       "[axes]\nvehicle.speed = lhs(80 km/h, 160 km/h)\n",
+       ["[sweep]", "samples"]),
+    SW("sweep: zip of axes of two lengths",
+       "combine = zip\n[axes]\nvehicle.speed = 80 km/h, 90 km/h\n"
+       "track.dx = 50 mm\n", ["zip", "track.dx"]),
+    SW("sweep: 'with' an axis not given before",
+       "[axes]\nvehicle.speed = with track.dx: 80 km/h\n",
+       ["[axes]", "vehicle.speed", "with"]),
+    SW("sweep: a key in [set] and [axes]",
+       "[set]\nvehicle.speed = 80 km/h\n[axes]\nvehicle.speed = 90 km/h\n",
+       ["[axes]", "vehicle.speed", "twice"]),
+    SW("sweep: an invalid combination names the case and the key",
+       "[axes]\nvehicle.speed = 100 km/h, -5 km/h\n",
+       ["case 1", "[vehicle]", "speed"]),
+    SW("sweep: --list of an invalid combination",
+       "[axes]\ntrack.dx = 50 mm, 70 mm\n", ["case 1", "[track]", "dx"],
+       args=["sweep", "s.ini", "--list"]),
+    Row("sweep: missing sweep file", args=["sweep", "nothere.ini", "-o", "out"],
+        expect=["nothere.ini"]),
+    Row("sweep: -o is a file", args=["sweep", "s.ini", "-o", "junk"],
+        files={"s.ini": "[sweep]\nbase = case.ini\n[axes]\n"
+                        "vehicle.speed = 80 km/h\n", "junk": "a file\n"},
+        expect=["-o junk", "not a directory"]),
+    SW("sweep: --case beyond the cases", "[axes]\nvehicle.speed = 80 km/h\n",
+       ["--case", "7"], args=["sweep", "s.ini", "-o", "out", "--case", "7"]),
+    SW("sweep: a directory of another sweep",
+       "[set]\nlongterm.cycles = 0\n[axes]\nvehicle.speed = 120 km/h\n",
+       ["case 0", "[vehicle] speed", "out"], setup=_sweep_run),
+]
 
 
 def main():
