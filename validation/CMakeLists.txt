@@ -83,3 +83,13 @@ add_test(NAME validation_envelope_convergence
                  ${CMAKE_BINARY_DIR}/validation/envelope_convergence)
 set_tests_properties(validation_envelope_convergence PROPERTIES
                      LABELS "validation;slow" TIMEOUT 3600)
+
+# The settlement laws on the paper-consistent lifecycle (issue #11 item 4,
+# docs/settlement.md): six lifecycles, Table 5 readings, closed-form
+# checks (about 4 minutes).
+add_test(NAME validation_settlement_laws
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/settlement_laws.py
+                 $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR}/validation/settlement_laws)
+set_tests_properties(validation_settlement_laws PROPERTIES
+                     LABELS "validation;slow" TIMEOUT 3600)

@@ -20,6 +20,7 @@
 #include "crossdyn/geometry.h"
 #include "crossdyn/params.h"
 #include "crossdyn/pass.h"
+#include "crossdyn/settlement.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -38,6 +39,8 @@ typedef struct {
   const double *settlement, *plastic, *viscoplastic, *curvature, *stiffness,
       *history, *support_load, *geometry_error, *wheel_trajectory;
   const double *q_prev; /* envelope of the previous accepted pass */
+  const xd_settlement_law *law;      /* the settlement law */
+  const double *law_values[XD_LAW_FIELDS_MAX]; /* its own fields */
 } xd_longterm_snapshot;
 
 /* One cycle jump, accepted or rejected. predicted and actual are the changes
@@ -65,6 +68,7 @@ typedef struct {
   double cycle, N_prev, dN;
   long passes, rejected, jumps;
   double *history, *q_last, *q_prev; /* owned (free with ..._free) */
+  double *settlement; /* owned: s of the snapshot (laws whose state is s) */
 } xd_longterm_restart;
 void xd_longterm_restart_free(xd_longterm_restart *r);
 

@@ -29,9 +29,68 @@ extern "C" {
 
 typedef struct xd_settlement xd_settlement;
 
+/* ---- settlement laws: a law is a row (docs/settlement.md) -------------- */
+
+enum { XD_LAW_FIELDS_MAX = 4 }; /* a law's own per-node fields, at most */
+
+/* A per-node output field of a law (an HDF5 dataset under /longterm). */
+typedef struct {
+  const char *name, *units, *long_name;
+} xd_settlement_field;
+
+/* The per-node arrays a law reads and writes (n entries each). H is the
+ * load history max(q_0) of eq. (45), kept for every law; s = s_T1 + s_T2;
+ * field[k] are the law's own fields. */
+typedef struct {
+  size_t n;
+  double *H, *s_T1, *s_T2, *s;
+  double *field[XD_LAW_FIELDS_MAX];
+} xd_settlement_nodes;
+
+/* A settlement law, the way gsl_odeiv2_step_type is a stepper: a name and
+ * its operations. The rows are in xd_settlement_laws; a new law is one
+ * source file with its row, one line in src/settlement/laws.c, and its
+ * keys (params.h, src/io/case_keys.c). */
+typedef struct {
+  const char *name;      /* the word of [settlement] law */
+  const char *reference; /* the source of its equation */
+  /* 1: the state is the load history H and the cycle count (a restart
+   * rebuilds it from H, eq. (45)); 0: the state is s itself */
+  int history_state;
+  size_t n_fields; /* its own fields, besides plastic and viscoplastic */
+  const xd_settlement_field *fields;
+  /* its keys: finite and in range, else a message naming the key */
+  int (*check)(const xd_settlement_params *sp, xd_error *err);
+  /* s(N) at a fixed support load q (N/m) from s = 0 (m); 0 for q <= 0 */
+  double (*closed_form)(const xd_settlement_params *sp, double q, double N);
+  /* advance every node from cycle c_prev to c (c >= c_prev) under the
+   * support-load envelope q (N/m) of the pass: the settlement of
+   * c - c_prev cycles from the load history */
+  void (*settle)(const xd_settlement_params *sp, xd_settlement_nodes *nd,
+                 const double *q, double c_prev, double c);
+  /* the jump controller's check (docs/longterm.md): the settlement (m) by
+   * which node i would differ had dN cycles from the state nd been run
+   * at q_act instead of the predicted q_pred */
+  double (*miss)(const xd_settlement_params *sp, const xd_settlement_nodes *nd,
+                 size_t i, double dN, double q_pred, double q_act);
+  /* the settlement (m) that follows a load q within one pass: the s0 of
+   * the loop's gain (stability.c) */
+  double (*one_pass)(const xd_settlement_params *sp, double q);
+} xd_settlement_law;
+
+/* The rows, index = xd_settlement_law_id, NULL-terminated; and their
+ * names in the same order (the words of the case key). */
+extern const xd_settlement_law *const xd_settlement_laws[];
+extern const char *const xd_settlement_law_words[];
+extern const size_t xd_settlement_num_laws;
+
+/* The row of sp->law (the paper's for an index out of range). */
+const xd_settlement_law *xd_settlement_law_of(const xd_settlement_params *sp);
+
 /* ---- pure functions --------------------------------------------------- */
 
-/* Settlement at a fixed support load q (N/m) after c load cycles, eq. (43):
+/* Settlement at a fixed support load q (N/m) after c load cycles by the
+ * case's law; the paper's is eq. (43):
  * s(c) = c_P1 q (1 + (1 - exp(c_P2 c))/3) (m). q <= 0 gives 0. */
 double xd_settlement_closed_form(const xd_settlement_params *sp, double q,
                                  double c);
@@ -127,6 +186,24 @@ int xd_settlement_copy(xd_settlement *dst, const xd_settlement *src,
  * finite. */
 int xd_settlement_update(xd_settlement *st, const double *q_0, size_t n,
                          double c, xd_error *err);
+
+/* A restart (xd_longterm_run): the state after cycle c from the load
+ * history H and the settlement s of a snapshot (n entries each). A law
+ * whose state is H (the paper's) rebuilds everything from H and c, as
+ * xd_settlement_update from a new track (s may then be NULL); the others
+ * take s as it is. */
+int xd_settlement_restore(xd_settlement *st, const double *H, const double *s,
+                          size_t n, double c, xd_error *err);
+
+/* The jump check of node i (the law's miss): the settlement (m) by which
+ * dN cycles from state st at the load q_act would differ from the same at
+ * the predicted q_pred. */
+double xd_settlement_jump_miss(const xd_settlement *st, size_t i, double dN,
+                               double q_pred, double q_act);
+
+/* The law of the state and its own fields (k < its n_fields). */
+const xd_settlement_law *xd_settlement_law_of_state(const xd_settlement *st);
+const double *xd_settlement_law_field(const xd_settlement *st, size_t k);
 
 /* Write k_T into the beam's bed stiffness (xd_beam_stiffness). The beam
  * must have the state's node count and dx. */

@@ -12,6 +12,7 @@
 
 #include "crossdyn/longterm.h"
 #include "crossdyn/output.h"
+#include "crossdyn/settlement.h"
 #include <hdf5_hl.h>
 
 #include "io/output_impl.h"
@@ -227,6 +228,55 @@ int xd_output_longterm_reserve(xd_output *o, size_t n_jumps, xd_error *err) {
   return check_space(o, n_jumps, err);
 }
 
+/* The law's own fields (settlement.h): /longterm/<name>, (cycle, x),
+ * created with the first snapshot, and the law's name as the attribute
+ * /longterm settlement_law. */
+static int law_layout(xd_output *o, hid_t g, const xd_settlement_law *law,
+                      xd_error *err) {
+  xd_h5_ctx c = xd_output_ctx(o, err);
+  if (H5Aexists(g, "settlement_law") <= 0) {
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, strlen(law->name) + 1);
+    hid_t sp = H5Screate(H5S_SCALAR);
+    hid_t a = H5Acreate2(g, "settlement_law", t, sp, H5P_DEFAULT, H5P_DEFAULT);
+    int bad = a < 0 || H5Awrite(a, t, law->name) < 0;
+    if (a >= 0) H5Aclose(a);
+    H5Sclose(sp);
+    H5Tclose(t);
+    if (bad) return fail(o, err, "write attribute settlement_law of", LT);
+  }
+  int rc = XD_OK;
+  for (size_t k = 0; rc == XD_OK && k < law->n_fields; ++k) {
+    const xd_settlement_field *f = &law->fields[k];
+    if (H5Lexists(g, f->name, H5P_DEFAULT) > 0) continue;
+    lt_var v = {f->name, f->units, f->long_name, 0};
+    hid_t ds = create_ext(o, g, LT, &v, o->n_nodes, err);
+    hid_t cyc = ds >= 0 ? H5Dopen2(g, "cycle", H5P_DEFAULT) : -1;
+    hid_t mesh = cyc >= 0 ? H5Dopen2(o->file, "/mesh/x", H5P_DEFAULT) : -1;
+    if (mesh < 0) rc = XD_ERR_IO;
+    if (rc == XD_OK) rc = xd_h5_attach(&c, ds, LT, cyc);
+    if (rc == XD_OK && H5DSattach_scale(ds, mesh, 1) < 0)
+      rc = fail(o, err, "attach /mesh/x to", f->name);
+    if (mesh >= 0) H5Dclose(mesh);
+    if (cyc >= 0) H5Dclose(cyc);
+    if (ds >= 0) H5Dclose(ds);
+  }
+  return rc;
+}
+
+/* Append the law's fields of snapshot s. */
+static int law_append(xd_output *o, hid_t g, const xd_longterm_snapshot *s,
+                      xd_error *err) {
+  if (!s->law) return XD_OK;
+  int rc = law_layout(o, g, s->law, err);
+  for (size_t k = 0; rc == XD_OK && k < s->law->n_fields; ++k) {
+    const xd_settlement_field *f = &s->law->fields[k];
+    lt_var v = {f->name, f->units, f->long_name, 0};
+    rc = append(o, g, &v, s->law_values[k], o->n_nodes, err);
+  }
+  return rc;
+}
+
 int xd_output_longterm_snapshot(xd_output *o, const xd_longterm_snapshot *s,
                                 xd_error *err) {
   if (s->n_nodes != o->n_nodes)
@@ -244,6 +294,7 @@ int xd_output_longterm_snapshot(xd_output *o, const xd_longterm_snapshot *s,
       s->q_prev};
   for (size_t i = 0; rc == XD_OK && i < N_FIELDS; ++i)
     rc = append(o, g, &fields[i], rows[i], o->n_nodes, err);
+  if (rc == XD_OK) rc = law_append(o, g, s, err);
   const double vals[N_SCALARS] = {
       s->tonnage, (double)s->passes, (double)s->rejected, (double)s->jumps,
       s->contact_force_max, s->N_prev, s->dN, s->cycle};
@@ -332,7 +383,9 @@ static int restart_read(xd_output *o, xd_longterm_restart *r, xd_error *err) {
     r->history = xd_calloc(nn, sizeof(double), err);
     r->q_last = xd_calloc(nn, sizeof(double), err);
     r->q_prev = xd_calloc(nn, sizeof(double), err);
-    if (!r->history || !r->q_last || !r->q_prev) rc = XD_ERR_NOMEM;
+    r->settlement = xd_calloc(nn, sizeof(double), err);
+    if (!r->history || !r->q_last || !r->q_prev || !r->settlement)
+      rc = XD_ERR_NOMEM;
   }
   double v[N_SCALARS];
   for (size_t i = 0; rc == XD_OK && i < N_SCALARS; ++i)
@@ -340,6 +393,7 @@ static int restart_read(xd_output *o, xd_longterm_restart *r, xd_error *err) {
   if (rc == XD_OK) rc = read_row(o, g, "load_history_max", n - 1, r->history, nn, err);
   if (rc == XD_OK) rc = read_row(o, g, "support_load_max", n - 1, r->q_last, nn, err);
   if (rc == XD_OK) rc = read_row(o, g, "support_load_prev", n - 1, r->q_prev, nn, err);
+  if (rc == XD_OK) rc = read_row(o, g, "settlement", n - 1, r->settlement, nn, err);
   for (size_t i = 0; rc == XD_OK && i < N_SCALARS; ++i)
     if (!isfinite(v[i]) || v[i] < 0.0 ||
         (i != 0 && i != 4 && v[i] > XD_MAX_CYCLES * 16.0)) /* counts */
@@ -349,7 +403,7 @@ static int restart_read(xd_output *o, xd_longterm_restart *r, xd_error *err) {
                         o->path, scalars[i].name, v[i]);
   for (size_t k = 0; rc == XD_OK && k < nn; ++k)
     if (!isfinite(r->history[k]) || !isfinite(r->q_last[k]) ||
-        !isfinite(r->q_prev[k]))
+        !isfinite(r->q_prev[k]) || !isfinite(r->settlement[k]))
       rc = xd_error_set(err, XD_ERR_INPUT,
                         "--restart %s: the last snapshot's load history or "
                         "envelopes are not finite at node %zu",
@@ -363,6 +417,11 @@ static int restart_read(xd_output *o, xd_longterm_restart *r, xd_error *err) {
     rc = truncate_to(o, g, fields[i].name, n, nn, err);
   for (size_t i = 0; rc == XD_OK && i < N_SCALARS; ++i)
     rc = truncate_to(o, g, scalars[i].name, n, 0, err);
+  for (size_t l = 0; rc == XD_OK && xd_settlement_laws[l]; ++l)
+    for (size_t k = 0; rc == XD_OK && k < xd_settlement_laws[l]->n_fields; ++k)
+      if (H5Lexists(g, xd_settlement_laws[l]->fields[k].name, H5P_DEFAULT) > 0)
+        rc = truncate_to(o, g, xd_settlement_laws[l]->fields[k].name, n, nn,
+                         err);
   hid_t gj = rc == XD_OK ? H5Gopen2(o->file, LTJ, H5P_DEFAULT) : -1;
   for (size_t i = 0; rc == XD_OK && gj >= 0 && i < N_JUMPVARS; ++i)
     rc = truncate_to(o, gj, jumpvars[i].name, (hsize_t)r->jumps, 0, err);

@@ -33,7 +33,8 @@ void xd_longterm_restart_free(xd_longterm_restart *r) {
   free(r->history);
   free(r->q_last);
   free(r->q_prev);
-  r->history = r->q_last = r->q_prev = NULL;
+  free(r->settlement);
+  r->history = r->q_last = r->q_prev = r->settlement = NULL;
 }
 
 static int cmp_double(const void *a, const void *b) {
@@ -144,7 +145,9 @@ static int snapshot(lt_loop *L, xd_error *err) {
       .stiffness = xd_settlement_stiffness(st),
       .history = xd_settlement_history(st), .support_load = L->q_last,
       .geometry_error = L->zE, .wheel_trajectory = L->traj,
-      .q_prev = L->q_prev};
+      .q_prev = L->q_prev, .law = xd_settlement_law_of_state(st)};
+  for (size_t k = 0; k < s.law->n_fields && k < XD_LAW_FIELDS_MAX; ++k)
+    s.law_values[k] = xd_settlement_law_field(st, k);
   if (L->sink && L->sink->snapshot)
     XD_TRY(L->sink->snapshot(L->sink->ctx, &s, err));
   return XD_OK;
@@ -220,13 +223,12 @@ static int step(lt_loop *L, double limit, xd_error *err) {
   }
   XD_TRY(run_pass(L, L->trial, L->N + dN + 1.0, err));
   /* the check: the envelope the extrapolation predicts for this pass,
-   * against the one computed. What matters is what enters the ratchet:
-   * the error is the settlement the miss would cause, c_P1 (4/3)
-   * |max(H, q_pred) - max(H, q)|, relative to s_T0 (eq. 41-47), with H the
-   * history BEFORE the jump (the trial's history already holds q_pred and
-   * would hide an overshoot). */
+   * against the one computed. What matters is the settlement the miss
+   * would cause, by the law's closed form from the state BEFORE the jump
+   * (xd_settlement_jump_miss; the trial's state already holds q_pred and
+   * would hide an overshoot), relative to s_T0. The paper's law: c_P1
+   * (4/3) |max(H, q_pred) - max(H, q)| (eq. 41-47). */
   const xd_settlement_params *sp = &L->par->settlement;
-  const double *H = xd_settlement_history(L->st);
   double rate_den = L->N - L->N_prev, qs = 0.0, miss = 0.0, dq_pred = 0.0,
          dq_act = 0.0;
   for (size_t i = L->i_a; i <= L->i_b; ++i) {
@@ -234,11 +236,11 @@ static int step(lt_loop *L, double limit, xd_error *err) {
     double pred = L->q_last[i] + rate * (dN + 1.0);
     double act = L->pass->support_load_max[i];
     qs = fmax(qs, fabs(L->q_last[i]));
-    miss = fmax(miss, fabs(fmax(H[i], pred) - fmax(H[i], act)));
+    miss = fmax(miss, xd_settlement_jump_miss(L->st, i, dN + 1.0, pred, act));
     dq_pred = fmax(dq_pred, fabs(pred - L->q_last[i]));
     dq_act = fmax(dq_act, fabs(act - L->q_last[i]));
   }
-  double e = sp->plastic_constant * (4.0 / 3.0) * miss / sp->settlement_limit;
+  double e = miss / sp->settlement_limit;
   xd_longterm_jump j = {L->N, dN, e <= lt->tolerance, dq_pred / qs,
                         dq_act / qs, e};
   L->jumps++;
@@ -315,7 +317,8 @@ static int loop_init(lt_loop *L, const xd_longterm_restart *r, FILE *warn,
     return xd_error_set(err, XD_ERR_INPUT,
                         "restart: the file has %zu nodes, the case %zu",
                         r->n_nodes, L->n);
-  XD_TRY(xd_settlement_update(L->st, r->history, L->n, r->cycle, err));
+  XD_TRY(xd_settlement_restore(L->st, r->history, r->settlement, L->n,
+                               r->cycle, err));
   memcpy(L->q_last, r->q_last, L->n * sizeof(double));
   memcpy(L->q_prev, r->q_prev, L->n * sizeof(double));
   L->N = r->cycle, L->N_prev = r->N_prev, L->dN = r->dN;

@@ -7,6 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "settlement/law_impl.h"
+
 _Static_assert(sizeof(xd_settlement_geometry) == sizeof(int),
                "enums are stored as int by the case reader");
 _Static_assert(sizeof(xd_cycle_jump) == sizeof(int),
@@ -16,27 +18,43 @@ enum { XD_SETTLEMENT_FIELDS = 7 };
 
 struct xd_settlement {
   xd_settlement_params sp;
+  const xd_settlement_law *law; /* the row of sp.law */
   size_t n;        /* nodes */
   double dx;       /* m */
   size_t i_a, i_b; /* evaluated window, K8 */
   double c;        /* load cycles of the last update */
-  double *buf;     /* XD_SETTLEMENT_FIELDS * n */
+  double *buf;     /* (XD_SETTLEMENT_FIELDS + law->n_fields) * n */
   double *H, *s_T1, *s_T2, *s, *line, *kappa, *k_T;
+  double *lf[XD_LAW_FIELDS_MAX]; /* the law's own fields */
 };
+
+/* Point the field arrays into buf. */
+static void point(xd_settlement *st) {
+  double *f = st->buf;
+  size_t n = st->n;
+  st->H = f;
+  st->s_T1 = f + n;
+  st->s_T2 = f + 2 * n;
+  st->s = f + 3 * n;
+  st->line = f + 4 * n;
+  st->kappa = f + 5 * n;
+  st->k_T = f + 6 * n;
+  for (size_t k = 0; k < XD_LAW_FIELDS_MAX; ++k)
+    st->lf[k] = k < st->law->n_fields
+                    ? f + (XD_SETTLEMENT_FIELDS + k) * n
+                    : NULL;
+}
+
+static size_t buf_len(const xd_settlement *st) {
+  return (XD_SETTLEMENT_FIELDS + st->law->n_fields) * st->n;
+}
 
 /* ---- pure functions --------------------------------------------------- */
 
-/* The viscoplastic factor (1 - exp(c_P2 c))/3 of eq. (42), (46). */
-static double viscoplastic_factor(double c_P2, double c) {
-  return -expm1(c_P2 * c) / 3.0;
-}
-
-/* eq. (43): s(c) = c_P1 q (1 + (1 - exp(c_P2 c))/3) at a fixed load */
+/* the law's closed form; the paper's is eq. (43) */
 double xd_settlement_closed_form(const xd_settlement_params *sp, double q,
                                  double c) {
-  if (!(q > 0.0)) return 0.0;
-  double s_T1 = sp->plastic_constant * q;
-  return s_T1 + viscoplastic_factor(sp->viscoplastic_constant, c) * s_T1;
+  return xd_settlement_law_of(sp)->closed_form(sp, q, c);
 }
 
 /* eq. (49) with K4 (k_S = k_P = k_B0, limit kappa_0) and the clamps of K5:
@@ -85,6 +103,13 @@ static int check_params(const xd_settlement_params *sp, xd_error *err) {
       check_positive(sp->plastic_constant, "plastic_constant", "m^2/N", err));
   XD_TRY(check_positive(sp->curvature_length, "curvature_length", "m", err));
   XD_TRY(check_positive(sp->axle_load, "axle_load", "kg", err));
+  size_t n_laws = xd_settlement_num_laws;
+  if (sp->law < 0 || (size_t)sp->law >= n_laws)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "settlement: [settlement] law = %d; expected one of "
+                        "the %zu laws of xd_settlement_laws",
+                        sp->law, n_laws);
+  XD_TRY(xd_settlement_law_of(sp)->check(sp, err));
   if (!(isfinite(sp->viscoplastic_constant) &&
         sp->viscoplastic_constant <= 0.0))
     return xd_error_set(err, XD_ERR_INPUT,
@@ -153,24 +178,18 @@ int xd_settlement_create(const xd_settlement_params *sp, size_t n_nodes,
                         ell, 2.0 * dx);
   xd_settlement *st = xd_calloc(1, sizeof *st, err);
   if (!st) return XD_ERR_NOMEM;
-  st->buf = xd_calloc(XD_SETTLEMENT_FIELDS * n_nodes, sizeof(double), err);
+  st->sp = *sp;
+  st->law = xd_settlement_law_of(sp);
+  st->n = n_nodes;
+  st->buf = xd_calloc(buf_len(st), sizeof(double), err);
   if (!st->buf) {
     free(st);
     return XD_ERR_NOMEM;
   }
-  st->sp = *sp;
-  st->n = n_nodes;
   st->dx = dx;
   st->i_a = (size_t)fa;
   st->i_b = (size_t)fb;
-  double *f = st->buf;
-  st->H = f;
-  st->s_T1 = f + n_nodes;
-  st->s_T2 = f + 2 * n_nodes;
-  st->s = f + 3 * n_nodes;
-  st->line = f + 4 * n_nodes;
-  st->kappa = f + 5 * n_nodes;
-  st->k_T = f + 6 * n_nodes;
+  point(st);
   /* (48): s = s'' = 0; (50): k_T = k_B0/3 */
   for (size_t p = 0; p < n_nodes; ++p)
     st->k_T[p] = xd_settlement_stiffness_of(sp, 0.0, 0.0);
@@ -202,36 +221,46 @@ void xd_settlement_destroy(xd_settlement **st) {
 
 int xd_settlement_copy(xd_settlement *dst, const xd_settlement *src,
                        xd_error *err) {
-  if (!dst || !src || dst->n != src->n)
+  if (!dst || !src || dst->n != src->n || dst->law != src->law)
     return xd_error_set(err, XD_ERR_INPUT,
-                        "settlement copy: states of different sizes");
+                        "settlement copy: states of different sizes or laws");
   double *buf = dst->buf;
-  memcpy(buf, src->buf, XD_SETTLEMENT_FIELDS * src->n * sizeof(double));
+  memcpy(buf, src->buf, buf_len(src) * sizeof(double));
   *dst = *src;
   dst->buf = buf;
-  double *f = buf;
-  size_t n = src->n;
-  dst->H = f;
-  dst->s_T1 = f + n;
-  dst->s_T2 = f + 2 * n;
-  dst->s = f + 3 * n;
-  dst->line = f + 4 * n;
-  dst->kappa = f + 5 * n;
-  dst->k_T = f + 6 * n;
+  point(dst);
   return XD_OK;
 }
 
-/* The settlement after c cycles from the load history:
- * eq. (45) ratchet, (41) plastic, (46) viscoplastic, (47) total. */
+/* The per-node arrays the law works on. */
+static xd_settlement_nodes nodes_of(const xd_settlement *st) {
+  xd_settlement_nodes nd = {st->n, st->H, st->s_T1, st->s_T2, st->s, {NULL}};
+  for (size_t k = 0; k < XD_LAW_FIELDS_MAX; ++k) nd.field[k] = st->lf[k];
+  return nd;
+}
+
+/* The settlement after c cycles from the load history: the law's
+ * settlement of the cycles since the last update (the paper's: eq. (45)
+ * ratchet, (41) plastic, (46) viscoplastic, (47) total). */
 static void settle(xd_settlement *st, const double *q_0, double c) {
-  double c_P1 = st->sp.plastic_constant;
-  double f2 = viscoplastic_factor(st->sp.viscoplastic_constant, c);
-  for (size_t p = 0; p < st->n; ++p) {
-    if (q_0[p] > st->H[p]) st->H[p] = q_0[p]; /* (45): H never decreases */
-    st->s_T1[p] = c_P1 * st->H[p];            /* (41) */
-    st->s_T2[p] = f2 * st->s_T1[p];           /* (46) */
-    st->s[p] = st->s_T1[p] + st->s_T2[p];     /* (47) */
+  xd_settlement_nodes nd = nodes_of(st);
+  double c_prev = st->c < c ? st->c : c;
+  st->law->settle(&st->sp, &nd, q_0, c_prev, c);
+}
+
+/* K8: the line the model uses, held at the window edges outside; K7: the
+ * smoothed curvature from the window; (49): k_T for the next pass. */
+static int finish(xd_settlement *st, xd_error *err) {
+  size_t n = st->n;
+  for (size_t p = 0; p < n; ++p) {
+    size_t q = p < st->i_a ? st->i_a : (p > st->i_b ? st->i_b : p);
+    st->line[p] = st->s[q];
   }
+  XD_TRY(xd_settlement_curvature_of(n, st->dx, st->s, st->i_a, st->i_b,
+                                    st->sp.curvature_length, st->kappa, err));
+  for (size_t p = 0; p < n; ++p)
+    st->k_T[p] = xd_settlement_stiffness_of(&st->sp, st->line[p], st->kappa[p]);
+  return XD_OK;
 }
 
 int xd_settlement_update(xd_settlement *st, const double *q_0, size_t n,
@@ -255,17 +284,51 @@ int xd_settlement_update(xd_settlement *st, const double *q_0, size_t n,
                           p, (double)p * st->dx, q_0[p]);
   settle(st, q_0, c);
   st->c = c;
-  /* K8: the line the model uses, held at the window edges outside */
+  return finish(st, err);
+}
+
+int xd_settlement_restore(xd_settlement *st, const double *H, const double *s,
+                          size_t n, double c, xd_error *err) {
+  if (!st || !H || n != st->n)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "settlement restore: no state, or %zu values for %zu "
+                        "nodes",
+                        n, st ? st->n : 0);
+  if (st->law->history_state) return xd_settlement_update(st, H, n, c, err);
+  if (!s)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "settlement restore: law %s needs the settlement of "
+                        "the snapshot",
+                        st->law->name);
+  if (!(isfinite(c) && c >= 0.0))
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "settlement restore: cycle count %.6g", c);
   for (size_t p = 0; p < n; ++p) {
-    size_t q = p < st->i_a ? st->i_a : (p > st->i_b ? st->i_b : p);
-    st->line[p] = st->s[q];
+    if (!isfinite(H[p]) || !isfinite(s[p]) || s[p] < 0.0)
+      return xd_error_set(err, XD_ERR_INPUT,
+                          "settlement restore: load history %g or settlement "
+                          "%g at node %zu; expected finite values, s >= 0",
+                          H[p], s[p], p);
+    st->H[p] = H[p];
+    st->s[p] = st->s_T1[p] = s[p];
+    st->s_T2[p] = 0.0;
   }
-  /* K7: smoothed curvature from the window; (49): k_T for pass c + 1 */
-  XD_TRY(xd_settlement_curvature_of(n, st->dx, st->s, st->i_a, st->i_b,
-                                    st->sp.curvature_length, st->kappa, err));
-  for (size_t p = 0; p < n; ++p)
-    st->k_T[p] = xd_settlement_stiffness_of(&st->sp, st->line[p], st->kappa[p]);
-  return XD_OK;
+  st->c = c;
+  return finish(st, err);
+}
+
+double xd_settlement_jump_miss(const xd_settlement *st, size_t i, double dN,
+                               double q_pred, double q_act) {
+  xd_settlement_nodes nd = nodes_of(st);
+  return st->law->miss(&st->sp, &nd, i, dN, q_pred, q_act);
+}
+
+const xd_settlement_law *xd_settlement_law_of_state(const xd_settlement *st) {
+  return st->law;
+}
+
+const double *xd_settlement_law_field(const xd_settlement *st, size_t k) {
+  return k < st->law->n_fields ? st->lf[k] : NULL;
 }
 
 int xd_settlement_apply(const xd_settlement *st, xd_beam *beam, xd_error *err) {

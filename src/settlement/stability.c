@@ -51,12 +51,15 @@ double xd_settlement_load_transfer(double kap, double k, double EI) {
 }
 
 /* The uniform settled state of a new straight track under a wheel load P:
- * the fixed point s = c_P1 P beta(k)/2, k = k_B0/(2 + (1 - s/s_T0)). */
+ * the fixed point s = s_1(P beta(k)/2), k = k_B0/(2 + (1 - s/s_T0)), with
+ * s_1(q) the settlement the law puts in one pass (the law's one_pass; the
+ * paper's: c_P1 q, eq. (41)). */
 static void settled_state(const xd_settlement_params *sp, double EI, double P,
                           double *s, double *k) {
+  const xd_settlement_law *law = xd_settlement_law_of(sp);
   double kk = sp->ballast_stiffness / 3.0, ss = 0.0;
   for (int it = 0; it < 60; ++it) {
-    ss = sp->plastic_constant * P * pow(kk / (4.0 * EI), 0.25) / 2.0;
+    ss = law->one_pass(sp, P * pow(kk / (4.0 * EI), 0.25) / 2.0);
     kk = xd_settlement_stiffness_of(sp, ss, 0.0);
   }
   *s = ss;
