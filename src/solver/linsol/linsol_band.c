@@ -44,7 +44,7 @@ typedef struct {
   int *ipiv;          /* dgbtrf's interchanges */
   double *inv_u;      /* 1 / U(j, j) */
   double *rows;       /* unpivoted, kl, ku <= 3: row j of the factors,
-                         L(j, j-1..3), 1/U(j, j), U(j, j+1..3), 0 */
+                         L(j, j-1..3), 1/U(j, j), U(j, j+1..3)/U(j, j), 0 */
   int fast;           /* the factors are in rows (sweep3) */
   double *za, *zb;    /* z row j: za_j dz_j + zb_j du_j */
   double *zb_inv, *ratio; /* 1 / zb, za / zb */
@@ -220,15 +220,17 @@ static void fill_rows(xd_band_ls *B) {
       r[i - 1] = i <= B->kl && j >= i
                      ? B->ab[(size_t)(kd + i) + (size_t)(j - i) * ld] : 0.0;
       r[3 + i] = i <= B->ku && j + i < n
-                     ? B->ab[(size_t)(kd - i) + (size_t)(j + i) * ld] : 0.0;
+                     ? B->ab[(size_t)(kd - i) + (size_t)(j + i) * ld] *
+                           B->inv_u[j]
+                     : 0.0;
     }
     r[3] = B->inv_u[j], r[7] = 0.0;
   }
 }
 
 /* x = A^{-1} x, unpivoted LU of half-bandwidths <= 3: the two sweeps with
- * the last three values in registers (the longest chain per row is one
- * multiply and one subtraction). */
+ * the last three values in registers; U's rows are scaled by 1/U(j, j), so
+ * that the longest chain per row is one multiply and one subtraction. */
 static void sweep3(const double *rows, sunindextype n, double *x) {
   double y1 = 0.0, y2 = 0.0, y3 = 0.0;
   for (sunindextype j = 0; j < n; ++j) {
@@ -239,7 +241,7 @@ static void sweep3(const double *rows, sunindextype n, double *x) {
   y1 = y2 = y3 = 0.0;
   for (sunindextype j = n - 1; j >= 0; --j) {
     const double *r = rows + 8 * (size_t)j;
-    double y = ((x[j] - r[6] * y3 - r[5] * y2) - r[4] * y1) * r[3];
+    double y = (x[j] * r[3] - r[6] * y3 - r[5] * y2) - r[4] * y1;
     x[j] = y, y3 = y2, y2 = y1, y1 = y;
   }
 }
