@@ -14,3 +14,11 @@ foreach(src ${XD_BENCH_SOURCES})
                           SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial)
   endif()
 endforeach()
+# bench_sweep runs the crossdyn program (serial and under mpiexec)
+if(TARGET bench_sweep)
+  target_compile_definitions(bench_sweep PRIVATE
+    XD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    XD_CLI_PATH="$<TARGET_FILE:crossdyn_cli>"
+    XD_MPIEXEC="${XD_MPIEXEC}")
+  add_dependencies(bench_sweep crossdyn_cli)
+endif()

@@ -82,3 +82,17 @@ add_test(NAME sweep_cli
                  $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR} "${XD_MPIEXEC}")
 set_tests_properties(sweep_cli PROPERTIES LABELS validation TIMEOUT 900
                      PROCESSORS 2)
+
+# Heavy sweep studies (label slow): the speed sweep against the sensitivity
+# table of docs/reproduction.md, and the Slurm templates on a single-node
+# Slurm the test starts and stops itself (scripts/slurm/local-slurm.sh).
+add_test(NAME sweep_speed
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_speed.py
+                 $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR} "${XD_MPIEXEC}")
+set_tests_properties(sweep_speed PROPERTIES LABELS slow TIMEOUT 3600
+                     PROCESSORS 2)
+add_test(NAME sweep_slurm
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_sweep_slurm.py
+                 $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR} "${XD_MPIEXEC}")
+set_tests_properties(sweep_slurm PROPERTIES LABELS slow TIMEOUT 1800
+                     PROCESSORS 2 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)

@@ -154,7 +154,10 @@ static double case_cost(const xd_params *p) {
     passes = p->longterm.cycle_jump == XD_CYCLE_JUMP_OFF
                  ? N
                  : fmin(N, 20.0 + 25.0 * log10(N + 1.0));
-  return nodes * steps * passes * (adaptive ? 20.0 : 1.0);
+  double c = nodes * steps * passes * (adaptive ? 20.0 : 1.0);
+  if (!(c > 0.0) || !isfinite(c)) return 0.0;
+  double r = pow(10.0, floor(log10(c)) - 5.0); /* 6 digits: equal costs tie */
+  return nearbyint(c / r) * r;
 }
 
 /* ---- cases ---- */
