@@ -19,7 +19,7 @@ include(CMakePackageConfigHelpers)
 set(CMAKE_INSTALL_RPATH "${CMAKE_INSTALL_FULL_LIBDIR}")
 
 # --- dependencies (all Debian 12 packages; scripts/install-deps.sh) ----------
-find_package(SUNDIALS 6.4 REQUIRED COMPONENTS ida cvode sunlinsolklu sunmatrixsparse nvecserial)
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS ida cvode arkode sunlinsolklu sunmatrixsparse nvecserial)
 find_package(LAPACK REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
@@ -76,7 +76,7 @@ target_include_directories(crossdyn
   PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_compile_options(crossdyn PRIVATE ${XD_WARNINGS})
 target_link_libraries(crossdyn
-  PRIVATE SUNDIALS::ida SUNDIALS::cvode SUNDIALS::sunlinsolklu
+  PRIVATE SUNDIALS::ida SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::sunlinsolklu
           SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial
           PkgConfig::INIH PkgConfig::UDUNITS PkgConfig::LIBMD
           PkgConfig::HDF5 ${HDF5_HL_LIB}

@@ -4,7 +4,8 @@
  * reference is ida at rtol 1e-9 (atol 1e-12 m, atol_velocity 1e-7 m/s).
  * Against it: ida (hertz) at rtol 1e-4 .. 1e-8 with atol and atol_velocity
  * scaled with rtol (1e-9 m and 1e-4 m/s at rtol 1e-6), at max_order 2
- * (and 5 with --order5: slow) and with atol_velocity x 0.1 and x 10; and newmark-paper at dt = dx/v,
+ * (and 5 with --order5: slow) and with atol_velocity x 0.1 and x 10; cvode
+ * (max_order 5) and arkode (esdirk3) at the same rtol; and newmark-paper at dt = dx/v,
  * /2, /4, /8 (rigid, node-snapped: a different discretisation of the
  * contact, so its error contains a modelling difference that does not
  * vanish with dt). Errors: the support-load envelope's max norm over
@@ -88,8 +89,9 @@ static void errors(wp_run *r, const wp_run *ref) {
   r->err_F = fabs(r->peak - ref->peak) / ref->peak;
 }
 
-static int ida_run(double rtol, long order, double fav, wp_run *r,
-                   xd_error *err) {
+/* An adaptive solver (ida, cvode, arkode) at rtol, Hertz contact. */
+static int adaptive_run(const char *method, double rtol, long order,
+                        double fav, wp_run *r, xd_error *err) {
   char s_rtol[64], s_atol[64], s_atolv[64], s_ord[64];
   double scale = rtol / 1e-6;
   snprintf(s_rtol, sizeof s_rtol, "solver.rtol=%.17g", rtol);
@@ -97,9 +99,11 @@ static int ida_run(double rtol, long order, double fav, wp_run *r,
   snprintf(s_atolv, sizeof s_atolv, "solver.atol_velocity=%.17g m/s",
            1e-4 * scale * fav);
   snprintf(s_ord, sizeof s_ord, "solver.max_order=%ld", order);
-  const char *sets[] = {"solver.method=ida", "solver.contact=hertz",
+  char s_method[64];
+  snprintf(s_method, sizeof s_method, "solver.method=%s", method);
+  const char *sets[] = {s_method, "solver.contact=hertz",
                         OUT_INTERVAL, s_rtol, s_atol, s_atolv, s_ord, NULL};
-  snprintf(r->method, sizeof r->method, "ida");
+  snprintf(r->method, sizeof r->method, "%s", method);
   r->value = rtol, r->atol_v_factor = fav;
   return run(sets, r, err);
 }
@@ -137,12 +141,12 @@ int main(int argc, char **argv) {
   }
   xd_error err;
   xd_error_clear(&err);
-  enum { MAXR = 32 };
+  enum { MAXR = 40 };
   wp_run ref, runs[MAXR];
   memset(&ref, 0, sizeof ref);
   memset(runs, 0, sizeof runs);
   size_t n = 0;
-  int rc = ida_run(1e-9, 2, 1.0, &ref, &err);
+  int rc = adaptive_run("ida", 1e-9, 2, 1.0, &ref, &err);
   if (rc == XD_OK) errors(&ref, &ref);
   if (rc == XD_OK)
     printf("reference: ida hertz rtol 1e-9, dx = 10 mm: peak F_C %.4f kN, "
@@ -155,11 +159,18 @@ int main(int argc, char **argv) {
   const size_t n_orders = order5 ? 2 : 1;
   for (size_t o = 0; rc == XD_OK && o < n_orders; ++o)
     for (size_t i = 0; rc == XD_OK && i < 5; ++i)
-      rc = ida_run(rtols[i], orders[o], 1.0, &runs[n++], &err);
+      rc = adaptive_run("ida", rtols[i], orders[o], 1.0, &runs[n++], &err);
   const double favs[] = {0.1, 10.0};
   for (size_t j = 0; rc == XD_OK && j < 2; ++j)
     for (size_t i = 1; rc == XD_OK && i < 4; ++i)
-      rc = ida_run(rtols[i], 2, favs[j], &runs[n++], &err);
+      rc = adaptive_run("ida", rtols[i], 2, favs[j], &runs[n++], &err);
+  /* the cross-checks: CVODE (BDF, stability-limit detection, order <= 5)
+   * and ARKODE (ESDIRK order 3; max_order does not apply) */
+  const char *const others[] = {"cvode", "arkode"};
+  for (size_t m = 0; rc == XD_OK && m < 2; ++m)
+    for (size_t i = 0; rc == XD_OK && i < 5; ++i)
+      rc = adaptive_run(others[m], rtols[i], m == 0 ? 5 : 2, 1.0, &runs[n++],
+                        &err);
   const double dt0 = 0.01 / (100.0 / 3.6);
   for (int k = 0; rc == XD_OK && k < 4; ++k)
     rc = newmark_run(dt0 / (double)(1 << k), &runs[n++], &err);

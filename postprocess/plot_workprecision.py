@@ -4,7 +4,7 @@
 Relative error against CPU time per pass, for the support-load envelope
 (max norm over the wheel's run) and the peak contact force: ida (hertz) at
 several rtol for max_order 2 and 5 and atol_velocity scaled by 0.1, 1, 10,
-and newmark-paper at several dt (node-snapped rigid contact: its error
+cvode and arkode (hertz) at the same rtol, and newmark-paper at several dt (node-snapped rigid contact: its error
 against the ida reference keeps a modelling part that dt does not remove).
 
 usage: /usr/bin/python3 postprocess/plot_workprecision.py CSV [-o PNG]
@@ -31,6 +31,9 @@ def series(rows):
     for r in rows:
         if r["method"] == "newmark":
             key = "newmark-paper (dt = dx/v ... dx/8v)"
+        elif r["method"] in ("cvode", "arkode"):
+            key = {"cvode": "cvode hertz (BDF, order <= 5)",
+                   "arkode": "arkode hertz (ESDIRK, order 3)"}[r["method"]]
         else:
             fav = float(r["atol_v_factor"])
             key = f"ida hertz, max_order {r['max_order']}"
@@ -48,7 +51,7 @@ def main():
     rows = read(a.csv)
     out = a.output or os.path.splitext(a.csv)[0] + ".png"
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.4), sharex=True)
-    marks = "os^vDx*"
+    marks = "os^vDx*PH"
     for (key, rs), mk in zip(sorted(series(rows).items()), marks):
         cpu = np.array([float(r["cpu_time"]) for r in rs])
         for ax, col in zip(axes, ("err_support_load", "err_peak_force")):

@@ -35,6 +35,11 @@ import numpy as np
 CROSSDYN, SRC, OUT = (os.path.abspath(a) for a in sys.argv[1:4])
 LAWS = ["paper", "paper-gradual", "sato", "shenton", "li-selig", "varandas"]
 TABLE5 = {"O": (4.5, 4.6), "I": (5.5, 7.8)}  # theory, measured
+# Shenton's fifth power of the load runs away in the coupled loop at its
+# defaults (a trough's flank takes up to 85 kN/m, (a q/Q_ref)^5 ~ 100):
+# the controller cannot jump and the run would take 2e6 passes. It runs
+# 400 cycles; its lifecycle readings are n/a.
+CYCLES = {"shenton": 400}
 os.makedirs(OUT, exist_ok=True)
 
 CALIBRATE = {
@@ -71,7 +76,8 @@ CALIBRATE = {
 
 def run(law):
     path = os.path.join(OUT, "%s.h5" % law)
-    args = [CROSSDYN, "run", "--quiet", "--set", "longterm.cycles=2e6",
+    cycles = CYCLES.get(law, 2e6)
+    args = [CROSSDYN, "run", "--quiet", "--set", "longterm.cycles=%g" % cycles,
             "--set", "settlement.law=" + law, "--set",
             "longterm.snapshot_cycles=3e3,1e4,1e5,1e6", "-o", path]
     t0 = time.time()
@@ -120,6 +126,7 @@ def closed_form(f, law, q, N):
 
 
 def history_law(f, law, H, N):
+    """eq. (41)-(47) (paper) or the gradual variant, H an array"""
     c1, c2 = par(f, "plastic_constant"), par(f, "viscoplastic_constant")
     f2 = -math.expm1(c2 * N) / 3.0
     f1 = 1.0 if law == "paper" else -math.expm1(-N / par(f, "plastic_cycles"))
@@ -185,7 +192,7 @@ def check(r, fails):
         if r.law in ("paper", "paper-gradual"):
             worst = 0.0
             for k, N in enumerate(r.cyc):
-                want = np.array([history_law(f, r.law, h, N) for h in r.H[k]])
+                want = history_law(f, r.law, r.H[k], N)
                 ok = want > 0
                 rel = np.abs(r.s[k][ok] - want[ok]) / want[ok]
                 worst = max(worst, float(rel.max()))
@@ -252,6 +259,12 @@ def write_report(runs, notes, fails):
          "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in runs:
         m = r.metrics()
+        if r.cyc[-1] < 2e6:
+            L.append("| %s | %d | %.0f | %.2f at %d cycles | n/a | n/a | n/a | "
+                     "n/a | n/a | n/a | %.3f | n/a |" %
+                     (r.law, r.passes, r.wall, 1e3 * r.s[-1, r.p],
+                      int(r.cyc[-1]), r.nose_s(1) / r.s[-1, r.p]))
+            continue
         L.append("| %s | %d | %.0f | %.2f | %.2f | %.2f | %.2f | %.2f | "
                  "%.2f | %.2f | %.3f | %.3f |" %
                  (r.law, r.passes, r.wall, m["nose_2e6"], m["O_a"], m["O_b"],

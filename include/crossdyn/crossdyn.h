@@ -16,6 +16,7 @@
 #include "crossdyn/params.h"
 #include "crossdyn/pass.h"
 #include "crossdyn/settlement.h"
+#include "crossdyn/solver.h"
 #include "crossdyn/trajectory.h"
 #include "crossdyn/trajectory_io.h"
 #include "crossdyn/vehicle.h"

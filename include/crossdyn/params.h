@@ -31,8 +31,10 @@ typedef enum {
 
 typedef enum {
   XD_METHOD_NEWMARK_PAPER = 0, /* the paper's fixed-step scheme, S5-S7 */
-  XD_METHOD_IDA = 1,           /* reserved: IDA + KLU reference solver */
-  XD_METHOD_CVODE = 2          /* reserved: CVODE cross-check */
+  XD_METHOD_IDA = 1,           /* IDA + KLU, the reference (src/solver/ida) */
+  XD_METHOD_CVODE = 2          /* CVODE, the cross-check (src/solver/cvode);
+                                  further solvers are rows of the registry
+                                  (solver.h), without a name here */
 } xd_method;
 
 typedef enum {
@@ -105,6 +107,7 @@ typedef struct {
   xd_contact contact;
   xd_initial_state initial_state;
   xd_linear_solver linear_solver; /* Newton matrix of ida and cvode */
+  int arkode_method; /* DIRK table of arkode: 0 esdirk3, 1 esdirk4, 2 sdirk4 */
 } xd_solver_params;
 
 /* [output] */

@@ -1,9 +1,10 @@
 /* crossdyn: one wheel passage and its results.
  *
  * A pass takes the bed (the beam's per-node fields), the geometry and the
- * parameters, runs the chosen solver and returns the time series at the
- * contact and the per-node envelopes, among them the support load (44)
- * that drives the long-term settlement. */
+ * parameters, runs the chosen solver (solver.h) and collects, as the
+ * solver's sink, the time series at the contact, the per-node envelopes,
+ * among them the support load (44) that drives the long-term settlement,
+ * the probes and the field snapshots. The container depends on no solver. */
 #ifndef CROSSDYN_PASS_H
 #define CROSSDYN_PASS_H
 
@@ -14,19 +15,11 @@
 #include "crossdyn/error.h"
 #include "crossdyn/geometry.h"
 #include "crossdyn/params.h"
+#include "crossdyn/solver.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/* Integrator statistics (adaptive solvers; the fixed-step scheme fills
- * steps only). */
-typedef struct {
-  long steps, res_evals, jac_evals, lin_setups, nonlin_iters, nonlin_fails,
-      err_test_fails, restarts;
-  double last_step; /* s */
-  int last_order;
-} xd_solver_stats;
 
 typedef struct {
   /* time series (n_t samples) */
@@ -59,6 +52,8 @@ typedef struct {
   /* set by the caller: a flag (a signal handler's) that, once non-zero,
    * stops the solver with XD_ERR_INTERRUPTED; NULL = never */
   const volatile sig_atomic_t *stop;
+  /* set by xd_pass_sink: the bed (k, eta over the N + 1 nodes) */
+  const double *bed_k, *bed_eta;
   /* probes (xd_pass_set_probes): z, z_t and the support load at fixed x,
    * one row per time sample, row-major (sample, probe) */
   size_t n_probes;
@@ -90,17 +85,6 @@ int xd_pass_add_event(xd_pass *p, double t, double x, int kind,
 void xd_pass_update_envelopes(xd_pass *p, const double *k, const double *eta,
                               const double *z, const double *zd);
 
-/* One integrator step as the envelopes see it: for `count` nodes from node
- * `first`, the values and time derivatives at both ends of [t_a, t_a + h]
- * of the displacement z and of the velocity unknown u (arrays indexed
- * from 0 = node `first`). The support load is q = k z + eta u, with
- * q_t = k z_t + eta u_t. */
-typedef struct {
-  size_t first, count;
-  double h; /* s */
-  const double *z[2], *z_t[2], *u[2], *u_t[2]; /* [0]: t_a, [1]: t_a + h */
-} xd_pass_span;
-
 /* Fold the whole span into the envelopes: each quantity is the cubic
  * Hermite interpolant of its end values and slopes in t, whose maximum and
  * minimum over the span are found in closed form (the zeros of its
@@ -130,35 +114,16 @@ int xd_pass_add_field(xd_pass *p, double t, const double *k,
                       const double *eta, const double *z, const double *zd,
                       xd_error *err);
 
-/* The finiteness and stop checks of xd_pass_fold_state without the
- * envelopes. */
-int xd_pass_check_state(const xd_pass *p, const double *z, const double *zd,
-                        double t, double x_c, const char *solver,
-                        xd_error *err);
-
-/* What every solver calls on each new state (t, contact at x_c): folds
- * it into the envelopes, then returns XD_ERR_SOLVER when a value of z, zd
- * (or the given scalars) is not finite, naming t, x_c and the node, and
- * XD_ERR_INTERRUPTED when the stop flag is set. */
-int xd_pass_fold_state(xd_pass *p, const double *k, const double *eta,
-                       const double *z, const double *zd, double t,
-                       double x_c, const char *solver, xd_error *err);
-
-/* Run one pass with params->solver.method on the given bed. */
+/* Run one pass with the solver of params->solver.method (the registry of
+ * solver.h; its capability rules are checked first) on the given bed, the
+ * pass as the solver's sink. */
 int xd_pass_run(const xd_params *params, const xd_beam *beam,
                 const xd_geometry *geom, xd_pass *out, xd_error *err);
 
-/* The reference solver: IDA + KLU, moving contact DOF (src/solver/ida). */
-int xd_ida_run(const xd_params *params, const xd_beam *beam,
-               const xd_geometry *geom, xd_pass *out, xd_error *err);
-
-/* The CVODE cross-check for Hertz contact (src/solver/cvode). */
-int xd_cvode_run(const xd_params *params, const xd_beam *beam,
-                 const xd_geometry *geom, xd_pass *out, xd_error *err);
-
-/* The paper's fixed-step scheme, S5-S7 (src/solver/newmark). */
-int xd_newmark_run(const xd_params *params, const xd_beam *beam,
-                   const xd_geometry *geom, xd_pass *out, xd_error *err);
+/* The pass as a sink of a solver's results (what xd_pass_run uses), with
+ * the bed's k and eta (N + 1 nodes) for the support load. */
+void xd_pass_sink(xd_pass *p, const double *k, const double *eta,
+                  xd_sink *sink);
 
 #ifdef __cplusplus
 }

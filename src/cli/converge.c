@@ -156,7 +156,8 @@ static int prepare(const cv_args *a, xd_cv_list *l, xd_params *base,
   int rc = load_item(a, NULL, NULL, &c, base, err);
   xd_case_destroy(&c);
   XD_TRY(rc);
-  int newmark = base->solver.method == XD_METHOD_NEWMARK_PAPER;
+  const xd_solver_type *type = xd_solver_of(base);
+  int newmark = type && (type->caps & XD_SOLVER_FIXED_STEP);
   if (a->kind == CV_DT && !newmark)
     return xd_error_set(err, XD_ERR_INPUT,
                         "--dt: solver.dt is the step of the fixed-step "

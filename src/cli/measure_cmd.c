@@ -154,8 +154,9 @@ static int run_sensor(const xd_cli_measure_args *a, sensor_state *S,
   XD_TRY(xd_cli_check_output_path(a->out, "-o", sim, NULL, err));
   xd_params *p = &S->p;
   /* the adaptive solvers sample at the sensor's rate (dense output) */
-  if (p->solver.method != XD_METHOD_NEWMARK_PAPER)
-    p->solver.output_interval = 1.0 / p->sensor.sample_rate;
+  const xd_solver_type *type = xd_solver_of(p);
+  const int fixed = type && (type->caps & XD_SOLVER_FIXED_STEP);
+  if (!fixed) p->solver.output_interval = 1.0 / p->sensor.sample_rate;
   XD_TRY(xd_beam_create_from_params(&p->track, &S->beam, err));
   XD_TRY(xd_geometry_create_text(&p->geometry, sim, S->rec.table_text,
                                  S->rec.table_len, &S->geom, err));
@@ -172,9 +173,8 @@ static int run_sensor(const xd_cli_measure_args *a, sensor_state *S,
   XD_TRY(xd_pass_run(p, S->beam, S->geom, S->pass, err));
   xd_sensor_frame fr;
   memset(&fr, 0, sizeof fr);
-  fr.dt = p->solver.method == XD_METHOD_NEWMARK_PAPER
-              ? p->solver.dt * (double)p->output.every
-              : p->solver.output_interval;
+  fr.dt = fixed ? p->solver.dt * (double)p->output.every
+                : p->solver.output_interval;
   fr.x_start = p->vehicle.x_start;
   fr.speed = p->vehicle.speed;
   fr.nose_position = p->geometry.nose_position;

@@ -3,6 +3,8 @@
 #include <stddef.h>
 #include <string.h>
 
+#include "crossdyn/settlement.h"
+#include "crossdyn/solver.h"
 #include "io/case_impl.h"
 
 _Static_assert(sizeof(xd_boundary) == sizeof(int), "enums are stored as int");
@@ -16,11 +18,13 @@ _Static_assert(sizeof(xd_linear_solver) == sizeof(int),
 /* Word lists: the index is the enum value (params.h). */
 static const char *const boundary_words[] = {"simply-supported", "clamped",
                                              NULL};
-static const char *const method_words[] = {"newmark-paper", "ida", "cvode",
-                                           NULL};
+/* the solvers' names come from their registry (src/solver/registry.c) */
+#define method_words xd_solver_words
 static const char *const contact_words[] = {"rigid", "hertz", NULL};
 static const char *const initial_words[] = {"static", "rest", NULL};
 static const char *const linsol_words[] = {"band", "klu", NULL};
+static const char *const arkode_words[] = {"esdirk3", "esdirk4", "sdirk4",
+                                           NULL};
 static const char *const onoff_words[] = {"off", "on", NULL};
 static const char *const jump_words[] = {"off", "adaptive", "settled", NULL};
 
@@ -169,6 +173,11 @@ const xd_key xd_case_keys[] = {
       "with a Schur complement for the vehicle) or klu (sparse LU); the "
       "same solutions to rounding",
       "docs/model.md"),
+    E("solver", "arkode_method", arkode_words, "esdirk3",
+      solver.arkode_method,
+      "DIRK method of arkode: esdirk3 (4 stages, order 3), esdirk4 (6 "
+      "stages, order 4), sdirk4 (5 stages, order 4), all L-stable",
+      "docs/model.md, ARKODE"),
     /* [output] */
     {"output", "file", XD_KIND_STRING, "", "", 0, XD_RANGE_ANY, 0.0, 0.0,
      OFF(output.file), SZ(output.file), NULL,

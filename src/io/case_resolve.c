@@ -11,6 +11,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "crossdyn/solver.h"
 #include "io/case_impl.h"
 #include "io/units_impl.h"
 
@@ -288,7 +289,8 @@ static int check_vehicle(const xd_case *c, const xd_params *p, xd_error *err) {
 static int check_steps(const xd_case *c, const xd_params *p, xd_error *err) {
   char o[XD_PATH_MAX + 32];
   const double T = (p->vehicle.x_end - p->vehicle.x_start) / p->vehicle.speed;
-  const int fixed = p->solver.method == XD_METHOD_NEWMARK_PAPER;
+  const xd_solver_type *type = xd_solver_of(p);
+  const int fixed = type && (type->caps & XD_SOLVER_FIXED_STEP);
   const char *key = fixed ? "dt" : "output_interval";
   double h = fixed ? p->solver.dt
                    : (p->solver.output_interval > 0.0
@@ -305,26 +307,14 @@ static int check_steps(const xd_case *c, const xd_params *p, xd_error *err) {
                       T, XD_MAX_STEPS);
 }
 
+/* The solver's capability rules (solver.h, one place), with the origin
+ * of the method key (or of the contact key when the method is a default). */
 static int check_solver(const xd_case *c, xd_params *p, xd_error *err) {
-  char o[XD_PATH_MAX + 32];
-  if (p->solver.method == XD_METHOD_CVODE &&
-      (p->solver.contact != XD_CONTACT_HERTZ ||
-       !(p->vehicle.unsprung_mass > 0.0))) {
-    origin_of(c, "solver", "method", o, sizeof o);
-    return xd_error_set(err, XD_ERR_INPUT,
-                        "%s: [solver] method = 'cvode' needs contact = "
-                        "'hertz' and unsprung_mass > 0 (a plain ODE with a "
-                        "constant mass matrix); use 'ida' for rigid contact",
-                        o);
-  }
-  if (p->solver.contact == XD_CONTACT_HERTZ &&
-      p->solver.method == XD_METHOD_NEWMARK_PAPER) {
-    origin_of(c, "solver", "contact", o, sizeof o);
-    return xd_error_set(err, XD_ERR_INPUT,
-                        "%s: [solver] contact = 'hertz' needs method = 'ida' "
-                        "or 'cvode' (the paper's scheme is rigid by "
-                        "construction)",
-                        o);
+  if (xd_solver_check(xd_solver_of(p), p, err) != XD_OK) {
+    char o[XD_PATH_MAX + 32];
+    const int given = find_entry_c(c, "solver", "method") != NULL;
+    origin_of(c, "solver", given ? "method" : "contact", o, sizeof o);
+    return xd_error_context(err, "%s", o);
   }
   if (isnan(p->solver.dt)) p->solver.dt = p->track.dx / p->vehicle.speed;
   if (isnan(p->solver.output_interval)) p->solver.output_interval = 0.0;
@@ -464,7 +454,8 @@ static int check_pass_outputs(const xd_case *c, const xd_params *p,
  * fields) and per retained time sample (six series). */
 double xd_params_memory_estimate(const xd_params *p) {
   const double nodes = p->track.length / p->track.dx + 1.0;
-  const int fixed = p->solver.method == XD_METHOD_NEWMARK_PAPER;
+  const xd_solver_type *type = xd_solver_of(p);
+  const int fixed = type && (type->caps & XD_SOLVER_FIXED_STEP);
   const double per_node = (fixed ? 256.0 : 2048.0) +
                           (p->longterm.cycles > 0.0 ? 512.0 : 0.0);
   const double T = (p->vehicle.x_end - p->vehicle.x_start) / p->vehicle.speed;

@@ -141,34 +141,64 @@ void xd_pass_update_envelopes(xd_pass *p, const double *k, const double *eta,
   }
 }
 
-int xd_pass_fold_state(xd_pass *p, const double *k, const double *eta,
-                       const double *z, const double *zd, double t,
-                       double x_c, const char *solver, xd_error *err) {
-  xd_pass_update_envelopes(p, k, eta, z, zd);
-  return xd_pass_check_state(p, z, zd, t, x_c, solver, err);
+/* ---- the pass as a solver's sink ---------------------------------------- */
+
+static int sink_sample(void *ctx, const xd_sample *s, const double *z,
+                       const double *zd, xd_error *err) {
+  xd_pass *p = ctx;
+  XD_TRY(xd_pass_append(p, s->t, s->x_contact, s->contact_force,
+                        s->wheel_displacement, s->rail_displacement,
+                        s->sprung_displacement, s->wheel_acceleration, err));
+  xd_pass_sample_probes(p, p->bed_k, p->bed_eta, z, zd);
+  return XD_OK;
 }
 
-int xd_pass_check_state(const xd_pass *p, const double *z, const double *zd,
-                        double t, double x_c, const char *solver,
-                        xd_error *err) {
-  double sum = 0.0;
-  for (size_t i = 0; i < p->n_nodes; ++i) sum += z[i] + zd[i];
-  if (!isfinite(sum)) {
-    size_t i = 0;
-    while (i + 1 < p->n_nodes && isfinite(z[i]) && isfinite(zd[i])) ++i;
-    return xd_error_set(err, XD_ERR_SOLVER,
-                        "%s: the state turned non-finite at t = %.9g s, "
-                        "contact at x = %.6g m (first at node %zu: z = %g m, "
-                        "z_t = %g m/s); the dynamics blew up, check the "
-                        "case's magnitudes and the time step",
-                        solver, t, x_c, i, z[i], zd[i]);
-  }
-  if (p->stop && *p->stop)
-    return xd_error_set(err, XD_ERR_INTERRUPTED,
-                        "%s: interrupted at t = %.9g s (contact at x = %.6g "
-                        "m)",
-                        solver, t, x_c);
-  return XD_OK;
+static void sink_fold_state(void *ctx, const double *z, const double *zd) {
+  xd_pass *p = ctx;
+  xd_pass_update_envelopes(p, p->bed_k, p->bed_eta, z, zd);
+}
+
+static void sink_fold_span(void *ctx, const xd_pass_span *sp) {
+  xd_pass *p = ctx;
+  xd_pass_fold_span(p, p->bed_k, p->bed_eta, sp);
+}
+
+static int sink_field(void *ctx, double t, const double *z, const double *zd,
+                      xd_error *err) {
+  xd_pass *p = ctx;
+  return xd_pass_add_field(p, t, p->bed_k, p->bed_eta, z, zd, err);
+}
+
+static int sink_event(void *ctx, double t, double x, int kind,
+                      xd_error *err) {
+  return xd_pass_add_event(ctx, t, x, kind, err);
+}
+
+static void sink_impulse(void *ctx, double J, double x) {
+  xd_pass *p = ctx;
+  p->nose_impulse = J;
+  p->nose_x = x;
+}
+
+static void sink_finish(void *ctx, const xd_solver_stats *st, double wall) {
+  xd_pass *p = ctx;
+  p->stats = *st;
+  p->n_steps = st->steps;
+  p->wall_time = wall;
+}
+
+static const xd_sink_ops pass_sink_ops = {
+    sink_sample, sink_fold_state, sink_fold_span, sink_field,
+    sink_event,  sink_impulse,    sink_finish};
+
+void xd_pass_sink(xd_pass *p, const double *k, const double *eta,
+                  xd_sink *sink) {
+  p->bed_k = k;
+  p->bed_eta = eta;
+  sink->ops = &pass_sink_ops;
+  sink->ctx = p;
+  sink->field_interval = p->field_interval;
+  sink->stop = p->stop;
 }
 
 int xd_pass_run(const xd_params *params, const xd_beam *beam,
@@ -177,16 +207,11 @@ int xd_pass_run(const xd_params *params, const xd_beam *beam,
     return xd_error_set(err, XD_ERR_INPUT,
                         "pass result has %zu nodes, the beam %zu",
                         out->n_nodes, xd_beam_num_nodes(beam));
+  const xd_solver_type *type = xd_solver_of(params);
+  XD_TRY(xd_solver_check(type, params, err));
   xd_pass_reset(out);
-  switch (params->solver.method) {
-  case XD_METHOD_NEWMARK_PAPER:
-    return xd_newmark_run(params, beam, geom, out, err);
-  case XD_METHOD_IDA:
-    return xd_ida_run(params, beam, geom, out, err);
-  case XD_METHOD_CVODE:
-    return xd_cvode_run(params, beam, geom, out, err);
-  default:
-    return xd_error_set(err, XD_ERR_INPUT,
-                        "[solver] method: this solver is not implemented yet");
-  }
+  xd_sink sink;
+  xd_pass_sink(out, xd_beam_stiffness_c(beam), xd_beam_viscosity_c(beam),
+               &sink);
+  return type->run(params, beam, geom, &sink, err);
 }

@@ -247,21 +247,6 @@ double xd_bsys_kink_impulse(const xd_bsys *s, double t, double jump,
   return J;
 }
 
-int xd_bsys_record(const xd_bsys *s, double t, const double *y,
-                   const double *yp, double *z, double *u, xd_pass *out,
-                   xd_error *err) {
-  for (size_t i = 0; i < s->n; ++i) z[i + 1] = y[i], u[i + 1] = y[s->n + i];
-  z[0] = z[s->N] = u[0] = u[s->N] = 0.0;
-  xd_contact_state c;
-  xd_bsys_contact(s, t, y, &c);
-  XD_TRY(xd_pass_fold_state(out, s->k, s->eta, z, u, t, c.x_c,
-                            s->name ? s->name : "solver", err));
-  double zU, F = xd_bsys_contact_force(s, t, y, NULL, &zU);
-  return xd_pass_append(out, t, c.x_c, F, zU, c.w,
-                        s->veh.sprung ? y[XD_IZS(s)] : 0.0,
-                        xd_bsys_wheel_accel(s, t, y, yp), err);
-}
-
 /* The wheel's acceleration from the state (Newton for the wheel, m_U a_U =
  * F_susp - F_C, S4), not from the integrator's interpolated y': the same
  * order as the state. A massless Hertz wheel has no such equation: y'. */

@@ -17,7 +17,7 @@
 #include "crossdyn/contact.h"
 #include "crossdyn/geometry.h"
 #include "crossdyn/params.h"
-#include "crossdyn/pass.h"
+#include "crossdyn/solver.h"
 #include "crossdyn/vehicle.h"
 
 typedef struct {
@@ -97,11 +97,6 @@ int xd_bsys_initial_state(const xd_bsys *s, const xd_params *par,
 double xd_bsys_kink_impulse(const xd_bsys *s, double t, double jump,
                             double *y);
 
-/* Fold the state at t into the pass: envelopes and one sample. z, u are
- * scratch arrays of N + 1 entries. */
-int xd_bsys_record(const xd_bsys *s, double t, const double *y,
-                   const double *yp, double *z, double *u, xd_pass *out,
-                   xd_error *err);
 /* XD_ERR_SOLVER: "<name>: <what> failed at t = .., contact at x = .. (flag):
  * msg"; frees flag_name (SUNDIALS' *GetReturnFlagName allocates it). */
 int xd_bsys_fail(const xd_bsys *s, const char *what, double t,

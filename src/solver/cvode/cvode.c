@@ -16,12 +16,15 @@
 #include "core/clock_impl.h"
 #include "solver/dense/dense_impl.h"
 #include "solver/linsol/linsol_impl.h"
+#include "solver/odeform/odeform_impl.h"
+#include "solver/solvers_impl.h"
 
 typedef struct {
   xd_bsys sys;
   SUNContext ctx;
   void *mem;
-  N_Vector y, atol, zero, minv; /* minv: 1 / mass diagonal */
+  xd_odeform ode;
+  N_Vector y;
   SUNMatrix J;
   SUNLinearSolver LS;
   char msg[512];
@@ -30,36 +33,18 @@ typedef struct {
 } cv_run;
 
 static int rhs_fn(sunrealtype t, N_Vector y, N_Vector ydot, void *data) {
-  cv_run *R = data;
-  xd_bsys_residual(&R->sys, t, N_VGetArrayPointer(y),
-                   N_VGetArrayPointer(R->zero), N_VGetArrayPointer(ydot));
-  N_VProd(ydot, R->minv, ydot);
-  N_VScale(-1.0, ydot, ydot);
-  /* a non-finite right-hand side is not recoverable: stop at once */
-  return isfinite(N_VDotProd(ydot, ydot)) ? 0 : -1;
+  return xd_odeform_rhs(&((cv_run *)data)->ode, t, y, ydot);
 }
 
 static int jac_fn(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J,
                   void *data, N_Vector t1, N_Vector t2, N_Vector t3) {
   (void)fy, (void)t1, (void)t2, (void)t3;
-  cv_run *R = data;
-  sunindextype *cp = SUNSparseMatrix_IndexPointers(J);
-  sunindextype *ri = SUNSparseMatrix_IndexValues(J);
-  double *val = SUNSparseMatrix_Data(J);
-  const double *mi = N_VGetArrayPointer(R->minv);
-  xd_bsys_pattern(&R->sys, cp, ri);
-  xd_bsys_jacobian(&R->sys, t, 0.0, N_VGetArrayPointer(y),
-                   N_VGetArrayPointer(R->zero), cp, ri, val);
-  for (sunindextype q = 0; q < cp[R->sys.nv]; ++q) val[q] *= -mi[ri[q]];
+  xd_odeform_jac(&((cv_run *)data)->ode, t, y, J);
   return 0;
 }
 
 static int root_fn(sunrealtype t, N_Vector y, sunrealtype *g, void *data) {
-  cv_run *R = data;
-  const double *yy = N_VGetArrayPointer(y);
-  xd_contact_state c;
-  xd_bsys_contact(&R->sys, t, yy, &c);
-  g[0] = xd_bsys_penetration(&R->sys, &c, yy);
+  g[0] = xd_odeform_root(&((cv_run *)data)->ode, t, y);
   return 0;
 }
 
@@ -88,9 +73,8 @@ static void cv_free(cv_run *R) {
   if (R->mem) CVodeFree(&R->mem);
   if (R->LS) SUNLinSolFree(R->LS);
   if (R->J) SUNMatDestroy(R->J);
-  N_Vector *v[] = {&R->y, &R->atol, &R->zero, &R->minv};
-  for (size_t i = 0; i < 4; ++i)
-    if (*v[i]) N_VDestroy(*v[i]);
+  if (R->y) N_VDestroy(R->y);
+  xd_odeform_free(&R->ode);
   if (R->ctx) SUNContext_Free(&R->ctx);
   free(R->z);
   xd_bsys_free(&R->sys);
@@ -102,28 +86,15 @@ static int setup(cv_run *R, const xd_params *par, xd_error *err) {
   if (SUNContext_Create(NULL, &R->ctx) != 0)
     return xd_error_set(err, XD_ERR_LIB, "SUNContext_Create failed");
   R->y = N_VNew_Serial(nv, R->ctx);
-  R->atol = N_VNew_Serial(nv, R->ctx);
-  R->zero = N_VNew_Serial(nv, R->ctx);
-  R->minv = N_VNew_Serial(nv, R->ctx);
   R->J = SUNSparseMatrix(nv, nv, xd_bsys_nnz(s), CSC_MAT, R->ctx);
   R->mem = CVodeCreate(CV_BDF, R->ctx);
-  if (!R->y || !R->atol || !R->zero || !R->minv || !R->J || !R->mem)
+  if (!R->y || !R->J || !R->mem)
     return xd_error_set(err, XD_ERR_NOMEM, "CVODE: out of memory");
   /* the library's vector loops are built at -O0 on Debian 12 (bsys_nvec.c) */
   xd_bsys_nvector_fast(R->y);
-  xd_bsys_nvector_fast(R->atol);
-  xd_bsys_nvector_fast(R->zero);
-  xd_bsys_nvector_fast(R->minv);
+  XD_TRY(xd_odeform_init(&R->ode, s, par, R->ctx, err));
   XD_TRY(xd_linsol_create(par->solver.linear_solver, s, R->y, R->J, R->ctx,
                           &R->LS, err));
-  N_VConst(0.0, R->zero);
-  double *a = N_VGetArrayPointer(R->atol), *mi = N_VGetArrayPointer(R->minv);
-  for (sunindextype i = 0; i < nv; ++i) {
-    int vel = (i >= (sunindextype)s->n && i < 2 * (sunindextype)s->n) ||
-              i == XD_IUS(s) || i == XD_IUU(s);
-    a[i] = vel ? par->solver.atol_velocity : par->solver.atol;
-    mi[i] = 1.0 / xd_bsys_mass(s, i);
-  }
   return XD_OK;
 }
 
@@ -133,7 +104,7 @@ static int start(cv_run *R, const xd_params *par, double t0, xd_error *err) {
   XD_TRY(check(R, CVodeSetErrHandlerFn(m, err_fn, R), "set-up", err));
   XD_TRY(check(R, CVodeSetUserData(m, R), "CVodeSetUserData", err));
   xd_error_weights_init(&R->ew, &R->sys, par->solver.rtol,
-                        N_VGetArrayPointer(R->atol));
+                        N_VGetArrayPointer(R->ode.atol));
   XD_TRY(check(R, CVodeWFtolerances(m, ewt_fn), "CVodeWFtolerances", err));
   XD_TRY(check(R, CVodeSetLinearSolver(m, R->LS, R->J), "linear solver", err));
   XD_TRY(check(R, CVodeSetJacFn(m, jac_fn), "CVodeSetJacFn", err));
@@ -144,8 +115,7 @@ static int start(cv_run *R, const xd_params *par, double t0, xd_error *err) {
   return check(R, CVodeRootInit(m, 1, root_fn), "CVodeRootInit", err);
 }
 
-static void stats(cv_run *R, xd_pass *out) {
-  xd_solver_stats *st = &out->stats;
+static void stats(cv_run *R, xd_solver_stats *st) {
   long v[7] = {0};
   CVodeGetNumSteps(R->mem, &v[0]);
   CVodeGetNumRhsEvals(R->mem, &v[1]);
@@ -201,7 +171,7 @@ static int op_restart(void *ctx, double t, double t_next, xd_error *err) {
   return check(R, CVodeReInit(R->mem, t, R->y), "CVodeReInit", err);
 }
 
-static void op_stats(void *ctx, xd_pass *out) { stats(ctx, out); }
+static void op_stats(void *ctx, xd_solver_stats *st) { stats(ctx, st); }
 
 static N_Vector op_state(void *ctx) { return ((cv_run *)ctx)->y; }
 
@@ -211,15 +181,13 @@ static const xd_adaptive_ops cvode_ops = {
     NULL,    op_restart, op_stats, op_state};
 
 int xd_cvode_run(const xd_params *par, const xd_beam *beam,
-                 const xd_geometry *geom, xd_pass *out, xd_error *err) {
+                 const xd_geometry *geom, xd_sink *sink, xd_error *err) {
   double t_wall = xd_wall_seconds();
-  if (par->solver.contact != XD_CONTACT_HERTZ || !(par->vehicle.unsprung_mass > 0.0))
-    return xd_error_set(err, XD_ERR_INPUT,
-                        "[solver] method = 'cvode' needs contact = 'hertz' and "
-                        "unsprung_mass > 0 (a plain ODE with a constant mass "
-                        "matrix); use 'ida' for rigid contact");
+  /* Hertz contact and a wheel mass: the registry's row (solver.h) */
   cv_run R;
   memset(&R, 0, sizeof R);
+  xd_solver_stats st;
+  memset(&st, 0, sizeof st);
   xd_bsys *s = &R.sys;
   int rc = xd_bsys_init(s, par, beam, geom, err);
   R.sys.name = "CVODE";
@@ -236,11 +204,10 @@ int xd_cvode_run(const xd_params *par, const xd_beam *beam,
     rc = xd_bsys_initial_state(s, par, beam, N_VGetArrayPointer(R.y), R.z, err);
   if (rc == XD_OK) rc = start(&R, par, 0.0, err);
   if (rc == XD_OK)
-    rc = xd_dense_integrate(&cvode_ops, &R, s, par, beam, geom, NULL, out,
-                            err);
-  if (R.mem) stats(&R, out);
-  out->n_steps = out->stats.steps;
+    rc = xd_dense_integrate(&cvode_ops, &R, s, par, beam, geom, NULL, sink,
+                            &st, err);
+  if (R.mem) stats(&R, &st);
   cv_free(&R);
-  out->wall_time = xd_wall_seconds() - t_wall;
+  sink->ops->finish(sink->ctx, &st, xd_wall_seconds() - t_wall);
   return rc;
 }

@@ -9,7 +9,8 @@ typedef struct {
   const xd_adaptive_ops *ops;
   void *ctx;
   xd_bsys *sys;
-  xd_pass *out;
+  xd_sink *sink;
+  xd_solver_stats *st;
   N_Vector ya, yta, yb, ytb; /* the span's ends: values and derivatives */
   double *z, *u;             /* nodal state (N + 1) */
   double t_done, t_last;     /* folded up to; the last output time */
@@ -32,18 +33,17 @@ static int sample(dense_run *d, double t, const double *y, const double *yp,
   xd_contact_state c;
   xd_bsys_contact(s, t, y, &c);
   double zU = 0.0, F = xd_bsys_contact_force(s, t, y, yp, &zU);
-  XD_TRY(xd_pass_check_state(d->out, d->z, d->u, t, c.x_c, s->name, err));
-  XD_TRY(xd_pass_append(d->out, t, c.x_c, F, zU, c.w,
-                        s->veh.sprung ? y[XD_IZS(s)] : 0.0,
-                        xd_bsys_wheel_accel(s, t, y, yp), err));
-  xd_pass_sample_probes(d->out, s->k, s->eta, d->z, d->u);
-  return XD_OK;
+  XD_TRY(xd_sink_check_state(d->sink, d->z, d->u, s->N + 1, t, c.x_c,
+                             s->name, err));
+  const xd_sample smp = {t, c.x_c, F, zU, c.w,
+                         s->veh.sprung ? y[XD_IZS(s)] : 0.0,
+                         xd_bsys_wheel_accel(s, t, y, yp)};
+  return d->sink->ops->sample(d->sink->ctx, &smp, d->z, d->u, err);
 }
 
 static int field(dense_run *d, double t, const double *y, xd_error *err) {
   nodal(d, y);
-  return xd_pass_add_field(d->out, t, d->sys->k, d->sys->eta, d->z, d->u,
-                           err);
+  return d->sink->ops->field(d->sink->ctx, t, d->z, d->u, err);
 }
 
 /* The end of a span: finite (else the message names the node), and the
@@ -51,10 +51,10 @@ static int field(dense_run *d, double t, const double *y, xd_error *err) {
 static int check_end(dense_run *d, const double *y, double t, xd_error *err) {
   double sum = 0.0;
   for (sunindextype i = 0; i < d->sys->nv; ++i) sum += y[i];
-  if (isfinite(sum) && !(d->out->stop && *d->out->stop)) return XD_OK;
+  if (isfinite(sum) && !(d->sink->stop && *d->sink->stop)) return XD_OK;
   nodal(d, y);
-  return xd_pass_check_state(d->out, d->z, d->u, t, d->sys->x0 + d->sys->v * t,
-                             d->sys->name, err);
+  return xd_sink_check_state(d->sink, d->z, d->u, d->sys->N + 1, t,
+                             d->sys->x0 + d->sys->v * t, d->sys->name, err);
 }
 
 /* Everything of (t_done, b] from the interpolant of the last step. */
@@ -72,7 +72,7 @@ static int advance(dense_run *d, double t_hi, xd_error *err) {
   xd_pass_span sp = {1, n, b - a, {ya, yb}, {yta, ytb}, {ya + n, yb + n},
                      {yta + n, ytb + n}};
   XD_TRY(check_end(d, yb, b, err));
-  xd_pass_fold_span(d->out, d->sys->k, d->sys->eta, &sp);
+  d->sink->ops->fold_span(d->sink->ctx, &sp);
   /* the samples and snapshots inside the span: ya, yta serve as scratch */
   for (; d->k_out <= d->n_out; ++d->k_out) {
     double t = (double)d->k_out * d->dt_out;
@@ -96,12 +96,11 @@ static int advance(dense_run *d, double t_hi, xd_error *err) {
  * right-hand geometry, the solver's impulse and its restart. */
 static int kink(dense_run *d, double t, double jump, xd_error *err) {
   const xd_adaptive_ops *o = d->ops;
-  xd_pass *out = d->out;
-  o->stats(d->ctx, out);
+  o->stats(d->ctx, d->st);
   d->sys->side = +1;
-  out->nose_impulse = o->kink_impulse ? o->kink_impulse(d->ctx, t, jump) : 0.0;
-  out->nose_x = d->sys->x0 + d->sys->v * t;
-  out->stats.restarts++;
+  double J = o->kink_impulse ? o->kink_impulse(d->ctx, t, jump) : 0.0;
+  d->sink->ops->impulse(d->sink->ctx, J, d->sys->x0 + d->sys->v * t);
+  d->st->restarts++;
   XD_TRY(o->restart(d->ctx, t, t + d->dt_out, err));
   return o->set_stop_time(d->ctx, d->t_last, err);
 }
@@ -109,7 +108,7 @@ static int kink(dense_run *d, double t, double jump, xd_error *err) {
 static int begin(dense_run *d, const double *yp0, xd_error *err) {
   const double *y0 = N_VGetArrayPointer(d->ops->state(d->ctx));
   nodal(d, y0);
-  xd_pass_update_envelopes(d->out, d->sys->k, d->sys->eta, d->z, d->u);
+  d->sink->ops->fold_state(d->sink->ctx, d->z, d->u);
   XD_TRY(sample(d, 0.0, y0, yp0, err));
   if (d->n_field >= 0) XD_TRY(field(d, 0.0, y0, err));
   d->k_out = d->k_field = 1;
@@ -126,8 +125,9 @@ static int loop(dense_run *d, double t_kink, double jump, xd_error *err) {
     xd_step_result what = XD_STEP_DONE;
     XD_TRY(o->step(d->ctx, d->t_last, &t_ret, &what, err));
     if (what == XD_STEP_ROOT)
-      XD_TRY(xd_pass_add_event(d->out, t_ret, d->sys->x0 + d->sys->v * t_ret,
-                               o->root_direction(d->ctx) > 0 ? 1 : -1, err));
+      XD_TRY(d->sink->ops->event(d->sink->ctx, t_ret,
+                                 d->sys->x0 + d->sys->v * t_ret,
+                                 o->root_direction(d->ctx) > 0 ? 1 : -1, err));
     XD_TRY(advance(d, what == XD_STEP_STOP ? t_ret : o->current_time(d->ctx),
                    err));
     if (what != XD_STEP_STOP) continue;
@@ -141,14 +141,14 @@ static int loop(dense_run *d, double t_kink, double jump, xd_error *err) {
 int xd_dense_integrate(const xd_adaptive_ops *ops, void *ctx, xd_bsys *sys,
                        const xd_params *par, const xd_beam *beam,
                        const xd_geometry *geom, const double *yp0,
-                       xd_pass *out, xd_error *err) {
-  dense_run d = {.ops = ops, .ctx = ctx, .sys = sys, .out = out};
+                       xd_sink *sink, xd_solver_stats *st, xd_error *err) {
+  dense_run d = {.ops = ops, .ctx = ctx, .sys = sys, .sink = sink, .st = st};
   xd_bsys_schedule sch;
   xd_bsys_schedule_of(sys, par, beam, geom, &sch);
   d.dt_out = sch.dt_out;
   d.n_out = sch.n_out;
   d.t_last = (double)sch.n_out * sch.dt_out;
-  d.dt_field = out->field_interval;
+  d.dt_field = sink->field_interval;
   d.n_field = d.dt_field > 0.0 ? (long)floor(d.t_last / d.dt_field + 1e-9) : -1;
   N_Vector y = ops->state(ctx);
   d.ya = N_VClone(y);

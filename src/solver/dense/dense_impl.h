@@ -39,19 +39,21 @@ typedef struct {
    * its state (the rigid wheel's impulse; may be NULL), then a restart */
   double (*kink_impulse)(void *ctx, double t, double jump);
   int (*restart)(void *ctx, double t, double t_next, xd_error *err);
-  /* fold the integrator's counters into out->stats (they restart with
-   * every re-initialisation) */
-  void (*stats)(void *ctx, xd_pass *out);
+  /* add the integrator's counters to st (they restart with every
+   * re-initialisation) */
+  void (*stats)(void *ctx, xd_solver_stats *st);
   /* the state vector y of the solver (at t_ret after a step) */
   N_Vector (*state)(void *ctx);
 } xd_adaptive_ops;
 
 /* Run the pass: the schedule of sys, from the state y0 (y0' = yp0, may be
- * NULL) at t = 0 with the integrator already initialised there. */
+ * NULL) at t = 0 with the integrator already initialised there; results
+ * into the sink, counters of the integrator before each restart into st
+ * (the solver adds the last ones and calls the sink's finish). */
 int xd_dense_integrate(const xd_adaptive_ops *ops, void *ctx, xd_bsys *sys,
                        const xd_params *par, const xd_beam *beam,
                        const xd_geometry *geom, const double *yp0,
-                       xd_pass *out, xd_error *err);
+                       xd_sink *sink, xd_solver_stats *st, xd_error *err);
 
 /* The error weights of the adaptive solvers (IDAWFtolerances,
  * CVodeWFtolerances): w_i = s_i / (rtol |y_i| + atol_i). The WRMS norm of

@@ -18,6 +18,7 @@
 #include "core/clock_impl.h"
 #include "solver/dense/dense_impl.h"
 #include "solver/linsol/linsol_impl.h"
+#include "solver/solvers_impl.h"
 
 typedef struct {
   xd_bsys sys;
@@ -164,8 +165,7 @@ static int restart(ida_run *R, double t, double t_next, xd_error *err) {
                "IDAGetConsistentIC", err);
 }
 
-static void stats(ida_run *R, xd_pass *out) {
-  xd_solver_stats *st = &out->stats;
+static void stats(ida_run *R, xd_solver_stats *st) {
   long nli = 0, nst = 0, nre = 0, nje = 0, nls = 0, ncf = 0, net = 0;
   IDAGetNumSteps(R->mem, &nst);
   IDAGetNumResEvals(R->mem, &nre);
@@ -225,7 +225,7 @@ static int op_restart(void *ctx, double t, double t_next, xd_error *err) {
   return restart(ctx, t, t_next, err);
 }
 
-static void op_stats(void *ctx, xd_pass *out) { stats(ctx, out); }
+static void op_stats(void *ctx, xd_solver_stats *st) { stats(ctx, st); }
 
 static N_Vector op_state(void *ctx) { return ((ida_run *)ctx)->y; }
 
@@ -234,10 +234,12 @@ static const xd_adaptive_ops ida_ops = {
     op_impulse, op_restart, op_stats, op_state};
 
 int xd_ida_run(const xd_params *par, const xd_beam *beam,
-               const xd_geometry *geom, xd_pass *out, xd_error *err) {
+               const xd_geometry *geom, xd_sink *sink, xd_error *err) {
   double t_wall = xd_wall_seconds();
   ida_run R;
   memset(&R, 0, sizeof R);
+  xd_solver_stats st;
+  memset(&st, 0, sizeof st);
   int rc = xd_bsys_init(&R.sys, par, beam, geom, err);
   R.sys.name = "IDA";
   xd_bsys *s = &R.sys;
@@ -257,10 +259,9 @@ int xd_ida_run(const xd_params *par, const xd_beam *beam,
   if (rc == XD_OK) rc = restart(&R, 0.0, fmin(sch.dt_out, sch.t_end), err);
   if (rc == XD_OK)
     rc = xd_dense_integrate(&ida_ops, &R, s, par, beam, geom,
-                            N_VGetArrayPointer(R.yp), out, err);
-  if (R.mem) stats(&R, out);
-  out->n_steps = out->stats.steps;
+                            N_VGetArrayPointer(R.yp), sink, &st, err);
+  if (R.mem) stats(&R, &st);
   ida_free(&R);
-  out->wall_time = xd_wall_seconds() - t_wall;
+  sink->ops->finish(sink->ctx, &st, xd_wall_seconds() - t_wall);
   return rc;
 }

@@ -17,7 +17,7 @@
 
 #include "core/clock_impl.h"
 #include "beam/band_impl.h"
-#include "crossdyn/pass.h"
+#include "solver/solvers_impl.h"
 #include "crossdyn/vehicle.h"
 
 typedef struct {
@@ -144,31 +144,36 @@ static int nm_step(nm_state *s, size_t j, double *F_out, xd_error *err) {
 
 /* The wheel follows node j: z_U = z_j + z_E, and its acceleration is the
  * scheme's own, zdd_j + v^2 z_E'' (S4, S6). */
-static int nm_record(nm_state *s, xd_pass *out, double t, double x_c,
+static int nm_record(nm_state *s, xd_sink *sink, double t, double x_c,
                      size_t j, double F, xd_error *err) {
   double zE, zEd, zEdd;
   nm_geometry(s, j, &zE, &zEd, &zEdd);
-  XD_TRY(xd_pass_append(out, t, x_c, F, s->z[j] + zE, s->z[j],
-                        s->veh.sprung ? s->z_S : 0.0, s->zdd[j] + zEdd, err));
-  xd_pass_sample_probes(out, xd_beam_stiffness_c(s->beam),
-                        xd_beam_viscosity_c(s->beam), s->z, s->zd);
-  return XD_OK;
+  const xd_sample smp = {t,      x_c, F, s->z[j] + zE, s->z[j],
+                         s->veh.sprung ? s->z_S : 0.0, s->zdd[j] + zEdd};
+  return sink->ops->sample(sink->ctx, &smp, s->z, s->zd, err);
 }
 
 /* A fixed-step scheme has no dense output: the snapshot of each multiple
  * of field_interval is the step nearest to it (at most one per step), at
  * that step's own time. */
-static int nm_field(nm_state *s, xd_pass *out, double t, long *next,
+static int nm_field(nm_state *s, xd_sink *sink, double t, long *next,
                     xd_error *err) {
-  const double df = out->field_interval;
+  const double df = sink->field_interval;
   if (!(df > 0.0) || (double)*next * df > t + 0.5 * s->dt) return XD_OK;
   while ((double)*next * df <= t + 0.5 * s->dt) ++*next;
-  return xd_pass_add_field(out, t, xd_beam_stiffness_c(s->beam),
-                           xd_beam_viscosity_c(s->beam), s->z, s->zd, err);
+  return sink->ops->field(sink->ctx, t, s->z, s->zd, err);
+}
+
+/* The new state into the envelopes, then its checks. */
+static int nm_fold(nm_state *s, xd_sink *sink, double t, double x_c,
+                   xd_error *err) {
+  sink->ops->fold_state(sink->ctx, s->z, s->zd);
+  return xd_sink_check_state(sink, s->z, s->zd, s->N + 1, t, x_c,
+                             "newmark-paper", err);
 }
 
 int xd_newmark_run(const xd_params *par, const xd_beam *beam,
-                   const xd_geometry *geom, xd_pass *out, xd_error *err) {
+                   const xd_geometry *geom, xd_sink *sink, xd_error *err) {
   double t0 = xd_wall_seconds();
   nm_state s;
   memset(&s, 0, sizeof s);
@@ -182,36 +187,32 @@ int xd_newmark_run(const xd_params *par, const xd_beam *beam,
   const long n_steps =
       (long)floor((par->vehicle.x_end - x0) / (v * s.dt) + 1e-9);
   const long every = par->output.every > 0 ? par->output.every : 1;
-  const double *k = xd_beam_stiffness_c(beam), *eta = xd_beam_viscosity_c(beam);
   size_t j = xd_beam_nearest_node(beam, x0);
-  if (rc == XD_OK) rc = nm_initial(&s, j, err);
-  if (rc == XD_OK)
-    rc = xd_pass_fold_state(out, k, eta, s.z, s.zd, 0.0, x0, "newmark-paper",
-                            err);
-  if (rc == XD_OK) rc = nm_record(&s, out, 0.0, x0, j, s.veh.F_0, err);
   long next_field = 0;
-  if (rc == XD_OK) rc = nm_field(&s, out, 0.0, &next_field, err);
-  for (long step = 1; rc == XD_OK && step <= n_steps; ++step) {
+  if (rc == XD_OK) rc = nm_initial(&s, j, err);
+  if (rc == XD_OK) rc = nm_fold(&s, sink, 0.0, x0, err);
+  if (rc == XD_OK) rc = nm_record(&s, sink, 0.0, x0, j, s.veh.F_0, err);
+  if (rc == XD_OK) rc = nm_field(&s, sink, 0.0, &next_field, err);
+  long step = 1;
+  for (; rc == XD_OK && step <= n_steps; ++step) {
     double t = (double)step * s.dt, x_c = x0 + v * t, F = 0.0;
     j = xd_beam_nearest_node(beam, x_c);
     rc = nm_step(&s, j, &F, err);
-    if (rc != XD_OK) break;
-    rc = xd_pass_fold_state(out, k, eta, s.z, s.zd, t, x_c, "newmark-paper",
-                            err);
+    if (rc == XD_OK) rc = nm_fold(&s, sink, t, x_c, err);
     if (rc == XD_OK && !isfinite(F + s.z_S))
       rc = xd_error_set(err, XD_ERR_SOLVER,
                         "newmark-paper: the contact force turned non-finite "
                         "at t = %.9g s, contact at x = %.6g m",
                         t, x_c);
-    if (rc != XD_OK) break;
-    if (step % every == 0 || step == n_steps)
-      rc = nm_record(&s, out, t, x_c, j, F, err);
-    if (rc == XD_OK) rc = nm_field(&s, out, t, &next_field, err);
+    if (rc == XD_OK && (step % every == 0 || step == n_steps))
+      rc = nm_record(&s, sink, t, x_c, j, F, err);
+    if (rc == XD_OK) rc = nm_field(&s, sink, t, &next_field, err);
   }
-  out->n_steps = n_steps;
-  out->stats.steps = n_steps;
-  out->stats.last_step = s.dt;
-  out->wall_time = xd_wall_seconds() - t0;
+  xd_solver_stats st;
+  memset(&st, 0, sizeof st);
+  st.steps = n_steps;
+  st.last_step = s.dt;
   nm_free(&s);
+  sink->ops->finish(sink->ctx, &st, xd_wall_seconds() - t0);
   return rc;
 }

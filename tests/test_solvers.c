@@ -1,0 +1,255 @@
+/* The solver conformance tests: every registered solver (solver.h), with
+ * every contact model it declares, through the same contract. A new solver
+ * gets these by being registered. Fixtures are the embedded default case
+ * with overrides (xd_case_set), as a user would write them:
+ *   1. a massless wheel under a constant load on straight track carries
+ *      F_C = F_0 at every sample;
+ *   2. on straight track the support-load envelope is uniform away from the
+ *      ends of the run;
+ *   3. a slow pass deflects the rail by Hetényi's static w(0) = P beta/(2k);
+ *   4. every series, envelope and event is finite;
+ * and the capability rules hold through the API (xd_pass_run). */
+#include <stdio.h>
+
+#include "xd_test_util.h"
+
+/* The straight-track fixture: a 20 m beam at dx = 50 mm, the wheel from
+ * 5 m to 15 m, no dip and no wear, a constant load (no suspension). */
+static const char *const straight[] = {
+    "track.length=20 m",          "track.dx=50 mm",
+    "vehicle.x_start=5 m",        "vehicle.x_end=15 m",
+    "geometry.nose_position=10 m", "geometry.dip_depth=0 mm",
+    "geometry.wear_cycles=0",      "vehicle.suspension_frequency=0 Hz",
+    NULL};
+
+typedef struct {
+  xd_params p;
+  xd_run_t r;
+} fixture;
+
+/* Default case + the fixture + extra overrides, for solver `type` with
+ * contact `contact`; runs the pass. */
+static void run_case(const xd_solver_type *type, const char *contact,
+                     const char *const *extra, fixture *f) {
+  xd_error err;
+  xd_error_clear(&err);
+  xd_case *c = NULL;
+  assert_int_equal(xd_case_load_default(&c, &err), XD_OK);
+  char buf[256];
+  for (const char *const *s = straight; *s; ++s)
+    assert_int_equal(xd_case_set(c, *s, &err), XD_OK);
+  snprintf(buf, sizeof buf, "solver.method=%s", type->name);
+  assert_int_equal(xd_case_set(c, buf, &err), XD_OK);
+  snprintf(buf, sizeof buf, "solver.contact=%s", contact);
+  assert_int_equal(xd_case_set(c, buf, &err), XD_OK);
+  /* a solver that needs a wheel mass gets a light one */
+  if (type->caps & XD_SOLVER_WHEEL_MASS)
+    assert_int_equal(xd_case_set(c, "vehicle.unsprung_mass=20 kg", &err),
+                     XD_OK);
+  for (const char *const *s = extra; s && *s; ++s) {
+    if ((type->caps & XD_SOLVER_WHEEL_MASS) &&
+        strcmp(*s, "vehicle.unsprung_mass=0 kg") == 0)
+      continue;
+    assert_int_equal(xd_case_set(c, *s, &err), XD_OK);
+  }
+  if (xd_case_resolve(c, &f->p, NULL, &err) != XD_OK)
+    fail_msg("%s/%s: %s", type->name, contact, err.msg);
+  xd_case_destroy(&c);
+  xd_run_pass(&f->p, &f->r);
+}
+
+/* Every (solver, contact) pair the registry declares. */
+typedef void (*contract_fn)(const xd_solver_type *type, const char *contact);
+
+static void for_every_solver(contract_fn fn) {
+  size_t pairs = 0;
+  for (size_t i = 0; i < xd_solver_count(); ++i) {
+    const xd_solver_type *t = xd_solver_at(i);
+    if (t->caps & XD_SOLVER_RIGID) fn(t, "rigid"), ++pairs;
+    if (t->caps & XD_SOLVER_HERTZ) fn(t, "hertz"), ++pairs;
+  }
+  assert_true(pairs >= 5); /* newmark-paper, ida x2, cvode, arkode, ... */
+}
+
+static int in_window(const xd_params *p, double x, double margin) {
+  return x >= p->vehicle.x_start + margin && x <= p->vehicle.x_end - margin;
+}
+
+/* 1. m_U = 0 (20 kg where a wheel mass is needed): F_C = F_0 - m_U a_U,
+ * exactly F_0 for a massless rigid wheel. A massless Hertz wheel holds
+ * F_C = F_0 through its algebraic row, to the integrator's tolerance on
+ * z_U: dF/F = 1.5 d(delta)/delta with delta = (F_0/C_H)^(2/3) ~ 94 um and
+ * d(delta) ~ rtol |z_U| + atol ~ 3 nm, times the Newton tolerance's
+ * slack: 3e-4. With 20 kg, F_C - F_0 = -m_U a_U, the light wheel ringing
+ * on its Hertz spring after the start: 1e-3 (a_U up to 5 m/s^2). */
+static void massless_constant_load(const xd_solver_type *type,
+                                   const char *contact) {
+  const char *const extra[] = {"vehicle.unsprung_mass=0 kg", NULL};
+  fixture f;
+  run_case(type, contact, extra, &f);
+  const xd_pass *p = f.r.pass;
+  const double F0 = f.p.vehicle.wheel_load;
+  const double tol = strcmp(contact, "rigid") == 0       ? 1e-12
+                     : (type->caps & XD_SOLVER_WHEEL_MASS) ? 1e-3
+                                                           : 3e-4;
+  double worst = 0.0;
+  for (size_t i = 0; i < p->n_t; ++i)
+    worst = fmax(worst, fabs(p->contact_force[i] - F0) / F0);
+  print_message("%-14s %-5s F_C = F_0: worst %.3g (tolerance %g)\n",
+                type->name, contact, worst, tol);
+  if (!(worst <= tol))
+    fail_msg("%s/%s: F_C - F_0 up to %.3g of F_0", type->name, contact,
+             worst);
+  xd_free_run(&f.r);
+}
+
+/* 2. Straight track, the paper's wheel at 100 km/h: the support-load
+ * envelope is uniform over the run shrunk by 2 m (more than the influence
+ * length 1/beta = 1.6 m) at each end: max / min - 1 below 1e-3. (With the
+ * velocity tolerance of docs/model.md for rigid contact, 1e-6 m/s: at the
+ * default 1e-4 m/s rigid IDA's contact noise spreads it by 3 %.) */
+static void uniform_envelopes(const xd_solver_type *type,
+                              const char *contact) {
+  const char *const extra[] = {"solver.atol_velocity=1e-6 m/s", NULL};
+  fixture f;
+  run_case(type, contact, extra, &f);
+  const xd_pass *p = f.r.pass;
+  double lo = INFINITY, hi = -INFINITY;
+  for (size_t i = 0; i < p->n_nodes; ++i) {
+    if (!in_window(&f.p, xd_beam_x(f.r.beam, i), 2.0)) continue;
+    lo = fmin(lo, p->support_load_max[i]);
+    hi = fmax(hi, p->support_load_max[i]);
+  }
+  print_message("%-14s %-5s envelope spread %.3g\n", type->name, contact,
+                hi / lo - 1.0);
+  if (!(lo > 0.0 && hi / lo - 1.0 <= 1e-3))
+    fail_msg("%s/%s: support-load envelope from %g to %g N/m", type->name,
+             contact, lo, hi);
+  xd_free_run(&f.r);
+}
+
+/* 3. At 2 m/s without bed damping the pass is quasi-static (v / v_cr ~
+ * 0.007): the largest deflection at the nodes of the window is Hetényi's
+ * P beta / (2 k) to the FD error O((beta dx)^2) ~ 2e-3. */
+static void hetenyi_quasi_static(const xd_solver_type *type,
+                                 const char *contact) {
+  const char *const extra[] = {"vehicle.unsprung_mass=0 kg",
+                               "vehicle.speed=2 m/s",
+                               "track.bed_viscosity=0 kN*s/mm^2", NULL};
+  fixture f;
+  run_case(type, contact, extra, &f);
+  const xd_pass *p = f.r.pass;
+  const double k = f.p.track.bed_stiffness, EI = f.p.track.bending_stiffness;
+  const double w0 = xd_hetenyi_w(f.p.vehicle.wheel_load, k, EI, 0.0);
+  double worst = 0.0;
+  for (size_t i = 0; i < p->n_nodes; ++i) {
+    if (!in_window(&f.p, xd_beam_x(f.r.beam, i), 2.0)) continue;
+    worst = fmax(worst, fabs(p->deflection_max[i] - w0) / w0);
+  }
+  print_message("%-14s %-5s Hetenyi: worst %.3g\n", type->name, contact,
+                worst);
+  if (!(worst <= 5e-3))
+    fail_msg("%s/%s: deflection differs from Hetenyi by %.3g", type->name,
+             contact, worst);
+  xd_free_run(&f.r);
+}
+
+/* 4. The paper case (dip and wear) at dx = 50 mm: everything finite. */
+static void outputs_finite(const xd_solver_type *type, const char *contact) {
+  const char *const extra[] = {"geometry.dip_depth=3 mm",
+                               "geometry.nose_smoothing_length=50 mm", NULL};
+  fixture f;
+  run_case(type, contact, extra, &f);
+  const xd_pass *p = f.r.pass;
+  assert_true(p->n_t > 10);
+  for (size_t i = 0; i < p->n_t; ++i)
+    assert_true(isfinite(p->t[i] + p->x_contact[i] + p->contact_force[i] +
+                         p->wheel_displacement[i] + p->rail_displacement[i] +
+                         p->sprung_displacement[i] +
+                         p->wheel_acceleration[i]));
+  for (size_t i = 0; i < p->n_nodes; ++i)
+    if (in_window(&f.p, xd_beam_x(f.r.beam, i), 0.0))
+      assert_true(isfinite(p->support_load_max[i] + p->deflection_max[i] +
+                           p->deflection_min[i]));
+  for (size_t i = 0; i < p->n_events; ++i)
+    assert_true(isfinite(p->event_t[i] + p->event_x[i]));
+  assert_true(p->n_steps > 0 && p->wall_time >= 0.0);
+  xd_free_run(&f.r);
+}
+
+static void test_massless(void **s) { (void)s, for_every_solver(massless_constant_load); }
+static void test_uniform(void **s) { (void)s, for_every_solver(uniform_envelopes); }
+static void test_hetenyi(void **s) { (void)s, for_every_solver(hetenyi_quasi_static); }
+static void test_finite(void **s) { (void)s, for_every_solver(outputs_finite); }
+
+/* The registry itself: unique names, found by name, the case key's words in
+ * the same order. */
+static void test_registry(void **state) {
+  (void)state;
+  size_t n = xd_solver_count();
+  assert_true(n >= 3);
+  for (size_t i = 0; i < n; ++i) {
+    const xd_solver_type *t = xd_solver_at(i);
+    assert_non_null(t->run);
+    assert_ptr_equal(xd_solver_find(t->name), t);
+    assert_string_equal(xd_solver_words[i], t->name);
+    assert_true(t->caps & (XD_SOLVER_RIGID | XD_SOLVER_HERTZ));
+  }
+  assert_null(xd_solver_words[n]);
+  assert_null(xd_solver_at(n));
+  assert_null(xd_solver_find("no-such-solver"));
+}
+
+/* The capability rules through the API, not only the case checks: the
+ * paper's scheme with Hertz contact, a Hertz-only solver with rigid
+ * contact, a solver that needs a wheel mass without one, an unknown index. */
+static void test_capabilities_enforced(void **state) {
+  (void)state;
+  xd_params p = xd_paper_params(20.0, 0.05, 27.8);
+  xd_error err;
+  xd_beam *beam = NULL;
+  xd_geometry *geom = NULL;
+  xd_pass *pass = NULL;
+  assert_int_equal(xd_beam_create_from_params(&p.track, &beam, &err), XD_OK);
+  assert_int_equal(xd_geometry_create(&p.geometry, "t", &geom, &err), XD_OK);
+  assert_int_equal(xd_pass_create(xd_beam_num_nodes(beam), &pass, &err),
+                   XD_OK);
+  for (size_t i = 0; i < xd_solver_count(); ++i) {
+    const xd_solver_type *t = xd_solver_at(i);
+    p.solver.method = (xd_method)i;
+    for (int hertz = 0; hertz < 2; ++hertz) {
+      p.solver.contact = hertz ? XD_CONTACT_HERTZ : XD_CONTACT_RIGID;
+      unsigned need = hertz ? XD_SOLVER_HERTZ : XD_SOLVER_RIGID;
+      if (t->caps & need) continue;
+      xd_error_clear(&err);
+      assert_int_equal(xd_pass_run(&p, beam, geom, pass, &err), XD_ERR_INPUT);
+      assert_non_null(strstr(err.msg, t->name));
+    }
+    if (t->caps & XD_SOLVER_WHEEL_MASS) {
+      p.solver.contact = XD_CONTACT_HERTZ;
+      p.vehicle.unsprung_mass = 0.0;
+      xd_error_clear(&err);
+      assert_int_equal(xd_pass_run(&p, beam, geom, pass, &err), XD_ERR_INPUT);
+      assert_non_null(strstr(err.msg, "unsprung_mass"));
+      p.vehicle.unsprung_mass = XD_T1_MU;
+    }
+  }
+  p.solver.method = (xd_method)xd_solver_count();
+  xd_error_clear(&err);
+  assert_int_equal(xd_pass_run(&p, beam, geom, pass, &err), XD_ERR_INPUT);
+  xd_pass_destroy(&pass);
+  xd_geometry_destroy(&geom);
+  xd_beam_destroy(&beam);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_registry),
+      cmocka_unit_test(test_capabilities_enforced),
+      cmocka_unit_test(test_massless),
+      cmocka_unit_test(test_uniform),
+      cmocka_unit_test(test_hetenyi),
+      cmocka_unit_test(test_finite),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
