@@ -46,7 +46,8 @@ void xd_hermite_extrema(double q0, double d0, double q1, double d1, double h,
  * one, only if the vertex of p', s_v = -c2 / (3 c3), lies inside and
  * p'(s_v) = c1 - c2^2 / (3 c3) has the other sign (c2^2 > 3 c3 c1 with c3
  * of c1's sign). Written without branches: most spans are monotone. */
-static int may_turn(double c1, double e1, double D) {
+static inline __attribute__((always_inline)) int may_turn(double c1, double e1,
+                                                          double D) {
   const double c2 = 3.0 * D - 2.0 * c1 - e1, c3 = c1 + e1 - 2.0 * D;
   const int opposite = !(c1 * e1 > 0.0);
   const int vertex_in = (c1 * c3 > 0.0) & (c1 * c2 < 0.0) &
@@ -54,32 +55,64 @@ static int may_turn(double c1, double e1, double D) {
   return opposite | (vertex_in & (c2 * c2 > 3.0 * c3 * c1));
 }
 
-/* Fold one quantity's span: monotone spans by their ends, the others
- * through the closed form. */
-static inline void fold_one(double *env_max, double *env_min, double q0,
-                            double d0, double q1, double d1, double h) {
-  double hi = q0 > q1 ? q0 : q1, lo = q0 > q1 ? q1 : q0;
-  if (may_turn(h * d0, h * d1, q1 - q0))
-    xd_hermite_extrema(q0, d0, q1, d1, h, &hi, &lo);
+/* The closed form for a span that may turn inside. */
+static void refine(double *env_max, double *env_min, double q0, double d0,
+                   double q1, double d1, double h) {
+  double hi, lo;
+  xd_hermite_extrema(q0, d0, q1, d1, h, &hi, &lo);
   if (hi > *env_max) *env_max = hi;
   if (env_min && lo < *env_min) *env_min = lo;
 }
 
+/* The span in blocks: first, for every node, the ends into the envelopes
+ * and whether either quantity may turn inside (no branches: the loop
+ * vectorises), then the closed form for the few nodes that may. */
+enum { XD_FOLD_BLOCK = 256 };
+
+static void fold_block(xd_pass *p, const double *restrict k,
+                       const double *restrict eta, const xd_pass_span *sp,
+                       size_t i0, size_t m) {
+  const double h = sp->h;
+  const size_t f = sp->first + i0;
+  const double *restrict z0 = sp->z[0] + i0, *restrict z1 = sp->z[1] + i0;
+  const double *restrict zt0 = sp->z_t[0] + i0, *restrict zt1 = sp->z_t[1] + i0;
+  const double *restrict u0 = sp->u[0] + i0, *restrict u1 = sp->u[1] + i0;
+  const double *restrict ut0 = sp->u_t[0] + i0, *restrict ut1 = sp->u_t[1] + i0;
+  double *restrict qmax = p->support_load_max + f;
+  double *restrict zmax = p->deflection_max + f, *restrict zmin = p->deflection_min + f;
+  const double *restrict kk = k + f, *restrict ee = eta + f;
+  unsigned char turn[XD_FOLD_BLOCK];
+  for (size_t i = 0; i < m; ++i) {
+    const double q0 = kk[i] * z0[i] + ee[i] * u0[i];
+    const double q1 = kk[i] * z1[i] + ee[i] * u1[i];
+    const double qt0 = kk[i] * zt0[i] + ee[i] * ut0[i];
+    const double qt1 = kk[i] * zt1[i] + ee[i] * ut1[i];
+    const double qhi = q0 > q1 ? q0 : q1;
+    const double zhi = z0[i] > z1[i] ? z0[i] : z1[i];
+    const double zlo = z0[i] > z1[i] ? z1[i] : z0[i];
+    qmax[i] = qmax[i] > qhi ? qmax[i] : qhi;
+    zmax[i] = zmax[i] > zhi ? zmax[i] : zhi;
+    zmin[i] = zmin[i] < zlo ? zmin[i] : zlo;
+    turn[i] = (unsigned char)(may_turn(h * qt0, h * qt1, q1 - q0) |
+                              (may_turn(h * zt0[i], h * zt1[i], z1[i] - z0[i])
+                               << 1));
+  }
+  for (size_t i = 0; i < m; ++i) {
+    if (!turn[i]) continue;
+    if (turn[i] & 1)
+      refine(&qmax[i], NULL, kk[i] * z0[i] + ee[i] * u0[i],
+             kk[i] * zt0[i] + ee[i] * ut0[i], kk[i] * z1[i] + ee[i] * u1[i],
+             kk[i] * zt1[i] + ee[i] * ut1[i], h);
+    if (turn[i] & 2)
+      refine(&zmax[i], &zmin[i], z0[i], zt0[i], z1[i], zt1[i], h);
+  }
+}
+
 void xd_pass_fold_span(xd_pass *p, const double *k, const double *eta,
                        const xd_pass_span *sp) {
-  const double h = sp->h;
-  for (size_t i = 0; i < sp->count; ++i) {
-    const size_t node = sp->first + i;
-    const double kk = k[node], ee = eta[node];
-    const double z0 = sp->z[0][i], z1 = sp->z[1][i];
-    const double zt0 = sp->z_t[0][i], zt1 = sp->z_t[1][i];
-    const double q0 = kk * z0 + ee * sp->u[0][i];
-    const double q1 = kk * z1 + ee * sp->u[1][i];
-    const double qt0 = kk * zt0 + ee * sp->u_t[0][i];
-    const double qt1 = kk * zt1 + ee * sp->u_t[1][i];
-    fold_one(&p->support_load_max[node], NULL, q0, qt0, q1, qt1, h);
-    fold_one(&p->deflection_max[node], &p->deflection_min[node], z0, zt0, z1,
-             zt1, h);
+  for (size_t i0 = 0; i0 < sp->count; i0 += XD_FOLD_BLOCK) {
+    size_t m = sp->count - i0;
+    fold_block(p, k, eta, sp, i0, m < XD_FOLD_BLOCK ? m : XD_FOLD_BLOCK);
   }
 }
 
