@@ -48,7 +48,8 @@ def run(argv, cwd, timeout=300):
     return p.returncode, p.stdout, p.stderr
 
 
-def sweep_text(src, speeds, cycles=200, name_extra="", fail=True):
+def sweep_text(src, speeds, cycles=200, name_extra="", fail=True,
+               jump="settled"):
     n = len(speeds)
     method = ["newmark-paper"] * n
     contact = ["rigid"] * n
@@ -57,11 +58,12 @@ def sweep_text(src, speeds, cycles=200, name_extra="", fail=True):
         method[2], contact[2], hertz[2] = "ida", "hertz", "1e30 N/m"
     return ("; test sweep%s\n[sweep]\nbase = %s/cases/validation-longterm-"
             "short.ini\n\n[set]\nlongterm.cycles = %d\nlongterm.snapshot_cycles"
-            " = 10,100\n\n[axes]\nvehicle.speed = %s\n"
+            " = 10,100\nlongterm.cycle_jump = %s\n\n[axes]\n"
+            "vehicle.speed = %s\n"
             "solver.method = with vehicle.speed: %s\n"
             "solver.contact = with vehicle.speed: %s\n"
             "vehicle.hertz_stiffness = with vehicle.speed: %s\n"
-            % (name_extra, src, cycles,
+            % (name_extra, src, cycles, jump,
                ", ".join("%g km/h" % v for v in speeds), ", ".join(method),
                ", ".join(contact), ", ".join(hertz)))
 
@@ -275,7 +277,9 @@ def test_serial_mpi(xd, src, mpiexec, work):
 def test_interrupt(xd, src, mpiexec, work):
     sw = os.path.join(work, "long.ini")
     with open(sw, "w") as f:
-        f.write(sweep_text(src, [80, 90], cycles=200000, name_extra=" (long)"))
+        # one pass per cycle: about 3 s of CPU a case, whatever the load
+        f.write(sweep_text(src, [80, 90], cycles=1000, name_extra=" (long)",
+                           jump="off"))
     d = os.path.join(work, "int")
     p = subprocess.Popen([xd, "sweep", sw, "-o", d], cwd=work,
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE,
@@ -299,7 +303,8 @@ def test_interrupt(xd, src, mpiexec, work):
         return
     d = os.path.join(work, "kill")
     with open(sw, "w") as f:
-        f.write(sweep_text(src, [80, 85, 90, 95], cycles=200000, fail=False))
+        f.write(sweep_text(src, [80, 85, 90, 95], cycles=1000, fail=False,
+                           jump="off"))
     p = subprocess.Popen([mpiexec, "-n", "2", "--allow-run-as-root",
                           "--oversubscribe", xd, "sweep", sw, "-o", d],
                          cwd=work, stdout=subprocess.PIPE,

@@ -20,24 +20,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "sweep/sweep_impl.h"
+#include "sweep/sweep_axes_impl.h"
 
 #define XD_SWEEP_FILE_MAX (1 << 20)
 #define XD_SWEEP_AXES_MAX 32
-#define XD_SWEEP_VALUES_MAX 100000
-
-typedef enum { AX_LIST, AX_LINEAR, AX_LOG, AX_LHS, AX_LHSLOG } axis_kind;
-
-typedef struct {
-  char key[XD_NAME_MAX];
-  char origin[XD_PATH_MAX + 320]; /* "FILE:LINE: [axes] KEY = VALUE" */
-  axis_kind kind;
-  char **values;
-  size_t n;
-  double a, b;
-  char unit[XD_NAME_MAX];
-  long link; /* "with KEY:": the earlier axis it varies with, or -1 */
-} axis;
 
 typedef struct {
   const char *path;
@@ -51,13 +37,6 @@ typedef struct {
   size_t n_ax;
 } sweep_spec;
 
-static char *trim(char *s) {
-  while (*s == ' ' || *s == '\t') ++s;
-  size_t n = strlen(s);
-  while (n && (s[n - 1] == ' ' || s[n - 1] == '\t' || s[n - 1] == '\r'))
-    s[--n] = '\0';
-  return s;
-}
 
 static int read_text(const char *path, char **out, xd_error *err) {
   FILE *f = fopen(path, "rb");
@@ -80,179 +59,12 @@ static int read_text(const char *path, char **out, xd_error *err) {
   return XD_OK;
 }
 
-/* ---- values: "80 km/h" -> 80, "km/h" ---- */
-
-static int split_quantity(const char *s, double *v, char *unit, size_t n) {
-  char *end = NULL;
-  errno = 0;
-  *v = strtod(s, &end);
-  if (end == s || errno == ERANGE || !isfinite(*v)) return -1;
-  while (*end == ' ' || *end == '\t') ++end;
-  if (strlen(end) + 1 > n) return -1;
-  snprintf(unit, n, "%s", end);
-  return 0;
-}
-
-static int push_value(axis *a, const char *v, xd_error *err) {
-  if (a->n >= XD_SWEEP_VALUES_MAX)
-    return xd_error_set(err, XD_ERR_INPUT, "%s: more than %d values",
-                        a->origin, XD_SWEEP_VALUES_MAX);
-  char **p = realloc(a->values, (a->n + 1) * sizeof *p);
-  if (!p) return xd_error_set(err, XD_ERR_NOMEM, "out of memory");
-  a->values = p;
-  if (!(p[a->n] = xd_sweep_strdup(v, err))) return XD_ERR_NOMEM;
-  a->n++;
-  return XD_OK;
-}
-
-static int push_number(axis *a, double v, xd_error *err) {
-  char buf[XD_NAME_MAX + 32];
-  if (a->unit[0])
-    snprintf(buf, sizeof buf, "%.15g %s", v, a->unit);
-  else
-    snprintf(buf, sizeof buf, "%.15g", v);
-  return push_value(a, buf, err);
-}
-
-static int parse_list(axis *a, char *text, xd_error *err) {
-  for (char *item = text;;) {
-    char *comma = strchr(item, ',');
-    if (comma) *comma = '\0';
-    char *v = trim(item);
-    if (!v[0])
-      return xd_error_set(err, XD_ERR_INPUT,
-                          "%s: an empty item in the list; give values "
-                          "separated by one comma",
-                          a->origin);
-    XD_TRY(push_value(a, v, err));
-    if (!comma) return XD_OK;
-    item = comma + 1;
-  }
-}
-
-/* "(a, b, n)" or "(a, b)": the two ends in one unit, n >= 2. */
-static int parse_range(axis *a, char *args, int want_n, xd_error *err) {
-  const char *what = want_n ? "(first, last, count)" : "(low, high)";
-  size_t len = strlen(args);
-  if (len < 2 || args[0] != '(' || args[len - 1] != ')')
-    return xd_error_set(err, XD_ERR_INPUT, "%s: expected %s", a->origin,
-                        what);
-  args[len - 1] = '\0';
-  char *part[4] = {NULL, NULL, NULL, NULL};
-  size_t np = 0;
-  for (char *s = args + 1; s && np < 4; ++np) {
-    part[np] = s;
-    s = strchr(s, ',');
-    if (s) *s++ = '\0';
-  }
-  if (np != (size_t)(want_n ? 3 : 2))
-    return xd_error_set(err, XD_ERR_INPUT, "%s: expected %s", a->origin,
-                        what);
-  char ub[XD_NAME_MAX];
-  if (split_quantity(trim(part[0]), &a->a, a->unit, sizeof a->unit) != 0 ||
-      split_quantity(trim(part[1]), &a->b, ub, sizeof ub) != 0)
-    return xd_error_set(err, XD_ERR_INPUT,
-                        "%s: the ends must be numbers with a unit, e.g. "
-                        "'80 km/h'",
-                        a->origin);
-  if (strcmp(a->unit, ub) != 0)
-    return xd_error_set(err, XD_ERR_INPUT,
-                        "%s: give both ends in one unit ('%s' and '%s')",
-                        a->origin, a->unit, ub);
-  if (!want_n) return XD_OK;
-  char *end = NULL;
-  long n = strtol(trim(part[2]), &end, 10);
-  if (!end || *end || n < 2 || n > XD_SWEEP_VALUES_MAX)
-    return xd_error_set(err, XD_ERR_INPUT,
-                        "%s: the count '%s' must be a whole number in [2, %d]",
-                        a->origin, part[2], XD_SWEEP_VALUES_MAX);
-  a->n = (size_t)n; /* values made in make_range */
-  return XD_OK;
-}
-
-static int check_log_ends(const axis *a, xd_error *err) {
-  if (a->a > 0.0 && a->b > 0.0) return XD_OK;
-  return xd_error_set(err, XD_ERR_INPUT,
-                      "%s: a logarithmic range needs two ends > 0", a->origin);
-}
-
-static int make_range(axis *a, xd_error *err) {
-  size_t n = a->n;
-  a->n = 0;
-  if (a->kind == AX_LOG) XD_TRY(check_log_ends(a, err));
-  for (size_t i = 0; i < n; ++i) {
-    double f = (double)i / (double)(n - 1), v;
-    if (a->kind == AX_LOG)
-      v = i + 1 == n ? a->b : exp(log(a->a) + f * (log(a->b) - log(a->a)));
-    else
-      v = i + 1 == n ? a->b : a->a + f * (a->b - a->a);
-    XD_TRY(push_number(a, v, err));
-  }
-  return XD_OK;
-}
-
-static int parse_axis(axis *a, char *value, xd_error *err) {
-  static const char *const fn[] = {"linear", "log", "lhs-log", "lhs"};
-  static const axis_kind kind[] = {AX_LINEAR, AX_LOG, AX_LHSLOG, AX_LHS};
-  for (size_t k = 0; k < 4; ++k) {
-    size_t len = strlen(fn[k]);
-    if (strncmp(value, fn[k], len) != 0) continue;
-    char *rest = trim(value + len);
-    if (rest[0] != '(') continue;
-    a->kind = kind[k];
-    int is_lhs = a->kind == AX_LHS || a->kind == AX_LHSLOG;
-    XD_TRY(parse_range(a, rest, !is_lhs, err));
-    if (a->kind == AX_LHSLOG) XD_TRY(check_log_ends(a, err));
-    if (is_lhs && !(a->b > a->a))
-      return xd_error_set(err, XD_ERR_INPUT, "%s: expected low < high",
-                          a->origin);
-    return is_lhs ? XD_OK : make_range(a, err);
-  }
-  a->kind = AX_LIST;
-  return parse_list(a, value, err);
-}
-
-static int is_lhs(const axis *a) {
-  return a->kind == AX_LHS || a->kind == AX_LHSLOG;
-}
-
-/* ---- Latin hypercube ---- */
-
-static uint64_t splitmix64(uint64_t *s) {
-  uint64_t z = (*s += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
-static double uniform01(uint64_t *s) {
-  return (double)(splitmix64(s) >> 11) * 0x1.0p-53;
-}
-
 static int make_lhs(sweep_spec *sp, xd_error *err) {
   uint64_t state = sp->seed;
-  size_t n = (size_t)sp->samples;
-  size_t *perm = xd_calloc(n ? n : 1, sizeof *perm, err);
-  if (!perm) return XD_ERR_NOMEM;
-  int rc = XD_OK;
-  for (size_t j = 0; rc == XD_OK && j < sp->n_ax; ++j) {
-    axis *a = &sp->ax[j];
-    if (a->kind != AX_LHS && a->kind != AX_LHSLOG) continue;
-    for (size_t i = 0; i < n; ++i) perm[i] = i;
-    for (size_t i = n; i > 1; --i) { /* Fisher-Yates */
-      size_t k = (size_t)(splitmix64(&state) % i), t = perm[i - 1];
-      perm[i - 1] = perm[k], perm[k] = t;
-    }
-    for (size_t i = 0; rc == XD_OK && i < n; ++i) {
-      double u = ((double)perm[i] + uniform01(&state)) / (double)n;
-      double v = a->kind == AX_LHSLOG
-                     ? exp(log(a->a) + u * (log(a->b) - log(a->a)))
-                     : a->a + u * (a->b - a->a);
-      rc = push_number(a, v, err);
-    }
-  }
-  free(perm);
-  return rc;
+  for (size_t j = 0; j < sp->n_ax; ++j)
+    if (xd_sweep_axis_is_lhs(&sp->ax[j]))
+      XD_TRY(xd_sweep_axis_lhs(&sp->ax[j], (size_t)sp->samples, &state, err));
+  return XD_OK;
 }
 
 /* ---- the file's lines ---- */
@@ -337,7 +149,7 @@ static int add_axis(sweep_spec *sp, const char *origin, const char *key,
   if (strncmp(value, "with ", 5) == 0) {
     char *colon = strchr(value, ':');
     if (colon) *colon = '\0';
-    const char *other = trim(value + 5);
+    const char *other = xd_sweep_trim(value + 5);
     for (size_t j = 0; colon && j + 1 < sp->n_ax; ++j)
       if (strcmp(sp->ax[j].key, other) == 0 && sp->ax[j].link < 0) a->link = (long)j;
     if (a->link < 0)
@@ -345,10 +157,10 @@ static int add_axis(sweep_spec *sp, const char *origin, const char *key,
                           "%s: 'with KEY:' must name an earlier axis of "
                           "[axes] (not itself linked), then a colon",
                           a->origin);
-    value = trim(colon + 1);
+    value = xd_sweep_trim(colon + 1);
   }
-  XD_TRY(parse_axis(a, value, err));
-  if (a->link >= 0 && (is_lhs(a) || is_lhs(&sp->ax[a->link])))
+  XD_TRY(xd_sweep_axis_parse(a, value, err));
+  if (a->link >= 0 && (xd_sweep_axis_is_lhs(a) || xd_sweep_axis_is_lhs(&sp->ax[a->link])))
     return xd_error_set(err, XD_ERR_INPUT,
                         "%s: lhs axes are one block already; 'with' links "
                         "lists and ranges",
@@ -393,7 +205,7 @@ static int strip_comment(char *s) {
       *p = '\0';
       break;
     }
-  return trim(s)[0] == '\0';
+  return xd_sweep_trim(s)[0] == '\0';
 }
 
 static int parse_lines(sweep_spec *sp, char *text, xd_error *err) {
@@ -405,14 +217,14 @@ static int parse_lines(sweep_spec *sp, char *text, xd_error *err) {
     char *l = s;
     s = nl ? nl + 1 : NULL;
     if (strip_comment(l)) continue;
-    l = trim(l);
+    l = xd_sweep_trim(l);
     size_t n = strlen(l);
     if (l[0] == '[') {
       if (l[n - 1] != ']' || n < 3)
         return xd_error_set(err, XD_ERR_INPUT, "%s:%d: expected '[section]'",
                             sp->path, line + 1);
       l[n - 1] = '\0';
-      snprintf(section, sizeof section, "%s", trim(l + 1));
+      snprintf(section, sizeof section, "%s", xd_sweep_trim(l + 1));
       if (strcmp(section, "sweep") && strcmp(section, "set") &&
           strcmp(section, "axes"))
         return xd_error_set(err, XD_ERR_INPUT,
@@ -427,7 +239,7 @@ static int parse_lines(sweep_spec *sp, char *text, xd_error *err) {
                           "%s:%d: expected 'key = value' in a [section]",
                           sp->path, line + 1);
     *eq = '\0';
-    XD_TRY(on_line(sp, section, line + 1, trim(l), trim(eq + 1), err));
+    XD_TRY(on_line(sp, section, line + 1, xd_sweep_trim(l), xd_sweep_trim(eq + 1), err));
   }
   return XD_OK;
 }
@@ -449,11 +261,11 @@ static void make_blocks(const sweep_spec *sp, blocks *b) {
       b->block_of[j] = b->block_of[sp->ax[j].link];
       continue;
     }
-    if (is_lhs(&sp->ax[j]) && lhs_seen) {
+    if (xd_sweep_axis_is_lhs(&sp->ax[j]) && lhs_seen) {
       b->block_of[j] = lhs_block;
       continue;
     }
-    if (is_lhs(&sp->ax[j])) lhs_seen = 1, lhs_block = b->n_blocks;
+    if (xd_sweep_axis_is_lhs(&sp->ax[j])) lhs_seen = 1, lhs_block = b->n_blocks;
     b->block_of[j] = b->n_blocks;
     b->first_axis[b->n_blocks] = j;
     b->len[b->n_blocks++] = sp->ax[j].n;
@@ -576,7 +388,7 @@ static int base_path(const sweep_spec *sp, char *buf, size_t n,
 
 static int build(xd_sweep *sw, sweep_spec *sp, FILE *warn, xd_error *err) {
   int has_lhs = 0;
-  for (size_t j = 0; j < sp->n_ax; ++j) has_lhs |= is_lhs(&sp->ax[j]);
+  for (size_t j = 0; j < sp->n_ax; ++j) has_lhs |= xd_sweep_axis_is_lhs(&sp->ax[j]);
   if (has_lhs && sp->samples <= 0)
     return xd_error_set(err, XD_ERR_INPUT,
                         "%s: [sweep] samples: not given; the lhs axes need "

@@ -203,7 +203,7 @@ static void put_doubles(h5w *w, const char *name, const double *v, int rank,
   if (ds < 0) return;
   if (H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0)
     w->failed = 1;
-  attr_string(w, ds, "units", units);
+  attr_string(w, ds, "units", units && units[0] ? units : "1"); /* CF */
   attr_string(w, ds, "long_name", long_name);
   H5Dclose(ds);
 }
@@ -215,7 +215,7 @@ static void put_longs(h5w *w, const char *name, const long long *v, size_t n,
   if (ds < 0) return;
   if (H5Dwrite(ds, H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0)
     w->failed = 1;
-  attr_string(w, ds, "units", "");
+  attr_string(w, ds, "units", "1");
   attr_string(w, ds, "long_name", long_name);
   H5Dclose(ds);
 }
@@ -367,6 +367,17 @@ static void write_root(h5w *w, const xd_sweep *sw) {
   attr_string(w, w->file, "git_commit", xd_git_commit());
   attr_string(w, w->file, "created_utc", utc);
   attr_string(w, w->file, "sweep_name", sw->name);
+  char text[1024];
+  attr_string(w, w->file, "Conventions", "CF-1.8");
+  snprintf(text, sizeof text, "crossdyn sweep %s: index of its cases",
+           sw->name);
+  attr_string(w, w->file, "title", text);
+  snprintf(text, sizeof text, "crossdyn %s (git %s)", xd_version(),
+           xd_git_commit());
+  attr_string(w, w->file, "source", text);
+  snprintf(text, sizeof text, "%s: crossdyn sweep (index of %s)", utc,
+           sw->name);
+  attr_string(w, w->file, "history", text);
   const char *t = sw->text;
   put_strings(w, "/sweep_file", &t, 1, "the sweep file verbatim");
 }
