@@ -70,12 +70,13 @@ def read_axis(f, key):
 def line_plot(ax, x, xu, y, yu, others, key):
     groups = {}
     for i in range(len(x)):
-        groups.setdefault(tuple(o[i] for o in others[1]), []).append(i)
+        groups.setdefault(tuple(float(o[i]) if o.dtype.kind == "f" else o[i]
+                                for o in others[1]), []).append(i)
     for g, idx in sorted(groups.items(), key=lambda kv: str(kv[0])):
         idx = sorted(idx, key=lambda i: x[i])
-        name = ", ".join("%s = %.4g" % (k, v) if isinstance(v, float)
+        name = ", ".join("%s = %.4g %s" % (k, v, u) if isinstance(v, float)
                          else "%s = %s" % (k, v)
-                         for k, v in zip(others[0], g))
+                         for k, v, u in zip(others[0], g, others[2]))
         ax.plot(x[idx], y[idx], "o-", ms=4, label=name or None)
     ax.set_xlabel(label(key, xu))
     ax.set_ylabel(yu)
@@ -135,12 +136,14 @@ def main():
           for v, u in axes]
     ov = [display(v, u)[0] if v.dtype.kind == "f" else v
           for v, u in other_vals]
+    ou = [display(v[:1], u)[1] if v.dtype.kind == "f" else ""
+          for v, u in other_vals]
     sel = np.nonzero(done)[0]
     fig, ax = plt.subplots(figsize=(7, 4.8))
     yname = label(a.y, yu)
     if len(a.x) == 1:
         line_plot(ax, xs[0][0][sel], xs[0][1], y[sel], yname,
-                  (others, [o[sel] for o in ov]), a.x[0])
+                  (others, [o[sel] for o in ov], ou), a.x[0])
     else:
         map_plot(fig, ax, xs[0][0][sel], xs[1][0][sel], y[sel], a.x,
                  [xs[0][1], xs[1][1]], yname)

@@ -223,6 +223,13 @@ def test_serial_mpi(xd, src, mpiexec, work):
     why = metrics_against_file(ser, rows) if rows else "no index"
     check("serial: index metrics equal the case files' (h5py)", why is None,
           why)
+    png = os.path.join(work, "plot.png")
+    rc, out, err = run(["/usr/bin/python3", os.path.join(
+        src, "postprocess", "plot_sweep.py"), ser, "--x", "vehicle.speed",
+        "--y", "nose_settlement@100", "-o", png], work)
+    check("plot_sweep.py: a PNG of a metric against an axis",
+          rc == 0 and os.path.getsize(png) > 1000 if rc == 0 else False,
+          err[-300:])
     if mpiexec:
         par = os.path.join(work, "mpi")
         rc, out, err = run([mpiexec, "-n", "2", "--allow-run-as-root",
