@@ -33,6 +33,8 @@ find_library(MATH_LIB m REQUIRED)
 # liquid-dsp (MIT): Butterworth design and resampling for the measurements
 find_path(LIQUID_INCLUDE_DIR liquid/liquid.h REQUIRED)
 find_library(LIQUID_LIB liquid REQUIRED)
+# cminpack (BSD-style Minpack licence): Levenberg-Marquardt of calibrate
+pkg_check_modules(CMINPACK REQUIRED IMPORTED_TARGET cminpack)
 
 set(XD_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
 set(XD_SANITIZE_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -80,7 +82,7 @@ target_link_libraries(crossdyn
           SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial
           PkgConfig::INIH PkgConfig::UDUNITS PkgConfig::LIBMD
           PkgConfig::HDF5 ${HDF5_HL_LIB}
-          LAPACK::LAPACK ${LIQUID_LIB} ${MATH_LIB})
+          LAPACK::LAPACK ${LIQUID_LIB} PkgConfig::CMINPACK ${MATH_LIB})
 target_compile_definitions(crossdyn PRIVATE _POSIX_C_SOURCE=200809L)
 set_target_properties(crossdyn PROPERTIES VERSION ${PROJECT_VERSION}
                       SOVERSION ${PROJECT_VERSION_MAJOR})

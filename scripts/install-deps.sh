@@ -5,7 +5,7 @@ set -euo pipefail
 pkgs=(build-essential cmake pkg-config git
       libsundials-dev libsuitesparse-dev liblapack-dev libhdf5-dev
       libcmocka-dev libinih-dev libudunits2-dev libmd-dev libliquid-dev
-      libopenmpi-dev openmpi-bin
+      libopenmpi-dev openmpi-bin libcminpack-dev
       python3 python3-h5py python3-numpy python3-matplotlib)
 missing=()
 for p in "${pkgs[@]}"; do

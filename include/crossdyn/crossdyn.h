@@ -5,6 +5,7 @@
 
 #include "crossdyn/beam.h"
 #include "crossdyn/campaign.h"
+#include "crossdyn/calibrate.h"
 #include "crossdyn/compare.h"
 #include "crossdyn/case.h"
 #include "crossdyn/error.h"

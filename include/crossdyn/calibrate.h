@@ -1,0 +1,169 @@
+/* crossdyn: calibration of case keys to measured campaigns, and the
+ * prediction of the tonnage at a maintenance limit (issue #13,
+ * docs/calibration.md).
+ *
+ * A calibration fits n numeric case keys ("section.key") so that the
+ * simulated campaign of a lifecycle (xd_campaign_compare, the same
+ * band-pass as `campaign --compare`) matches the measured one (CAMP.h5,
+ * rebuilt from its trajectory files) in least squares: Levenberg-Marquardt
+ * (cminpack lmder) in internal coordinates u (u = log|theta| for a key of
+ * one sign, theta / |theta_0| otherwise), bounds by clamping, each residual
+ * evaluation a lifecycle run, the forward-difference Jacobian's columns one
+ * sweep (include/crossdyn/sweep.h). All values SI. */
+#ifndef CROSSDYN_CALIBRATE_H
+#define CROSSDYN_CALIBRATE_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "crossdyn/error.h"
+#include "crossdyn/sweep.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define XD_CALIB_MAX_PARAMS 8
+
+/* ---- the arithmetic (src/calibrate/calib_math.c) ---- */
+
+/* One fitted key's internal coordinate: log-scaled (u = log(theta/sign))
+ * or linear (u = theta / scale). */
+typedef struct {
+  int log_scaled;
+  double sign;   /* +1 or -1 (log-scaled) */
+  double scale;  /* > 0 (linear) */
+  double lo, hi; /* bounds in theta (-inf/+inf when none) */
+} xd_calib_map;
+
+/* The map of a key whose value is theta0 within [lo, hi]: log-scaled when
+ * the interval has one sign (lo >= 0 or hi <= 0) and theta0 != 0. */
+void xd_calib_map_init(xd_calib_map *m, double theta0, double lo, double hi);
+double xd_calib_to_u(const xd_calib_map *m, double theta);
+/* theta of u, clamped to [lo, hi]. */
+double xd_calib_to_theta(const xd_calib_map *m, double u);
+/* d theta / d u at u (the chain rule of the covariance). */
+double xd_calib_dtheta_du(const xd_calib_map *m, double u);
+
+/* cov = s2 (J^T J)^-1 of the m x n Jacobian J (column-major, leading
+ * dimension ldj >= m); XD_ERR_SOLVER when J^T J is not positive definite
+ * (the parameters cannot be told apart at all). */
+int xd_calib_covariance(const double *J, size_t m, size_t n, size_t ldj,
+                        double s2, double *cov, xd_error *err);
+/* corr_ij = cov_ij / sqrt(cov_ii cov_jj). */
+void xd_calib_correlation(const double *cov, size_t n, double *corr);
+/* Eigenvalues of the symmetric n x n matrix a (Jacobi rotations),
+ * ascending. */
+void xd_calib_eigen_sym(const double *a, size_t n, double *lambda);
+/* The 2-norm condition number of the symmetric positive definite a
+ * (largest over smallest eigenvalue; inf when singular). */
+double xd_calib_condition(const double *a, size_t n);
+/* Lower Cholesky factor L of the symmetric n x n a (L L^T = a); XD_ERR_SOLVER
+ * when not positive definite. */
+int xd_calib_cholesky(const double *a, size_t n, double *L, xd_error *err);
+
+/* The first crossing of limit by y(x) over n points (x increasing),
+ * linear in log(x) between points; 0 with *x_at = x there, or -1 when not
+ * reached. A limit reached at the first point gives x[0]. */
+int xd_calib_crossing(const double *x, const double *y, size_t n,
+                      double limit, double *x_at);
+
+/* Standard normal deviates (Box-Muller on a 64-bit LCG seeded by *state). */
+double xd_calib_normal(unsigned long long *state);
+
+/* ---- the fit ---- */
+
+typedef enum {
+  XD_CALIB_NOSE = 0,   /* the nose depth series D_k, k >= 2 */
+  XD_CALIB_WINDOW = 1  /* the in-band growth d_k(x), k >= 2, x from the nose
+                          in [window_start, window_end] */
+} xd_calib_residual;
+
+/* Runs cases as a sweep: xd_sweep_run or xd_sweep_run_mpi. */
+typedef int (*xd_calib_sweep_fn)(const xd_sweep *sw, const xd_sweep_options *o,
+                                 xd_sweep_result *res, xd_error *err);
+
+typedef struct {
+  const char *case_path;          /* NULL: the embedded default case */
+  const char *camp_path;          /* CAMP.h5 */
+  size_t n_fit;
+  const char *fit[XD_CALIB_MAX_PARAMS]; /* "section.key" */
+  double lo[XD_CALIB_MAX_PARAMS], hi[XD_CALIB_MAX_PARAMS]; /* NaN: the
+                                                              key's range */
+  const char *const *sets;        /* overrides of every run */
+  size_t n_sets;
+  xd_calib_residual residual;
+  double window_start, window_end; /* m from the nose (XD_CALIB_WINDOW) */
+  const char *work_dir;           /* the sweeps' directories (created) */
+  xd_sweep_runner run;            /* the path of `crossdyn run` */
+  void *run_ctx;
+  xd_calib_sweep_fn sweep;        /* NULL: xd_sweep_run */
+  void (*barrier)(void);          /* after each sweep (MPI), or NULL */
+  int max_iter;                   /* Jacobians (0: 20) */
+  double step;                    /* forward-difference step in u (0: 0.02) */
+  FILE *progress;                 /* a line per iteration, or NULL */
+  const volatile sig_atomic_t *stop;
+} xd_calib_options;
+
+typedef struct xd_calibration xd_calibration;
+
+/* Check the options (keys known and numeric, bounds, the campaign file,
+ * the base case): XD_ERR_INPUT naming the file and the key, or the dataset
+ * and row. Nothing is run. */
+int xd_calibration_create(const xd_calib_options *o, xd_calibration **out,
+                          xd_error *err);
+void xd_calibration_destroy(xd_calibration **c);
+/* The fit: LM to convergence, then the Jacobian at the solution and the
+ * statistics. */
+int xd_calibration_run(xd_calibration *c, xd_error *err);
+/* The summary (values, standard errors, correlation, identifiability). */
+void xd_calibration_print(const xd_calibration *c, FILE *f);
+/* FIT.h5 (as .partial, renamed) and the fitted case as INI (ini_path). */
+int xd_calibration_write(const xd_calibration *c, const char *path,
+                         const char *ini_path, const char *cmdline,
+                         xd_error *err);
+size_t xd_calibration_num_params(const xd_calibration *c);
+double xd_calibration_value(const xd_calibration *c, size_t j);
+double xd_calibration_std_error(const xd_calibration *c, size_t j);
+double xd_calibration_correlation(const xd_calibration *c, size_t i,
+                                  size_t j);
+
+/* ---- the prediction (src/calibrate/predict.c) ---- */
+
+typedef struct {
+  const char *fit_path;  /* FIT.h5, or NULL */
+  const char *case_path; /* a case (when no fit; NULL: the default) */
+  const char *const *sets;
+  size_t n_sets;
+  double limit;          /* m: nose settlement */
+  double cycles;         /* the lifecycle's length (0: 1e7) */
+  size_t n_samples;      /* parameter samples for the band (0: 12) */
+  unsigned long long seed;
+  double daily_tonnage;  /* kg per day (0: none) */
+  const char *work_dir;
+  xd_sweep_runner run;
+  void *run_ctx;
+  xd_calib_sweep_fn sweep;
+  void (*barrier)(void);
+  FILE *progress;
+  const volatile sig_atomic_t *stop;
+} xd_predict_options;
+
+typedef struct {
+  int reached;            /* the best estimate reaches the limit */
+  double cycles, tonnage; /* at the limit (1, kg), best estimate */
+  double band_lo, band_hi; /* kg: mean -+ 2 sd of the samples' tonnages */
+  double sample_mean, sample_sd;
+  size_t n_reached, n_samples;
+  double axle_load;       /* kg */
+  double max_cycles;
+} xd_predict_result;
+
+/* Run the prediction and write PRED.h5 (out_path may be NULL). */
+int xd_predict(const xd_predict_options *o, const char *out_path,
+               const char *cmdline, xd_predict_result *r, xd_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,358 @@
+/* crossdyn calibrate: the calibration object, its statistics and FIT.h5. */
+#include <hdf5.h>
+#include <hdf5_hl.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "calibrate/calibrate_impl.h"
+#include "crossdyn/case.h"
+
+
+
+static int has_set(const xd_calib_options *o, const char *key) {
+  size_t n = strlen(key);
+  for (size_t i = 0; i < o->n_sets; ++i)
+    if (strncmp(o->sets[i], key, n) == 0 && o->sets[i][n] == '=') return 1;
+  return 0;
+}
+
+static int add_fixed(xd_calibration *c, const char *s, xd_error *err) {
+  char **f = realloc(c->fixed, (c->n_fixed + 1) * sizeof *f);
+  if (!f) return xd_error_set(err, XD_ERR_NOMEM, "out of memory");
+  c->fixed = f;
+  if (!(f[c->n_fixed] = malloc(strlen(s) + 1)))
+    return xd_error_set(err, XD_ERR_NOMEM, "out of memory");
+  strcpy(f[c->n_fixed++], s);
+  return XD_OK;
+}
+
+/* The lifecycle of every run: to the last campaign, snapshots at each. */
+static int lifecycle_overrides(xd_calibration *c, xd_error *err) {
+  for (size_t i = 0; i < c->o.n_sets; ++i) XD_TRY(add_fixed(c, c->o.sets[i], err));
+  const xd_campaign *m = c->camp;
+  double last = m->tonnage[m->n_camp - 1] / c->axle_load;
+  char buf[4096];
+  if (!has_set(&c->o, "longterm.cycles")) {
+    snprintf(buf, sizeof buf, "longterm.cycles=%.15g", ceil(1.01 * last));
+    XD_TRY(add_fixed(c, buf, err));
+  }
+  if (!has_set(&c->o, "longterm.snapshot_cycles")) {
+    size_t len = (size_t)snprintf(buf, sizeof buf, "longterm.snapshot_cycles=");
+    for (size_t k = 0; k < m->n_camp && len < sizeof buf - 40; ++k)
+      len += (size_t)snprintf(buf + len, sizeof buf - len, "%s%.15g",
+                              k ? "," : "", m->tonnage[k] / c->axle_load);
+    XD_TRY(add_fixed(c, buf, err));
+  }
+  return XD_OK;
+}
+
+static int base_params(const xd_calib_options *o, xd_params *p,
+                       xd_error *err) {
+  xd_case *cs = NULL;
+  int rc = o->case_path ? xd_case_load_file(o->case_path, &cs, err)
+                        : xd_case_load_default(&cs, err);
+  for (size_t i = 0; rc == XD_OK && i < o->n_sets; ++i)
+    rc = xd_case_set(cs, o->sets[i], err);
+  if (rc == XD_OK) rc = xd_case_resolve(cs, p, NULL, err);
+  xd_case_destroy(&cs);
+  return rc;
+}
+
+static int init_params(xd_calibration *c, const xd_params *p, xd_error *err) {
+  for (size_t j = 0; j < c->n; ++j) {
+    double lo, hi;
+    XD_TRY(xd_calib_key(c->o.fit[j], p, &c->theta0[j], &c->units[j], &lo,
+                        &hi, err));
+    if (!isnan(c->o.lo[j])) lo = c->o.lo[j];
+    if (!isnan(c->o.hi[j])) hi = c->o.hi[j];
+    if (!(lo < hi) || c->theta0[j] < lo || c->theta0[j] > hi)
+      return xd_error_set(err, XD_ERR_INPUT,
+                          "fit.%s.min/max: [%.6g, %.6g] %s does not hold the "
+                          "starting value %.6g", c->o.fit[j], lo, hi,
+                          c->units[j], c->theta0[j]);
+    for (size_t i = 0; i < j; ++i)
+      if (strcmp(c->o.fit[i], c->o.fit[j]) == 0)
+        return xd_error_set(err, XD_ERR_INPUT, "--fit %s: given twice",
+                            c->o.fit[j]);
+    xd_calib_map_init(&c->map[j], c->theta0[j], lo, hi);
+    c->u[j] = xd_calib_to_u(&c->map[j], c->theta0[j]);
+  }
+  return XD_OK;
+}
+
+static int count_residuals(xd_calibration *c, xd_error *err) {
+  const xd_campaign *m = c->camp;
+  size_t per = 1;
+  if (c->o.residual == XD_CALIB_WINDOW) {
+    per = 0;
+    for (size_t j = 0; j < m->n_x; ++j)
+      per += m->x_rel[j] >= c->o.window_start && m->x_rel[j] <= c->o.window_end;
+  }
+  c->m = per * (m->n_camp - 1);
+  if (c->m < c->n)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: %zu residuals (%zu campaigns after the first%s) "
+                        "for %zu parameters: give more campaigns or a wider "
+                        "calibrate.window", c->o.camp_path, c->m,
+                        m->n_camp - 1, per ? "" : ", no node in the window",
+                        c->n);
+  c->f = calloc(c->m, sizeof *c->f);
+  c->J = calloc(c->m * c->n, sizeof *c->J);
+  c->rms = calloc(m->n_camp, sizeof *c->rms);
+  c->nose_fit = calloc(m->n_camp, sizeof *c->nose_fit);
+  if (!c->f || !c->J || !c->rms || !c->nose_fit)
+    return xd_error_set(err, XD_ERR_NOMEM, "out of memory");
+  return XD_OK;
+}
+
+static int create(xd_calibration *c, xd_error *err) {
+  if (c->n < 1 || c->n > XD_CALIB_MAX_PARAMS)
+    return xd_error_set(err, XD_ERR_INPUT, "--fit: %zu keys (1 to %d)", c->n,
+                        XD_CALIB_MAX_PARAMS);
+  xd_params *p = calloc(1, sizeof *p);
+  if (!p) return xd_error_set(err, XD_ERR_NOMEM, "out of memory");
+  int rc = base_params(&c->o, p, err);
+  if (rc == XD_OK) rc = init_params(c, p, err);
+  c->axle_load = p->settlement.axle_load;
+  free(p);
+  XD_TRY(rc);
+  XD_TRY(xd_calib_campaign_read(c->o.camp_path, &c->camp, err));
+  XD_TRY(count_residuals(c, err));
+  XD_TRY(lifecycle_overrides(c, err));
+  xd_sweep *sw = NULL; /* every run resolves: checked before anything runs */
+  XD_TRY(xd_sweep_create(c->o.case_path, (const char *const *)c->fixed,
+                         c->n_fixed, &sw, err));
+  xd_sweep_destroy(&sw);
+  mkdir(c->o.work_dir, 0777);
+  return XD_OK;
+}
+
+int xd_calibration_create(const xd_calib_options *o, xd_calibration **out,
+                          xd_error *err) {
+  *out = NULL;
+  xd_calibration *c = calloc(1, sizeof *c);
+  if (!c) return xd_error_set(err, XD_ERR_NOMEM, "out of memory");
+  c->o = *o;
+  c->n = o->n_fit;
+  c->step = o->step > 0 ? o->step : 0.02;
+  c->max_iter = o->max_iter > 0 ? o->max_iter : 20;
+  int rc = create(c, err);
+  if (rc != XD_OK) xd_calibration_destroy(&c);
+  *out = c;
+  return rc;
+}
+
+void xd_calibration_destroy(xd_calibration **cp) {
+  xd_calibration *c = *cp;
+  if (!c) return;
+  xd_campaign_destroy(&c->camp);
+  for (size_t i = 0; i < c->n_fixed; ++i) free(c->fixed[i]);
+  free(c->fixed);
+  free(c->f), free(c->J), free(c->rms), free(c->nose_fit), free(c->nose_init);
+  free(c->hist_theta), free(c->hist_ssr), free(c->hist_iter);
+  free(c);
+  *cp = NULL;
+}
+
+/* ---- the statistics at the solution ---- */
+
+static void verdict(xd_calibration *c) {
+  size_t len = 0;
+  c->verdict[0] = 0;
+  if (!c->has_cov) {
+    snprintf(c->verdict, sizeof c->verdict,
+             "J^T J is singular: the campaigns do not determine these "
+             "parameters (at least one has no effect on the residual, or two "
+             "act alike); fix all but one of them");
+    return;
+  }
+  for (size_t i = 0; i < c->n; ++i)
+    for (size_t j = i + 1; j < c->n; ++j)
+      if (fabs(c->corr[i * c->n + j]) > 0.98 && len < sizeof c->verdict - 300)
+        len += (size_t)snprintf(
+            c->verdict + len, sizeof c->verdict - len,
+            "%s%s and %s cannot be told apart by these campaigns "
+            "(correlation %+.4f): only a combination of them is determined; "
+            "fix one of them", len ? "; " : "", c->o.fit[i], c->o.fit[j],
+            c->corr[i * c->n + j]);
+  if (!len)
+    snprintf(c->verdict, sizeof c->verdict,
+             "every parameter is identifiable (largest |correlation| <= "
+             "0.98, condition number %.3g)", c->cond);
+}
+
+static int statistics(xd_calibration *c, xd_error *err) {
+  /* the solution's run: its residual, per-campaign RMS and nose depths */
+  XD_TRY(xd_calib_evaluate(c, c->u, 1, "solution", c->f, err));
+  for (size_t k = 0; k < c->camp->n_camp; ++k) {
+    c->rms[k] = c->camp->sim->rms[k];
+    c->nose_fit[k] = c->camp->sim->nose_depth[k];
+  }
+  if (!c->has_jac || memcmp(c->u_jac, c->u, c->n * sizeof *c->u) != 0) {
+    if (c->o.progress)
+      fprintf(c->o.progress, "calibrate: the Jacobian at the solution\n");
+    XD_TRY(xd_calib_jacobian(c, c->u, c->f, c->J, c->m, err));
+  }
+  size_t dof = c->m > c->n ? c->m - c->n : 0;
+  double ssr = 0.0;
+  for (size_t i = 0; i < c->m; ++i) ssr += c->f[i] * c->f[i];
+  c->s2 = ssr / (double)(dof ? dof : c->m);
+  for (size_t j = 0; j < c->n; ++j)
+    c->theta[j] = xd_calib_to_theta(&c->map[j], c->u[j]);
+  double cov_u[XD_CALIB_NMAX * XD_CALIB_NMAX];
+  xd_error e2;
+  xd_error_clear(&e2);
+  c->has_cov = xd_calib_covariance(c->J, c->m, c->n, c->m, c->s2, cov_u, &e2) == XD_OK;
+  for (size_t i = 0; i < c->n; ++i)
+    for (size_t j = 0; j < c->n; ++j)
+      c->cov[i * c->n + j] = c->has_cov ? cov_u[i * c->n + j] *
+          xd_calib_dtheta_du(&c->map[i], c->u[i]) *
+          xd_calib_dtheta_du(&c->map[j], c->u[j]) : NAN;
+  for (size_t j = 0; j < c->n; ++j) c->se[j] = sqrt(c->cov[j * c->n + j]);
+  if (c->has_cov) xd_calib_correlation(c->cov, c->n, c->corr);
+  c->cond = c->has_cov ? xd_calib_condition(c->corr, c->n) : INFINITY;
+  verdict(c);
+  return XD_OK;
+}
+
+int xd_calibration_run(xd_calibration *c, xd_error *err) {
+  XD_TRY(xd_calib_lm(c, err));
+  return statistics(c, err);
+}
+
+size_t xd_calibration_num_params(const xd_calibration *c) { return c->n; }
+double xd_calibration_value(const xd_calibration *c, size_t j) {
+  return c->theta[j];
+}
+double xd_calibration_std_error(const xd_calibration *c, size_t j) {
+  return c->se[j];
+}
+double xd_calibration_correlation(const xd_calibration *c, size_t i,
+                                  size_t j) {
+  return c->corr[i * c->n + j];
+}
+
+void xd_calibration_print(const xd_calibration *c, FILE *f) {
+  fprintf(f, "calibrate: %zu parameters, %zu residuals, %zu lifecycle runs, "
+          "%d iterations (lmder info %d)\n", c->n, c->m, c->n_runs,
+          c->iteration, c->info);
+  for (size_t j = 0; j < c->n; ++j)
+    fprintf(f, "  %-40s %.8g +- %.3g %s (start %.6g)\n", c->o.fit[j],
+            c->theta[j], c->se[j], c->units[j], c->theta0[j]);
+  fprintf(f, "  residual rms %.4g mm (s = %.4g mm)\n",
+          1e3 * sqrt(c->s2 * (double)(c->m > c->n ? c->m - c->n : c->m) /
+                     (double)c->m), 1e3 * sqrt(c->s2));
+  if (c->n > 1 && c->has_cov) {
+    fprintf(f, "  correlation (condition number %.4g):\n", c->cond);
+    for (size_t i = 0; i < c->n; ++i) {
+      fprintf(f, "   ");
+      for (size_t j = 0; j < c->n; ++j) fprintf(f, " %+.4f", c->corr[i * c->n + j]);
+      fprintf(f, "\n");
+    }
+  }
+  fprintf(f, "  %s\n", c->verdict);
+}
+
+/* The fitted case: the base case, the runs' overrides, the fitted values. */
+static int fitted_ini(const xd_calibration *c, char **text, xd_error *err) {
+  xd_case *cs = NULL;
+  xd_params *p = calloc(1, sizeof *p);
+  if (!p) return xd_error_set(err, XD_ERR_NOMEM, "out of memory");
+  int rc = c->o.case_path ? xd_case_load_file(c->o.case_path, &cs, err)
+                          : xd_case_load_default(&cs, err);
+  for (size_t i = 0; rc == XD_OK && i < c->n_fixed; ++i)
+    rc = xd_case_set(cs, c->fixed[i], err);
+  for (size_t j = 0; rc == XD_OK && j < c->n; ++j) {
+    char buf[256];
+    snprintf(buf, sizeof buf, "%s=%.17g%s%s", c->o.fit[j], c->theta[j],
+             c->units[j][0] ? " " : "", c->units[j]);
+    rc = xd_case_set(cs, buf, err);
+  }
+  if (rc == XD_OK) rc = xd_case_resolve(cs, p, NULL, err);
+  if (rc == XD_OK) rc = xd_case_resolved_text(cs, p, text, err);
+  xd_case_destroy(&cs);
+  free(p);
+  return rc;
+}
+
+static int write_fit(const xd_calibration *c, hid_t f, const char *ini) {
+  size_t n = c->n, nc = c->camp->n_camp;
+  char keys[1024] = "", units[1024] = "";
+  double lg[XD_CALIB_NMAX], t0[XD_CALIB_NMAX], lo[XD_CALIB_NMAX],
+      hi[XD_CALIB_NMAX];
+  for (size_t j = 0; j < n; ++j) {
+    size_t a = strlen(keys), b = strlen(units);
+    snprintf(keys + a, sizeof keys - a, "%s%s", j ? "," : "", c->o.fit[j]);
+    snprintf(units + b, sizeof units - b, "%s%s", j ? "," : "", c->units[j]);
+    lg[j] = c->map[j].log_scaled, t0[j] = c->theta0[j];
+    lo[j] = c->map[j].lo, hi[j] = c->map[j].hi;
+  }
+  int bad = H5Gclose(H5Gcreate2(f, "/fit", H5P_DEFAULT, H5P_DEFAULT,
+                                H5P_DEFAULT)) < 0;
+  bad |= H5LTset_attribute_string(f, "/fit", "keys", keys) < 0;
+  bad |= H5LTset_attribute_string(f, "/fit", "units", units) < 0;
+  bad |= H5LTset_attribute_string(f, "/fit", "identifiability", c->verdict) < 0;
+  bad |= H5LTset_attribute_string(f, "/fit", "residual",
+                                  c->o.residual == XD_CALIB_NOSE
+                                      ? "nose_depth" : "window") < 0;
+  bad |= H5LTset_attribute_double(f, "/fit", "condition_number", &c->cond, 1) < 0;
+  bad |= H5LTset_attribute_double(f, "/fit", "s2", &c->s2, 1) < 0;
+  bad |= H5LTset_attribute_double(f, "/fit", "axle_load", &c->axle_load, 1) < 0;
+  bad |= H5LTset_attribute_int(f, "/fit", "lmder_info", &c->info, 1) < 0;
+  bad |= xd_calib_h5_vec(f, "/fit/value", c->theta, n, units, "fitted values (SI, units attribute of /fit per key)");
+  bad |= xd_calib_h5_vec(f, "/fit/initial", t0, n, units, "starting values");
+  bad |= xd_calib_h5_vec(f, "/fit/standard_error", c->se, n, units, "standard errors, sqrt(diag(s^2 (J^T J)^-1))");
+  bad |= xd_calib_h5_vec(f, "/fit/log_scaled", lg, n, "1", "1: fitted in log|value|");
+  bad |= xd_calib_h5_vec(f, "/fit/min", lo, n, units, "lower bounds");
+  bad |= xd_calib_h5_vec(f, "/fit/max", hi, n, units, "upper bounds");
+  bad |= xd_calib_h5_mat(f, "/fit/covariance", c->cov, n, n, "", "covariance of the values (SI units of the keys)");
+  bad |= xd_calib_h5_mat(f, "/fit/correlation", c->corr, n, n, "1", "correlation matrix");
+  bad |= H5LTmake_dataset_string(f, "/fit/case", ini) < 0;
+  bad |= xd_calib_h5_vec(f, "/fit/tonnage", c->camp->tonnage, nc, "kg", "campaign tonnage");
+  bad |= xd_calib_h5_vec(f, "/fit/nose_depth_measured", c->camp->nose_depth, nc, "m", "measured nose depth growth D_k");
+  bad |= xd_calib_h5_vec(f, "/fit/nose_depth_fitted", c->nose_fit, nc, "m", "simulated nose depth growth at the fit");
+  bad |= xd_calib_h5_vec(f, "/fit/rms", c->rms, nc, "m", "RMS over x of measured minus fitted growth, per campaign");
+  bad |= xd_calib_h5_vec(f, "/fit/residual", c->f, c->m, "m", "residual vector at the fit (simulated minus measured)");
+  if (c->n_hist) {
+    bad |= H5Gclose(H5Gcreate2(f, "/history", H5P_DEFAULT, H5P_DEFAULT,
+                               H5P_DEFAULT)) < 0;
+    double *it = malloc(c->n_hist * sizeof *it);
+    for (size_t i = 0; it && i < c->n_hist; ++i) it[i] = c->hist_iter[i];
+    bad |= !it || xd_calib_h5_vec(f, "/history/iteration", it, c->n_hist, "1", "LM iteration of each evaluation");
+    free(it);
+    bad |= xd_calib_h5_mat(f, "/history/value", c->hist_theta, c->n_hist, n, units, "parameters of each evaluation");
+    bad |= xd_calib_h5_vec(f, "/history/ssr", c->hist_ssr, c->n_hist, "m^2", "sum of squared residuals");
+  }
+  return bad ? -1 : 0;
+}
+
+int xd_calibration_write(const xd_calibration *c, const char *path,
+                         const char *ini_path, const char *cmdline,
+                         xd_error *err) {
+  char *ini = NULL;
+  XD_TRY(fitted_ini(c, &ini, err));
+  int rc = XD_OK;
+  if (ini_path) {
+    FILE *fp = fopen(ini_path, "w");
+    if (!fp || fprintf(fp, "; fitted by %s\n%s", cmdline ? cmdline : "calibrate", ini) < 0)
+      rc = xd_error_set(err, XD_ERR_IO, "%s: cannot write", ini_path);
+    if (fp) fclose(fp);
+  }
+  char partial[XD_PATH_MAX + 16];
+  snprintf(partial, sizeof partial, "%s.partial", path);
+  hid_t f = rc == XD_OK ? H5Fcreate(partial, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT) : -1;
+  if (rc == XD_OK && f < 0) rc = xd_error_set(err, XD_ERR_IO, "%s: cannot create", partial);
+  if (rc == XD_OK) {
+    H5LTset_attribute_string(f, "/", "command_line", cmdline ? cmdline : "");
+    H5LTset_attribute_string(f, "/", "campaign_file", c->o.camp_path);
+    if (write_fit(c, f, ini) < 0) rc = xd_error_set(err, XD_ERR_IO, "%s: write failed", partial);
+  }
+  if (f >= 0) H5Fclose(f);
+  if (rc == XD_OK && rename(partial, path) != 0)
+    rc = xd_error_set(err, XD_ERR_IO, "%s: cannot rename to %s", partial, path);
+  free(ini);
+  return rc;
+}

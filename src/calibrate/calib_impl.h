@@ -1,0 +1,39 @@
+/* crossdyn calibrate (private): shared by calibrate.c, predict.c and
+ * calib_io.c. */
+#ifndef CROSSDYN_CALIBRATE_IMPL_H
+#define CROSSDYN_CALIBRATE_IMPL_H
+
+#include <hdf5.h>
+#include <stddef.h>
+
+#include "crossdyn/calibrate.h"
+#include "crossdyn/campaign.h"
+
+/* The measured campaign of CAMP.h5: its /campaign/source trajectories (as
+ * given, or beside CAMP.h5) and [campaign] attributes, built again. */
+int xd_calib_campaign_read(const char *camp, xd_campaign **out,
+                           xd_error *err);
+void xd_calib_free_paths(char **paths, size_t n);
+
+int xd_calib_h5_vec(hid_t f, const char *path, const double *v, size_t n,
+                    const char *units, const char *long_name);
+int xd_calib_h5_mat(hid_t f, const char *path, const double *v, size_t r,
+                    size_t c, const char *units, const char *long_name);
+int xd_calib_h5_meta(hid_t f, const char *path, const char *units,
+                     const char *long_name);
+int xd_calib_h5_read_vec(hid_t f, const char *file, const char *path,
+                         double *v, size_t n, xd_error *err);
+
+/* A key "section.key" of a numeric kind: its SI value in p, its unit and
+ * range; XD_ERR_INPUT naming the key when unknown or not numeric. */
+int xd_calib_key(const char *name, const xd_params *p, double *value,
+                 const char **units, double *lo, double *hi, xd_error *err);
+
+/* Run the cases of sw in dir with the options' runner (and barrier). */
+int xd_calib_run_sweep(const xd_sweep *sw, const char *dir,
+                       xd_sweep_runner run, void *ctx, xd_calib_sweep_fn fn,
+                       void (*barrier)(void),
+                       const volatile sig_atomic_t *stop,
+                       xd_sweep_result *res, xd_error *err);
+
+#endif

@@ -1,0 +1,164 @@
+/* crossdyn calibrate: the arithmetic of the fit (calibrate.h). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "crossdyn/calibrate.h"
+
+void xd_calib_map_init(xd_calib_map *m, double theta0, double lo, double hi) {
+  memset(m, 0, sizeof *m);
+  m->lo = lo, m->hi = hi;
+  m->log_scaled = theta0 != 0.0 && (lo >= 0.0 || hi <= 0.0);
+  m->sign = theta0 < 0.0 ? -1.0 : 1.0;
+  m->scale = theta0 != 0.0 ? fabs(theta0) : 1.0;
+}
+
+double xd_calib_to_u(const xd_calib_map *m, double theta) {
+  if (m->log_scaled) return log(theta / m->sign);
+  return theta / m->scale;
+}
+
+double xd_calib_to_theta(const xd_calib_map *m, double u) {
+  double t = m->log_scaled ? m->sign * exp(u) : u * m->scale;
+  if (t < m->lo) t = m->lo;
+  if (t > m->hi) t = m->hi;
+  return t;
+}
+
+double xd_calib_dtheta_du(const xd_calib_map *m, double u) {
+  return m->log_scaled ? m->sign * exp(u) : m->scale;
+}
+
+int xd_calib_cholesky(const double *a, size_t n, double *L, xd_error *err) {
+  memset(L, 0, n * n * sizeof *L);
+  for (size_t j = 0; j < n; ++j) {
+    double d = a[j * n + j];
+    for (size_t k = 0; k < j; ++k) d -= L[j * n + k] * L[j * n + k];
+    if (!(d > 1e-14 * fabs(a[j * n + j])) || !isfinite(d))
+      return xd_error_set(err, XD_ERR_SOLVER,
+                          "the matrix is not positive definite (pivot %zu)",
+                          j);
+    L[j * n + j] = sqrt(d);
+    for (size_t i = j + 1; i < n; ++i) {
+      double s = a[i * n + j];
+      for (size_t k = 0; k < j; ++k) s -= L[i * n + k] * L[j * n + k];
+      L[i * n + j] = s / L[j * n + j];
+    }
+  }
+  return XD_OK;
+}
+
+/* Inverse of the SPD a from its Cholesky factor: column by column. */
+static void chol_inverse(const double *L, size_t n, double *inv) {
+  double y[XD_CALIB_MAX_PARAMS];
+  for (size_t c = 0; c < n; ++c) {
+    for (size_t i = 0; i < n; ++i) { /* L y = e_c */
+      double s = i == c ? 1.0 : 0.0;
+      for (size_t k = 0; k < i; ++k) s -= L[i * n + k] * y[k];
+      y[i] = s / L[i * n + i];
+    }
+    for (size_t i = n; i-- > 0;) { /* L^T x = y */
+      double s = y[i];
+      for (size_t k = i + 1; k < n; ++k) s -= L[k * n + i] * inv[k * n + c];
+      inv[i * n + c] = s / L[i * n + i];
+    }
+  }
+}
+
+int xd_calib_covariance(const double *J, size_t m, size_t n, size_t ldj,
+                        double s2, double *cov, xd_error *err) {
+  double A[XD_CALIB_MAX_PARAMS * XD_CALIB_MAX_PARAMS];
+  double L[XD_CALIB_MAX_PARAMS * XD_CALIB_MAX_PARAMS];
+  if (n == 0 || n > XD_CALIB_MAX_PARAMS)
+    return xd_error_set(err, XD_ERR_INPUT, "%zu parameters (1 to %d)", n,
+                        XD_CALIB_MAX_PARAMS);
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = 0; j < n; ++j) {
+      double s = 0.0;
+      for (size_t k = 0; k < m; ++k) s += J[i * ldj + k] * J[j * ldj + k];
+      A[i * n + j] = s;
+    }
+  XD_TRY(xd_calib_cholesky(A, n, L, err));
+  chol_inverse(L, n, cov);
+  for (size_t i = 0; i < n * n; ++i) cov[i] *= s2;
+  return XD_OK;
+}
+
+void xd_calib_correlation(const double *cov, size_t n, double *corr) {
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = 0; j < n; ++j)
+      corr[i * n + j] = cov[i * n + j] / sqrt(cov[i * n + i] * cov[j * n + j]);
+}
+
+static int cmp_double(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+/* One Jacobi rotation zeroing a[p][q]. */
+static void jacobi_rotate(double *a, size_t n, size_t p, size_t q) {
+  double theta = (a[q * n + q] - a[p * n + p]) / (2.0 * a[p * n + q]);
+  double t = (theta >= 0 ? 1.0 : -1.0) /
+             (fabs(theta) + sqrt(theta * theta + 1.0));
+  double c = 1.0 / sqrt(t * t + 1.0), s = t * c;
+  for (size_t k = 0; k < n; ++k) { /* columns p, q */
+    double akp = a[k * n + p], akq = a[k * n + q];
+    a[k * n + p] = c * akp - s * akq, a[k * n + q] = s * akp + c * akq;
+  }
+  for (size_t k = 0; k < n; ++k) { /* rows p, q */
+    double apk = a[p * n + k], aqk = a[q * n + k];
+    a[p * n + k] = c * apk - s * aqk, a[q * n + k] = s * apk + c * aqk;
+  }
+}
+
+void xd_calib_eigen_sym(const double *a0, size_t n, double *lambda) {
+  double a[XD_CALIB_MAX_PARAMS * XD_CALIB_MAX_PARAMS];
+  memcpy(a, a0, n * n * sizeof *a);
+  for (int sweep = 0; sweep < 100; ++sweep) {
+    double off = 0.0, diag = 0.0;
+    for (size_t i = 0; i < n; ++i)
+      for (size_t j = 0; j < n; ++j)
+        if (i != j) off += a[i * n + j] * a[i * n + j];
+        else diag += a[i * n + j] * a[i * n + j];
+    if (off <= 1e-30 * diag || off == 0.0) break;
+    for (size_t p = 0; p < n; ++p)
+      for (size_t q = p + 1; q < n; ++q)
+        if (a[p * n + q] != 0.0) jacobi_rotate(a, n, p, q);
+  }
+  for (size_t i = 0; i < n; ++i) lambda[i] = a[i * n + i];
+  qsort(lambda, n, sizeof *lambda, cmp_double);
+}
+
+double xd_calib_condition(const double *a, size_t n) {
+  double l[XD_CALIB_MAX_PARAMS];
+  xd_calib_eigen_sym(a, n, l);
+  if (!(l[0] > 0.0)) return INFINITY;
+  return l[n - 1] / l[0];
+}
+
+int xd_calib_crossing(const double *x, const double *y, size_t n,
+                      double limit, double *x_at) {
+  for (size_t i = 0; i < n; ++i) {
+    if (!(y[i] >= limit)) continue;
+    if (i == 0) {
+      *x_at = x[0];
+      return 0;
+    }
+    double f = (limit - y[i - 1]) / (y[i] - y[i - 1]);
+    if (x[i - 1] > 0.0)
+      *x_at = exp(log(x[i - 1]) + f * (log(x[i]) - log(x[i - 1])));
+    else
+      *x_at = x[i - 1] + f * (x[i] - x[i - 1]);
+    return 0;
+  }
+  return -1;
+}
+
+double xd_calib_normal(unsigned long long *state) {
+  double u[2];
+  for (int k = 0; k < 2; ++k) {
+    *state = *state * 6364136223846793005ULL + 1442695040888963407ULL;
+    u[k] = ((double)(*state >> 11) + 0.5) / 9007199254740992.0;
+  }
+  return sqrt(-2.0 * log(u[0])) * cos(6.283185307179586476925 * u[1]);
+}

@@ -1,0 +1,240 @@
+/* crossdyn calibrate: the least-squares fit of case keys to a measured
+ * campaign (calibrate.h, docs/calibration.md). */
+#include <cminpack.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "calibrate/calib_impl.h"
+#include "calibrate/calibrate_impl.h"
+#include "io/case_impl.h"
+
+int xd_calib_key(const char *name, const xd_params *p, double *value,
+                 const char **units, double *lo, double *hi, xd_error *err) {
+  char sec[64];
+  const char *dot = strchr(name, '.');
+  if (!dot || (size_t)(dot - name) >= sizeof sec)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "--fit %s: expected section.key", name);
+  snprintf(sec, sizeof sec, "%.*s", (int)(dot - name), name);
+  const xd_key *k = xd_case_find_key(sec, dot + 1);
+  if (!k)
+    return xd_error_set(err, XD_ERR_INPUT, "--fit %s: [%s] has no key '%s'",
+                        name, sec, dot + 1);
+  if (k->kind != XD_KIND_QUANTITY && k->kind != XD_KIND_REAL &&
+      k->kind != XD_KIND_COUNT)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "--fit %s: [%s] %s is not a real number; only numeric "
+                        "keys can be fitted", name, sec, dot + 1);
+  *value = *(const double *)(const void *)((const char *)p + k->offset);
+  *units = k->unit ? k->unit : "";
+  *lo = -INFINITY, *hi = INFINITY;
+  if (k->range == XD_RANGE_POSITIVE || k->range == XD_RANGE_NONNEG) *lo = 0.0;
+  if (k->range == XD_RANGE_AT_LEAST) *lo = k->lo;
+  if (k->range == XD_RANGE_CLOSED) *lo = k->lo, *hi = k->hi;
+  return XD_OK;
+}
+
+int xd_calib_run_sweep(const xd_sweep *sw, const char *dir,
+                       xd_sweep_runner run, void *ctx, xd_calib_sweep_fn fn,
+                       void (*barrier)(void),
+                       const volatile sig_atomic_t *stop,
+                       xd_sweep_result *res, xd_error *err) {
+  xd_sweep_options so = {dir, run, ctx, "calibrate", NULL, stop};
+  int rc = (fn ? fn : xd_sweep_run)(sw, &so, res, err);
+  if (barrier) barrier();
+  size_t n = xd_sweep_num_cases(sw);
+  for (size_t i = 0; rc == XD_OK && i < n; ++i) {
+    if (res[i].status == XD_SWEEP_DONE) continue;
+    xd_sweep_result r;
+    memset(&r, 0, sizeof r); /* another rank's case: its status file */
+    rc = xd_sweep_read_status(sw, dir, i, &r, err);
+    if (rc == XD_OK && r.status != XD_SWEEP_DONE)
+      rc = xd_error_set(err, r.code ? r.code : XD_ERR_SOLVER,
+                        "%s/case-%04zu.h5 (%s): %s", dir, i,
+                        xd_sweep_override(sw, i, 0),
+                        r.message[0] ? r.message : "not run");
+    if (rc == XD_OK) {
+      free(res[i].snapshot_cycle), free(res[i].snapshot_nose_settlement);
+      res[i] = r;
+    } else {
+      free(r.snapshot_cycle), free(r.snapshot_nose_settlement);
+    }
+  }
+  return rc;
+}
+
+/* ---- the residual ---- */
+
+/* The residual of one lifecycle file: simulated minus measured. */
+static int residual_of(xd_calibration *c, const char *life, double *f,
+                       double *rms, xd_error *err) {
+  xd_campaign *m = c->camp;
+  XD_TRY(xd_campaign_compare(m, life, err));
+  size_t r = 0;
+  for (size_t k = 1; k < m->n_camp; ++k) {
+    if (c->o.residual == XD_CALIB_NOSE) {
+      f[r++] = m->sim->nose_depth[k] - m->nose_depth[k];
+      continue;
+    }
+    for (size_t j = 0; j < m->n_x; ++j)
+      if (m->x_rel[j] >= c->o.window_start && m->x_rel[j] <= c->o.window_end)
+        f[r++] = m->sim->growth[k * m->n_x + j] - m->growth[k * m->n_x + j];
+  }
+  if (rms)
+    for (size_t k = 0; k < m->n_camp; ++k) rms[k] = m->sim->rms[k];
+  return XD_OK;
+}
+
+static int override_text(const xd_calibration *c, size_t j, double theta,
+                         char *buf, size_t n) {
+  return snprintf(buf, n, "%s=%.17g%s%s", c->o.fit[j], theta,
+                  c->units[j][0] ? " " : "", c->units[j]);
+}
+
+static void theta_of(const xd_calibration *c, const double *u, double *t) {
+  for (size_t j = 0; j < c->n; ++j) t[j] = xd_calib_to_theta(&c->map[j], u[j]);
+}
+
+/* Residuals F (npts x m) at the points U (npts x n): one sweep. */
+int xd_calib_evaluate(xd_calibration *c, const double *U, size_t npts,
+                      const char *tag, double *F, xd_error *err) {
+  xd_sweep *sw = NULL;
+  XD_TRY(xd_sweep_create(c->o.case_path, (const char *const *)c->fixed,
+                         c->n_fixed, &sw, err));
+  char ov[XD_CALIB_MAX_PARAMS][256];
+  const char *ovp[XD_CALIB_MAX_PARAMS];
+  int rc = XD_OK;
+  for (size_t i = 0; rc == XD_OK && i < npts; ++i) {
+    double t[XD_CALIB_MAX_PARAMS];
+    theta_of(c, U + i * c->n, t);
+    for (size_t j = 0; j < c->n; ++j)
+      override_text(c, j, t[j], ov[j], sizeof ov[j]), ovp[j] = ov[j];
+    rc = xd_sweep_add_case(sw, ovp, c->n, NULL, err);
+  }
+  char dir[XD_PATH_MAX];
+  snprintf(dir, sizeof dir, "%s/%s-%03d", c->o.work_dir, tag, c->n_sweeps++);
+  xd_sweep_result *res = rc == XD_OK ? xd_sweep_results_create(npts, err) : NULL;
+  if (rc == XD_OK && !res) rc = XD_ERR_NOMEM;
+  if (rc == XD_OK)
+    rc = xd_calib_run_sweep(sw, dir, c->o.run, c->o.run_ctx, c->o.sweep,
+                            c->o.barrier, c->o.stop, res, err);
+  c->n_runs += rc == XD_OK ? npts : 0;
+  for (size_t i = 0; rc == XD_OK && i < npts; ++i) {
+    char path[XD_PATH_MAX + 32];
+    snprintf(path, sizeof path, "%s/case-%04zu.h5", dir, i);
+    rc = residual_of(c, path, F + i * c->m, NULL, err);
+  }
+  xd_sweep_results_free(&res, npts);
+  xd_sweep_destroy(&sw);
+  return rc;
+}
+
+static double sumsq(const double *f, size_t m) {
+  double s = 0.0;
+  for (size_t i = 0; i < m; ++i) s += f[i] * f[i];
+  return s;
+}
+
+static void record(xd_calibration *c, const double *u, double ssr,
+                   int iteration) {
+  if (c->n_hist == c->cap_hist) {
+    size_t cap = c->cap_hist ? 2 * c->cap_hist : 32;
+    double *v = realloc(c->hist_theta, cap * c->n * sizeof *v);
+    double *s = realloc(c->hist_ssr, cap * sizeof *s);
+    int *it = realloc(c->hist_iter, cap * sizeof *it);
+    if (v) c->hist_theta = v;
+    if (s) c->hist_ssr = s;
+    if (it) c->hist_iter = it;
+    if (!v || !s || !it) return;
+    c->cap_hist = cap;
+  }
+  theta_of(c, u, c->hist_theta + c->n_hist * c->n);
+  c->hist_ssr[c->n_hist] = ssr;
+  c->hist_iter[c->n_hist++] = iteration;
+}
+
+/* The Jacobian in u by forward differences: the n columns as one sweep. */
+int xd_calib_jacobian(xd_calibration *c, const double *u, const double *f0,
+                    double *J, size_t ldj, xd_error *err) {
+  double U[XD_CALIB_MAX_PARAMS * XD_CALIB_MAX_PARAMS], h[XD_CALIB_MAX_PARAMS];
+  for (size_t j = 0; j < c->n; ++j) {
+    h[j] = c->step * (c->map[j].log_scaled ? 1.0 : fmax(1.0, fabs(u[j])));
+    for (size_t i = 0; i < c->n; ++i) U[j * c->n + i] = u[i] + (i == j ? h[j] : 0.0);
+    double t = xd_calib_to_theta(&c->map[j], U[j * c->n + j]);
+    if (t != xd_calib_to_theta(&c->map[j], U[j * c->n + j] - 2 * h[j]) &&
+        t == c->map[j].hi) /* at the upper bound: step down */
+      U[j * c->n + j] = u[j] - h[j], h[j] = -h[j];
+  }
+  double *F = malloc(c->n * c->m * sizeof *F);
+  if (!F) return xd_error_set(err, XD_ERR_NOMEM, "out of memory");
+  int rc = xd_calib_evaluate(c, U, c->n, "jacobian", F, err);
+  for (size_t j = 0; rc == XD_OK && j < c->n; ++j)
+    for (size_t i = 0; i < c->m; ++i)
+      J[j * ldj + i] = (F[j * c->m + i] - f0[i]) / h[j];
+  free(F);
+  return rc;
+}
+
+static void progress(xd_calibration *c, const double *u, const double *f) {
+  if (!c->o.progress) return;
+  double t[XD_CALIB_MAX_PARAMS];
+  theta_of(c, u, t);
+  fprintf(c->o.progress, "calibrate: iteration %d: rms residual %.6g mm "
+          "(%zu runs)", c->iteration, 1e3 * sqrt(sumsq(f, c->m) / (double)c->m),
+          c->n_runs);
+  for (size_t j = 0; j < c->n; ++j)
+    fprintf(c->o.progress, "  %s=%.6g%s%s", c->o.fit[j], t[j],
+            c->units[j][0] ? " " : "", c->units[j]);
+  fprintf(c->o.progress, "\n");
+  fflush(c->o.progress);
+}
+
+static int lm_fcn(void *p, int m, int n, const double *x, double *fvec,
+                  double *fjac, int ldfjac, int iflag) {
+  xd_calibration *c = p;
+  (void)m, (void)n;
+  if (c->o.stop && *c->o.stop) {
+    c->rc = xd_error_set(&c->err, XD_ERR_INTERRUPTED, "calibrate: stopped");
+    return -1;
+  }
+  if (iflag == 1) {
+    c->rc = xd_calib_evaluate(c, x, 1, "eval", fvec, &c->err);
+    if (c->rc == XD_OK) record(c, x, sumsq(fvec, c->m), c->iteration);
+  } else if (iflag == 2) {
+    progress(c, x, fvec);
+    c->rc = xd_calib_jacobian(c, x, fvec, fjac, (size_t)ldfjac, &c->err);
+    if (c->rc == XD_OK) {
+      memcpy(c->u_jac, x, c->n * sizeof *x);
+      memcpy(c->J, fjac, c->n * c->m * sizeof *fjac); /* ldfjac = m */
+      c->has_jac = 1;
+      if (++c->iteration > c->max_iter) return -2;
+    }
+  }
+  return c->rc == XD_OK ? 0 : -1;
+}
+
+int xd_calib_lm(xd_calibration *c, xd_error *err) {
+  int m = (int)c->m, n = (int)c->n, nfev = 0, njev = 0;
+  int ipvt[XD_CALIB_MAX_PARAMS];
+  double diag[XD_CALIB_MAX_PARAMS], qtf[XD_CALIB_MAX_PARAMS];
+  double wa1[XD_CALIB_MAX_PARAMS], wa2[XD_CALIB_MAX_PARAMS];
+  double wa3[XD_CALIB_MAX_PARAMS];
+  double *fjac = malloc(c->m * c->n * sizeof *fjac);
+  double *wa4 = malloc(c->m * sizeof *wa4);
+  if (!fjac || !wa4) {
+    free(fjac), free(wa4);
+    return xd_error_set(err, XD_ERR_NOMEM, "out of memory");
+  }
+  c->info = lmder(lm_fcn, c, m, n, c->u, c->f, fjac, m, 1e-10, 1e-6, 0.0,
+                  4 * c->max_iter + 10, diag, 1, 100.0, 0, &nfev, &njev,
+                  ipvt, qtf, wa1, wa2, wa3, wa4);
+  free(fjac), free(wa4);
+  if (c->rc != XD_OK && c->info != -2) {
+    *err = c->err;
+    return c->rc;
+  }
+  return XD_OK;
+}

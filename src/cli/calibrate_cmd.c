@@ -1,0 +1,214 @@
+/* crossdyn CLI: calibrate (docs/calibration.md).
+ *
+ *   crossdyn calibrate CASE CAMP.h5 --fit KEY[,KEY...] [--set KEY=VALUE]...
+ *                      -o FIT.h5 [--quiet]     (serial, or under mpirun)
+ *
+ * --set fit.KEY.min=V / fit.KEY.max=V (SI) bound a fitted key;
+ * calibrate.residual=nose|window, calibrate.window_start/end (m from the
+ * nose), calibrate.max_iter; every other --set goes to each run's case. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#ifdef XD_HAVE_MPI
+#include <mpi.h>
+#endif
+
+#include "cli/cli_impl.h"
+#include "crossdyn/calibrate.h"
+
+int xd_cli_calibrate(int argc, char **argv);
+
+static const char calibrate_usage[] =
+    "usage: crossdyn calibrate CASE|default CAMP.h5 --fit KEY[,KEY...] -o FIT.h5\n"
+    "                          [--set KEY=VALUE]... [--quiet]\n"
+    "Fit numeric case keys so that the simulated campaign (campaign\n"
+    "--compare of a lifecycle) matches CAMP.h5 in least squares\n"
+    "(Levenberg-Marquardt, cminpack; docs/calibration.md). Writes FIT.h5,\n"
+    "the fitted case FIT.ini and the runs in FIT.h5.work/.\n"
+    "  --set fit.KEY.min=V, fit.KEY.max=V   bounds (SI numbers)\n"
+    "  --set calibrate.residual=nose|window   nose depth series (default) or\n"
+    "        the in-band growth over calibrate.window_start..window_end (m)\n"
+    "  --set calibrate.max_iter=N             Jacobians (default 20)\n"
+    "  --set section.key=value                any other: every run's case\n";
+
+typedef struct {
+  xd_calib_options o;
+  const char *out;
+  char fit_buf[1024];
+  const char **sets;
+  size_t n_sets;
+  int quiet;
+  char work[XD_PATH_MAX + 16];
+} cal_args;
+
+static int file_exists(const char *path) {
+  struct stat st;
+  return stat(path, &st) == 0;
+}
+
+static int runner(void *ctx, const xd_case *c, xd_params *p, const char *path,
+                  const char *cmdline, xd_error *err) {
+  (void)ctx;
+  char partial[XD_PATH_MAX + 16];
+  snprintf(partial, sizeof partial, "%s.partial", path);
+  if (file_exists(partial)) remove(partial);
+  xd_cli_case_run r = {c, NULL, NULL, 0, path, cmdline, NULL, NULL, 1};
+  return xd_cli_run_case(&r, p, err);
+}
+
+static int split_fit(cal_args *a, const char *s) {
+  snprintf(a->fit_buf, sizeof a->fit_buf, "%s", s);
+  char *save = NULL;
+  for (char *t = strtok_r(a->fit_buf, ",", &save); t;
+       t = strtok_r(NULL, ",", &save)) {
+    if (a->o.n_fit == XD_CALIB_MAX_PARAMS)
+      return xd_cli_usage("--fit: too many keys", s, calibrate_usage);
+    a->o.lo[a->o.n_fit] = NAN, a->o.hi[a->o.n_fit] = NAN;
+    a->o.fit[a->o.n_fit++] = t;
+  }
+  return 0;
+}
+
+static int number(const char *set, const char *v, double *x) {
+  char *end = NULL;
+  *x = strtod(v, &end);
+  if (end == v || *end || !isfinite(*x)) {
+    fprintf(stderr, "crossdyn: error: --set %s: expected an SI number\n", set);
+    return XD_CLI_EXIT_USAGE;
+  }
+  return 0;
+}
+
+/* fit.KEY.min/max and calibrate.*: the command's own --set. */
+static int own_set(cal_args *a, const char *s, int *taken) {
+  const char *eq = strchr(s, '=');
+  *taken = 0;
+  if (!eq) return xd_cli_usage("--set needs KEY=VALUE", s, calibrate_usage);
+  if (strncmp(s, "calibrate.", 10) == 0) {
+    *taken = 1;
+    double x;
+    const char *k = s + 10, *v = eq + 1;
+    if (strncmp(k, "residual=", 9) == 0 && strcmp(v, "nose") == 0) a->o.residual = XD_CALIB_NOSE;
+    else if (strncmp(k, "residual=", 9) == 0 && strcmp(v, "window") == 0) a->o.residual = XD_CALIB_WINDOW;
+    else if (strncmp(k, "window_start=", 13) == 0) return number(s, v, &a->o.window_start);
+    else if (strncmp(k, "window_end=", 11) == 0) return number(s, v, &a->o.window_end);
+    else if (strncmp(k, "max_iter=", 9) == 0) {
+      if (number(s, v, &x)) return XD_CLI_EXIT_USAGE;
+      a->o.max_iter = (int)x;
+    } else {
+      fprintf(stderr, "crossdyn: error: --set %s: [calibrate] knows residual "
+              "(nose, window), window_start, window_end, max_iter\n", s);
+      return XD_CLI_EXIT_USAGE;
+    }
+    return 0;
+  }
+  if (strncmp(s, "fit.", 4) != 0) return 0;
+  *taken = 1;
+  for (size_t j = 0; j < a->o.n_fit; ++j) {
+    size_t n = strlen(a->o.fit[j]);
+    const char *k = s + 4;
+    if (strncmp(k, a->o.fit[j], n) != 0) continue;
+    if (strncmp(k + n, ".min=", 5) == 0) return number(s, eq + 1, &a->o.lo[j]);
+    if (strncmp(k + n, ".max=", 5) == 0) return number(s, eq + 1, &a->o.hi[j]);
+  }
+  fprintf(stderr, "crossdyn: error: --set %s: expected fit.KEY.min or "
+          "fit.KEY.max of a key given to --fit (before it)\n", s);
+  return XD_CLI_EXIT_USAGE;
+}
+
+static int parse(int argc, char **argv, cal_args *a) {
+  const char *pos[2] = {NULL, NULL};
+  int np = 0;
+  for (int i = 2; i < argc; ++i) {
+    const char *s = argv[i];
+    int more = i + 1 < argc, taken = 0, code = 0;
+    if (strcmp(s, "--help") == 0 || strcmp(s, "-h") == 0) {
+      fputs(calibrate_usage, stdout);
+      return -1;
+    } else if (strcmp(s, "--fit") == 0 && more) {
+      if ((code = split_fit(a, argv[++i]))) return code;
+    } else if (strcmp(s, "-o") == 0 && more) {
+      a->out = argv[++i];
+    } else if (strcmp(s, "--set") == 0 && more) {
+      if ((code = own_set(a, argv[++i], &taken))) return code;
+      if (!taken) a->sets[a->n_sets++] = argv[i];
+    } else if (strcmp(s, "--quiet") == 0) {
+      a->quiet = 1;
+    } else if (s[0] == '-' || np == 2) {
+      return xd_cli_usage("unexpected argument", s, calibrate_usage);
+    } else {
+      pos[np++] = s;
+    }
+  }
+  if (np < 2) return xd_cli_usage("give CASE (or 'default') and CAMP.h5", NULL, calibrate_usage);
+  if (!a->o.n_fit) return xd_cli_usage("--fit KEY[,KEY...] is needed", NULL, calibrate_usage);
+  if (!a->out) return xd_cli_usage("-o FIT.h5 is needed", NULL, calibrate_usage);
+  a->o.case_path = strcmp(pos[0], "default") == 0 ? NULL : pos[0];
+  a->o.camp_path = pos[1];
+  return 0;
+}
+
+#ifdef XD_HAVE_MPI
+static void barrier(void) { MPI_Barrier(MPI_COMM_WORLD); }
+#endif
+
+static void ini_name(const char *out, char *ini, size_t n) {
+  snprintf(ini, n, "%s", out);
+  size_t len = strlen(ini);
+  if (len > 3 && strcmp(ini + len - 3, ".h5") == 0) ini[len - 3] = 0;
+  strncat(ini, ".ini", n - strlen(ini) - 1);
+}
+
+static int calibrate(cal_args *a, char *cmdline, int rank) {
+  xd_error err;
+  xd_error_clear(&err);
+  xd_calibration *c = NULL;
+  char ini[XD_PATH_MAX + 8];
+  ini_name(a->out, ini, sizeof ini);
+  int rc = xd_cli_check_output_path(a->out, "-o", a->o.case_path,
+                                    a->o.camp_path, &err);
+  if (rc == XD_OK) rc = xd_calibration_create(&a->o, &c, &err);
+  if (rc == XD_OK) {
+    xd_cli_catch_signals();
+    rc = xd_calibration_run(c, &err);
+  }
+  if (rc == XD_OK && rank == 0) {
+    rc = xd_calibration_write(c, a->out, ini, cmdline, &err);
+    if (!a->quiet) xd_calibration_print(c, stdout);
+    if (rc == XD_OK && !a->quiet) printf("  wrote %s and %s\n", a->out, ini);
+  }
+  xd_calibration_destroy(&c);
+  return rc == XD_OK ? 0 : (rank == 0 ? xd_cli_fail(&err) : xd_cli_exit_code(err.code));
+}
+
+int xd_cli_calibrate(int argc, char **argv) {
+  cal_args a;
+  memset(&a, 0, sizeof a);
+  a.sets = calloc((size_t)argc, sizeof *a.sets);
+  if (!a.sets) return 1;
+  int code = parse(argc, argv, &a);
+  char *cmdline = code ? NULL : xd_cli_join_args(argc, argv);
+  if (code == 0 && !cmdline) code = 1;
+  if (code == 0) {
+    snprintf(a.work, sizeof a.work, "%s.work", a.out);
+    a.o.sets = a.sets, a.o.n_sets = a.n_sets, a.o.work_dir = a.work;
+    a.o.run = runner, a.o.stop = xd_cli_stop_flag();
+    int rank = 0, mpi = 0;
+#ifdef XD_HAVE_MPI
+    int size = 1;
+    mpi = xd_sweep_mpi_init(&argc, &argv, &rank, &size);
+    if (mpi) a.o.sweep = xd_sweep_run_mpi, a.o.barrier = barrier;
+#endif
+    a.o.progress = rank == 0 ? stderr : NULL;
+    code = calibrate(&a, cmdline, rank);
+#ifdef XD_HAVE_MPI
+    if (mpi) xd_sweep_mpi_finalize();
+#endif
+    (void)mpi;
+  }
+  free(cmdline);
+  free(a.sets);
+  return code < 0 ? 0 : code;
+}

@@ -1,0 +1,112 @@
+/* Unit tests: the arithmetic of the calibration (src/calibrate/calib_math.c)
+ * against closed forms. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include "crossdyn/calibrate.h"
+
+/* Log scaling of a one-signed key and its inverse; clamping to bounds. */
+static void test_map(void **state) {
+  (void)state;
+  xd_calib_map m;
+  xd_calib_map_init(&m, -3e-6, -1.0, 0.0);
+  assert_true(m.log_scaled);
+  double u = xd_calib_to_u(&m, -5e-6);
+  assert_true(fabs(u - log(5e-6)) < 1e-15);
+  assert_true(fabs(xd_calib_to_theta(&m, u) + 5e-6) < 1e-20);
+  assert_true(fabs(xd_calib_dtheta_du(&m, u) + 5e-6) < 1e-20);
+  xd_calib_map_init(&m, 2.0, -10.0, 10.0); /* both signs: linear */
+  assert_false(m.log_scaled);
+  assert_true(xd_calib_to_theta(&m, 100.0) == 10.0); /* clamped */
+}
+
+/* J = [[1,0],[0,2],[0,0]]: (J^T J)^-1 = diag(1, 1/4); correlation 0. A
+ * 2x2 with J^T J = [[2,2],[2,2+e]]: closed-form inverse and correlation. */
+static void test_covariance(void **state) {
+  (void)state;
+  double J[6] = {1, 0, 0, 0, 2, 0}, cov[4], corr[4];
+  xd_error err;
+  xd_error_clear(&err);
+  assert_int_equal(xd_calib_covariance(J, 3, 2, 3, 3.0, cov, &err), XD_OK);
+  assert_true(fabs(cov[0] - 3.0) < 1e-14 && fabs(cov[3] - 0.75) < 1e-14);
+  assert_true(fabs(cov[1]) < 1e-14);
+  double e = 1e-4, K[4] = {1, 1, 1, 1 + e}; /* columns (1,1), (1,1+e) */
+  double Jk[4] = {K[0], K[1], K[2], K[3]};
+  assert_int_equal(xd_calib_covariance(Jk, 2, 2, 2, 1.0, cov, &err), XD_OK);
+  /* J^T J = [[2, 2+e],[2+e, 1+(1+e)^2]], det = e^2 */
+  double a = 2, b = 2 + e, d = 1 + (1 + e) * (1 + e), det = a * d - b * b;
+  assert_true(fabs(cov[0] - d / det) < 1e-6 * d / det);
+  assert_true(fabs(cov[1] + b / det) < 1e-6 * b / det);
+  xd_calib_correlation(cov, 2, corr);
+  double rho = -b / sqrt(a * d);
+  assert_true(fabs(corr[1] - rho) < 1e-9);
+  assert_true(fabs(corr[1]) > 0.9999);
+  double S[6] = {1, 1, 0, 1, 1, 0}; /* identical columns: singular */
+  assert_int_equal(xd_calib_covariance(S, 3, 2, 3, 1.0, cov, &err),
+                   XD_ERR_SOLVER);
+}
+
+/* Eigenvalues of [[2,1],[1,2]] are 1 and 3 (condition 3); of a 3x3
+ * correlation with rho: 1 - rho (twice) and 1 + 2 rho. */
+static void test_eigen(void **state) {
+  (void)state;
+  double a[4] = {2, 1, 1, 2}, l[3];
+  xd_calib_eigen_sym(a, 2, l);
+  assert_true(fabs(l[0] - 1) < 1e-13 && fabs(l[1] - 3) < 1e-13);
+  assert_true(fabs(xd_calib_condition(a, 2) - 3) < 1e-12);
+  double r = 0.3, c3[9] = {1, r, r, r, 1, r, r, r, 1};
+  xd_calib_eigen_sym(c3, 3, l);
+  assert_true(fabs(l[0] - 0.7) < 1e-13 && fabs(l[1] - 0.7) < 1e-13 &&
+              fabs(l[2] - 1.6) < 1e-13);
+}
+
+/* Cholesky of [[4,2],[2,5]] = [[2,0],[1,2]]. */
+static void test_cholesky(void **state) {
+  (void)state;
+  double a[4] = {4, 2, 2, 5}, L[4];
+  xd_error err;
+  xd_error_clear(&err);
+  assert_int_equal(xd_calib_cholesky(a, 2, L, &err), XD_OK);
+  assert_true(fabs(L[0] - 2) < 1e-15 && fabs(L[2] - 1) < 1e-15 &&
+              fabs(L[3] - 2) < 1e-15 && L[1] == 0.0);
+}
+
+/* y = log10(x): the limit 2.5 is crossed at x = 10^2.5 exactly (linear in
+ * log x); a limit above the series is not reached. */
+static void test_crossing(void **state) {
+  (void)state;
+  double x[4] = {10, 100, 1000, 10000}, y[4] = {1, 2, 3, 4}, at = 0;
+  assert_int_equal(xd_calib_crossing(x, y, 4, 2.5, &at), 0);
+  assert_true(fabs(at - pow(10, 2.5)) < 1e-9);
+  assert_int_equal(xd_calib_crossing(x, y, 4, 5.0, &at), -1);
+  assert_int_equal(xd_calib_crossing(x, y, 4, 0.5, &at), 0);
+  assert_true(at == 10.0);
+}
+
+/* The deviates: mean 0 and variance 1 within 4 standard errors. */
+static void test_normal(void **state) {
+  (void)state;
+  unsigned long long s = 42;
+  double m = 0, q = 0;
+  const int n = 20000;
+  for (int i = 0; i < n; ++i) {
+    double z = xd_calib_normal(&s);
+    m += z, q += z * z;
+  }
+  m /= n, q = q / n - m * m;
+  assert_true(fabs(m) < 4.0 / sqrt(n));
+  assert_true(fabs(q - 1.0) < 4.0 * sqrt(2.0 / n));
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_map),       cmocka_unit_test(test_covariance),
+      cmocka_unit_test(test_eigen),     cmocka_unit_test(test_cholesky),
+      cmocka_unit_test(test_crossing),  cmocka_unit_test(test_normal),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
