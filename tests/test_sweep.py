@@ -265,7 +265,8 @@ def test_serial_mpi(xd, src, mpiexec, work):
     rc, out, err = run([xd, "sweep", sw, "-o", one, "--case", "1"], work)
     check("--case 1: exit 0, one case file, no index",
           rc == 0 and os.listdir(one) and
-          sorted(os.listdir(one)) == ["case-0001.h5", "case-0001.status"],
+          sorted(os.listdir(one)) == ["case-0001.h5", "case-0001.h5.xmf",
+                                      "case-0001.status"],
           (rc, err))
     env = dict(os.environ, SLURM_ARRAY_TASK_ID="3")
     p = subprocess.run([xd, "sweep", sw, "-o", one, "--case"], cwd=work,

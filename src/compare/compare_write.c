@@ -236,6 +236,13 @@ int xd_compare_write_h5(const xd_compare *cmp, const char *path,
     rc = put_attrs(&c, f, cmp, command_line, list, 64 * (cmp->n_rows + 1));
   for (size_t i = 0; rc == XD_OK && i < cmp->n_rows; ++i)
     rc = put_row(&c, f, &cmp->rows[i]);
+  if (rc == XD_OK) {
+    hid_t root = H5Gopen2(f, "/", H5P_DEFAULT);
+    rc = root < 0 ? xd_h5_fail(&c, XD_ERR_IO, "open group", "/", NULL)
+                  : xd_h5_attr_cf(&c, root, "crossdyn compare: two results "
+                                  "side by side", command_line);
+    if (root >= 0) H5Gclose(root);
+  }
   if (f >= 0 && H5Fclose(f) < 0 && rc == XD_OK)
     rc = xd_h5_fail(&c, XD_ERR_IO, "close", NULL, NULL);
   xd_h5_quiet_end(&q);

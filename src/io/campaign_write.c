@@ -14,6 +14,7 @@
 #include "crossdyn/campaign.h"
 #include "crossdyn/version.h"
 #include "io/h5util_impl.h"
+#include "io/xdmf_impl.h"
 
 #define CG "/campaign"
 #define XG "/compare"
@@ -63,7 +64,7 @@ static int put_strings(wr *w, hid_t g, const char *name, const char **s,
                       H5P_DEFAULT)) < 0 ||
       H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, s) < 0)
     rc = xd_h5_fail(&w->c, XD_ERR_IO, "write dataset", p, NULL);
-  if (rc == XD_OK) rc = xd_h5_attr_units(&w->c, d, p, "", long_name);
+  if (rc == XD_OK) rc = xd_h5_attr_units(&w->c, d, p, XD_H5_TEXT, long_name);
   if (rc == XD_OK) rc = xd_h5_attach(&w->c, d, p, w->ton);
   if (d >= 0) H5Dclose(d);
   if (sp >= 0) H5Sclose(sp);
@@ -296,6 +297,9 @@ static int root_attrs(wr *w, const xd_campaign *c, const char *cmdline) {
     rc = xd_h5_attr_string(&w->c, root, "/", "command_line",
                            cmdline ? cmdline : "");
   if (rc == XD_OK) rc = xd_h5_attr_string(&w->c, root, "/", "created_utc", utc);
+  if (rc == XD_OK)
+    rc = xd_h5_attr_cf(&w->c, root, "crossdyn campaign: settlement growth over "
+                       "tonnage", cmdline);
   H5Gclose(root);
   return rc;
 }
@@ -324,5 +328,6 @@ int xd_campaign_write(const char *path, const xd_campaign *c,
     rc = xd_error_set(err, XD_ERR_IO, "cannot rename '%s' to '%s': %s",
                       partial, path, strerror(errno));
   if (rc != XD_OK) remove(partial);
+  if (rc == XD_OK) rc = xd_xdmf_sidecar(path, err); /* after the commit */
   return rc;
 }

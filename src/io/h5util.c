@@ -3,13 +3,18 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include <hdf5.h>
 #include <hdf5_hl.h>
 
+#include "crossdyn/version.h"
 #include "io/h5util_impl.h"
 
 #define XD_H5_CHUNK_MAX 4096
+
+/* The sentinel XD_H5_TEXT: compared by address. */
+const char xd_h5_text_units[] = "";
 
 void xd_h5_quiet_begin(xd_h5_quiet *q) {
   q->saved = H5Eget_auto2(H5E_DEFAULT, &q->func, &q->data) >= 0;
@@ -132,8 +137,36 @@ int xd_h5_attr_int64(const xd_h5_ctx *c, hid_t obj, const char *obj_path,
 
 int xd_h5_attr_units(const xd_h5_ctx *c, hid_t obj, const char *obj_path,
                      const char *units, const char *long_name) {
-  XD_TRY(xd_h5_attr_string(c, obj, obj_path, "units", units));
+  /* CF: a dimensionless number has the unit "1" (text keeps "") */
+  const char *u = units == XD_H5_TEXT ? "" : units && units[0] ? units : "1";
+  XD_TRY(xd_h5_attr_string(c, obj, obj_path, "units", u));
   return xd_h5_attr_string(c, obj, obj_path, "long_name", long_name);
+}
+
+int xd_h5_attr_cf(const xd_h5_ctx *c, hid_t root, const char *title,
+                  const char *command_line) {
+  char source[256];
+  snprintf(source, sizeof source, "crossdyn %s (git %s)", xd_version(),
+           xd_git_commit());
+  XD_TRY(xd_h5_attr_string(c, root, "/", "Conventions", "CF-1.8"));
+  XD_TRY(xd_h5_attr_string(c, root, "/", "title", title ? title : "crossdyn"));
+  XD_TRY(xd_h5_attr_string(c, root, "/", "source", source));
+  htri_t has = H5Aexists(root, "history");
+  if (has > 0) return XD_OK;
+  char utc[32], *line = NULL;
+  time_t now = time(NULL);
+  struct tm tm;
+  if (now == (time_t)-1 || !gmtime_r(&now, &tm) ||
+      !strftime(utc, sizeof utc, "%Y-%m-%dT%H:%M:%SZ", &tm))
+    snprintf(utc, sizeof utc, "unknown");
+  const char *cmd = command_line ? command_line : "";
+  size_t n = strlen(utc) + strlen(cmd) + 4;
+  line = xd_calloc(n, 1, c->err);
+  if (!line) return XD_ERR_NOMEM;
+  snprintf(line, n, "%s: %s", utc, cmd);
+  int rc = xd_h5_attr_string(c, root, "/", "history", line);
+  free(line);
+  return rc;
 }
 
 hid_t xd_h5_group(const xd_h5_ctx *c, hid_t file, const char *path) {
@@ -195,7 +228,8 @@ int xd_h5_dataset_string(const xd_h5_ctx *c, hid_t loc, const char *loc_path,
   if (t < 0)
     return xd_h5_fail(c, XD_ERR_LIB, "make a string type for", loc_path, name);
   const char *v = text ? text : "";
-  int rc = scalar_dataset(c, loc, loc_path, name, t, t, &v, "", long_name);
+  int rc = scalar_dataset(c, loc, loc_path, name, t, t, &v, XD_H5_TEXT,
+                          long_name);
   H5Tclose(t);
   return rc;
 }
@@ -205,6 +239,13 @@ int xd_h5_dataset_scalar(const xd_h5_ctx *c, hid_t loc, const char *loc_path,
                          const char *long_name) {
   return scalar_dataset(c, loc, loc_path, name, H5T_IEEE_F64LE,
                         H5T_NATIVE_DOUBLE, &value, units, long_name);
+}
+
+int xd_h5_dataset_int64(const xd_h5_ctx *c, hid_t loc, const char *loc_path,
+                        const char *name, long long value,
+                        const char *long_name) {
+  return scalar_dataset(c, loc, loc_path, name, H5T_STD_I64LE,
+                        H5T_NATIVE_LLONG, &value, "1", long_name);
 }
 
 /* Dataset creation properties: chunked + shuffle + deflate when extendible. */

@@ -48,9 +48,19 @@ int xd_h5_attr_double(const xd_h5_ctx *c, hid_t obj, const char *obj_path,
                       const char *name, double value);
 int xd_h5_attr_int64(const xd_h5_ctx *c, hid_t obj, const char *obj_path,
                      const char *name, long long value);
-/* The two attributes every dataset carries: units and long_name. */
+/* The two attributes every dataset carries: units and long_name. units
+ * NULL or "" is a dimensionless number, written as CF's "1"; XD_H5_TEXT
+ * (text, which has no unit) is written as "". */
+#define XD_H5_TEXT ((const char *)xd_h5_text_units)
+extern const char xd_h5_text_units[];
 int xd_h5_attr_units(const xd_h5_ctx *c, hid_t obj, const char *obj_path,
                      const char *units, const char *long_name);
+
+/* The CF root attributes: Conventions ("CF-1.8"), title, source (program,
+ * version, commit) and, when the file has none yet, history ("UTC: command
+ * line"; a command that extends a file appends its own line). */
+int xd_h5_attr_cf(const xd_h5_ctx *c, hid_t root, const char *title,
+                  const char *command_line);
 
 /* Open the group at path, creating it (and missing parents) when absent.
  * Returns the group id (caller closes) or a negative value with err set. */
@@ -63,6 +73,10 @@ int xd_h5_dataset_string(const xd_h5_ctx *c, hid_t loc, const char *loc_path,
 int xd_h5_dataset_scalar(const xd_h5_ctx *c, hid_t loc, const char *loc_path,
                          const char *name, double value, const char *units,
                          const char *long_name);
+/* A count: a 64-bit integer with units "1". */
+int xd_h5_dataset_int64(const xd_h5_ctx *c, hid_t loc, const char *loc_path,
+                        const char *name, long long value,
+                        const char *long_name);
 
 /* One 1-D double variable with its attributes. */
 typedef struct {

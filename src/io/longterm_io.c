@@ -22,8 +22,12 @@
 
 typedef struct {
   const char *name, *units, *long_name;
-  int fill; /* values outside the run are XD_FILL_VALUE */
+  int fill; /* values outside the run are XD_FILL_VALUE; 2: a count,
+             * stored as a 64-bit integer (written and read as double, which
+             * HDF5 converts; a count is exact in a double below 2^53) */
 } lt_var;
+
+#define LT_COUNT 2
 
 /* Per-node fields, (cycle, x). */
 static const lt_var fields[] = {
@@ -50,9 +54,9 @@ enum { N_FIELDS = sizeof fields / sizeof fields[0] };
 /* Per-snapshot scalars, (cycle,). "cycle" is last: it is the row count. */
 static const lt_var scalars[] = {
     {"tonnage", "Mt", "tonnage: cycles x axle load, L6", 0},
-    {"passes", "1", "dynamic passes so far", 0},
-    {"rejected", "1", "rejected cycle jumps so far", 0},
-    {"jumps_logged", "1", "rows of /longterm/jumps so far", 0},
+    {"passes", "1", "dynamic passes so far", LT_COUNT},
+    {"rejected", "1", "rejected cycle jumps so far", LT_COUNT},
+    {"jumps_logged", "1", "rows of /longterm/jumps so far", LT_COUNT},
     {"contact_force_max", "N", "peak contact force of the last pass", 0},
     {"cycle_prev", "1", "previous accepted cycle (restart state)", 0},
     {"next_jump", "1", "next cycle jump dN (restart state)", 0},
@@ -63,13 +67,13 @@ enum { N_SCALARS = sizeof scalars / sizeof scalars[0] };
 static const lt_var jumpvars[] = {
     {"jump_cycle", "1", "cycle N at the start of the jump", 0},
     {"dN", "1", "cycles jumped over", 0},
-    {"accepted", "1", "1 accepted, 0 rejected", 0},
+    {"accepted", "1", "1 accepted, 0 rejected", LT_COUNT},
     {"predicted_change", "1",
      "predicted change of the support-load envelope, relative", 0},
     {"actual_change", "1",
      "change of the envelope at the check pass, relative", 0},
     {"error", "1", "settlement error of the prediction at the check pass, relative to s_T0", 0},
-    {"jump", "1", "jump index (dimension scale)", 0},
+    {"jump", "1", "jump index (dimension scale)", LT_COUNT},
 };
 enum { N_JUMPVARS = sizeof jumpvars / sizeof jumpvars[0] };
 
@@ -97,15 +101,16 @@ static hid_t create_ext(xd_output *o, hid_t g, const char *gpath,
   hid_t ds = -1;
   if (sp >= 0 && dcpl >= 0 && H5Pset_chunk(dcpl, rank, chunk) >= 0 &&
       (!ncols || (H5Pset_shuffle(dcpl) >= 0 && H5Pset_deflate(dcpl, 4) >= 0)))
-    ds = H5Dcreate2(g, v->name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, dcpl,
-                    H5P_DEFAULT);
+    ds = H5Dcreate2(g, v->name,
+                    v->fill == LT_COUNT ? H5T_STD_I64LE : H5T_IEEE_F64LE, sp,
+                    H5P_DEFAULT, dcpl, H5P_DEFAULT);
   if (ds < 0) fail(o, err, "create dataset", v->name);
   if (sp >= 0) H5Sclose(sp);
   if (dcpl >= 0) H5Pclose(dcpl);
   if (ds >= 0) {
     xd_h5_ctx c = xd_output_ctx(o, err);
     if (xd_h5_attr_units(&c, ds, gpath, v->units, v->long_name) != XD_OK ||
-        (v->fill && xd_h5_attr_fill(&c, ds, v->name) != XD_OK)) {
+        (v->fill == 1 && xd_h5_attr_fill(&c, ds, v->name) != XD_OK)) {
       H5Dclose(ds);
       return -1;
     }
@@ -153,8 +158,8 @@ static int append(xd_output *o, hid_t g, const lt_var *v, const double *row,
   const double *vals = NULL;
   double *buf = NULL;
   int filled = 0;
-  XD_TRY(xd_h5_finite(&c, v->name, row, ncols ? ncols : 1, v->fill, &vals,
-                      &buf, &filled));
+  XD_TRY(xd_h5_finite(&c, v->name, row, ncols ? ncols : 1, v->fill == 1,
+                      &vals, &buf, &filled));
   int rc = append_row(o, g, v->name, vals, ncols, err);
   free(buf);
   return rc;

@@ -21,6 +21,7 @@
 #include "crossdyn/version.h"
 #include "io/h5util_impl.h"
 #include "io/output_impl.h"
+#include "io/xdmf_impl.h"
 
 #define XD_MESH_X "/mesh/x"
 
@@ -93,6 +94,12 @@ static int write_root_attrs(const xd_h5_ctx *c, hid_t root,
     char line[XD_PATH_MAX + 64];
     snprintf(line, sizeof line, "%s: %s", utc, cmd ? cmd : "");
     XD_TRY(xd_h5_attr_string(c, root, "/", "history", line));
+  }
+  {
+    char title[512];
+    snprintf(title, sizeof title, "crossdyn run of case %s",
+             params ? params->name : "");
+    XD_TRY(xd_h5_attr_cf(c, root, title, cmd));
   }
   return xd_h5_attr_string(c, root, "/", "case_name",
                            params ? params->name : "");
@@ -389,9 +396,13 @@ static int write_solver_stats(const xd_h5_ctx *c, hid_t file,
       {"nose_x", p->nose_x, "m", "where the nose impulse acted"},
   };
   int rc = XD_OK;
+  /* the counts (unit "1") are 64-bit integers, the rest doubles */
   for (size_t i = 0; rc == XD_OK && i < sizeof rows / sizeof rows[0]; ++i)
-    rc = xd_h5_dataset_scalar(c, g, path, rows[i].name, rows[i].value,
-                              rows[i].units, rows[i].long_name);
+    rc = strcmp(rows[i].units, "1") == 0
+             ? xd_h5_dataset_int64(c, g, path, rows[i].name,
+                                   (long long)rows[i].value, rows[i].long_name)
+             : xd_h5_dataset_scalar(c, g, path, rows[i].name, rows[i].value,
+                                    rows[i].units, rows[i].long_name);
   H5Gclose(g);
   return rc;
 }
@@ -670,6 +681,8 @@ int xd_output_close(xd_output **o, xd_error *err) {
   if (rc == XD_OK && out->final[0] && rename(out->path, out->final) != 0)
     rc = xd_error_set(err, XD_ERR_IO, "HDF5 output: cannot rename '%s' to "
                       "'%s': %s", out->path, out->final, strerror(errno));
+  /* the sidecar follows the commit; its failure leaves PATH as it is */
+  if (rc == XD_OK && out->final[0]) rc = xd_xdmf_sidecar(out->final, err);
   free(out);
   return rc;
 }

@@ -474,6 +474,9 @@ static int write_root(const xd_h5_ctx *c, hid_t f, const xd_record *r,
     rc = xd_h5_attr_string(c, root, "/", "command_line",
                            command_line ? command_line : "");
   if (rc == XD_OK) rc = xd_h5_attr_string(c, root, "/", "created_utc", utc);
+  if (rc == XD_OK)
+    rc = xd_h5_attr_cf(c, root, "crossdyn record: axle-box acceleration",
+                       command_line);
   H5Gclose(root);
   return rc;
 }

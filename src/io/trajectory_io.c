@@ -14,6 +14,7 @@
 #include "crossdyn/trajectory_io.h"
 #include "crossdyn/version.h"
 #include "io/h5util_impl.h"
+#include "io/xdmf_impl.h"
 
 void xd_record_hash(const xd_record *r, char out[65]) {
   /* t, a and the position or speed channel, as stored (SI doubles) */
@@ -77,6 +78,9 @@ static int root_attrs(const xd_h5_ctx *c, hid_t f, const xd_record *r,
   if (rc == XD_OK)
     rc = xd_h5_attr_string(c, root, "/", "command_line",
                            m->command_line ? m->command_line : "");
+  if (rc == XD_OK)
+    rc = xd_h5_attr_cf(c, root, "crossdyn trajectory: wheel trajectory from an "
+                       "axle-box record", m->command_line);
   H5Gclose(root);
   return rc;
 }
@@ -123,5 +127,6 @@ int xd_trajectory_write(const char *path, const xd_trajectory *t,
     rc = xd_error_set(err, XD_ERR_IO, "cannot rename '%s' to '%s': %s",
                       partial, path, strerror(errno));
   if (rc != XD_OK) remove(partial);
+  if (rc == XD_OK) rc = xd_xdmf_sidecar(path, err); /* after the commit */
   return rc;
 }

@@ -95,8 +95,14 @@ static void csv_num(FILE *f, double v) {
 static void csv_header(FILE *f, const xd_sweep *sw, const double *u,
                        size_t n_u) {
   fputs("index,status", f);
-  for (size_t k = 0; k < sw->n_keys; ++k)
-    fprintf(f, ",%s [%s]", sw->keys[k], sw->units[k]);
+  for (size_t k = 0; k < sw->n_keys; ++k) { /* words and numbers: no unit */
+    int no_unit = !sw->units[k][0] ||
+                  (sw->n_cases && !isfinite(sw->cases[0].si[k]));
+    if (no_unit)
+      fprintf(f, ",%s", sw->keys[k]);
+    else
+      fprintf(f, ",%s [%s]", sw->keys[k], sw->units[k]);
+  }
   fputs(",peak_contact_force [N],max_support_load [N/m],"
         "contact_force_first [N],contact_force_last [N],nose_settlement [m],"
         "passes",
