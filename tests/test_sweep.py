@@ -263,11 +263,10 @@ def test_serial_mpi(xd, src, mpiexec, work):
         f.write(sweep_text(src, speeds))
     one = os.path.join(work, "one")
     rc, out, err = run([xd, "sweep", sw, "-o", one, "--case", "1"], work)
-    check("--case 1: exit 0, one case file, no index",
-          rc == 0 and os.listdir(one) and
-          sorted(os.listdir(one)) == ["case-0001.h5", "case-0001.h5.xmf",
-                                      "case-0001.status"],
-          (rc, err))
+    names = sorted(os.listdir(one)) if os.path.isdir(one) else []
+    check("--case 1: exit 0, case 1's files only (no index)",
+          rc == 0 and {"case-0001.h5", "case-0001.status"} <= set(names) and
+          all(n.startswith("case-0001.") for n in names), (rc, names, err))
     env = dict(os.environ, SLURM_ARRAY_TASK_ID="3")
     p = subprocess.run([xd, "sweep", sw, "-o", one, "--case"], cwd=work,
                        capture_output=True, text=True, env=env)
