@@ -16,7 +16,12 @@ set(CMAKE_C_FLAGS_RELWITHDEBINFO "-O2 -g")
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-set(CMAKE_INSTALL_RPATH "${CMAKE_INSTALL_FULL_LIBDIR}")
+# installed programs find libcrossdyn relative to themselves (any --prefix)
+file(RELATIVE_PATH XD_BIN_TO_LIB ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_LIBDIR})
+set(XD_INSTALL_RPATH "$ORIGIN/${XD_BIN_TO_LIB}")
+file(RELATIVE_PATH XD_BIN_TO_DATA ${CMAKE_INSTALL_FULL_BINDIR}
+     ${CMAKE_INSTALL_FULL_DATADIR}/crossdyn)
 
 # --- dependencies (all Debian 12 packages; scripts/install-deps.sh) ----------
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS ida cvode arkode sunlinsolklu sunmatrixsparse nvecserial)
@@ -67,28 +72,47 @@ file(GLOB XD_LIB_SOURCES CONFIGURE_DEPENDS
 list(FILTER XD_LIB_SOURCES EXCLUDE REGEX ".*/src/cli/.*")
 list(FILTER XD_LIB_SOURCES EXCLUDE REGEX ".*/src/sweep/mpi/.*")
 
-add_library(crossdyn SHARED ${XD_LIB_SOURCES}
+# The sources compile once (position-independent, -fvisibility=hidden) into
+# two libraries: libcrossdyn.so exports only the XD_API declarations of
+# include/crossdyn/ (include/crossdyn/export.h; test `exports`), and
+# crossdyn_static, not installed, gives the tests, benchmarks, validation
+# studies and fuzz targets the private functions of src/ too.
+set(XD_LIB_DEPS SUNDIALS::ida SUNDIALS::cvode SUNDIALS::arkode
+    SUNDIALS::sunlinsolklu SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial
+    PkgConfig::INIH PkgConfig::UDUNITS PkgConfig::LIBMD
+    PkgConfig::HDF5 ${HDF5_HL_LIB}
+    LAPACK::LAPACK ${LIQUID_LIB} PkgConfig::CMINPACK ${MATH_LIB})
+add_library(crossdyn_objects OBJECT ${XD_LIB_SOURCES}
             ${CMAKE_BINARY_DIR}/generated/version.c
             ${CMAKE_BINARY_DIR}/generated/default_case.c)
+add_dependencies(crossdyn_objects xd_version)
+set_target_properties(crossdyn_objects PROPERTIES
+  POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden)
+target_include_directories(crossdyn_objects
+  PUBLIC ${CMAKE_SOURCE_DIR}/include PRIVATE ${CMAKE_SOURCE_DIR}/src)
+target_compile_options(crossdyn_objects PRIVATE ${XD_WARNINGS})
+target_compile_definitions(crossdyn_objects PRIVATE _POSIX_C_SOURCE=200809L)
+target_link_libraries(crossdyn_objects PRIVATE ${XD_LIB_DEPS})
+
+add_library(crossdyn SHARED $<TARGET_OBJECTS:crossdyn_objects>)
 add_library(crossdyn::crossdyn ALIAS crossdyn)
-add_dependencies(crossdyn xd_version)
 target_include_directories(crossdyn
   PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
-         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${CMAKE_SOURCE_DIR}/src)
-target_compile_options(crossdyn PRIVATE ${XD_WARNINGS})
-target_link_libraries(crossdyn
-  PRIVATE SUNDIALS::ida SUNDIALS::cvode SUNDIALS::arkode SUNDIALS::sunlinsolklu
-          SUNDIALS::sunmatrixsparse SUNDIALS::nvecserial
-          PkgConfig::INIH PkgConfig::UDUNITS PkgConfig::LIBMD
-          PkgConfig::HDF5 ${HDF5_HL_LIB}
-          LAPACK::LAPACK ${LIQUID_LIB} PkgConfig::CMINPACK ${MATH_LIB})
-target_compile_definitions(crossdyn PRIVATE _POSIX_C_SOURCE=200809L)
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(crossdyn PRIVATE ${XD_LIB_DEPS})
 set_target_properties(crossdyn PROPERTIES VERSION ${PROJECT_VERSION}
                       SOVERSION ${PROJECT_VERSION_MAJOR})
+
+add_library(crossdyn_static STATIC $<TARGET_OBJECTS:crossdyn_objects>)
+target_include_directories(crossdyn_static
+  PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(crossdyn_static PUBLIC ${XD_LIB_DEPS})
 if(CROSSDYN_SANITIZE)
-  target_compile_options(crossdyn PUBLIC ${XD_SANITIZE_FLAGS})
-  target_link_options(crossdyn PUBLIC -fsanitize=address,undefined)
+  target_compile_options(crossdyn_objects PUBLIC ${XD_SANITIZE_FLAGS})
+  foreach(t crossdyn crossdyn_static)
+    target_compile_options(${t} INTERFACE ${XD_SANITIZE_FLAGS})
+    target_link_options(${t} PUBLIC -fsanitize=address,undefined)
+  endforeach()
 endif()
 
 # --- the executable ----------------------------------------------------------
@@ -98,7 +122,15 @@ set_target_properties(crossdyn_cli PROPERTIES OUTPUT_NAME crossdyn)
 target_include_directories(crossdyn_cli PRIVATE ${CMAKE_SOURCE_DIR}/src)
 target_compile_options(crossdyn_cli PRIVATE ${XD_WARNINGS})
 target_compile_definitions(crossdyn_cli PRIVATE _POSIX_C_SOURCE=200809L)
-target_link_libraries(crossdyn_cli PRIVATE crossdyn ${MATH_LIB})
+# the program uses private functions of src/ (units, clock, the sweep's
+# queue), so it links the static library and needs no libcrossdyn.so; the
+# relative RUNPATH keeps any installed program that links it working
+target_link_libraries(crossdyn_cli PRIVATE crossdyn_static ${MATH_LIB})
+set_target_properties(crossdyn_cli PROPERTIES INSTALL_RPATH "${XD_INSTALL_RPATH}")
+target_compile_definitions(crossdyn_cli PRIVATE
+  XD_BUILD_BIN_DIR="${CMAKE_BINARY_DIR}"
+  XD_BUILD_POSTPROCESS_DIR="${CMAKE_SOURCE_DIR}/postprocess"
+  XD_INSTALL_BIN_TO_DATA="${XD_BIN_TO_DATA}")
 
 # --- the sweep's MPI work queue (optional): a small static library, so that
 # libcrossdyn itself does not link MPI (docs/sweeps.md) ------------------------
@@ -112,7 +144,7 @@ if(CROSSDYN_MPI AND MPI_C_FOUND AND Threads_FOUND)
   target_include_directories(crossdyn_mpi PRIVATE ${CMAKE_SOURCE_DIR}/src)
   target_compile_options(crossdyn_mpi PRIVATE ${XD_WARNINGS})
   target_compile_definitions(crossdyn_mpi PRIVATE _POSIX_C_SOURCE=200809L)
-  target_link_libraries(crossdyn_mpi PUBLIC crossdyn MPI::MPI_C Threads::Threads)
+  target_link_libraries(crossdyn_mpi PUBLIC crossdyn_static MPI::MPI_C Threads::Threads)
   target_link_libraries(crossdyn_cli PRIVATE crossdyn_mpi)
   target_compile_definitions(crossdyn_cli PRIVATE XD_HAVE_MPI=1)
   set(XD_MPIEXEC ${MPIEXEC_EXECUTABLE})
@@ -138,6 +170,52 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/crossdynConfigVersion.cmake
 install(FILES ${CMAKE_BINARY_DIR}/crossdynConfig.cmake
               ${CMAKE_BINARY_DIR}/crossdynConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/crossdyn)
+
+# pkg-config beside the CMake package (relocatable through ${pcfiledir})
+file(RELATIVE_PATH XD_PC_TO_PREFIX ${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig
+     ${CMAKE_INSTALL_PREFIX})
+string(REGEX REPLACE "/$" "" XD_PC_TO_PREFIX "${XD_PC_TO_PREFIX}")
+configure_file(cmake/crossdyn.pc.in ${CMAKE_BINARY_DIR}/crossdyn.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/crossdyn.pc
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# the cases and the postprocess scripts (the installed program finds them
+# relative to itself: DATADIR/crossdyn/postprocess), bash completion
+install(DIRECTORY cases/ DESTINATION ${CMAKE_INSTALL_DATADIR}/crossdyn/cases)
+install(DIRECTORY postprocess/ DESTINATION ${CMAKE_INSTALL_DATADIR}/crossdyn/postprocess
+        FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
+install(FILES scripts/bash-completion/crossdyn
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions)
+
+# the man page, from `crossdyn --help` and each command's --help (help2man)
+find_program(XD_HELP2MAN help2man)
+if(XD_HELP2MAN)
+  add_custom_command(
+    OUTPUT ${CMAKE_BINARY_DIR}/crossdyn.1
+    COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:crossdyn_cli>
+            -DHELP2MAN=${XD_HELP2MAN} -DOUT=${CMAKE_BINARY_DIR}/crossdyn.1
+            -P ${CMAKE_SOURCE_DIR}/cmake/manpage.cmake
+    DEPENDS crossdyn_cli ${CMAKE_SOURCE_DIR}/cmake/manpage.cmake
+    COMMENT "Generating the man page (help2man)")
+  add_custom_target(xd_man ALL DEPENDS ${CMAKE_BINARY_DIR}/crossdyn.1)
+  install(FILES ${CMAKE_BINARY_DIR}/crossdyn.1
+          DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+else()
+  message(STATUS "crossdyn: help2man not found, no man page")
+endif()
+
+# the API reference (Doxygen; docs/Doxyfile): cmake --build B --target docs
+find_program(XD_DOXYGEN doxygen)
+if(XD_DOXYGEN)
+  add_custom_target(docs
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/docs
+    COMMAND ${CMAKE_COMMAND} -E env XD_SOURCE_DIR=${CMAKE_SOURCE_DIR}
+            XD_DOXYGEN_OUT=${CMAKE_BINARY_DIR}/docs
+            XD_VERSION=${PROJECT_VERSION}
+            ${XD_DOXYGEN} ${CMAKE_SOURCE_DIR}/docs/Doxyfile
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+    COMMENT "API reference: ${CMAKE_BINARY_DIR}/docs/html/index.html")
+endif()
 
 # --- tests, validation, benchmarks -------------------------------------------
 if(CROSSDYN_BUILD_TESTS)

@@ -5,7 +5,7 @@ foreach(src ${XD_BENCH_SOURCES})
   add_executable(${name} ${src})
   target_compile_options(${name} PRIVATE ${XD_WARNINGS})
   target_compile_definitions(${name} PRIVATE _POSIX_C_SOURCE=200809L)
-  target_link_libraries(${name} PRIVATE crossdyn m)
+  target_link_libraries(${name} PRIVATE crossdyn_static m)
   if(name STREQUAL "bench_solvers") # reads /pass wall_time of its runs
     target_link_libraries(${name} PRIVATE PkgConfig::HDF5)
     # and times the linear solvers on a Newton matrix of the system itself

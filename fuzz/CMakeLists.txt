@@ -9,9 +9,12 @@ endif()
 set(XD_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined
                   -fno-omit-frame-pointer)
 
-# the library: coverage instrumentation and the sanitizers, no libFuzzer main
-target_compile_options(crossdyn PRIVATE -fsanitize=fuzzer-no-link ${XD_FUZZ_FLAGS})
+# the library's objects (both libraries): coverage instrumentation and the
+# sanitizers, no libFuzzer main; the targets link crossdyn_static (the
+# private readers they drive are not exported from libcrossdyn.so)
+target_compile_options(crossdyn_objects PRIVATE -fsanitize=fuzzer-no-link ${XD_FUZZ_FLAGS})
 target_link_options(crossdyn PRIVATE -fsanitize=address,undefined)
+target_link_options(crossdyn_static INTERFACE -fsanitize=address,undefined)
 
 set(XD_FUZZ_TARGETS fuzz_case fuzz_table fuzz_restart fuzz_record)
 foreach(t IN LISTS XD_FUZZ_TARGETS)
@@ -21,11 +24,11 @@ foreach(t IN LISTS XD_FUZZ_TARGETS)
                          ${XD_WARNINGS})
   target_compile_definitions(${t} PRIVATE _POSIX_C_SOURCE=200809L _GNU_SOURCE)
   target_link_options(${t} PRIVATE -fsanitize=fuzzer,address,undefined)
-  target_link_libraries(${t} PRIVATE crossdyn ${CMAKE_DL_LIBS} ${MATH_LIB})
+  target_link_libraries(${t} PRIVATE crossdyn_static ${CMAKE_DL_LIBS} ${MATH_LIB})
 endforeach()
 # shared parts: one udunits2 system per process (xd_fuzz_units.c), HDF5
 # files from fuzz bytes and checked HDF5 calls (xd_fuzz_h5.c); the functions
-# they interpose are exported so that libcrossdyn's calls reach them
+# they interpose are exported so that the libraries' own calls reach them
 foreach(t fuzz_case fuzz_record)
   target_sources(${t} PRIVATE xd_fuzz_units.c)
   target_link_libraries(${t} PRIVATE PkgConfig::UDUNITS)

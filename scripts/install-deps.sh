@@ -6,7 +6,8 @@ pkgs=(build-essential cmake pkg-config git
       libsundials-dev libsuitesparse-dev liblapack-dev libhdf5-dev
       libcmocka-dev libinih-dev libudunits2-dev libmd-dev libliquid-dev
       libopenmpi-dev openmpi-bin libcminpack-dev
-      python3 python3-h5py python3-numpy python3-matplotlib)
+      python3 python3-h5py python3-numpy python3-matplotlib
+      help2man doxygen)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -10,7 +10,7 @@ foreach(src ${XD_TEST_SOURCES})
     XD_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     XD_CLI_PATH="$<TARGET_FILE:crossdyn_cli>"
     XD_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}")
-  target_link_libraries(${name} PRIVATE crossdyn PkgConfig::CMOCKA m)
+  target_link_libraries(${name} PRIVATE crossdyn_static PkgConfig::CMOCKA m)
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES LABELS unit
     ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")
@@ -96,3 +96,20 @@ add_test(NAME sweep_slurm
                  $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR} "${XD_MPIEXEC}")
 set_tests_properties(sweep_slurm PROPERTIES LABELS slow TIMEOUT 1800
                      PROCESSORS 2 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+
+# The install (issue #14 item 4): `cmake --install` into a fresh prefix,
+# the installed program, cases and scripts from there, a downstream CMake
+# project and a downstream pkg-config build, the man page and the bash
+# completion (tests/test_install.sh, about 10 s); and libcrossdyn.so
+# exporting exactly the XD_API declarations (tests/test_exports.py, nm).
+# Not under the sanitizers: a downstream program would need their runtime.
+if(NOT CROSSDYN_SANITIZE)
+  add_test(NAME install
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh
+                   ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} ${CMAKE_COMMAND})
+  set_tests_properties(install PROPERTIES LABELS unit TIMEOUT 300)
+  add_test(NAME exports
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_exports.py
+                   $<TARGET_FILE:crossdyn> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(exports PROPERTIES LABELS unit TIMEOUT 60)
+endif()

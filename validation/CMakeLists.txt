@@ -8,7 +8,7 @@ add_library(xdval STATIC xdval.c)
 target_include_directories(xdval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(xdval PRIVATE ${XD_WARNINGS})
 target_compile_definitions(xdval PUBLIC _POSIX_C_SOURCE=200809L)
-target_link_libraries(xdval PUBLIC crossdyn m)
+target_link_libraries(xdval PUBLIC crossdyn_static m)
 
 # name  labels  timeout (s)
 set(XD_VALIDATION_STUDIES

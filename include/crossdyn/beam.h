@@ -1,4 +1,5 @@
-/* crossdyn: the rail as a finite-difference Euler-Bernoulli beam on a
+/** @file
+ * @brief crossdyn: the rail as a finite-difference Euler-Bernoulli beam on a
  * viscoelastic bed, eq. (1)-(4), (10)-(13).
  *
  * Nodes p = 0..N at x_p = p dx (N = L/dx cells). The end nodes carry z = 0;
@@ -11,6 +12,8 @@
 #ifndef CROSSDYN_BEAM_H
 #define CROSSDYN_BEAM_H
 
+#include "crossdyn/export.h"
+
 #include <stddef.h>
 
 #include "crossdyn/error.h"
@@ -22,53 +25,55 @@ extern "C" {
 
 typedef struct xd_beam xd_beam;
 
-/* A beam of n_cells cells of length dx, all fields zero. */
-int xd_beam_create(size_t n_cells, double dx, xd_boundary bc, xd_beam **out,
-                   xd_error *err);
-/* A beam from [track]: checks that dx divides length into whole cells and
+/** A beam of n_cells cells of length dx, all fields zero. */
+XD_API int xd_beam_create(size_t n_cells, double dx, xd_boundary bc,
+                          xd_beam **out, xd_error *err);
+/** A beam from [track]: checks that dx divides length into whole cells and
  * fills uniform fields. */
-int xd_beam_create_from_params(const xd_track_params *t, xd_beam **out,
-                               xd_error *err);
-void xd_beam_destroy(xd_beam **b);
+XD_API int xd_beam_create_from_params(const xd_track_params *t, xd_beam **out,
+                                      xd_error *err);
+XD_API void xd_beam_destroy(xd_beam **b);
 
-size_t xd_beam_num_nodes(const xd_beam *b); /* N + 1 */
-double xd_beam_dx(const xd_beam *b);
-xd_boundary xd_beam_boundary(const xd_beam *b);
-double xd_beam_x(const xd_beam *b, size_t p); /* p dx */
+XD_API size_t xd_beam_num_nodes(const xd_beam *b); /**< N + 1 */
+XD_API double xd_beam_dx(const xd_beam *b);
+XD_API xd_boundary xd_beam_boundary(const xd_beam *b);
+XD_API double xd_beam_x(const xd_beam *b, size_t p); /**< p dx */
 
-/* Per-node fields (length N + 1), writable: the bed that a pass sees. */
-double *xd_beam_mass(xd_beam *b);      /* m (kg/m) */
-double *xd_beam_stiffness(xd_beam *b); /* k (N/m^2) */
-double *xd_beam_viscosity(xd_beam *b); /* eta (N s/m^2) */
-double *xd_beam_ei(xd_beam *b);        /* EI (N m^2) */
-const double *xd_beam_mass_c(const xd_beam *b);
-const double *xd_beam_stiffness_c(const xd_beam *b);
-const double *xd_beam_viscosity_c(const xd_beam *b);
-const double *xd_beam_ei_c(const xd_beam *b);
+/** Per-node fields (length N + 1), writable: the bed that a pass sees. */
+XD_API double *xd_beam_mass(xd_beam *b);      /**< m (kg/m) */
+XD_API double *xd_beam_stiffness(xd_beam *b); /**< k (N/m^2) */
+XD_API double *xd_beam_viscosity(xd_beam *b); /**< eta (N s/m^2) */
+XD_API double *xd_beam_ei(xd_beam *b);        /**< EI (N m^2) */
+XD_API const double *xd_beam_mass_c(const xd_beam *b);
+XD_API const double *xd_beam_stiffness_c(const xd_beam *b);
+XD_API const double *xd_beam_viscosity_c(const xd_beam *b);
+XD_API const double *xd_beam_ei_c(const xd_beam *b);
 
-void xd_beam_set_uniform(xd_beam *b, double m, double k, double eta, double EI);
+XD_API void xd_beam_set_uniform(xd_beam *b, double m, double k, double eta,
+                                double EI);
 
-/* Bending operator only, (EI z_xx)_xx at nodes 1..N-1 (N/m per m of beam):
+/** Bending operator only, (EI z_xx)_xx at nodes 1..N-1 (N/m per m of beam):
  * out[p] for p = 1..N-1 from z[0..N] (z[0] and z[N] used as given);
  * out[0] = out[N] = 0. */
-void xd_beam_apply_bending(const xd_beam *b, const double *z, double *out);
+XD_API void xd_beam_apply_bending(const xd_beam *b, const double *z,
+                                  double *out);
 
-/* Stiffness matrix K (bending + diag k) of the interior unknowns
+/** Stiffness matrix K (bending + diag k) of the interior unknowns
  * i = p - 1 = 0..N-2 as three diagonals of the symmetric pentadiagonal:
  * d0[i] = K(i,i), d1[i] = K(i,i+1), d2[i] = K(i,i+2) (N-1 entries each,
  * trailing ones zero). Units N/m^2 per m (line load per displacement). */
-int xd_beam_stiffness_diagonals(const xd_beam *b, double *d0, double *d1,
-                                double *d2, xd_error *err);
+XD_API int xd_beam_stiffness_diagonals(const xd_beam *b, double *d0, double *d1,
+                                       double *d2, xd_error *err);
 
-/* Index of the node nearest to x (the paper's operation vector delta,
+/** Index of the node nearest to x (the paper's operation vector delta,
  * eq. (7)), clamped to 1..N-1. */
-size_t xd_beam_nearest_node(const xd_beam *b, double x);
+XD_API size_t xd_beam_nearest_node(const xd_beam *b, double x);
 
-/* Static deflection under a point load P (N, downward) shared by n_load
+/** Static deflection under a point load P (N, downward) shared by n_load
  * nodes with weights w (sum 1): K z = P/dx sum w_i e_{node_i}.
  * z has N + 1 entries (ends zero). */
-int xd_beam_static(const xd_beam *b, size_t n_load, const size_t *nodes,
-                   const double *w, double P, double *z, xd_error *err);
+XD_API int xd_beam_static(const xd_beam *b, size_t n_load, const size_t *nodes,
+                          const double *w, double P, double *z, xd_error *err);
 
 #ifdef __cplusplus
 }

@@ -13,6 +13,8 @@
 #ifndef CROSSDYN_CALIBRATE_H
 #define CROSSDYN_CALIBRATE_H
 
+#include "crossdyn/export.h"
+
 #include <stddef.h>
 #include <stdio.h>
 
@@ -38,38 +40,38 @@ typedef struct {
 
 /* The map of a key whose value is theta0 within [lo, hi]: log-scaled when
  * the interval has one sign (lo >= 0 or hi <= 0) and theta0 != 0. */
-void xd_calib_map_init(xd_calib_map *m, double theta0, double lo, double hi);
-double xd_calib_to_u(const xd_calib_map *m, double theta);
+XD_API void xd_calib_map_init(xd_calib_map *m, double theta0, double lo, double hi);
+XD_API double xd_calib_to_u(const xd_calib_map *m, double theta);
 /* theta of u, clamped to [lo, hi]. */
-double xd_calib_to_theta(const xd_calib_map *m, double u);
+XD_API double xd_calib_to_theta(const xd_calib_map *m, double u);
 /* d theta / d u at u (the chain rule of the covariance). */
-double xd_calib_dtheta_du(const xd_calib_map *m, double u);
+XD_API double xd_calib_dtheta_du(const xd_calib_map *m, double u);
 
 /* cov = s2 (J^T J)^-1 of the m x n Jacobian J (column-major, leading
  * dimension ldj >= m); XD_ERR_SOLVER when J^T J is not positive definite
  * (the parameters cannot be told apart at all). */
-int xd_calib_covariance(const double *J, size_t m, size_t n, size_t ldj,
-                        double s2, double *cov, xd_error *err);
+XD_API int xd_calib_covariance(const double *J, size_t m, size_t n, size_t ldj,
+                               double s2, double *cov, xd_error *err);
 /* corr_ij = cov_ij / sqrt(cov_ii cov_jj). */
-void xd_calib_correlation(const double *cov, size_t n, double *corr);
+XD_API void xd_calib_correlation(const double *cov, size_t n, double *corr);
 /* Eigenvalues of the symmetric n x n matrix a (Jacobi rotations),
  * ascending. */
-void xd_calib_eigen_sym(const double *a, size_t n, double *lambda);
+XD_API void xd_calib_eigen_sym(const double *a, size_t n, double *lambda);
 /* The 2-norm condition number of the symmetric positive definite a
  * (largest over smallest eigenvalue; inf when singular). */
-double xd_calib_condition(const double *a, size_t n);
+XD_API double xd_calib_condition(const double *a, size_t n);
 /* Lower Cholesky factor L of the symmetric n x n a (L L^T = a); XD_ERR_SOLVER
  * when not positive definite. */
-int xd_calib_cholesky(const double *a, size_t n, double *L, xd_error *err);
+XD_API int xd_calib_cholesky(const double *a, size_t n, double *L, xd_error *err);
 
 /* The first crossing of limit by y(x) over n points (x increasing),
  * linear in log(x) between points; 0 with *x_at = x there, or -1 when not
  * reached. A limit reached at the first point gives x[0]. */
-int xd_calib_crossing(const double *x, const double *y, size_t n,
-                      double limit, double *x_at);
+XD_API int xd_calib_crossing(const double *x, const double *y, size_t n,
+                             double limit, double *x_at);
 
 /* Standard normal deviates (Box-Muller on a 64-bit LCG seeded by *state). */
-double xd_calib_normal(unsigned long long *state);
+XD_API double xd_calib_normal(unsigned long long *state);
 
 /* ---- the fit ---- */
 
@@ -110,23 +112,23 @@ typedef struct xd_calibration xd_calibration;
 /* Check the options (keys known and numeric, bounds, the campaign file,
  * the base case): XD_ERR_INPUT naming the file and the key, or the dataset
  * and row. Nothing is run. */
-int xd_calibration_create(const xd_calib_options *o, xd_calibration **out,
-                          xd_error *err);
-void xd_calibration_destroy(xd_calibration **c);
+XD_API int xd_calibration_create(const xd_calib_options *o, xd_calibration **out,
+                                 xd_error *err);
+XD_API void xd_calibration_destroy(xd_calibration **c);
 /* The fit: LM to convergence, then the Jacobian at the solution and the
  * statistics. */
-int xd_calibration_run(xd_calibration *c, xd_error *err);
+XD_API int xd_calibration_run(xd_calibration *c, xd_error *err);
 /* The summary (values, standard errors, correlation, identifiability). */
-void xd_calibration_print(const xd_calibration *c, FILE *f);
+XD_API void xd_calibration_print(const xd_calibration *c, FILE *f);
 /* FIT.h5 (as .partial, renamed) and the fitted case as INI (ini_path). */
-int xd_calibration_write(const xd_calibration *c, const char *path,
-                         const char *ini_path, const char *cmdline,
-                         xd_error *err);
-size_t xd_calibration_num_params(const xd_calibration *c);
-double xd_calibration_value(const xd_calibration *c, size_t j);
-double xd_calibration_std_error(const xd_calibration *c, size_t j);
-double xd_calibration_correlation(const xd_calibration *c, size_t i,
-                                  size_t j);
+XD_API int xd_calibration_write(const xd_calibration *c, const char *path,
+                                const char *ini_path, const char *cmdline,
+                                xd_error *err);
+XD_API size_t xd_calibration_num_params(const xd_calibration *c);
+XD_API double xd_calibration_value(const xd_calibration *c, size_t j);
+XD_API double xd_calibration_std_error(const xd_calibration *c, size_t j);
+XD_API double xd_calibration_correlation(const xd_calibration *c, size_t i,
+                                         size_t j);
 
 /* ---- the prediction (src/calibrate/predict.c) ---- */
 
@@ -160,8 +162,8 @@ typedef struct {
 } xd_predict_result;
 
 /* Run the prediction and write PRED.h5 (out_path may be NULL). */
-int xd_predict(const xd_predict_options *o, const char *out_path,
-               const char *cmdline, xd_predict_result *r, xd_error *err);
+XD_API int xd_predict(const xd_predict_options *o, const char *out_path,
+                      const char *cmdline, xd_predict_result *r, xd_error *err);
 
 #ifdef __cplusplus
 }

@@ -1,4 +1,5 @@
-/* crossdyn: a measuring campaign, the wheel trajectories of one crossing at
+/** @file
+ * @brief crossdyn: a measuring campaign, the wheel trajectories of one crossing at
  * growing tonnage (issue #9, docs/campaign.md), and their comparison with a
  * simulated lifecycle.
  *
@@ -16,6 +17,8 @@
 #ifndef CROSSDYN_CAMPAIGN_H
 #define CROSSDYN_CAMPAIGN_H
 
+#include "crossdyn/export.h"
+
 #include <stddef.h>
 
 #include "crossdyn/error.h"
@@ -25,93 +28,93 @@
 extern "C" {
 #endif
 
-/* An undefined value (netCDF's default fill for doubles, as XD_FILL_VALUE
+/** An undefined value (netCDF's default fill for doubles, as XD_FILL_VALUE
  * of docs/output.md). */
 #define XD_CAMPAIGN_NONE 9.9692099683868690e+36
 
-/* One trajectory file as read (the layout of `crossdyn trajectory`). */
+/** One trajectory file as read (the layout of `crossdyn trajectory`). */
 typedef struct {
   char path[XD_PATH_MAX];
   char crossing[XD_NAME_MAX];
   char date[64];
   char record_sha256[80];
   char filter[XD_NAME_MAX];
-  double tonnage;       /* kg (root attribute tonnage_kg) */
-  double nose_position; /* m in the file's x */
-  xd_trajectory_params band; /* lambda_min, lambda_max, order, taper, dx */
-  double v_mean;                      /* m/s */
-  double x_first_valid, x_last_valid; /* m */
+  double tonnage;       /**< kg (root attribute tonnage_kg) */
+  double nose_position; /**< m in the file's x */
+  xd_trajectory_params band; /**< lambda_min, lambda_max, order, taper, dx */
+  double v_mean;                      /**< m/s */
+  double x_first_valid, x_last_valid; /**< m */
   size_t n;
-  double *x, *z; /* m; z positive downward (a trough is positive) */
+  double *x, *z; /**< m; z positive downward (a trough is positive) */
 } xd_campaign_input;
 
-/* Read PATH; XD_ERR_INPUT naming the file and the attribute or dataset
+/** Read PATH; XD_ERR_INPUT naming the file and the attribute or dataset
  * when it is not a trajectory (missing /trajectory/x or z, an attribute
  * missing or of the wrong kind, x not uniform at dx, a value not finite,
  * no nose_position). */
-int xd_campaign_input_read(const char *path, xd_campaign_input *in,
-                           xd_error *err);
-void xd_campaign_input_free(xd_campaign_input *in);
+XD_API int xd_campaign_input_read(const char *path, xd_campaign_input *in,
+                                  xd_error *err);
+XD_API void xd_campaign_input_free(xd_campaign_input *in);
 
-/* Table 5 readings a campaign can give (docs/campaign.md). The has_ flags
+/** Table 5 readings a campaign can give (docs/campaign.md). The has_ flags
  * say whether the campaigns span the tonnage a reading needs. */
 typedef struct {
-  double overall; /* m/kg: (D_n - D_1) / (T_n - T_1), first to last */
-  double initial; /* m/kg: (D_2 - D_1) / (T_2 - T_1), first two */
+  double overall; /**< m/kg: (D_n - D_1) / (T_n - T_1), first to last */
+  double initial; /**< m/kg: (D_2 - D_1) / (T_2 - T_1), first two */
   int has_O_b;
-  double O_b; /* m/kg: (D_n - D(1 Mt)) / (T_n - 1 Mt), needs T_1 <= 1 Mt */
+  double O_b; /**< m/kg: (D_n - D(1 Mt)) / (T_n - 1 Mt), needs T_1 <= 1 Mt */
   int has_I_c1;
-  double I_c1; /* m: D(T_1 + 1 Mt) - D_1, needs T_n >= T_1 + 1 Mt */
+  double I_c1; /**< m: D(T_1 + 1 Mt) - D_1, needs T_n >= T_1 + 1 Mt */
 } xd_campaign_intensity;
 
-/* The simulated side (--compare LIFE.h5). */
+/** The simulated side (--compare LIFE.h5). */
 typedef struct {
   char path[XD_PATH_MAX];
   char case_name[XD_NAME_MAX];
-  double axle_load, speed, nose_position; /* kg, m/s, m (the run's) */
-  double *cycle;       /* n_camp: load cycles at each campaign's tonnage */
-  double *z, *growth;  /* n_camp x n_x, levelled band-passed z_U, growth */
+  double axle_load, speed, nose_position; /**< kg, m/s, m (the run's) */
+  double *cycle;       /**< n_camp: load cycles at each campaign's tonnage */
+  double *z, *growth;  /**< n_camp x n_x, levelled band-passed z_U, growth */
   double *nose_depth, *trough_position, *trough_depth, *wave_length;
-  double *rms;             /* m: RMS over x of d_k - d_sim_k */
-  double *nose_depth_diff; /* m: measured minus simulated */
-  double *trough_diff;     /* m: measured minus simulated (NONE at k = 1) */
+  double *rms;             /**< m: RMS over x of d_k - d_sim_k */
+  double *nose_depth_diff; /**< m: measured minus simulated */
+  double *trough_diff;     /**< m: measured minus simulated (NONE at k = 1) */
   xd_campaign_intensity intensity;
 } xd_campaign_sim;
 
 typedef struct {
   size_t n_camp, n_x;
-  xd_campaign_input *in; /* n_camp, sorted by tonnage */
+  xd_campaign_input *in; /**< n_camp, sorted by tonnage */
   xd_campaign_params p;
-  double dx;         /* m */
-  double nose;       /* m: the nose in x (the first trajectory's) */
-  double *x;         /* n_x, m: the first trajectory's x */
-  double *x_rel;     /* n_x, m: x - nose */
-  double *tonnage;   /* n_camp, kg */
-  double *offset;    /* n_camp, m: each one's mean over the reference zone */
-  double *z, *growth;            /* n_camp x n_x (row k = campaign k) */
-  double *nose_depth;            /* n_camp, m: d_k at the node nearest nose */
-  double *trough_position;       /* n_camp, m from the nose */
-  double *trough_depth;          /* n_camp, m: d_k there */
-  double *wave_length;           /* n_camp, m */
-  double *growth_rate;           /* n_camp, m/kg: from campaign k-1 */
-  size_t i_nose;                 /* node of the nose */
-  size_t ref_lo, ref_hi;         /* nodes of the reference zone */
+  double dx;         /**< m */
+  double nose;       /**< m: the nose in x (the first trajectory's) */
+  double *x;         /**< n_x, m: the first trajectory's x */
+  double *x_rel;     /**< n_x, m: x - nose */
+  double *tonnage;   /**< n_camp, kg */
+  double *offset;    /**< n_camp, m: each one's mean over the reference zone */
+  double *z, *growth;            /**< n_camp x n_x (row k = campaign k) */
+  double *nose_depth;            /**< n_camp, m: d_k at the node nearest nose */
+  double *trough_position;       /**< n_camp, m from the nose */
+  double *trough_depth;          /**< n_camp, m: d_k there */
+  double *wave_length;           /**< n_camp, m */
+  double *growth_rate;           /**< n_camp, m/kg: from campaign k-1 */
+  size_t i_nose;                 /**< node of the nose */
+  size_t ref_lo, ref_hi;         /**< nodes of the reference zone */
   xd_campaign_intensity intensity;
-  xd_campaign_sim *sim; /* NULL without a comparison */
+  xd_campaign_sim *sim; /**< NULL without a comparison */
 } xd_campaign;
 
-/* The campaign of the n trajectory files (read, checked, sorted, on the
+/** The campaign of the n trajectory files (read, checked, sorted, on the
  * common grid, levelled, analysed). XD_ERR_INPUT, naming the file and the
  * attribute (or the [campaign] key), when n < 2, a file is not a
  * trajectory, the crossings or bands differ, two have the same tonnage,
  * the valid parts do not overlap, or the reference zone is not inside the
  * common grid. */
-int xd_campaign_build(const char *const *paths, size_t n,
-                      const xd_campaign_params *p, xd_campaign **out,
-                      xd_error *err);
-void xd_campaign_destroy(xd_campaign **c);
+XD_API int xd_campaign_build(const char *const *paths, size_t n,
+                             const xd_campaign_params *p, xd_campaign **out,
+                             xd_error *err);
+XD_API void xd_campaign_destroy(xd_campaign **c);
 
-/* The analysis of one growth curve d over x_rel (n nodes, nose at node
+/** The analysis of one growth curve d over x_rel (n nodes, nose at node
  * i_nose): depth at the nose, trough position (largest d within +-
  * search_half_width of the nose, refined by a parabola through the three
  * nodes around it) and its depth, and the wave length (the extent of the
@@ -119,17 +122,17 @@ void xd_campaign_destroy(xd_campaign **c);
  * trough depth, its ends by linear interpolation, cut at the grid's
  * ends). trough and wave are XD_CAMPAIGN_NONE when d has no positive
  * maximum in the window. */
-void xd_campaign_features(const double *x_rel, const double *d, size_t n,
-                          size_t i_nose, const xd_campaign_params *p,
-                          double *nose_depth, double *trough,
-                          double *trough_depth, double *wave);
+XD_API void xd_campaign_features(const double *x_rel, const double *d, size_t n,
+                                 size_t i_nose, const xd_campaign_params *p,
+                                 double *nose_depth, double *trough,
+                                 double *trough_depth, double *wave);
 
-/* The readings of the nose depth series D (m) over tonnage T (kg), n >= 2
+/** The readings of the nose depth series D (m) over tonnage T (kg), n >= 2
  * increasing tonnages, by linear interpolation in T between campaigns. */
-void xd_campaign_intensities(const double *T, const double *D, size_t n,
-                             xd_campaign_intensity *out);
+XD_API void xd_campaign_intensities(const double *T, const double *D, size_t n,
+                                    xd_campaign_intensity *out);
 
-/* The simulated campaigns of the lifecycle file LIFE.h5 (docs/campaign.md):
+/** The simulated campaigns of the lifecycle file LIFE.h5 (docs/campaign.md):
  * /longterm/wheel_trajectory at cycles = tonnage / axle_load (linear in
  * log(cycle) between the two snapshots around it), put through the
  * trajectories' band-pass (xd_trajectory_bandpass_x over the wheel's run,
@@ -138,13 +141,13 @@ void xd_campaign_intensities(const double *T, const double *D, size_t n,
  * taken relative to the simulated first campaign. XD_ERR_INPUT naming the
  * file and the dataset, or the tonnage outside the run's snapshots, or
  * the campaign's grid outside the run's filtered part. */
-int xd_campaign_compare(xd_campaign *c, const char *life_path,
-                        xd_error *err);
+XD_API int xd_campaign_compare(xd_campaign *c, const char *life_path,
+                               xd_error *err);
 
-/* Write CAMP.h5 (as PATH.partial, renamed on success; the layout of
+/** Write CAMP.h5 (as PATH.partial, renamed on success; the layout of
  * docs/campaign.md). */
-int xd_campaign_write(const char *path, const xd_campaign *c,
-                      const char *command_line, xd_error *err);
+XD_API int xd_campaign_write(const char *path, const xd_campaign *c,
+                             const char *command_line, xd_error *err);
 
 #ifdef __cplusplus
 }

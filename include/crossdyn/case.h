@@ -1,4 +1,5 @@
-/* crossdyn: case files (INI with units) -> xd_params in SI.
+/** @file
+ * @brief crossdyn: case files (INI with units) -> xd_params in SI.
  *
  * A case is read from a file or from a string (the embedded default), may be
  * changed by overrides "section.key=value", and is then resolved: every key is
@@ -8,6 +9,8 @@
  * expected. Keys and their meaning: docs/cases.md. */
 #ifndef CROSSDYN_CASE_H
 #define CROSSDYN_CASE_H
+
+#include "crossdyn/export.h"
 
 #include <stdio.h>
 
@@ -20,72 +23,73 @@ extern "C" {
 
 typedef struct xd_case xd_case;
 
-/* Read and parse (syntax only) a case file. */
-int xd_case_load_file(const char *path, xd_case **out, xd_error *err);
+/** Read and parse (syntax only) a case file. */
+XD_API int xd_case_load_file(const char *path, xd_case **out, xd_error *err);
 
-/* Parse a case from text; name is used in messages and as the case name,
+/** Parse a case from text; name is used in messages and as the case name,
  * base_dir resolves relative file names (geometry.table). */
-int xd_case_load_string(const char *name, const char *text,
-                        const char *base_dir, xd_case **out, xd_error *err);
+XD_API int xd_case_load_string(const char *name, const char *text,
+                               const char *base_dir, xd_case **out,
+                               xd_error *err);
 
-/* The built-in default case (cases/paper-consistent.ini, embedded). */
-int xd_case_load_default(xd_case **out, xd_error *err);
+/** The built-in default case (cases/paper-consistent.ini, embedded). */
+XD_API int xd_case_load_default(xd_case **out, xd_error *err);
 
-void xd_case_destroy(xd_case **c);
+XD_API void xd_case_destroy(xd_case **c);
 
-/* Override one key: "section.key=value". Unknown keys are errors. */
-int xd_case_set(xd_case *c, const char *assignment, xd_error *err);
+/** Override one key: "section.key=value". Unknown keys are errors. */
+XD_API int xd_case_set(xd_case *c, const char *assignment, xd_error *err);
 
-/* Check everything and convert to SI. Warnings (for instance a speed at or
+/** Check everything and convert to SI. Warnings (for instance a speed at or
  * above the critical speed) are written to warn (may be NULL). */
-int xd_case_resolve(const xd_case *c, xd_params *out, FILE *warn,
-                    xd_error *err);
+XD_API int xd_case_resolve(const xd_case *c, xd_params *out, FILE *warn,
+                           xd_error *err);
 
-/* The case text verbatim; after any override, a "; overrides" comment line
+/** The case text verbatim; after any override, a "; overrides" comment line
  * and one comment line "; --set section.key=value" per override (so the text
  * still parses, to the case without them). Owned by the case. */
-const char *xd_case_text(const xd_case *c);
+XD_API const char *xd_case_text(const xd_case *c);
 
-/* Where the case came from (file path, or "<embedded default>"). */
-const char *xd_case_source(const xd_case *c);
-/* Name the origin used in messages (e.g. "out.h5:/input/case"). */
-void xd_case_set_source(xd_case *c, const char *source);
-/* The case text as read, without override comments. */
-const char *xd_case_verbatim(const xd_case *c);
-/* The value of a key as given (file or --set), or NULL when not given. */
-const char *xd_case_value(const xd_case *c, const char *section,
-                          const char *key);
-/* The resolved case as INI: every key of the key table in table order with
+/** Where the case came from (file path, or "<embedded default>"). */
+XD_API const char *xd_case_source(const xd_case *c);
+/** Name the origin used in messages (e.g. "out.h5:/input/case"). */
+XD_API void xd_case_set_source(xd_case *c, const char *source);
+/** The case text as read, without override comments. */
+XD_API const char *xd_case_verbatim(const xd_case *c);
+/** The value of a key as given (file or --set), or NULL when not given. */
+XD_API const char *xd_case_value(const xd_case *c, const char *section,
+                                 const char *key);
+/** The resolved case as INI: every key of the key table in table order with
  * its value as given or its default (required keys not given are left
  * out); file names (geometry.table) as resolved in p (absolute) when p is
  * given. It loads to the same parameters. *out is malloc'ed. */
-int xd_case_resolved_text(const xd_case *c, const xd_params *p, char **out,
-                          xd_error *err);
-/* Compare two resolved parameter sets key by key, except the keys listed
+XD_API int xd_case_resolved_text(const xd_case *c, const xd_params *p,
+                                 char **out, xd_error *err);
+/** Compare two resolved parameter sets key by key, except the keys listed
  * in skip ("section.key", NULL-terminated). Writes one line per difference
  * "section.key: A vs B" into buf; returns the number of differences. */
-size_t xd_params_diff(const xd_params *a, const xd_params *b,
-                      const char *const *skip, char *buf, size_t n);
+XD_API size_t xd_params_diff(const xd_params *a, const xd_params *b,
+                             const char *const *skip, char *buf, size_t n);
 
-/* Print the resolved parameters in SI, one "section.key = value unit" a line. */
-void xd_params_print(FILE *f, const xd_params *p);
+/** Print the resolved parameters in SI, one "section.key = value unit" a line. */
+XD_API void xd_params_print(FILE *f, const xd_params *p);
 
-/* Visit every resolved parameter (for output): section, key, value as SI
+/** Visit every resolved parameter (for output): section, key, value as SI
  * number (is_number != 0) or text, SI unit string ("" for dimensionless). */
 typedef void (*xd_param_visitor)(void *ctx, const char *section,
                                  const char *key, int is_number, double value,
                                  const char *text, const char *units);
-void xd_params_visit(const xd_params *p, xd_param_visitor fn, void *ctx);
+XD_API void xd_params_visit(const xd_params *p, xd_param_visitor fn, void *ctx);
 
-/* Print docs/cases.md-style Markdown for every known key. */
-void xd_case_keys_markdown(FILE *f);
+/** Print docs/cases.md-style Markdown for every known key. */
+XD_API void xd_case_keys_markdown(FILE *f);
 
-/* Bytes a run of p is estimated to need (checked by xd_case_resolve
+/** Bytes a run of p is estimated to need (checked by xd_case_resolve
  * against 3/4 of the physical memory). */
-double xd_params_memory_estimate(const xd_params *p);
+XD_API double xd_params_memory_estimate(const xd_params *p);
 
-/* Critical speed of the bed, (4 k EI / m^2)^(1/4) (m/s). */
-double xd_critical_speed(const xd_track_params *t);
+/** Critical speed of the bed, (4 k EI / m^2)^(1/4) (m/s). */
+XD_API double xd_critical_speed(const xd_track_params *t);
 
 #ifdef __cplusplus
 }

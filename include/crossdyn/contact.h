@@ -1,4 +1,5 @@
-/* crossdyn: the moving contact point between nodes (issue #3, item 2).
+/** @file
+ * @brief crossdyn: the moving contact point between nodes (issue #3, item 2).
  *
  * The rail under the wheel is sampled with the cubic B-spline
  * quasi-interpolant of the nodal values, w(x_c) = sum_k B_k(xi) z_{i0+k},
@@ -10,6 +11,8 @@
 #ifndef CROSSDYN_CONTACT_H
 #define CROSSDYN_CONTACT_H
 
+#include "crossdyn/export.h"
+
 #include <stddef.h>
 
 #include "crossdyn/beam.h"
@@ -19,20 +22,21 @@ extern "C" {
 #endif
 
 typedef struct {
-  long i0;       /* first of the four nodes (may be < 1 or > N-1 near ends) */
-  double B[4];   /* weights */
-  double dB[4];  /* d B / d x_c (1/m) */
-  double d2B[4]; /* d^2 B / d x_c^2 (1/m^2) */
+  long i0;       /**< first of the four nodes (may be < 1 or > N-1 near ends) */
+  double B[4];   /**< weights */
+  double dB[4];  /**< d B / d x_c (1/m) */
+  double d2B[4]; /**< d^2 B / d x_c^2 (1/m^2) */
 } xd_contact_weights;
 
-/* Weights for the contact point x_c on a grid of spacing dx. */
-void xd_contact_weights_eval(double dx, double x_c, xd_contact_weights *w);
+/** Weights for the contact point x_c on a grid of spacing dx. */
+XD_API void xd_contact_weights_eval(double dx, double x_c,
+                                    xd_contact_weights *w);
 
-/* Weights restricted to the beam's unknowns: nodes outside 1..N-1 carry
+/** Weights restricted to the beam's unknowns: nodes outside 1..N-1 carry
  * z = 0 and get weight 0. Returns the number of active entries (0..4) and
  * writes their nodes and weights (for xd_beam_static). */
-size_t xd_contact_load_nodes(const xd_beam *b, double x_c, size_t nodes[4],
-                             double w[4]);
+XD_API size_t xd_contact_load_nodes(const xd_beam *b, double x_c,
+                                    size_t nodes[4], double w[4]);
 
 #ifdef __cplusplus
 }

@@ -1,4 +1,5 @@
-/* crossdyn: reference solutions for the dynamic loading and the ballast
+/** @file
+ * @brief crossdyn: reference solutions for the dynamic loading and the ballast
  * settlement under a railway common crossing. One header per concept. */
 #ifndef CROSSDYN_CROSSDYN_H
 #define CROSSDYN_CROSSDYN_H

@@ -1,4 +1,5 @@
-/* crossdyn: vehicle-based measurements (the seed paper's section 4,
+/** @file
+ * @brief crossdyn: vehicle-based measurements (the seed paper's section 4,
  * ESAH-F): an axle-box acceleration record, the wheel trajectory from it,
  * and the campaign of trajectories over a crossing's lifecycle.
  *
@@ -8,6 +9,8 @@
  * docs/measurements.md. All values in SI inside. */
 #ifndef CROSSDYN_MEASURE_H
 #define CROSSDYN_MEASURE_H
+
+#include "crossdyn/export.h"
 
 #include <stddef.h>
 
@@ -19,65 +22,65 @@
 extern "C" {
 #endif
 
-/* One passage of a measuring wheel over the crossing. */
+/** One passage of a measuring wheel over the crossing. */
 typedef struct {
-  size_t n;    /* samples */
-  double *t;   /* s, strictly increasing and uniform */
-  double *a;   /* vertical axle-box acceleration (m/s^2), positive downward */
-  double *x;   /* position along the crossing's x (m), n values, or NULL */
-  double *v;   /* speed (m/s): n values (n_v = n), one (n_v = 1), or NULL */
+  size_t n;    /**< samples */
+  double *t;   /**< s, strictly increasing and uniform */
+  double *a;   /**< vertical axle-box acceleration (m/s^2), positive downward */
+  double *x;   /**< position along the crossing's x (m), n values, or NULL */
+  double *v;   /**< speed (m/s): n values (n_v = n), one (n_v = 1), or NULL */
   size_t n_v;
-  double fs;   /* sample rate 1/(t[1] - t[0]) (Hz) */
-  /* attributes */
-  char crossing[XD_NAME_MAX]; /* a name for the crossing ("" if none) */
-  double tonnage;             /* traffic load carried so far (kg; Mt = 1e9 kg) */
-  char date[64];              /* ISO 8601 ("" if unknown) */
-  double nose_position;       /* m in the record's x, or NAN when unknown */
-  char source[XD_PATH_MAX];   /* file it came from, for messages */
+  double fs;   /**< sample rate 1/(t[1] - t[0]) (Hz) */
+  /** attributes */
+  char crossing[XD_NAME_MAX]; /**< a name for the crossing ("" if none) */
+  double tonnage;             /**< traffic load carried so far (kg; Mt = 1e9 kg) */
+  char date[64];              /**< ISO 8601 ("" if unknown) */
+  double nose_position;       /**< m in the record's x, or NAN when unknown */
+  char source[XD_PATH_MAX];   /**< file it came from, for messages */
 } xd_record;
 
-/* An empty record with n samples (t, a allocated; x and v as asked:
+/** An empty record with n samples (t, a allocated; x and v as asked:
  * with_x != 0 allocates x, n_v = 0, 1 or n allocates v). */
-int xd_record_create(size_t n, int with_x, size_t n_v, xd_record **out,
-                     xd_error *err);
-void xd_record_destroy(xd_record **r);
+XD_API int xd_record_create(size_t n, int with_x, size_t n_v, xd_record **out,
+                            xd_error *err);
+XD_API void xd_record_destroy(xd_record **r);
 
-/* Check a record as a reader would (t strictly increasing and uniform to
+/** Check a record as a reader would (t strictly increasing and uniform to
  * 1e-6 of its step, every value finite, position or speed present, speeds
  * > 0, positions increasing); XD_ERR_INPUT naming r->source, the dataset
  * and the first bad row. */
-int xd_record_check(const xd_record *r, xd_error *err);
+XD_API int xd_record_check(const xd_record *r, xd_error *err);
 
-/* The speed at sample k (m/s): the speed channel, else the position's
+/** The speed at sample k (m/s): the speed channel, else the position's
  * derivative (central differences). */
-double xd_record_speed(const xd_record *r, size_t k);
+XD_API double xd_record_speed(const xd_record *r, size_t k);
 
-/* The positions of all n samples into x (m): the position channel, else
+/** The positions of all n samples into x (m): the position channel, else
  * the integral of the speed from x = 0 at the first sample (trapezoid). */
-void xd_record_positions(const xd_record *r, double *x);
+XD_API void xd_record_positions(const xd_record *r, double *x);
 
-/* Where and when the pass that a sensor records ran. */
+/** Where and when the pass that a sensor records ran. */
 typedef struct {
-  double dt;            /* the pass's regular output interval (s) */
-  double x_start;       /* contact point at t = 0 (m) */
-  double speed;         /* m/s */
-  double nose_position; /* m, in the pass's x */
-  double tonnage;       /* kg carried before this pass */
+  double dt;            /**< the pass's regular output interval (s) */
+  double x_start;       /**< contact point at t = 0 (m) */
+  double speed;         /**< m/s */
+  double nose_position; /**< m, in the pass's x */
+  double tonnage;       /**< kg carried before this pass */
   char crossing[XD_NAME_MAX];
 } xd_sensor_frame;
 
-/* The virtual sensor: the pass's wheel_acceleration (its samples on the
+/** The virtual sensor: the pass's wheel_acceleration (its samples on the
  * regular grid of interval fr->dt) at [sensor] sample_rate (taken as it is
  * when dt is 1/sample_rate, else resampled band-limited by liquid-dsp's
  * polyphase resampler), low-passed (anti_alias, causal Butterworth of
  * order 4), with gain (1 + scale_error), bias and seeded white noise; the
  * position channel is the odometer's x_start + (1 + speed_error) v t, and
  * the record's nose_position the nose in that channel. */
-int xd_sensor_record(const xd_pass *p, const xd_sensor_params *sp,
-                     const xd_sensor_frame *fr, xd_record **out,
-                     xd_error *err);
+XD_API int xd_sensor_record(const xd_pass *p, const xd_sensor_params *sp,
+                            const xd_sensor_frame *fr, xd_record **out,
+                            xd_error *err);
 
-/* Read a record: HDF5 (/record/t, /record/acceleration, /record/position
+/** Read a record: HDF5 (/record/t, /record/acceleration, /record/position
  * or /record/speed, each with a units attribute; root attributes crossing,
  * tonnage, date, nose_position) or CSV (header "t [s], acceleration
  * [m/s^2], position [m]" or "..., speed [m/s]"), docs/measurements.md.
@@ -85,13 +88,13 @@ int xd_sensor_record(const xd_pass *p, const xd_sensor_params *sp,
  * acceleration with the attribute positive = "up" is flipped; the given
  * attributes of overrides (may be NULL: [record] keys, NAN / "" = not
  * given) replace the file's. Then xd_record_check. */
-int xd_record_read(const char *path, const xd_record_params *overrides,
-                   xd_record **out, xd_error *err);
+XD_API int xd_record_read(const char *path, const xd_record_params *overrides,
+                          xd_record **out, xd_error *err);
 
-/* Write a record as HDF5 (PATH.partial, renamed on success), SI units,
+/** Write a record as HDF5 (PATH.partial, renamed on success), SI units,
  * positive downward. */
-int xd_record_write(const char *path, const xd_record *r,
-                    const char *command_line, xd_error *err);
+XD_API int xd_record_write(const char *path, const xd_record *r,
+                           const char *command_line, xd_error *err);
 
 #ifdef __cplusplus
 }

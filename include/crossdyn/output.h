@@ -1,6 +1,9 @@
-/* crossdyn: HDF5 output (layout: docs/output.md). */
+/** @file
+ * @brief crossdyn: HDF5 output (layout: docs/output.md). */
 #ifndef CROSSDYN_OUTPUT_H
 #define CROSSDYN_OUTPUT_H
+
+#include "crossdyn/export.h"
 
 #include <stddef.h>
 
@@ -16,95 +19,101 @@ extern "C" {
 
 typedef struct xd_output xd_output;
 
-/* Create (truncate) PATH.partial, an HDF5 file, and write the provenance
+/** Create (truncate) PATH.partial, an HDF5 file, and write the provenance
  * (xd_output_close renames it to PATH): root attributes
  * crossdyn_version, git_commit, sundials_version, hdf5_version,
  * command_line, created_utc; /input/case (case_text verbatim) and
  * /input/parameters/<section>/<key> (resolved SI values with units);
  * /mesh/x (dimension scale). The file is flushed before returning. */
-int xd_output_create(const char *path, const char *case_text,
-                     const xd_params *params, const xd_beam *beam,
-                     const char *command_line, xd_output **out,
-                     xd_error *err);
+XD_API int xd_output_create(const char *path, const char *case_text,
+                            const xd_params *params, const xd_beam *beam,
+                            const char *command_line, xd_output **out,
+                            xd_error *err);
 
-/* Write a pass under group (for example "/pass"): t (dimension scale),
+/** Write a pass under group (for example "/pass"): t (dimension scale),
  * x_contact, contact_force, wheel_displacement, rail_displacement,
  * sprung_displacement over t; support_load_max, deflection_max,
  * deflection_min over /mesh/x. Flushes. */
-int xd_output_write_pass(xd_output *o, const char *group, const xd_pass *p,
-                         xd_error *err);
+XD_API int xd_output_write_pass(xd_output *o, const char *group,
+                                const xd_pass *p, xd_error *err);
 
-/* Write a nodal field over /mesh/x: group/name with units and long_name. */
-int xd_output_write_field(xd_output *o, const char *group, const char *name,
-                          const double *values, const char *units,
-                          const char *long_name, xd_error *err);
+/** Write a nodal field over /mesh/x: group/name with units and long_name. */
+XD_API int xd_output_write_field(xd_output *o, const char *group,
+                                 const char *name, const double *values,
+                                 const char *units, const char *long_name,
+                                 xd_error *err);
 
-/* Write a scalar double attribute on a group (created when missing). */
-int xd_output_write_scalar(xd_output *o, const char *group, const char *name,
-                           double value, const char *units, xd_error *err);
+/** Write a scalar double attribute on a group (created when missing). */
+XD_API int xd_output_write_scalar(xd_output *o, const char *group,
+                                  const char *name, double value,
+                                  const char *units, xd_error *err);
 
-/* The long-term loop (/longterm): append one snapshot row to every field
+/** The long-term loop (/longterm): append one snapshot row to every field
  * (cycle x node) and scalar (cycle), then flush. */
-int xd_output_longterm_snapshot(xd_output *o, const xd_longterm_snapshot *s,
-                                xd_error *err);
-/* Append one row to /longterm/jumps (flushed with the next snapshot). */
-int xd_output_longterm_jump(xd_output *o, const xd_longterm_jump *j,
-                            xd_error *err);
-/* Fail (XD_ERR_IO, ENOSPC) unless the file system has room for the next
+XD_API int xd_output_longterm_snapshot(xd_output *o,
+                                       const xd_longterm_snapshot *s,
+                                       xd_error *err);
+/** Append one row to /longterm/jumps (flushed with the next snapshot). */
+XD_API int xd_output_longterm_jump(xd_output *o, const xd_longterm_jump *j,
+                                   xd_error *err);
+/** Fail (XD_ERR_IO, ENOSPC) unless the file system has room for the next
  * snapshot and n_jumps jump rows; xd_output_longterm_snapshot checks it
  * too. Nothing is written. */
-int xd_output_longterm_reserve(xd_output *o, size_t n_jumps, xd_error *err);
-/* Open PATH.partial (an interrupted run's file, or a copy of a finished
+XD_API int xd_output_longterm_reserve(xd_output *o, size_t n_jumps,
+                                      xd_error *err);
+/** Open PATH.partial (an interrupted run's file, or a copy of a finished
  * one) for writing, read its last complete snapshot into r (free with
  * xd_longterm_restart_free) and cut everything written after it;
  * xd_output_close renames it to PATH. */
-int xd_output_open_restart(const char *path, xd_output **out,
-                           xd_longterm_restart *r, xd_error *err);
+XD_API int xd_output_open_restart(const char *path, xd_output **out,
+                                  xd_longterm_restart *r, xd_error *err);
 
-/* What a file records of its run (io/input_io.c). */
+/** What a file records of its run (io/input_io.c). */
 typedef struct {
-  char *case_text;  /* /input/case: the resolved case (INI) */
-  char *case_file;  /* /input/case_file: the case file as given, or NULL */
-  char *table_text; /* /input/geometry_table, or NULL */
+  char *case_text;  /**< /input/case: the resolved case (INI) */
+  char *case_file;  /**< /input/case_file: the case file as given, or NULL */
+  char *table_text; /**< /input/geometry_table, or NULL */
   size_t table_len;
   char table_sha256[65];
-  char case_name[XD_NAME_MAX]; /* root attribute case_name */
-  char *history;               /* root attribute history, or NULL */
-  double cycles_reached;       /* last /longterm/cycle; -1: no snapshot */
+  char case_name[XD_NAME_MAX]; /**< root attribute case_name */
+  char *history;               /**< root attribute history, or NULL */
+  double cycles_reached;       /**< last /longterm/cycle; -1: no snapshot */
 } xd_input_record;
-/* Read it (the file is opened read-only); XD_ERR_INPUT when the file is
+/** Read it (the file is opened read-only); XD_ERR_INPUT when the file is
  * not a crossdyn output or its table does not match its hash. */
-int xd_input_read(const char *path, xd_input_record *in, xd_error *err);
-void xd_input_free(xd_input_record *in);
+XD_API int xd_input_read(const char *path, xd_input_record *in, xd_error *err);
+XD_API void xd_input_free(xd_input_record *in);
 
-/* /input/case_file (the case as given) and /input/geometry_table (the
+/** /input/case_file (the case as given) and /input/geometry_table (the
  * table's bytes, attribute sha256); either may be NULL. Flushes. */
-int xd_output_write_sources(xd_output *o, const char *case_file,
-                            const char *table_text, size_t table_len,
-                            xd_error *err);
-/* Append "UTC: command_line" to the root attribute history. Flushes. */
-int xd_output_history(xd_output *o, const char *command_line, xd_error *err);
-/* Replace /input/case and /input/parameters (a restart that extends the
+XD_API int xd_output_write_sources(xd_output *o, const char *case_file,
+                                   const char *table_text, size_t table_len,
+                                   xd_error *err);
+/** Append "UTC: command_line" to the root attribute history. Flushes. */
+XD_API int xd_output_history(xd_output *o, const char *command_line,
+                             xd_error *err);
+/** Replace /input/case and /input/parameters (a restart that extends the
  * run to more cycles). Flushes. */
-int xd_output_update_case(xd_output *o, const char *case_text,
-                          const xd_params *params, xd_error *err);
+XD_API int xd_output_update_case(xd_output *o, const char *case_text,
+                                 const xd_params *params, xd_error *err);
 
-/* The snapshot of a long-term file nearest cycle `wanted`: its cycle and
+/** The snapshot of a long-term file nearest cycle `wanted`: its cycle and
  * the per-node bed stiffness for the next pass and settlement (n_nodes
  * values each). */
-int xd_output_read_snapshot(const char *path, double wanted, size_t n_nodes,
-                            double *cycle, double *stiffness,
-                            double *settlement, xd_error *err);
+XD_API int xd_output_read_snapshot(const char *path, double wanted,
+                                   size_t n_nodes, double *cycle,
+                                   double *stiffness, double *settlement,
+                                   xd_error *err);
 
-/* Flush, close and rename PATH.partial to PATH (the commit); *o = NULL.
+/** Flush, close and rename PATH.partial to PATH (the commit); *o = NULL.
  * Returns the first error; after any failed write no rename is made. */
-int xd_output_close(xd_output **o, xd_error *err);
-/* Close without the commit; *o = NULL. keep_partial = 0 removes
+XD_API int xd_output_close(xd_output **o, xd_error *err);
+/** Close without the commit; *o = NULL. keep_partial = 0 removes
  * PATH.partial (a failed pass), 1 keeps it (a long-term run's last
  * complete snapshot, to --restart from). */
-int xd_output_abort(xd_output **o, int keep_partial);
-/* The file being written (PATH.partial). */
-const char *xd_output_path(const xd_output *o);
+XD_API int xd_output_abort(xd_output **o, int keep_partial);
+/** The file being written (PATH.partial). */
+XD_API const char *xd_output_path(const xd_output *o);
 
 #ifdef __cplusplus
 }

@@ -39,7 +39,8 @@ typedef enum {
 
 typedef enum {
   XD_CONTACT_RIGID = 0, /* wheel follows rail + geometry error */
-  XD_CONTACT_HERTZ = 1  /* reserved: Hertzian spring with loss of contact */
+  XD_CONTACT_HERTZ = 1  /* Hertzian spring with loss of contact (ida,
+                           cvode, arkode: solver.h capabilities) */
 } xd_contact;
 
 typedef enum {
@@ -154,7 +155,7 @@ typedef struct {
   xd_settlement_geometry settlement_in_geometry; /* L7 */
 } xd_settlement_params;
 
-/* [longterm]: the cycle loop (issue #4, later items). */
+/* [longterm]: the cycle loop (docs/longterm.md). */
 typedef struct {
   double cycles;          /* load cycles (axle passages) to simulate (-) */
   xd_cycle_jump cycle_jump;

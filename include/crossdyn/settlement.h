@@ -1,4 +1,5 @@
-/* crossdyn: the underlay's settlement and stiffness over many wheel passages,
+/** @file
+ * @brief crossdyn: the underlay's settlement and stiffness over many wheel passages,
  * eq. (34)-(50) of the paper, model-notes K1-K8 and L1-L7.
  *
  * A settlement state holds, per beam node p = 0..N at x_p = p dx:
@@ -17,6 +18,8 @@
 #ifndef CROSSDYN_SETTLEMENT_H
 #define CROSSDYN_SETTLEMENT_H
 
+#include "crossdyn/export.h"
+
 #include <stddef.h>
 
 #include "crossdyn/beam.h"
@@ -31,14 +34,14 @@ typedef struct xd_settlement xd_settlement;
 
 /* ---- settlement laws: a law is a row (docs/settlement.md) -------------- */
 
-enum { XD_LAW_FIELDS_MAX = 4 }; /* a law's own per-node fields, at most */
+enum { XD_LAW_FIELDS_MAX = 4 }; /**< a law's own per-node fields, at most */
 
-/* A per-node output field of a law (an HDF5 dataset under /longterm). */
+/** A per-node output field of a law (an HDF5 dataset under /longterm). */
 typedef struct {
   const char *name, *units, *long_name;
 } xd_settlement_field;
 
-/* The per-node arrays a law reads and writes (n entries each). H is the
+/** The per-node arrays a law reads and writes (n entries each). H is the
  * load history max(q_0) of eq. (45), kept for every law; s = s_T1 + s_T2;
  * field[k] are the law's own fields. */
 typedef struct {
@@ -47,71 +50,73 @@ typedef struct {
   double *field[XD_LAW_FIELDS_MAX];
 } xd_settlement_nodes;
 
-/* A settlement law, the way gsl_odeiv2_step_type is a stepper: a name and
+/** A settlement law, the way gsl_odeiv2_step_type is a stepper: a name and
  * its operations. The rows are in xd_settlement_laws; a new law is one
  * source file with its row, one line in src/settlement/laws.c, and its
  * keys (params.h, src/io/case_keys.c). */
 typedef struct {
-  const char *name;      /* the word of [settlement] law */
-  const char *reference; /* the source of its equation */
-  /* 1: the state is the load history H and the cycle count (a restart
+  const char *name;      /**< the word of [settlement] law */
+  const char *reference; /**< the source of its equation */
+  /** 1: the state is the load history H and the cycle count (a restart
    * rebuilds it from H, eq. (45)); 0: the state is s itself */
   int history_state;
-  size_t n_fields; /* its own fields, besides plastic and viscoplastic */
+  size_t n_fields; /**< its own fields, besides plastic and viscoplastic */
   const xd_settlement_field *fields;
-  /* its keys: finite and in range, else a message naming the key */
+  /** its keys: finite and in range, else a message naming the key */
   int (*check)(const xd_settlement_params *sp, xd_error *err);
-  /* s(N) at a fixed support load q (N/m) from s = 0 (m); 0 for q <= 0 */
+  /** s(N) at a fixed support load q (N/m) from s = 0 (m); 0 for q <= 0 */
   double (*closed_form)(const xd_settlement_params *sp, double q, double N);
-  /* advance every node from cycle c_prev to c (c >= c_prev) under the
+  /** advance every node from cycle c_prev to c (c >= c_prev) under the
    * support-load envelope q (N/m) of the pass: the settlement of
    * c - c_prev cycles from the load history */
   void (*settle)(const xd_settlement_params *sp, xd_settlement_nodes *nd,
                  const double *q, double c_prev, double c);
-  /* the jump controller's check (docs/longterm.md): the settlement (m) by
+  /** the jump controller's check (docs/longterm.md): the settlement (m) by
    * which node i would differ had dN cycles from the state nd been run
    * at q_act instead of the predicted q_pred */
   double (*miss)(const xd_settlement_params *sp, const xd_settlement_nodes *nd,
                  size_t i, double dN, double q_pred, double q_act);
-  /* the settlement (m) that follows a load q within one pass: the s0 of
+  /** the settlement (m) that follows a load q within one pass: the s0 of
    * the loop's gain (stability.c) */
   double (*one_pass)(const xd_settlement_params *sp, double q);
 } xd_settlement_law;
 
-/* The rows, index = xd_settlement_law_id, NULL-terminated; and their
+/** The rows, index = xd_settlement_law_id, NULL-terminated; and their
  * names in the same order (the words of the case key). */
-extern const xd_settlement_law *const xd_settlement_laws[];
-extern const char *const xd_settlement_law_words[];
+extern XD_API const xd_settlement_law *const xd_settlement_laws[];
+extern XD_API const char *const xd_settlement_law_words[];
 extern const size_t xd_settlement_num_laws;
 
-/* The row of sp->law (the paper's for an index out of range). */
-const xd_settlement_law *xd_settlement_law_of(const xd_settlement_params *sp);
+/** The row of sp->law (the paper's for an index out of range). */
+XD_API const xd_settlement_law *
+xd_settlement_law_of(const xd_settlement_params *sp);
 
 /* ---- pure functions --------------------------------------------------- */
 
-/* Settlement at a fixed support load q (N/m) after c load cycles by the
+/** Settlement at a fixed support load q (N/m) after c load cycles by the
  * case's law; the paper's is eq. (43):
  * s(c) = c_P1 q (1 + (1 - exp(c_P2 c))/3) (m). q <= 0 gives 0. */
-double xd_settlement_closed_form(const xd_settlement_params *sp, double q,
-                                 double c);
+XD_API double xd_settlement_closed_form(const xd_settlement_params *sp,
+                                        double q, double c);
 
-/* Underlay stiffness (N/m^2) for settlement s (m) and curvature kappa (1/m),
+/** Underlay stiffness (N/m^2) for settlement s (m) and curvature kappa (1/m),
  * eq. (49) with k_S = k_P = k_B0 (K4) and the clamps of K5:
  * k_T = min(b k_B0 / (2 + a), k_B0/2), a = clamp(1 - s/s_T0, 0, 1),
  * b = max(1 - kappa/kappa_0, 0). b = 0 is a void, k_T = 0. */
-double xd_settlement_stiffness_of(const xd_settlement_params *sp, double s,
-                                  double kappa);
+XD_API double xd_settlement_stiffness_of(const xd_settlement_params *sp,
+                                         double s, double kappa);
 
-/* Tonnage (Mt) carried by `cycles` load cycles: one cycle is one axle
+/** Tonnage (Mt) carried by `cycles` load cycles: one cycle is one axle
  * passage (L6), cycles * axle_load / 1e9 with axle_load in kg. */
-double xd_settlement_tonnage(const xd_settlement_params *sp, double cycles);
+XD_API double xd_settlement_tonnage(const xd_settlement_params *sp,
+                                    double cycles);
 
-/* Influence length 1/beta (m) of the new track, beta = (k/(4 EI))^(1/4)
+/** Influence length 1/beta (m) of the new track, beta = (k/(4 EI))^(1/4)
  * with k = k_B0/3 (50) and EI = bending stiffness (N m^2). */
-double xd_settlement_influence_length(const xd_settlement_params *sp,
-                                      double EI);
+XD_API double xd_settlement_influence_length(const xd_settlement_params *sp,
+                                             double EI);
 
-/* Smoothed curvature (K7) of the line s (n nodes, spacing dx) from the
+/** Smoothed curvature (K7) of the line s (n nodes, spacing dx) from the
  * nodes i_a..i_b only: at each node of the window, a parabola fitted by
  * least squares with the triweight (1 - u^2)^3, u = (x - x_c)/ell, over
  * |x - x_c| < ell; kappa = -(its second derivative). x_c = x_p, except
@@ -119,112 +124,119 @@ double xd_settlement_influence_length(const xd_settlement_params *sp,
  * lie in [x_a, x_b] (exact for any parabola up to the edge). Outside the
  * window kappa takes the value at the nearest edge. Needs ell >= 2 dx and
  * (i_b - i_a) dx >= 2 ell; kappa has n entries. */
-int xd_settlement_curvature_of(size_t n, double dx, const double *s, size_t i_a,
-                               size_t i_b, double ell, double *kappa,
-                               xd_error *err);
+XD_API int xd_settlement_curvature_of(size_t n, double dx, const double *s,
+                                      size_t i_a, size_t i_b, double ell,
+                                      double *kappa, xd_error *err);
 
 /* ---- stability of the coupling loop (docs/longterm.md) ----------------- */
 
-/* F(z), z = kap ell: the smoothed curvature (K7, dx -> 0) of cos(kap x)
+/** F(z), z = kap ell: the smoothed curvature (K7, dx -> 0) of cos(kap x)
  * over kap^2. F(0) = 1; it falls like z^-3 with sign changes. */
-double xd_settlement_curvature_transfer(double z);
+XD_API double xd_settlement_curvature_transfer(double z);
 
-/* T(kap): relative support-load ripple per relative stiffness ripple of
+/** T(kap): relative support-load ripple per relative stiffness ripple of
  * wavenumber kap (1/m) for a slow point load on a Winkler beam of stiffness
  * k (N/m^2) and bending stiffness EI (N m^2); T(0) = 1/4, T(inf) = 1. */
-double xd_settlement_load_transfer(double kap, double k, double EI);
+XD_API double xd_settlement_load_transfer(double kap, double k, double EI);
 
-/* The ratchet (45) clips the negative half of a ripple, so the multiplier
+/** The ratchet (45) clips the negative half of a ripple, so the multiplier
  * per pass of the fundamental is |1 - G|/2: the loop is stable for G < 3. */
 #define XD_LOOP_GAIN_LIMIT 3.0
 
 typedef struct {
-  double settlement;  /* uniform settled s0 of a new straight track (m) */
-  double stiffness;   /* its k_T (N/m^2) */
-  double gain;        /* max over kap of G = (s0/kappa_0) kap^2 F T */
-  double wavelength;  /* 2 pi / kap at the maximum (m) */
-  double curvature_length_min; /* smallest ell with gain <= the limit (m) */
+  double settlement;  /**< uniform settled s0 of a new straight track (m) */
+  double stiffness;   /**< its k_T (N/m^2) */
+  double gain;        /**< max over kap of G = (s0/kappa_0) kap^2 F T */
+  double wavelength;  /**< 2 pi / kap at the maximum (m) */
+  double curvature_length_min; /**< smallest ell with gain <= the limit (m) */
 } xd_settlement_stability;
 
-/* The linear gain of the map s -> kappa -> k_T -> q_0 -> s for a settlement
+/** The linear gain of the map s -> kappa -> k_T -> q_0 -> s for a settlement
  * ripple on the settled straight track under the wheel load (N), with the
  * case's curvature_length. A crossing settles more than the straight track
  * (a larger s0), so it needs a longer curvature_length than this bound. */
-int xd_settlement_loop_stability(const xd_settlement_params *sp, double EI,
-                                 double wheel_load,
-                                 xd_settlement_stability *out, xd_error *err);
+XD_API int xd_settlement_loop_stability(const xd_settlement_params *sp,
+                                        double EI, double wheel_load,
+                                        xd_settlement_stability *out,
+                                        xd_error *err);
 
 /* ---- the state -------------------------------------------------------- */
 
-/* The evaluated window (K8) of a case: [x_start + m L_i, x_end - m L_i],
+/** The evaluated window (K8) of a case: [x_start + m L_i, x_end - m L_i],
  * m = settlement.window_margin, L_i = the influence length above. Fails
  * (naming the keys) if it is shorter than 2 curvature_length. */
-int xd_settlement_window(const xd_params *p, double *x_a, double *x_b,
-                         xd_error *err);
+XD_API int xd_settlement_window(const xd_params *p, double *x_a, double *x_b,
+                                xd_error *err);
 
-/* A new track (48), (50): H = s = kappa = 0, k_T = k_B0/3 everywhere.
+/** A new track (48), (50): H = s = kappa = 0, k_T = k_B0/3 everywhere.
  * n_nodes = N + 1 nodes of spacing dx; the window [x_a, x_b] (m) snaps
  * inward to nodes and must hold at least 2 ell_kappa. */
-int xd_settlement_create(const xd_settlement_params *sp, size_t n_nodes,
-                         double dx, double x_a, double x_b, xd_settlement **out,
-                         xd_error *err);
-/* The same from a resolved case: grid from [track], window from
+XD_API int xd_settlement_create(const xd_settlement_params *sp, size_t n_nodes,
+                                double dx, double x_a, double x_b,
+                                xd_settlement **out, xd_error *err);
+/** The same from a resolved case: grid from [track], window from
  * xd_settlement_window. */
-int xd_settlement_create_from_params(const xd_params *p, xd_settlement **out,
-                                     xd_error *err);
-void xd_settlement_destroy(xd_settlement **st);
+XD_API int xd_settlement_create_from_params(const xd_params *p,
+                                            xd_settlement **out, xd_error *err);
+XD_API void xd_settlement_destroy(xd_settlement **st);
 
-/* Copy the whole state of src into dst (same node count), so that a
+/** Copy the whole state of src into dst (same node count), so that a
  * cycle-jump loop can save and restore it. */
-int xd_settlement_copy(xd_settlement *dst, const xd_settlement *src,
-                       xd_error *err);
+XD_API int xd_settlement_copy(xd_settlement *dst, const xd_settlement *src,
+                              xd_error *err);
 
-/* After pass c (c >= 0 load cycles so far, real-valued for cycle jumps):
+/** After pass c (c >= 0 load cycles so far, real-valued for cycle jumps):
  * eq. (45) H = max(H, q_0), (41) s_T1 = c_P1 H, (46) s_T2, (47) s; then the
  * smoothed curvature (K7, K8) and the stiffness for the next pass (49).
  * q_0 has n_nodes entries (xd_pass.support_load_max, N/m); they must be
  * finite. */
-int xd_settlement_update(xd_settlement *st, const double *q_0, size_t n,
-                         double c, xd_error *err);
+XD_API int xd_settlement_update(xd_settlement *st, const double *q_0, size_t n,
+                                double c, xd_error *err);
 
-/* A restart (xd_longterm_run): the state after cycle c from the load
+/** A restart (xd_longterm_run): the state after cycle c from the load
  * history H and the settlement s of a snapshot (n entries each). A law
  * whose state is H (the paper's) rebuilds everything from H and c, as
  * xd_settlement_update from a new track (s may then be NULL); the others
  * take s as it is. */
-int xd_settlement_restore(xd_settlement *st, const double *H, const double *s,
-                          size_t n, double c, xd_error *err);
+XD_API int xd_settlement_restore(xd_settlement *st, const double *H,
+                                 const double *s, size_t n, double c,
+                                 xd_error *err);
 
-/* The jump check of node i (the law's miss): the settlement (m) by which
+/** The jump check of node i (the law's miss): the settlement (m) by which
  * dN cycles from state st at the load q_act would differ from the same at
  * the predicted q_pred. */
-double xd_settlement_jump_miss(const xd_settlement *st, size_t i, double dN,
-                               double q_pred, double q_act);
+XD_API double xd_settlement_jump_miss(const xd_settlement *st, size_t i,
+                                      double dN, double q_pred, double q_act);
 
-/* The law of the state and its own fields (k < its n_fields). */
-const xd_settlement_law *xd_settlement_law_of_state(const xd_settlement *st);
-const double *xd_settlement_law_field(const xd_settlement *st, size_t k);
+/** The law of the state and its own fields (k < its n_fields). */
+XD_API const xd_settlement_law *
+xd_settlement_law_of_state(const xd_settlement *st);
+XD_API const double *xd_settlement_law_field(const xd_settlement *st, size_t k);
 
-/* Write k_T into the beam's bed stiffness (xd_beam_stiffness). The beam
+/** Write k_T into the beam's bed stiffness (xd_beam_stiffness). The beam
  * must have the state's node count and dx. */
-int xd_settlement_apply(const xd_settlement *st, xd_beam *beam, xd_error *err);
+XD_API int xd_settlement_apply(const xd_settlement *st, xd_beam *beam,
+                               xd_error *err);
 
-/* Read-only views of the per-node arrays (n_nodes entries each). */
-size_t xd_settlement_num_nodes(const xd_settlement *st);
-double xd_settlement_dx(const xd_settlement *st);
-double xd_settlement_cycles(const xd_settlement *st); /* c of last update */
-/* Window nodes i_a..i_b (inclusive). */
-void xd_settlement_window_nodes(const xd_settlement *st, size_t *i_a,
-                                size_t *i_b);
-const double *xd_settlement_history(const xd_settlement *st);      /* H */
-const double *xd_settlement_plastic(const xd_settlement *st);      /* s_T1 */
-const double *xd_settlement_viscoplastic(const xd_settlement *st); /* s_T2 */
-const double *xd_settlement_total(const xd_settlement *st);        /* s */
-/* The settlement line as the model uses it: s inside the window, held at
+/** Read-only views of the per-node arrays (n_nodes entries each). */
+XD_API size_t xd_settlement_num_nodes(const xd_settlement *st);
+XD_API double xd_settlement_dx(const xd_settlement *st);
+XD_API double
+xd_settlement_cycles(const xd_settlement *st); /**< c of last update */
+/** Window nodes i_a..i_b (inclusive). */
+XD_API void xd_settlement_window_nodes(const xd_settlement *st, size_t *i_a,
+                                       size_t *i_b);
+XD_API const double *xd_settlement_history(const xd_settlement *st); /**< H */
+XD_API const double *xd_settlement_plastic(const xd_settlement *st); /**< s_T1 */
+XD_API const double *
+xd_settlement_viscoplastic(const xd_settlement *st);               /**< s_T2 */
+XD_API const double *xd_settlement_total(const xd_settlement *st); /**< s */
+/** The settlement line as the model uses it: s inside the window, held at
  * the edge value outside (for the wheel's path under L7). */
-const double *xd_settlement_line(const xd_settlement *st);
-const double *xd_settlement_curvature(const xd_settlement *st); /* kappa */
-const double *xd_settlement_stiffness(const xd_settlement *st); /* k_T */
+XD_API const double *xd_settlement_line(const xd_settlement *st);
+XD_API const double *
+xd_settlement_curvature(const xd_settlement *st); /**< kappa */
+XD_API const double *xd_settlement_stiffness(const xd_settlement *st); /**< k_T */
 
 #ifdef __cplusplus
 }

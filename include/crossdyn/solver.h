@@ -1,4 +1,5 @@
-/* crossdyn: how a solver of one wheel passage plugs in.
+/** @file
+ * @brief crossdyn: how a solver of one wheel passage plugs in.
  *
  * A solver is a row of a table (xd_solver_type): its name (the word of
  * `[solver] method`), its capabilities, and a run function. The run
@@ -17,6 +18,8 @@
 #ifndef CROSSDYN_SOLVER_H
 #define CROSSDYN_SOLVER_H
 
+#include "crossdyn/export.h"
+
 #include <signal.h>
 #include <stddef.h>
 
@@ -29,83 +32,83 @@
 extern "C" {
 #endif
 
-/* Integrator statistics (adaptive solvers; the fixed-step scheme fills
+/** Integrator statistics (adaptive solvers; the fixed-step scheme fills
  * steps and last_step only). */
 typedef struct {
   long steps, res_evals, jac_evals, lin_setups, nonlin_iters, nonlin_fails,
       err_test_fails, restarts;
-  double last_step; /* s */
+  double last_step; /**< s */
   int last_order;
 } xd_solver_stats;
 
-/* One sample of the series at the contact. */
+/** One sample of the series at the contact. */
 typedef struct {
-  double t;                   /* s */
-  double x_contact;           /* m */
-  double contact_force;       /* N, positive in compression */
-  double wheel_displacement;  /* z_U (m), downward */
-  double rail_displacement;   /* z_T at the contact (m), downward */
-  double sprung_displacement; /* z_S (m), downward (0 without suspension) */
-  double wheel_acceleration;  /* d2 z_U / dt2 (m/s^2), downward */
+  double t;                   /**< s */
+  double x_contact;           /**< m */
+  double contact_force;       /**< N, positive in compression */
+  double wheel_displacement;  /**< z_U (m), downward */
+  double rail_displacement;   /**< z_T at the contact (m), downward */
+  double sprung_displacement; /**< z_S (m), downward (0 without suspension) */
+  double wheel_acceleration;  /**< d2 z_U / dt2 (m/s^2), downward */
 } xd_sample;
 
-/* One integrator step as the envelopes see it: for `count` nodes from node
+/** One integrator step as the envelopes see it: for `count` nodes from node
  * `first`, the values and time derivatives at both ends of [t_a, t_a + h]
  * of the displacement z and of the velocity unknown u (arrays indexed
  * from 0 = node `first`). The support load is q = k z + eta u, with
  * q_t = k z_t + eta u_t. */
 typedef struct {
   size_t first, count;
-  double h; /* s */
-  const double *z[2], *z_t[2], *u[2], *u_t[2]; /* [0]: t_a, [1]: t_a + h */
+  double h; /**< s */
+  const double *z[2], *z_t[2], *u[2], *u_t[2]; /**< [0]: t_a, [1]: t_a + h */
 } xd_pass_span;
 
-/* What a sink does with a solver's results. Nodal arrays have N + 1
+/** What a sink does with a solver's results. Nodal arrays have N + 1
  * entries (the beam's nodes, ends included). */
 typedef struct {
-  /* a series sample with the nodal state z, z_t at its time */
+  /** a series sample with the nodal state z, z_t at its time */
   int (*sample)(void *ctx, const xd_sample *s, const double *z,
                 const double *zd, xd_error *err);
-  /* one state (fixed-step scheme, a restart) into the envelopes */
+  /** one state (fixed-step scheme, a restart) into the envelopes */
   void (*fold_state)(void *ctx, const double *z, const double *zd);
-  /* a whole integrator step into the envelopes (adaptive solvers) */
+  /** a whole integrator step into the envelopes (adaptive solvers) */
   void (*fold_span)(void *ctx, const xd_pass_span *sp);
-  /* a snapshot of the rail at t */
+  /** a snapshot of the rail at t */
   int (*field)(void *ctx, double t, const double *z, const double *zd,
                xd_error *err);
-  /* loss (kind -1) or regain (+1) of contact at t, x */
+  /** loss (kind -1) or regain (+1) of contact at t, x */
   int (*event)(void *ctx, double t, double x, int kind, xd_error *err);
-  /* the rigid wheel's impulse at the nose kink (N s) and where (m) */
+  /** the rigid wheel's impulse at the nose kink (N s) and where (m) */
   void (*impulse)(void *ctx, double J, double x);
-  /* at the end (also of a failed run): statistics, steps, solver seconds */
+  /** at the end (also of a failed run): statistics, steps, solver seconds */
   void (*finish)(void *ctx, const xd_solver_stats *st, double wall_time);
 } xd_sink_ops;
 
 typedef struct {
   const xd_sink_ops *ops;
   void *ctx;
-  double field_interval; /* s: snapshots wanted every this; 0 = none */
-  /* a flag (a signal handler's) that, once non-zero, stops the solver
+  double field_interval; /**< s: snapshots wanted every this; 0 = none */
+  /** a flag (a signal handler's) that, once non-zero, stops the solver
    * with XD_ERR_INTERRUPTED; NULL = never */
   const volatile sig_atomic_t *stop;
 } xd_sink;
 
-/* What every solver calls on each new state (t, contact at x_c):
+/** What every solver calls on each new state (t, contact at x_c):
  * XD_ERR_SOLVER when a value of z, zd (n nodes) is not finite, naming t,
  * x_c and the node, and XD_ERR_INTERRUPTED when the sink's stop flag is
  * set. */
-int xd_sink_check_state(const xd_sink *sink, const double *z,
-                        const double *zd, size_t n, double t, double x_c,
-                        const char *solver, xd_error *err);
+XD_API int xd_sink_check_state(const xd_sink *sink, const double *z,
+                               const double *zd, size_t n, double t, double x_c,
+                               const char *solver, xd_error *err);
 
-/* Capabilities of a solver. */
+/** Capabilities of a solver. */
 enum {
-  XD_SOLVER_RIGID = 1u << 0,      /* rigid contact (the paper's) */
-  XD_SOLVER_HERTZ = 1u << 1,      /* Hertz contact with loss of contact */
-  XD_SOLVER_ADAPTIVE = 1u << 2,   /* error-controlled steps: rtol, atol */
-  XD_SOLVER_DENSE = 1u << 3,      /* dense output: exact envelopes */
-  XD_SOLVER_FIXED_STEP = 1u << 4, /* solver.dt is its step */
-  XD_SOLVER_WHEEL_MASS = 1u << 5  /* needs unsprung_mass > 0 (an ODE with
+  XD_SOLVER_RIGID = 1u << 0,      /**< rigid contact (the paper's) */
+  XD_SOLVER_HERTZ = 1u << 1,      /**< Hertz contact with loss of contact */
+  XD_SOLVER_ADAPTIVE = 1u << 2,   /**< error-controlled steps: rtol, atol */
+  XD_SOLVER_DENSE = 1u << 3,      /**< dense output: exact envelopes */
+  XD_SOLVER_FIXED_STEP = 1u << 4, /**< solver.dt is its step */
+  XD_SOLVER_WHEEL_MASS = 1u << 5  /**< needs unsprung_mass > 0 (an ODE with
                                      the wheel's mass on the diagonal) */
 };
 
@@ -114,28 +117,28 @@ typedef int (*xd_solver_run_fn)(const xd_params *params, const xd_beam *beam,
                                 xd_error *err);
 
 typedef struct {
-  const char *name;    /* the case word: `[solver] method = <name>` */
-  unsigned caps;       /* XD_SOLVER_* */
+  const char *name;    /**< the case word: `[solver] method = <name>` */
+  unsigned caps;       /**< XD_SOLVER_* */
   xd_solver_run_fn run;
-  const char *summary; /* one line for docs and --help */
+  const char *summary; /**< one line for docs and --help */
 } xd_solver_type;
 
-/* The registry: rows in a fixed order (the row's index is the value of
+/** The registry: rows in a fixed order (the row's index is the value of
  * `[solver] method` in xd_params; XD_METHOD_* name the first three). */
-size_t xd_solver_count(void);
-const xd_solver_type *xd_solver_at(size_t index);
-/* The row of a name, or NULL. */
-const xd_solver_type *xd_solver_find(const char *name);
-/* The row of params->solver.method (NULL when out of range). */
-const xd_solver_type *xd_solver_of(const xd_params *params);
-/* The names in row order, NULL-terminated (the words of the case key). */
-extern const char *const xd_solver_words[];
+XD_API size_t xd_solver_count(void);
+XD_API const xd_solver_type *xd_solver_at(size_t index);
+/** The row of a name, or NULL. */
+XD_API const xd_solver_type *xd_solver_find(const char *name);
+/** The row of params->solver.method (NULL when out of range). */
+XD_API const xd_solver_type *xd_solver_of(const xd_params *params);
+/** The names in row order, NULL-terminated (the words of the case key). */
+extern XD_API const char *const xd_solver_words[];
 
-/* The capability rules, in one place: XD_ERR_INPUT naming [solver] method
+/** The capability rules, in one place: XD_ERR_INPUT naming [solver] method
  * (and the key that conflicts) when the case asks what the solver cannot
  * do. */
-int xd_solver_check(const xd_solver_type *type, const xd_params *params,
-                    xd_error *err);
+XD_API int xd_solver_check(const xd_solver_type *type, const xd_params *params,
+                           xd_error *err);
 
 #ifdef __cplusplus
 }

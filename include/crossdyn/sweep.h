@@ -1,4 +1,5 @@
-/* crossdyn: parameter sweeps (issue #12; docs/sweeps.md).
+/** @file
+ * @brief crossdyn: parameter sweeps (issue #12; docs/sweeps.md).
  *
  * A sweep is a base case, fixed overrides for every case and a list of
  * cases, each a list of overrides "section.key=value". Every case is the
@@ -24,6 +25,8 @@
 #ifndef CROSSDYN_SWEEP_H
 #define CROSSDYN_SWEEP_H
 
+#include "crossdyn/export.h"
+
 #include <signal.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -38,43 +41,43 @@ extern "C" {
 
 typedef struct xd_sweep xd_sweep;
 
-/* Read a sweep file, expand its axes and check every case (docs/sweeps.md).
+/** Read a sweep file, expand its axes and check every case (docs/sweeps.md).
  * XD_ERR_INPUT names the file, line, section and key of a bad entry, or the
  * case index, its overrides and the key for a case that does not resolve.
  * Warnings of the cases go to warn (may be NULL), once per distinct text. */
-int xd_sweep_load_file(const char *path, FILE *warn, xd_sweep **out,
-                       xd_error *err);
+XD_API int xd_sweep_load_file(const char *path, FILE *warn, xd_sweep **out,
+                              xd_error *err);
 
-/* An empty sweep on a base case file (NULL: the embedded default case) with
+/** An empty sweep on a base case file (NULL: the embedded default case) with
  * n_fixed overrides for every case. */
-int xd_sweep_create(const char *base_path, const char *const *fixed,
-                    size_t n_fixed, xd_sweep **out, xd_error *err);
-/* Append a case of n overrides "section.key=value"; it is checked at once
+XD_API int xd_sweep_create(const char *base_path, const char *const *fixed,
+                           size_t n_fixed, xd_sweep **out, xd_error *err);
+/** Append a case of n overrides "section.key=value"; it is checked at once
  * (XD_ERR_INPUT naming its index and the key; the sweep is unchanged). */
-int xd_sweep_add_case(xd_sweep *sw, const char *const *overrides, size_t n,
-                      FILE *warn, xd_error *err);
-void xd_sweep_destroy(xd_sweep **sw);
+XD_API int xd_sweep_add_case(xd_sweep *sw, const char *const *overrides,
+                             size_t n, FILE *warn, xd_error *err);
+XD_API void xd_sweep_destroy(xd_sweep **sw);
 
-size_t xd_sweep_num_cases(const xd_sweep *sw);
-/* The name (the sweep file's stem, or "sweep") and the sweep file's text
+XD_API size_t xd_sweep_num_cases(const xd_sweep *sw);
+/** The name (the sweep file's stem, or "sweep") and the sweep file's text
  * ("" for a sweep built case by case). */
-const char *xd_sweep_name(const xd_sweep *sw);
-const char *xd_sweep_text(const xd_sweep *sw);
-/* The overrides of case i: its own (axes), as given. */
-size_t xd_sweep_num_overrides(const xd_sweep *sw, size_t i);
-const char *xd_sweep_override(const xd_sweep *sw, size_t i, size_t k);
-/* The keys that vary ("section.key", in axis order) and the SI value of key
+XD_API const char *xd_sweep_name(const xd_sweep *sw);
+XD_API const char *xd_sweep_text(const xd_sweep *sw);
+/** The overrides of case i: its own (axes), as given. */
+XD_API size_t xd_sweep_num_overrides(const xd_sweep *sw, size_t i);
+XD_API const char *xd_sweep_override(const xd_sweep *sw, size_t i, size_t k);
+/** The keys that vary ("section.key", in axis order) and the SI value of key
  * k in case i (NaN for a word). */
-size_t xd_sweep_num_keys(const xd_sweep *sw);
-const char *xd_sweep_key(const xd_sweep *sw, size_t k);
-const char *xd_sweep_key_units(const xd_sweep *sw, size_t k);
-double xd_sweep_value(const xd_sweep *sw, size_t i, size_t k);
-/* The expected cost of case i, relative (nodes x time steps x passes x a
+XD_API size_t xd_sweep_num_keys(const xd_sweep *sw);
+XD_API const char *xd_sweep_key(const xd_sweep *sw, size_t k);
+XD_API const char *xd_sweep_key_units(const xd_sweep *sw, size_t k);
+XD_API double xd_sweep_value(const xd_sweep *sw, size_t i, size_t k);
+/** The expected cost of case i, relative (nodes x time steps x passes x a
  * solver factor): the work queue hands out the largest first. */
-double xd_sweep_cost(const xd_sweep *sw, size_t i);
-/* Case i loaded, overridden and resolved; *c is the caller's to destroy. */
-int xd_sweep_case(const xd_sweep *sw, size_t i, xd_case **c, xd_params *p,
-                  FILE *warn, xd_error *err);
+XD_API double xd_sweep_cost(const xd_sweep *sw, size_t i);
+/** Case i loaded, overridden and resolved; *c is the caller's to destroy. */
+XD_API int xd_sweep_case(const xd_sweep *sw, size_t i, xd_case **c,
+                         xd_params *p, FILE *warn, xd_error *err);
 
 /* ---- results ---- */
 
@@ -82,37 +85,37 @@ typedef enum {
   XD_SWEEP_NOT_RUN = 0,
   XD_SWEEP_DONE = 1,
   XD_SWEEP_FAILED = 2,
-  XD_SWEEP_INTERRUPTED = 3 /* stopped by a signal; the rest not run */
+  XD_SWEEP_INTERRUPTED = 3 /**< stopped by a signal; the rest not run */
 } xd_sweep_status;
 
-/* One case's record. Metrics are NaN (passes -1) when not available: a
+/** One case's record. Metrics are NaN (passes -1) when not available: a
  * failed case, or the long-term ones of a single pass. */
 typedef struct {
   xd_sweep_status status;
-  int code;                      /* the failure's XD_ERR_* (0 when done) */
-  char message[XD_ERROR_MSG_MAX]; /* the failure's message */
-  double wall_time;              /* s, of the run that made the file */
+  int code;                      /**< the failure's XD_ERR_* (0 when done) */
+  char message[XD_ERROR_MSG_MAX]; /**< the failure's message */
+  double wall_time;              /**< s, of the run that made the file */
   char host[64];
-  int rank;                      /* MPI rank (0 in a serial run) */
-  double peak_contact_force;     /* N: max over the pass, or over the
+  int rank;                      /**< MPI rank (0 in a serial run) */
+  double peak_contact_force;     /**< N: max over the pass, or over the
                                     snapshots' passes of a lifecycle */
-  double max_support_load;       /* N/m, likewise */
-  double contact_force_first, contact_force_last; /* N, lifecycle */
-  double nose_settlement;        /* m, at the node nearest the nose, last
+  double max_support_load;       /**< N/m, likewise */
+  double contact_force_first, contact_force_last; /**< N, lifecycle */
+  double nose_settlement;        /**< m, at the node nearest the nose, last
                                     cycle */
-  long passes;                   /* dynamic passes of a lifecycle */
+  long passes;                   /**< dynamic passes of a lifecycle */
   size_t n_snapshots;
-  double *snapshot_cycle, *snapshot_nose_settlement; /* owned */
+  double *snapshot_cycle, *snapshot_nose_settlement; /**< owned */
 } xd_sweep_result;
 
-/* Results for n cases, all not run; free with xd_sweep_results_free. */
-xd_sweep_result *xd_sweep_results_create(size_t n, xd_error *err);
-void xd_sweep_results_free(xd_sweep_result **r, size_t n);
-const char *xd_sweep_status_name(xd_sweep_status s);
+/** Results for n cases, all not run; free with xd_sweep_results_free. */
+XD_API xd_sweep_result *xd_sweep_results_create(size_t n, xd_error *err);
+XD_API void xd_sweep_results_free(xd_sweep_result **r, size_t n);
+XD_API const char *xd_sweep_status_name(xd_sweep_status s);
 
 /* ---- running ---- */
 
-/* Run one resolved case to the HDF5 file path (written as path.partial and
+/** Run one resolved case to the HDF5 file path (written as path.partial and
  * renamed on success; a long-term case may continue path.partial when it
  * exists). cmdline is recorded in the file. XD_OK or a failure with err. */
 typedef int (*xd_sweep_runner)(void *ctx, const xd_case *c, xd_params *p,
@@ -120,72 +123,73 @@ typedef int (*xd_sweep_runner)(void *ctx, const xd_case *c, xd_params *p,
                                xd_error *err);
 
 typedef struct {
-  const char *dir;          /* the sweep's directory (created) */
+  const char *dir;          /**< the sweep's directory (created) */
   xd_sweep_runner run;
   void *run_ctx;
-  const char *command;      /* recorded in each file, "... --case N"
+  const char *command;      /**< recorded in each file, "... --case N"
                                appended (NULL: "sweep") */
-  FILE *progress;           /* one line per case, or NULL */
-  const volatile sig_atomic_t *stop; /* set by a signal: stop, or NULL */
+  FILE *progress;           /**< one line per case, or NULL */
+  const volatile sig_atomic_t *stop; /**< set by a signal: stop, or NULL */
 } xd_sweep_options;
 
-/* Check DIR against the sweep (it need not exist): a case file there whose
+/** Check DIR against the sweep (it need not exist): a case file there whose
  * /input/case is not its case, or a case file beyond the cases, is
  * XD_ERR_INPUT listing the indices. Fills res with the cases already done
  * (status files, or the metrics of a complete file without one). */
-int xd_sweep_check_dir(const xd_sweep *sw, const char *dir,
-                       xd_sweep_result *res, xd_error *err);
+XD_API int xd_sweep_check_dir(const xd_sweep *sw, const char *dir,
+                              xd_sweep_result *res, xd_error *err);
 
-/* The cases still to run (not done in res), largest expected cost first:
+/** The cases still to run (not done in res), largest expected cost first:
  * *order (malloc'ed) of *n indices. */
-int xd_sweep_order(const xd_sweep *sw, const xd_sweep_result *res,
-                   size_t **order, size_t *n, xd_error *err);
+XD_API int xd_sweep_order(const xd_sweep *sw, const xd_sweep_result *res,
+                          size_t **order, size_t *n, xd_error *err);
 
-/* Run case i now (creating DIR) and write its status file; res is its
+/** Run case i now (creating DIR) and write its status file; res is its
  * record. XD_OK when the case ran, failed or was interrupted (see
  * res->status); a failure only when the status file cannot be written. */
-int xd_sweep_run_case(const xd_sweep *sw, size_t i, const xd_sweep_options *o,
-                      int rank, xd_sweep_result *res, xd_error *err);
+XD_API int xd_sweep_run_case(const xd_sweep *sw, size_t i,
+                             const xd_sweep_options *o, int rank,
+                             xd_sweep_result *res, xd_error *err);
 
-/* The restart check of one case (what xd_sweep_check_dir does for each):
+/** The restart check of one case (what xd_sweep_check_dir does for each):
  * res is its record when its file in DIR is complete and its case's (then
  * done), else not run; XD_ERR_INPUT when the file is another case's. */
-int xd_sweep_check_case(const xd_sweep *sw, const char *dir, size_t i,
-                        xd_sweep_result *res, xd_error *err);
+XD_API int xd_sweep_check_case(const xd_sweep *sw, const char *dir, size_t i,
+                               xd_sweep_result *res, xd_error *err);
 
-/* Read the status file of case i in DIR into res (XD_OK also when there is
+/** Read the status file of case i in DIR into res (XD_OK also when there is
  * none: res is then not run). */
-int xd_sweep_read_status(const xd_sweep *sw, const char *dir, size_t i,
-                         xd_sweep_result *res, xd_error *err);
+XD_API int xd_sweep_read_status(const xd_sweep *sw, const char *dir, size_t i,
+                                xd_sweep_result *res, xd_error *err);
 
-/* Write DIR/index.csv and DIR/index.h5 (each as .partial, renamed). */
-int xd_sweep_write_index(const xd_sweep *sw, const char *dir,
-                         const xd_sweep_result *res, xd_error *err);
-int xd_sweep_write_index_csv(const xd_sweep *sw, const char *dir,
-                             const xd_sweep_result *res, xd_error *err);
+/** Write DIR/index.csv and DIR/index.h5 (each as .partial, renamed). */
+XD_API int xd_sweep_write_index(const xd_sweep *sw, const char *dir,
+                                const xd_sweep_result *res, xd_error *err);
+XD_API int xd_sweep_write_index_csv(const xd_sweep *sw, const char *dir,
+                                    const xd_sweep_result *res, xd_error *err);
 
-/* The whole sweep in this process: check DIR, run every case not done
+/** The whole sweep in this process: check DIR, run every case not done
  * (largest first), the index after each case and at the end. XD_OK when
  * every case ran (some may have failed: count them in res),
  * XD_ERR_INTERRUPTED when the stop flag ended it, another failure when
  * DIR is refused or cannot be written. */
-int xd_sweep_run(const xd_sweep *sw, const xd_sweep_options *o,
-                 xd_sweep_result *res, xd_error *err);
+XD_API int xd_sweep_run(const xd_sweep *sw, const xd_sweep_options *o,
+                        xd_sweep_result *res, xd_error *err);
 
-/* The same over the ranks of MPI_COMM_WORLD (MPI initialised by the
+/** The same over the ranks of MPI_COMM_WORLD (MPI initialised by the
  * caller with at least MPI_THREAD_SERIALIZED): rank 0 checks DIR and hands
  * the cases out one at a time, largest first, to whichever rank asks, and
  * runs cases itself meanwhile (a second thread serves the queue); every
  * rank writes its cases' files; rank 0 writes the index, and its res holds
  * every case. Collective: every rank calls it with the same sweep.
  * In library crossdyn_mpi (CMake target crossdyn::crossdyn_mpi). */
-int xd_sweep_run_mpi(const xd_sweep *sw, const xd_sweep_options *o,
-                     xd_sweep_result *res, xd_error *err);
-/* crossdyn_mpi: MPI_Init_thread (MPI_THREAD_SERIALIZED) when the process
+XD_API int xd_sweep_run_mpi(const xd_sweep *sw, const xd_sweep_options *o,
+                            xd_sweep_result *res, xd_error *err);
+/** crossdyn_mpi: MPI_Init_thread (MPI_THREAD_SERIALIZED) when the process
  * was started by mpirun, mpiexec or srun with MPI (their environment): 1
  * and this rank and the size; else 0 and MPI is not touched. */
-int xd_sweep_mpi_init(int *argc, char ***argv, int *rank, int *size);
-void xd_sweep_mpi_finalize(void);
+XD_API int xd_sweep_mpi_init(int *argc, char ***argv, int *rank, int *size);
+XD_API void xd_sweep_mpi_finalize(void);
 
 #ifdef __cplusplus
 }

@@ -1,4 +1,5 @@
-/* crossdyn: the wheel trajectory z_W(x) from an axle-box acceleration
+/** @file
+ * @brief crossdyn: the wheel trajectory z_W(x) from an axle-box acceleration
  * record by band-limited double integration (issue #9; the published
  * axle-box methods, docs/trajectory.md):
  *
@@ -13,6 +14,8 @@
 #ifndef CROSSDYN_TRAJECTORY_H
 #define CROSSDYN_TRAJECTORY_H
 
+#include "crossdyn/export.h"
+
 #include <stddef.h>
 
 #include "crossdyn/error.h"
@@ -23,40 +26,41 @@
 extern "C" {
 #endif
 
-struct xd_trajectory_filters; /* the designed filters (private) */
+struct xd_trajectory_filters; /**< the designed filters (private) */
 
-/* A trajectory and the band it was made with (its attributes). */
+/** A trajectory and the band it was made with (its attributes). */
 typedef struct {
   size_t n;
-  double *x, *z; /* m, x = k dx (integer k); z positive downward like z_U */
-  double f_lo, f_hi, v_mean, fs_work; /* Hz, m/s: the band as used */
-  double lambda_min, lambda_max;      /* m */
-  long order;                         /* Butterworth order of each half */
-  double taper;                       /* Tukey fraction at each end */
-  double x_first_valid, x_last_valid; /* m: the part of the record kept */
-  /* further attributes */
-  double dx;            /* m, the grid spacing */
-  double fs;            /* Hz, the record's rate */
-  size_t decimation;    /* M: fs_work = fs / M */
-  double settle_length; /* m dropped beyond each taper (2 lambda_max) */
-  double deviation;     /* max | |H| - |H_ideal| | of one band-pass (-) */
-  double antialias_ripple; /* max | |H_aa| - 1 | for f <= f_hi (-) */
-  char kept[XD_NAME_MAX];  /* one sentence: which part of the record is kept */
+  double *x, *z; /**< m, x = k dx (integer k); z positive downward like z_U */
+  double f_lo, f_hi, v_mean, fs_work; /**< Hz, m/s: the band as used */
+  double lambda_min, lambda_max;      /**< m */
+  long order;                         /**< Butterworth order of each half */
+  double taper;                       /**< Tukey fraction at each end */
+  double x_first_valid, x_last_valid; /**< m: the part of the record kept */
+  /** further attributes */
+  double dx;            /**< m, the grid spacing */
+  double fs;            /**< Hz, the record's rate */
+  size_t decimation;    /**< M: fs_work = fs / M */
+  double settle_length; /**< m dropped beyond each taper (2 lambda_max) */
+  double deviation;     /**< max | |H| - |H_ideal| | of one band-pass (-) */
+  double antialias_ripple; /**< max | |H_aa| - 1 | for f <= f_hi (-) */
+  char kept[XD_NAME_MAX];  /**< one sentence: which part of the record is kept */
   struct xd_trajectory_filters *filters;
 } xd_trajectory;
 
-/* The trajectory of record r with the band and grid of p. XD_ERR_INPUT
+/** The trajectory of record r with the band and grid of p. XD_ERR_INPUT
  * (naming r->source and the [trajectory] key) when lambda_min >=
  * lambda_max, when f_hi reaches the Nyquist frequency of the record, or
  * when the record is too short: shorter than 2 lambda_max (2 periods of
  * f_lo), or nothing left beyond its tapers and a settling length of
  * 2 lambda_max at each end (so it must cover more than 4 lambda_max / (1 -
  * 2 taper)). */
-int xd_trajectory_compute(const xd_record *r, const xd_trajectory_params *p,
-                          xd_trajectory **out, xd_error *err);
-void xd_trajectory_destroy(xd_trajectory **t);
+XD_API int xd_trajectory_compute(const xd_record *r,
+                                 const xd_trajectory_params *p,
+                                 xd_trajectory **out, xd_error *err);
+XD_API void xd_trajectory_destroy(xd_trajectory **t);
 
-/* The same band-pass as the chain applied to z[0..n-1] given on a uniform
+/** The same band-pass as the chain applied to z[0..n-1] given on a uniform
  * x grid of spacing dx, treating x as time at speed v: for putting a
  * simulated trajectory through the band of a measured one. As in the
  * chain: decimation to 16..32 samples per lambda_min (zero-phase
@@ -67,14 +71,14 @@ void xd_trajectory_destroy(xd_trajectory **t);
  * the band does not fit the grid (lambda_min < 2.5 dx, n dx < 2
  * lambda_max) or the single-precision design deviates from the ideal
  * Butterworth by more than 1e-3. */
-int xd_trajectory_bandpass_x(const double *z, size_t n, double dx,
-                             const xd_trajectory_params *p, double v,
-                             double *out, xd_error *err);
+XD_API int xd_trajectory_bandpass_x(const double *z, size_t n, double dx,
+                                    const xd_trajectory_params *p, double v,
+                                    double *out, xd_error *err);
 
-/* The designed magnitude response of the whole chain's band-pass at f (Hz):
+/** The designed magnitude response of the whole chain's band-pass at f (Hz):
  * |H_aa(f)| |H_bp(f)|^6 (the anti-alias FIR once, the band-pass three times
  * forward and backward), from the coefficients actually used. */
-double xd_trajectory_response(const xd_trajectory *t, double f);
+XD_API double xd_trajectory_response(const xd_trajectory *t, double f);
 
 #ifdef __cplusplus
 }

@@ -4,8 +4,10 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "cli/cli_impl.h"
+#include "core/clock_impl.h"
 
 int xd_cli_exit_code(int code) {
   switch (code) {
@@ -112,4 +114,73 @@ char *xd_cli_join_args(int argc, char **argv) {
     strcat(s, argv[i]);
   }
   return s;
+}
+
+/* ---- the postprocess scripts: never the build tree from an install ---- */
+
+/* The directory of the running program (/proc/self/exe), in dir. */
+static int exe_dir(char *dir, size_t n) {
+  ssize_t len = readlink("/proc/self/exe", dir, n - 1);
+  if (len <= 0 || (size_t)len >= n - 1) return 0;
+  dir[len] = '\0';
+  char *slash = strrchr(dir, '/');
+  if (!slash) return 0;
+  *slash = '\0';
+  return 1;
+}
+
+int xd_cli_find_script(const char *name, char *buf, size_t n) {
+  const char *env = getenv("CROSSDYN_POSTPROCESS");
+  char dir[XD_PATH_MAX];
+  if (env && *env)
+    snprintf(buf, n, "%s/%s", env, name);
+  else if (!exe_dir(dir, sizeof dir))
+    return 0;
+  else if (strcmp(dir, XD_BUILD_BIN_DIR) == 0)
+    snprintf(buf, n, "%s/%s", XD_BUILD_POSTPROCESS_DIR, name);
+  else
+    snprintf(buf, n, "%s/%s/postprocess/%s", dir, XD_INSTALL_BIN_TO_DATA, name);
+  return access(buf, R_OK) == 0;
+}
+
+/* ---- progress on standard error, on a terminal only ---- */
+
+int xd_cli_progress_wanted(int quiet) {
+  return !quiet && isatty(STDERR_FILENO);
+}
+
+void xd_cli_progress_line(void *ctx, double fraction) {
+  const xd_cli_progress *pr = ctx;
+  fprintf(stderr, "\r%s: %3.0f%%  %.1f s", pr->label, 100.0 * fraction,
+          xd_wall_seconds() - pr->t0);
+  fflush(stderr);
+}
+
+void xd_cli_progress_end(void) {
+  fputs("\r\033[K", stderr);
+  fflush(stderr);
+}
+
+/* ---- --option=VALUE as --option VALUE, for every command ---- */
+
+static char **split_argv; /* reachable until exit: main's argv */
+
+int xd_cli_split_long_options(int *argc, char ***argv) {
+  int n = *argc;
+  for (int i = 1; i < *argc; ++i)
+    n += strncmp((*argv)[i], "--", 2) == 0 && strchr((*argv)[i], '=');
+  if (n == *argc) return 0;
+  split_argv = calloc((size_t)n + 1, sizeof *split_argv);
+  if (!split_argv) return -1;
+  int k = 0;
+  for (int i = 0; i < *argc; ++i) {
+    char *s = (*argv)[i], *eq = strchr(s, '=');
+    split_argv[k++] = s;
+    if (i == 0 || strncmp(s, "--", 2) != 0 || !eq) continue;
+    *eq = '\0'; /* argv's strings are the program's to modify (C11 5.1.2.2.1) */
+    split_argv[k++] = eq + 1;
+  }
+  *argc = k;
+  *argv = split_argv;
+  return 0;
 }

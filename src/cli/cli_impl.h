@@ -73,6 +73,29 @@ int xd_cli_check_output_path(const char *path, const char *label,
 /* The command line as one string (malloc'ed; NULL when out of memory). */
 char *xd_cli_join_args(int argc, char **argv);
 
+/* The path of postprocess/NAME in buf: $CROSSDYN_POSTPROCESS/NAME, else,
+ * for the build tree's program, the source tree's postprocess/, else (an
+ * installed program) DATADIR/crossdyn/postprocess/NAME relative to the
+ * program's own location (/proc/self/exe). 1 if it is readable. */
+int xd_cli_find_script(const char *name, char *buf, size_t n);
+
+/* Progress on standard error, on a terminal only: wanted unless quiet or
+ * stderr is not a terminal; xd_cli_progress_line is an xd_pass progress
+ * callback (ctx: an xd_cli_progress) drawing "LABEL:  42%  3.1 s" in
+ * place; xd_cli_progress_end clears the line. */
+typedef struct {
+  const char *label;
+  double t0; /* xd_wall_seconds() at the start */
+} xd_cli_progress;
+int xd_cli_progress_wanted(int quiet);
+void xd_cli_progress_line(void *ctx, double fraction);
+void xd_cli_progress_end(void);
+
+/* Every long option "--name=VALUE" after the program name as the two
+ * arguments "--name" "VALUE" (so --output=FILE is -o FILE, for every
+ * command); argc and argv are replaced. 0, or -1 when out of memory. */
+int xd_cli_split_long_options(int *argc, char ***argv);
+
 /* Print a usage error followed by the command's usage text; returns 2. */
 int xd_cli_usage(const char *what, const char *arg, const char *usage);
 

@@ -132,18 +132,11 @@ static void sibling(const char *out, const char *ext, char *buf, size_t n) {
   snprintf(buf, n, "%.*s%s", (int)len, out, ext);
 }
 
-/* postprocess/plot_compare.py: $CROSSDYN_POSTPROCESS, else beside the
- * sources; run by /usr/bin/python3. */
+/* postprocess/plot_compare.py (xd_cli_find_script); run by
+ * /usr/bin/python3. */
 static void plot(const char *h5, const char *png, int quiet) {
   char script[XD_PATH_MAX];
-  const char *env = getenv("CROSSDYN_POSTPROCESS");
-  const char *me = __FILE__, *tail = strstr(me, "src/cli/compare_cmd.c");
-  if (env && *env)
-    snprintf(script, sizeof script, "%s/plot_compare.py", env);
-  else
-    snprintf(script, sizeof script, "%.*spostprocess/plot_compare.py",
-             tail ? (int)(tail - me) : 0, me);
-  if ((!env && !tail) || access(script, R_OK) != 0) {
+  if (!xd_cli_find_script("plot_compare.py", script, sizeof script)) {
     fprintf(stderr, "crossdyn: warning: postprocess/plot_compare.py not found "
                     "(set CROSSDYN_POSTPROCESS); no PNG\n");
     return;

@@ -400,18 +400,9 @@ static void write_md(FILE *f, const char *title, int kind, const cv_run *r,
   }
 }
 
-/* postprocess/plot_converge.py: $CROSSDYN_POSTPROCESS, else beside the
- * sources this file was compiled from. */
+/* postprocess/plot_converge.py (xd_cli_find_script). */
 static int find_script(char *buf, size_t n) {
-  const char *env = getenv("CROSSDYN_POSTPROCESS");
-  if (env && *env) {
-    snprintf(buf, n, "%s/plot_converge.py", env);
-  } else {
-    const char *me = __FILE__, *tail = strstr(me, "src/cli/converge.c");
-    if (!tail) return 0;
-    snprintf(buf, n, "%.*spostprocess/plot_converge.py", (int)(tail - me), me);
-  }
-  return access(buf, R_OK) == 0;
+  return xd_cli_find_script("plot_converge.py", buf, n);
 }
 
 static void plot(const char *csv, const char *png, const char *title,

@@ -200,7 +200,7 @@ static int run_loop(const xd_cli_run *r, xd_output *out,
   pass->stop = xd_cli_stop_flag();
   S->out = out;
   xd_longterm_sink sink = {sink_snapshot, sink_jump, S,
-                           (!r->quiet && isatty(STDOUT_FILENO)) ? stdout : NULL,
+                           xd_cli_progress_wanted(r->quiet) ? stderr : NULL,
                            xd_cli_stop_flag()};
   if (!r->quiet)
     printf("long-term loop: %.0f cycles%s, output %s\n",

@@ -9,7 +9,8 @@
  *   crossdyn converge [CASE] --dx|--dt|--rtol LIST [...] (src/cli/converge.c)
  *   crossdyn sweep SWEEP.ini -o DIR [--list] [--case N] (src/cli/sweep_cmd.c)
  *   crossdyn keys
- *   crossdyn --help | --version
+ *   crossdyn --help | --version | COMMAND --help
+ *   every --option VALUE may be written --option=VALUE (--output=FILE)
  *
  * Exit codes (cli_impl.h): 0 ok, 1 internal error, 2 bad input or usage,
  * 3 solver failure, 4 I/O failure, 130/143 after SIGINT/SIGTERM. */
@@ -65,17 +66,74 @@ static const char usage_text[] =
     "options (run, check, static; rerun takes -o and --quiet only):\n"
     "  --set section.key=value   override a key (repeatable), e.g.\n"
     "                            --set \"vehicle.speed=120 km/h\"\n"
-    "  -o FILE                   output file (default: output.file of the "
+    "  -o FILE, --output=FILE    output file (default: output.file of the "
     "case);\n"
     "                            written as FILE.partial, renamed on success\n"
     "  --restart FILE            run: continue a long-term run (FILE.partial\n"
     "                            of an interrupted one, or FILE itself to\n"
     "                            more cycles); the case must be FILE's\n"
-    "  --quiet                   no summary or progress on stdout\n"
-    "  --help, --version\n"
+    "  --quiet                   no summary on stdout, no progress on stderr\n"
+    "                            (progress is drawn on a terminal only)\n"
+    "  --help, --version         (COMMAND --help: that command's usage)\n"
+    "  every --option VALUE is also accepted as --option=VALUE\n"
     "\n"
     "exit status: 0 ok, 1 internal error, 2 bad input or usage, 3 solver\n"
     "failure, 4 I/O failure, 130 after SIGINT, 143 after SIGTERM\n";
+
+/* `crossdyn COMMAND --help` of the commands main.c runs itself. */
+static const char run_usage[] =
+    "usage: crossdyn run [CASE] [--set section.key=value]... [-o FILE]\n"
+    "                    [--restart FILE] [--quiet]\n"
+    "\n"
+    "One wheel pass of CASE (default: the embedded paper-consistent.ini) to\n"
+    "HDF5; with [longterm] cycles > 0 the settlement loop over the cycles.\n"
+    "\n"
+    "  --set section.key=value   override a key (repeatable; crossdyn keys)\n"
+    "  -o FILE, --output=FILE    output (default: [output] file), written as\n"
+    "                            FILE.partial and renamed on success\n"
+    "  --restart FILE            continue a long-term run (FILE.partial of an\n"
+    "                            interrupted one, or FILE to more cycles)\n"
+    "  --quiet                   no summary on stdout, no progress on stderr\n"
+    "\n"
+    "Progress is drawn on standard error when it is a terminal. Exit status:\n"
+    "0 ok, 1 internal, 2 bad input, 3 solver, 4 I/O, 130/143 signals.\n";
+static const char check_usage[] =
+    "usage: crossdyn check [CASE] [--set section.key=value]...\n"
+    "\n"
+    "Validate CASE and print the resolved parameters in SI units and the\n"
+    "derived quantities (cells, critical speed, time steps, memory). Exit\n"
+    "status 0 when the case is valid, 2 otherwise.\n";
+static const char static_usage[] =
+    "usage: crossdyn static [CASE] [--set section.key=value]... [-o FILE]\n"
+    "                       [--quiet]\n"
+    "\n"
+    "The static deflection under the wheel load at x_start, to FILE's\n"
+    "/static/deflection (-o FILE or --output=FILE; default [output] file).\n";
+static const char case_usage[] =
+    "usage: crossdyn case FILE.h5\n"
+    "\n"
+    "Print the resolved case FILE (a crossdyn output) was run with, as a\n"
+    "case file, on standard output.\n";
+static const char rerun_usage[] =
+    "usage: crossdyn rerun FILE.h5 -o NEW.h5 [--quiet]\n"
+    "\n"
+    "Run FILE's case again from FILE alone (its geometry table is embedded);\n"
+    "NEW's datasets equal FILE's. -o NEW.h5 or --output=NEW.h5.\n";
+static const char keys_usage[] =
+    "usage: crossdyn keys\n"
+    "\n"
+    "Print the Markdown reference of every case key (docs/cases.md): kind,\n"
+    "SI unit, default, range and meaning.\n";
+
+static const char *command_usage(const char *cmd) {
+  static const char *const names[] = {"run",  "check", "static",
+                                      "case", "rerun", "keys"};
+  static const char *const texts[] = {run_usage,  check_usage, static_usage,
+                                      case_usage, rerun_usage, keys_usage};
+  for (size_t i = 0; i < sizeof names / sizeof names[0]; ++i)
+    if (strcmp(cmd, names[i]) == 0) return texts[i];
+  return usage_text;
+}
 
 typedef struct {
   const char *command;
@@ -237,7 +295,14 @@ static int run_pass(const xd_cli_case_run *r, const xd_params *p,
   XD_TRY(xd_cli_create_output(r->path, r->c, r->case_file, p, o->beam,
                               o->geom, r->cmdline, &o->out, err));
   double t0 = xd_wall_seconds();
-  XD_TRY(xd_pass_run(p, o->beam, o->geom, o->pass, err));
+  xd_cli_progress pr = {"pass", t0};
+  if (xd_cli_progress_wanted(r->quiet)) {
+    o->pass->progress = xd_cli_progress_line;
+    o->pass->progress_ctx = &pr;
+  }
+  int rc = xd_pass_run(p, o->beam, o->geom, o->pass, err);
+  if (o->pass->progress) xd_cli_progress_end();
+  XD_TRY(rc);
   double wall = xd_wall_seconds() - t0;
   XD_TRY(xd_output_write_pass(o->out, "/pass", o->pass, err));
   XD_TRY(xd_output_close(&o->out, err));
@@ -395,6 +460,10 @@ static int is_help(const char *s) {
 }
 
 int main(int argc, char **argv) {
+  if (xd_cli_split_long_options(&argc, &argv) != 0) {
+    fprintf(stderr, "crossdyn: error: out of memory\n");
+    return 1;
+  }
   if (argc < 2) return xd_cli_usage("no command given", NULL, usage_text);
   const char *cmd = argv[1];
   if (is_help(cmd) || strcmp(cmd, "help") == 0) {
@@ -406,6 +475,10 @@ int main(int argc, char **argv) {
     return 0;
   }
   if (strcmp(cmd, "keys") == 0) {
+    if (argc > 2 && is_help(argv[2])) {
+      fputs(keys_usage, stdout);
+      return 0;
+    }
     if (argc > 2) return xd_cli_usage("keys takes no arguments", argv[2], usage_text);
     xd_case_keys_markdown(stdout);
     return 0;
@@ -426,7 +499,7 @@ int main(int argc, char **argv) {
   if (!known) return xd_cli_usage("unknown command", cmd, usage_text);
   for (int i = 2; i < argc; ++i)
     if (is_help(argv[i])) {
-      fputs(usage_text, stdout);
+      fputs(command_usage(cmd), stdout);
       return 0;
     }
   cli_args a;

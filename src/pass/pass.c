@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "crossdyn/pass.h"
+#include "core/clock_impl.h"
 
 int xd_pass_create(size_t n_nodes, xd_pass **out, xd_error *err) {
   *out = NULL;
@@ -143,6 +144,16 @@ void xd_pass_update_envelopes(xd_pass *p, const double *k, const double *eta,
 
 /* ---- the pass as a solver's sink ---------------------------------------- */
 
+/* The caller's progress callback, a few times a second at most. */
+static void report_progress(xd_pass *p, double x_c) {
+  double now = xd_wall_seconds();
+  if (now - p->progress_last < XD_PASS_PROGRESS_INTERVAL) return;
+  p->progress_last = now;
+  double way = p->progress_x1 - p->progress_x0;
+  double f = way != 0.0 ? (x_c - p->progress_x0) / way : 0.0;
+  p->progress(p->progress_ctx, f < 0.0 ? 0.0 : (f > 1.0 ? 1.0 : f));
+}
+
 static int sink_sample(void *ctx, const xd_sample *s, const double *z,
                        const double *zd, xd_error *err) {
   xd_pass *p = ctx;
@@ -150,6 +161,7 @@ static int sink_sample(void *ctx, const xd_sample *s, const double *z,
                         s->wheel_displacement, s->rail_displacement,
                         s->sprung_displacement, s->wheel_acceleration, err));
   xd_pass_sample_probes(p, p->bed_k, p->bed_eta, z, zd);
+  if (p->progress) report_progress(p, s->x_contact);
   return XD_OK;
 }
 
@@ -210,6 +222,9 @@ int xd_pass_run(const xd_params *params, const xd_beam *beam,
   const xd_solver_type *type = xd_solver_of(params);
   XD_TRY(xd_solver_check(type, params, err));
   xd_pass_reset(out);
+  out->progress_x0 = params->vehicle.x_start;
+  out->progress_x1 = params->vehicle.x_end;
+  out->progress_last = xd_wall_seconds();
   xd_sink sink;
   xd_pass_sink(out, xd_beam_stiffness_c(beam), xd_beam_viscosity_c(beam),
                &sink);

@@ -1,0 +1,31 @@
+/* A downstream program of an installed libcrossdyn (tests/test_install.sh):
+ * the public API only. Loads the embedded default case, resolves it, builds
+ * its beam and prints the version, the node count and the critical speed;
+ * exits 0 when they are consistent with the case (nodes = length/dx + 1). */
+#include <math.h>
+#include <stdio.h>
+
+#include <crossdyn/crossdyn.h>
+
+int main(void) {
+  xd_error err;
+  xd_error_clear(&err);
+  xd_case *c = NULL;
+  xd_beam *beam = NULL;
+  xd_params p;
+  int rc = xd_case_load_default(&c, &err);
+  if (rc == XD_OK) rc = xd_case_resolve(c, &p, stderr, &err);
+  if (rc == XD_OK) rc = xd_beam_create_from_params(&p.track, &beam, &err);
+  if (rc != XD_OK) {
+    fprintf(stderr, "downstream: %s\n", err.msg);
+    xd_case_destroy(&c);
+    return 1;
+  }
+  size_t n = xd_beam_num_nodes(beam);
+  double expect = p.track.length / p.track.dx + 1.0;
+  printf("crossdyn %s: %zu nodes, critical speed %.2f m/s\n", xd_version(), n,
+         xd_critical_speed(&p.track));
+  xd_beam_destroy(&beam);
+  xd_case_destroy(&c);
+  return fabs((double)n - expect) < 0.5 ? 0 : 1;
+}
