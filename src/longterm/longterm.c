@@ -81,12 +81,17 @@ int xd_longterm_snapshot_cycles(const xd_longterm_params *lt, double **out,
  * wear (G3), settlement in the path (L7) and the bed, then the pass. */
 static int run_pass(lt_loop *L, const xd_settlement *st, double c,
                     xd_error *err) {
-  XD_TRY(xd_settlement_apply(st, L->beam, err));
+  XD_TRY_CTX(err, xd_settlement_apply(st, L->beam, err),
+             "lifecycle: the bed of the pass at cycle %.0f", c);
   xd_geometry_set_cycles(L->geom, c);
   if (L->par->settlement.settlement_in_geometry == XD_SETTLEMENT_GEOMETRY_ON)
-    XD_TRY(xd_geometry_set_settlement(L->geom, L->n, xd_beam_dx(L->beam),
-                                      xd_settlement_line(st), err));
-  XD_TRY(xd_pass_run(L->par, L->beam, L->geom, L->pass, err));
+    XD_TRY_CTX(err,
+               xd_geometry_set_settlement(L->geom, L->n, xd_beam_dx(L->beam),
+                                          xd_settlement_line(st), err),
+               "lifecycle: the geometry of the pass at cycle %.0f", c);
+  XD_TRY_CTX(err, xd_pass_run(L->par, L->beam, L->geom, L->pass, err),
+             "lifecycle: the pass at cycle %.0f (pass %ld)", c,
+             L->passes + 1);
   L->passes++;
   return XD_OK;
 }
