@@ -153,7 +153,45 @@ typedef struct {
                                    each end, K8 (-) */
   double axle_load;             /* mass per load cycle (kg), L6 */
   xd_settlement_geometry settlement_in_geometry; /* L7 */
+  /* The settlement law (docs/settlement.md, "Settlement laws"): the
+   * index of its row in xd_settlement_laws, xd_settlement_law_id. Each
+   * law reads only its own keys below. */
+  int law;
+  double plastic_cycles;   /* paper-gradual: N_1, s_T1 grows as
+                              1 - exp(-N/N_1) (-) */
+  double sleeper_spacing;  /* a: sleeper load Q = a q_0 (m) */
+  double sleeper_width;    /* B: sleeper bottom width (m), li-selig */
+  double sleeper_length;   /* L: bearing length per rail seat (m), li-selig */
+  double sato_reference_load; /* q_ref: support load of gamma, beta (N/m) */
+  double sato_gamma;       /* initial settlement gamma at q_ref (m) */
+  double sato_alpha;       /* rate of the initial settlement (per cycle) */
+  double sato_beta;        /* linear settlement at q_ref (m per cycle) */
+  double shenton_reference_load; /* Q_ref: sleeper load of K1, K2 (N) */
+  double shenton_k1;       /* K1 at Q_ref (m), the N^0.2 term */
+  double shenton_k2;       /* K2 at Q_ref (m per cycle), the linear term */
+  double li_selig_a;       /* a: plastic strain (%) at sigma_d = sigma_s, N = 1 */
+  double li_selig_b;       /* b: exponent of N (-) */
+  double li_selig_m;       /* m: exponent of sigma_d/sigma_s (-) */
+  double li_selig_strength;  /* sigma_s: static soil strength (Pa) */
+  double li_selig_depth;     /* z: depth of the layer's middle below the
+                                sleeper bottom (m) */
+  double li_selig_thickness; /* layer thickness (m) */
+  double varandas_alpha;   /* load exponent (-) */
+  double varandas_beta;    /* cycle exponent (-) */
+  double varandas_gamma;   /* settlement of the reference test (m) */
+  double varandas_reference_cycles; /* N_0 of the reference test (-) */
+  double varandas_reference_load;   /* F_0 of the reference test (N) */
 } xd_settlement_params;
+
+/* [settlement] law: the rows of xd_settlement_laws (settlement.h). */
+typedef enum {
+  XD_SETTLEMENT_LAW_PAPER = 0,   /* eq. (41)-(47), L2-L4 (the default) */
+  XD_SETTLEMENT_LAW_SATO = 1,    /* Sato (1995) */
+  XD_SETTLEMENT_LAW_SHENTON = 2, /* Shenton (1985) */
+  XD_SETTLEMENT_LAW_LI_SELIG = 3, /* Li & Selig (1996) */
+  XD_SETTLEMENT_LAW_VARANDAS = 4, /* Varandas et al. (2014) */
+  XD_SETTLEMENT_LAW_PAPER_GRADUAL = 5 /* the paper's, s_T1 over N_1 cycles */
+} xd_settlement_law_id;
 
 /* [longterm]: the cycle loop (docs/longterm.md). */
 typedef struct {
