@@ -136,9 +136,10 @@ const xd_key xd_case_keys[] = {
      "model-notes G4"},
     /* [solver] */
     E("solver", "method", method_words, "newmark-paper", solver.method,
-      "time integration: the paper's fixed-step scheme, the IDA reference, "
-      "or the CVODE cross-check (hertz contact only)",
-      "eq. (25)-(28), model-notes S7"),
+      "time integration, a row of the solver registry: the paper's "
+      "fixed-step scheme, the IDA reference, or the CVODE and ARKODE "
+      "cross-checks (hertz contact only)",
+      "eq. (25)-(28), model-notes S7; docs/model.md, adding a solver"),
     {"solver", "dt", XD_KIND_QUANTITY, "s", "auto", 1, XD_RANGE_POSITIVE, 0.0,
      0.0, OFF(solver.dt), 0, NULL,
      "time step of fixed-step schemes; auto = dx/v (one node per step)",
