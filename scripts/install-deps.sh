@@ -6,7 +6,8 @@ pkgs=(build-essential cmake pkg-config git
       libsundials-dev libsuitesparse-dev liblapack-dev libhdf5-dev
       libcmocka-dev libinih-dev libudunits2-dev libmd-dev libliquid-dev
       libopenmpi-dev openmpi-bin libcminpack-dev
-      python3 python3-h5py python3-numpy python3-matplotlib
+      python3 python3-h5py python3-numpy python3-matplotlib \
+      python3-xarray python3-netcdf4 python3-h5netcdf netcdf-bin python3-pip
       help2man doxygen)
 missing=()
 for p in "${pkgs[@]}"; do

@@ -113,3 +113,16 @@ if(NOT CROSSDYN_SANITIZE)
                    $<TARGET_FILE:crossdyn> ${CMAKE_SOURCE_DIR})
   set_tests_properties(exports PROPERTIES LABELS unit TIMEOUT 60)
 endif()
+
+# CF/netCDF readers on every kind of output (ncdump, xarray netcdf4 and
+# h5netcdf; docs/output.md) and the crossdyn Python package (pip install
+# --target, crossdyn.open, the figures; docs/python.md).
+add_test(NAME netcdf
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_netcdf.py
+                 $<TARGET_FILE:crossdyn_cli> ${CMAKE_CURRENT_BINARY_DIR}/netcdf)
+set_tests_properties(netcdf PROPERTIES LABELS unit TIMEOUT 300)
+add_test(NAME python_package
+         COMMAND /usr/bin/python3
+                 ${CMAKE_SOURCE_DIR}/python/tests/test_package.py
+                 $<TARGET_FILE:crossdyn_cli> ${CMAKE_CURRENT_BINARY_DIR}/pypkg)
+set_tests_properties(python_package PROPERTIES LABELS unit TIMEOUT 300)

@@ -1,0 +1,124 @@
+#!/usr/bin/python3
+"""CF and netCDF readers on every kind of crossdyn output (docs/output.md):
+ncdump -h reads each file, xarray.open_dataset(path, group=G) reads every
+group with both the netcdf4 and the h5netcdf engines; the root attributes
+Conventions, title, source, history; every numeric dataset has a non-empty
+units ("1" when dimensionless); the counts are integers; no NaN or inf
+except the documented _FillValue.
+
+usage: test_netcdf.py CROSSDYN WORKDIR"""
+import os
+import shutil
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+import xarray as xr
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import test_netcdf_files  # noqa: E402
+
+FAILS = []
+
+
+def check(what, ok, detail=""):
+    print("%s  %s%s" % ("ok  " if ok else "FAIL", what,
+                        "" if ok else ": %s" % (detail,)))
+    if not ok:
+        FAILS.append(what)
+
+
+def all_groups(f):
+    out = ["/"]
+    f.visititems(lambda n, o: out.append("/" + n)
+                 if isinstance(o, h5py.Group) else None)
+    return out
+
+
+def check_file(kind, path):
+    with h5py.File(path, "r") as f:
+        for a in ("Conventions", "title", "source", "history"):
+            v = f.attrs.get(a, "")
+            check("%s: root attribute %s" % (kind, a), isinstance(v, str)
+                  and v != "", repr(v))
+        check("%s: Conventions CF-1.8" % kind,
+              f.attrs.get("Conventions") == "CF-1.8")
+        bad = []
+
+        def visit(name, o):
+            if not isinstance(o, h5py.Dataset) or o.dtype.kind not in "fiu":
+                return
+            u = o.attrs.get("units", None)
+            if u is None or u == "":
+                bad.append((name, "units %r" % (u,)))
+            v = np.asarray(o[()], dtype=float)
+            if v.size and not np.all(np.isfinite(v)) and \
+                    not name.startswith("metrics/"):
+                bad.append((name, "non-finite"))
+        f.visititems(visit)
+        check("%s: every numeric dataset has units, finite values" % kind,
+              not bad, bad[:5])
+        groups = all_groups(f)
+    p = subprocess.run(["ncdump", "-h", path], capture_output=True,
+                       text=True)
+    check("%s: ncdump -h" % kind, p.returncode == 0 and
+          "Conventions = \"CF-1.8\"" in p.stdout, p.stderr[-300:])
+    for engine in ("netcdf4", "h5netcdf"):
+        errs = []
+        for g in groups:
+            try:
+                # the sweep index has no dimension scales yet: h5netcdf
+                # needs phony dimensions there (netcdf4 makes its own)
+                kw = {"phony_dims": "sort"} if engine == "h5netcdf" and \
+                    kind == "sweep_index" else {}
+                with xr.open_dataset(path, group=None if g == "/" else g,
+                                     engine=engine, **kw) as ds:
+                    ds.load()
+            except Exception as e:  # noqa: BLE001 (report any reader error)
+                errs.append((g, repr(e)[:200]))
+        check("%s: xarray %s reads all %d groups" % (kind, engine,
+                                                     len(groups)),
+              not errs, errs[:3])
+
+
+def check_integers(files):
+    with h5py.File(files["lifecycle"], "r") as f:
+        for n in ("passes", "rejected", "jumps_logged", "jumps/accepted"):
+            check("lifecycle: /longterm/%s is int64" % n,
+                  f["longterm/" + n].dtype == np.int64)
+        fill = f["longterm/wheel_trajectory"].attrs.get("_FillValue")
+        check("lifecycle: wheel_trajectory _FillValue 9.97e36",
+              fill is not None and abs(float(np.ravel(fill)[0]) /
+                                       9.969209968386869e36 - 1) < 1e-15)
+    with h5py.File(files["pass"], "r") as f:
+        st = f["pass/solver_stats"]
+        check("pass: solver_stats counts are int64",
+              all(st[n].dtype == np.int64 for n in
+                  ("steps", "res_evals", "nonlin_iters", "last_order")) and
+              st["last_step"].dtype == np.float64)
+        check("pass: envelopes carry _FillValue",
+              "_FillValue" in f["pass/support_load_max"].attrs)
+    ds = xr.open_dataset(files["lifecycle"], group="longterm",
+                         engine="h5netcdf")
+    check("xarray: longterm passes as integers",
+          ds["passes"].dtype.kind == "i", ds["passes"].dtype)
+    ds.close()
+
+
+def main():
+    if len(sys.argv) != 3:
+        sys.exit(__doc__)
+    xd, work = os.path.abspath(sys.argv[1]), sys.argv[2]
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    files = test_netcdf_files.make(xd, work)
+    for kind, path in files.items():
+        check_file(kind, path)
+    check_integers(files)
+    print("%d failed" % len(FAILS))
+    return 1 if FAILS else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
