@@ -5,7 +5,7 @@
  * Against it: ida (hertz) at rtol 1e-4 .. 1e-8 with atol and atol_velocity
  * scaled with rtol (1e-9 m and 1e-4 m/s at rtol 1e-6), at max_order 2
  * (and 5 with --order5: slow) and with atol_velocity x 0.1 and x 10; cvode
- * (max_order 5) and arkode (esdirk3) at the same rtol; and newmark-paper at dt = dx/v,
+ * (max_order 2) and arkode (esdirk3) at the same rtol; and newmark-paper at dt = dx/v,
  * /2, /4, /8 (rigid, node-snapped: a different discretisation of the
  * contact, so its error contains a modelling difference that does not
  * vanish with dt). Errors: the support-load envelope's max norm over
@@ -164,12 +164,12 @@ int main(int argc, char **argv) {
   for (size_t j = 0; rc == XD_OK && j < 2; ++j)
     for (size_t i = 1; rc == XD_OK && i < 4; ++i)
       rc = adaptive_run("ida", rtols[i], 2, favs[j], &runs[n++], &err);
-  /* the cross-checks: CVODE (BDF, stability-limit detection, order <= 5)
+  /* the cross-checks: CVODE (BDF, max_order 2 as IDA: at 5 it crawled here)
    * and ARKODE (ESDIRK order 3; max_order does not apply) */
   const char *const others[] = {"cvode", "arkode"};
   for (size_t m = 0; rc == XD_OK && m < 2; ++m)
     for (size_t i = 0; rc == XD_OK && i < 5; ++i)
-      rc = adaptive_run(others[m], rtols[i], m == 0 ? 5 : 2, 1.0, &runs[n++],
+      rc = adaptive_run(others[m], rtols[i], 2, 1.0, &runs[n++],
                         &err);
   const double dt0 = 0.01 / (100.0 / 3.6);
   for (int k = 0; rc == XD_OK && k < 4; ++k)

@@ -32,7 +32,7 @@ def series(rows):
         if r["method"] == "newmark":
             key = "newmark-paper (dt = dx/v ... dx/8v)"
         elif r["method"] in ("cvode", "arkode"):
-            key = {"cvode": "cvode hertz (BDF, order <= 5)",
+            key = {"cvode": "cvode hertz (BDF, max_order 2)",
                    "arkode": "arkode hertz (ESDIRK, order 3)"}[r["method"]]
         else:
             fav = float(r["atol_v_factor"])
