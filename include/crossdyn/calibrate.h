@@ -85,6 +85,13 @@ typedef enum {
 typedef int (*xd_calib_sweep_fn)(const xd_sweep *sw, const xd_sweep_options *o,
                                  xd_sweep_result *res, xd_error *err);
 
+/* The measured chain applied to a run (calibrate.model=sensor): the pass
+ * of the lifecycle file life at the snapshot nearest cycle through the
+ * sensor and the trajectory (`crossdyn sensor`, `crossdyn trajectory`),
+ * written to traj. */
+typedef int (*xd_calib_chain_fn)(void *ctx, const char *life, double cycle,
+                                 const char *traj, xd_error *err);
+
 typedef struct {
   const char *case_path;          /* NULL: the embedded default case */
   const char *camp_path;          /* CAMP.h5 */
@@ -102,7 +109,11 @@ typedef struct {
   xd_calib_sweep_fn sweep;        /* NULL: xd_sweep_run */
   void (*barrier)(void);          /* after each sweep (MPI), or NULL */
   int max_iter;                   /* Jacobians (0: 20) */
-  double step;                    /* forward-difference step in u (0: 0.02) */
+  double step;                    /* forward-difference step in u (0: 0.05) */
+  xd_calib_chain_fn chain;        /* NULL: the simulated in-band growth
+                                     (campaign --compare); else the model
+                                     side through the measured chain */
+  void *chain_ctx;
   FILE *progress;                 /* a line per iteration, or NULL */
   const volatile sig_atomic_t *stop;
 } xd_calib_options;

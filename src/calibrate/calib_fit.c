@@ -35,6 +35,8 @@ static int lifecycle_overrides(xd_calibration *c, xd_error *err) {
   const xd_campaign *m = c->camp;
   double last = m->tonnage[m->n_camp - 1] / c->axle_load;
   char buf[4096];
+  if (!has_set(&c->o, "longterm.tolerance")) /* jump noise << FD change */
+    XD_TRY(add_fixed(c, "longterm.tolerance=1e-3", err));
   if (!has_set(&c->o, "longterm.cycles")) {
     snprintf(buf, sizeof buf, "longterm.cycles=%.15g", ceil(1.01 * last));
     XD_TRY(add_fixed(c, buf, err));
@@ -103,7 +105,10 @@ static int count_residuals(xd_calibration *c, xd_error *err) {
   c->J = calloc(c->m * c->n, sizeof *c->J);
   c->rms = calloc(m->n_camp, sizeof *c->rms);
   c->nose_fit = calloc(m->n_camp, sizeof *c->nose_fit);
-  if (!c->f || !c->J || !c->rms || !c->nose_fit)
+  c->nose_last = calloc(m->n_camp, sizeof *c->nose_last);
+  c->rms_last = calloc(m->n_camp, sizeof *c->rms_last);
+  if (!c->f || !c->J || !c->rms || !c->nose_fit || !c->nose_last ||
+      !c->rms_last)
     return xd_error_set(err, XD_ERR_NOMEM, "out of memory");
   return XD_OK;
 }
@@ -137,7 +142,7 @@ int xd_calibration_create(const xd_calib_options *o, xd_calibration **out,
   if (!c) return xd_error_set(err, XD_ERR_NOMEM, "out of memory");
   c->o = *o;
   c->n = o->n_fit;
-  c->step = o->step > 0 ? o->step : 0.02;
+  c->step = o->step > 0 ? o->step : 0.05;
   c->max_iter = o->max_iter > 0 ? o->max_iter : 20;
   int rc = create(c, err);
   if (rc != XD_OK) xd_calibration_destroy(&c);
@@ -152,6 +157,7 @@ void xd_calibration_destroy(xd_calibration **cp) {
   for (size_t i = 0; i < c->n_fixed; ++i) free(c->fixed[i]);
   free(c->fixed);
   free(c->f), free(c->J), free(c->rms), free(c->nose_fit), free(c->nose_init);
+  free(c->nose_last), free(c->rms_last);
   free(c->hist_theta), free(c->hist_ssr), free(c->hist_iter);
   free(c);
   *cp = NULL;
@@ -188,8 +194,8 @@ static int statistics(xd_calibration *c, xd_error *err) {
   /* the solution's run: its residual, per-campaign RMS and nose depths */
   XD_TRY(xd_calib_evaluate(c, c->u, 1, "solution", c->f, err));
   for (size_t k = 0; k < c->camp->n_camp; ++k) {
-    c->rms[k] = c->camp->sim->rms[k];
-    c->nose_fit[k] = c->camp->sim->nose_depth[k];
+    c->rms[k] = c->rms_last[k];
+    c->nose_fit[k] = c->nose_last[k];
   }
   if (!c->has_jac || memcmp(c->u_jac, c->u, c->n * sizeof *c->u) != 0) {
     if (c->o.progress)
@@ -329,6 +335,17 @@ static int write_fit(const xd_calibration *c, hid_t f, const char *ini) {
   return bad ? -1 : 0;
 }
 
+/* FIT.ini: the command line as comment lines of at most 150 characters (a
+ * case line is at most 198), then the fitted case. */
+static int write_ini(FILE *fp, const char *cmdline, const char *ini) {
+  size_t n = strlen(cmdline);
+  int bad = fprintf(fp, "; fitted by:\n") < 0;
+  for (size_t i = 0; i < n; i += 150)
+    bad |= fprintf(fp, ";   %.150s\n", cmdline + i) < 0;
+  bad |= fprintf(fp, "%s", ini) < 0;
+  return bad ? -1 : 0;
+}
+
 int xd_calibration_write(const xd_calibration *c, const char *path,
                          const char *ini_path, const char *cmdline,
                          xd_error *err) {
@@ -337,7 +354,7 @@ int xd_calibration_write(const xd_calibration *c, const char *path,
   int rc = XD_OK;
   if (ini_path) {
     FILE *fp = fopen(ini_path, "w");
-    if (!fp || fprintf(fp, "; fitted by %s\n%s", cmdline ? cmdline : "calibrate", ini) < 0)
+    if (!fp || write_ini(fp, cmdline ? cmdline : "calibrate", ini) < 0)
       rc = xd_error_set(err, XD_ERR_IO, "%s: cannot write", ini_path);
     if (fp) fclose(fp);
   }

@@ -68,24 +68,82 @@ int xd_calib_run_sweep(const xd_sweep *sw, const char *dir,
 
 /* ---- the residual ---- */
 
-/* The residual of one lifecycle file: simulated minus measured. */
-static int residual_of(xd_calibration *c, const char *life, double *f,
-                       double *rms, xd_error *err) {
-  xd_campaign *m = c->camp;
-  XD_TRY(xd_campaign_compare(m, life, err));
+/* The model side through the measured chain: a trajectory per campaign
+ * from the run's snapshots, a campaign of them on the measured parameters. */
+static int chain_campaign(xd_calibration *c, const char *life,
+                          xd_campaign **sim, xd_error *err) {
+  size_t n = c->camp->n_camp;
+  char **paths = calloc(n, sizeof *paths);
+  int rc = paths ? XD_OK : xd_error_set(err, XD_ERR_NOMEM, "out of memory");
+  for (size_t k = 0; rc == XD_OK && k < n; ++k) {
+    size_t len = strlen(life) + 32;
+    if (!(paths[k] = malloc(len))) {
+      rc = xd_error_set(err, XD_ERR_NOMEM, "out of memory");
+      break;
+    }
+    snprintf(paths[k], len, "%s.traj%zu.h5", life, k);
+    rc = c->o.chain(c->o.chain_ctx, life, c->camp->tonnage[k] / c->axle_load,
+                    paths[k], err);
+  }
+  if (rc == XD_OK)
+    rc = xd_campaign_build((const char *const *)paths, n, &c->camp->p, sim,
+                           err);
+  for (size_t k = 0; paths && k < n; ++k) free(paths[k]);
+  free(paths);
+  return rc;
+}
+
+/* Simulated (or chained) minus measured, per campaign after the first. */
+static void residual_fill(const xd_calibration *c, const double *nose,
+                          const double *growth, double *f) {
+  const xd_campaign *m = c->camp;
   size_t r = 0;
   for (size_t k = 1; k < m->n_camp; ++k) {
     if (c->o.residual == XD_CALIB_NOSE) {
-      f[r++] = m->sim->nose_depth[k] - m->nose_depth[k];
+      f[r++] = nose[k] - m->nose_depth[k];
       continue;
     }
     for (size_t j = 0; j < m->n_x; ++j)
       if (m->x_rel[j] >= c->o.window_start && m->x_rel[j] <= c->o.window_end)
-        f[r++] = m->sim->growth[k * m->n_x + j] - m->growth[k * m->n_x + j];
+        f[r++] = growth[k * m->n_x + j] - m->growth[k * m->n_x + j];
   }
-  if (rms)
-    for (size_t k = 0; k < m->n_camp; ++k) rms[k] = m->sim->rms[k];
-  return XD_OK;
+}
+
+static double rms_diff(const double *a, const double *b, size_t n) {
+  double s = 0.0;
+  for (size_t j = 0; j < n; ++j) s += (a[j] - b[j]) * (a[j] - b[j]);
+  return n ? sqrt(s / (double)n) : 0.0;
+}
+
+/* The residual of one lifecycle file; its nose depths and RMS kept. */
+static int residual_of(xd_calibration *c, const char *life, double *f,
+                       xd_error *err) {
+  xd_campaign *m = c->camp;
+  size_t nc = m->n_camp, nx = m->n_x;
+  if (!c->o.chain) {
+    XD_TRY(xd_campaign_compare(m, life, err));
+    residual_fill(c, m->sim->nose_depth, m->sim->growth, f);
+    memcpy(c->nose_last, m->sim->nose_depth, nc * sizeof *f);
+    memcpy(c->rms_last, m->sim->rms, nc * sizeof *f);
+    return XD_OK;
+  }
+  xd_campaign *sim = NULL;
+  XD_TRY(chain_campaign(c, life, &sim, err));
+  int rc = XD_OK;
+  if (sim->n_x != nx && c->o.residual == XD_CALIB_WINDOW)
+    rc = xd_error_set(err, XD_ERR_INPUT,
+                      "%s: the chained campaign has %zu nodes, the measured "
+                      "%zu: calibrate.residual=window needs the same grid",
+                      life, sim->n_x, nx);
+  if (rc == XD_OK) {
+    residual_fill(c, sim->nose_depth, sim->growth, f);
+    memcpy(c->nose_last, sim->nose_depth, nc * sizeof *f);
+    for (size_t k = 0; k < nc; ++k)
+      c->rms_last[k] = sim->n_x == nx
+          ? rms_diff(sim->growth + k * nx, m->growth + k * nx, nx) : NAN;
+  }
+  xd_campaign_destroy(&sim);
+  return rc;
 }
 
 static int override_text(const xd_calibration *c, size_t j, double theta,
@@ -125,7 +183,7 @@ int xd_calib_evaluate(xd_calibration *c, const double *U, size_t npts,
   for (size_t i = 0; rc == XD_OK && i < npts; ++i) {
     char path[XD_PATH_MAX + 32];
     snprintf(path, sizeof path, "%s/case-%04zu.h5", dir, i);
-    rc = residual_of(c, path, F + i * c->m, NULL, err);
+    rc = residual_of(c, path, F + i * c->m, err);
   }
   xd_sweep_results_free(&res, npts);
   xd_sweep_destroy(&sw);

@@ -28,6 +28,7 @@ struct xd_calibration {
   int has_cov;
   char verdict[1024];
   double *rms;                 /* n_camp: per campaign, fitted */
+  double *nose_last, *rms_last; /* n_camp: of the last run evaluated */
   double *nose_fit, *nose_init;
   double *hist_theta, *hist_ssr;
   int *hist_iter;

@@ -16,6 +16,7 @@
 #endif
 
 #include "cli/cli_impl.h"
+#include "cli/measure_cmd.h"
 #include "crossdyn/calibrate.h"
 
 int xd_cli_calibrate(int argc, char **argv);
@@ -31,6 +32,9 @@ static const char calibrate_usage[] =
     "  --set calibrate.residual=nose|window   nose depth series (default) or\n"
     "        the in-band growth over calibrate.window_start..window_end (m)\n"
     "  --set calibrate.max_iter=N             Jacobians (default 20)\n"
+    "  --set calibrate.model=sensor           the model side through sensor and\n"
+    "        trajectory as the measurements (default simulated: --compare)\n"
+    "  --set calibrate.step=H                 forward-difference step in u (0.05)\n"
     "  --set section.key=value                any other: every run's case\n";
 
 typedef struct {
@@ -56,6 +60,29 @@ static int runner(void *ctx, const xd_case *c, xd_params *p, const char *path,
   if (file_exists(partial)) remove(partial);
   xd_cli_case_run r = {c, NULL, NULL, 0, path, cmdline, NULL, NULL, 1};
   return xd_cli_run_case(&r, p, err);
+}
+
+/* calibrate.model=sensor: `crossdyn sensor` and `crossdyn trajectory` of
+ * the run's snapshot, as the measured campaign was made. */
+static int chain(void *ctx, const char *life, double cycle, const char *traj,
+                 xd_error *err) {
+  (void)ctx;
+  char cyc[64], rec[XD_PATH_MAX + 48];
+  snprintf(cyc, sizeof cyc, "%.15g", cycle);
+  snprintf(rec, sizeof rec, "%s.rec.h5", traj);
+  char *sa[] = {"crossdyn", "sensor", (char *)life, "--cycle", cyc, "-o", rec,
+                "--quiet", NULL};
+  char *ta[] = {"crossdyn", "trajectory", rec, "-o", (char *)traj, "--quiet",
+                NULL};
+  if (xd_cli_sensor(8, sa) != 0)
+    return xd_error_set(err, XD_ERR_SOLVER, "calibrate.model=sensor: crossdyn "
+                        "sensor %s --cycle %s failed", life, cyc);
+  int code = xd_cli_trajectory(6, ta);
+  remove(rec);
+  if (code != 0)
+    return xd_error_set(err, XD_ERR_SOLVER, "calibrate.model=sensor: crossdyn "
+                        "trajectory of %s (cycle %s) failed", life, cyc);
+  return XD_OK;
 }
 
 static int split_fit(cal_args *a, const char *s) {
@@ -92,6 +119,9 @@ static int own_set(cal_args *a, const char *s, int *taken) {
     const char *k = s + 10, *v = eq + 1;
     if (strncmp(k, "residual=", 9) == 0 && strcmp(v, "nose") == 0) a->o.residual = XD_CALIB_NOSE;
     else if (strncmp(k, "residual=", 9) == 0 && strcmp(v, "window") == 0) a->o.residual = XD_CALIB_WINDOW;
+    else if (strncmp(k, "model=", 6) == 0 && strcmp(v, "sensor") == 0) a->o.chain = chain;
+    else if (strncmp(k, "model=", 6) == 0 && strcmp(v, "simulated") == 0) a->o.chain = NULL;
+    else if (strncmp(k, "step=", 5) == 0) return number(s, v, &a->o.step);
     else if (strncmp(k, "window_start=", 13) == 0) return number(s, v, &a->o.window_start);
     else if (strncmp(k, "window_end=", 11) == 0) return number(s, v, &a->o.window_end);
     else if (strncmp(k, "max_iter=", 9) == 0) {
@@ -99,7 +129,8 @@ static int own_set(cal_args *a, const char *s, int *taken) {
       a->o.max_iter = (int)x;
     } else {
       fprintf(stderr, "crossdyn: error: --set %s: [calibrate] knows residual "
-              "(nose, window), window_start, window_end, max_iter\n", s);
+              "(nose, window), window_start, window_end, max_iter, model (simulated, "
+              "sensor), step\n", s);
       return XD_CLI_EXIT_USAGE;
     }
     return 0;
