@@ -141,40 +141,8 @@ XD_API double xd_calibration_std_error(const xd_calibration *c, size_t j);
 XD_API double xd_calibration_correlation(const xd_calibration *c, size_t i,
                                          size_t j);
 
-/* ---- the prediction (src/calibrate/predict.c) ---- */
-
-typedef struct {
-  const char *fit_path;  /* FIT.h5, or NULL */
-  const char *case_path; /* a case (when no fit; NULL: the default) */
-  const char *const *sets;
-  size_t n_sets;
-  double limit;          /* m: nose settlement */
-  double cycles;         /* the lifecycle's length (0: 1e7) */
-  size_t n_samples;      /* parameter samples for the band (0: 12) */
-  unsigned long long seed;
-  double daily_tonnage;  /* kg per day (0: none) */
-  const char *work_dir;
-  xd_sweep_runner run;
-  void *run_ctx;
-  xd_calib_sweep_fn sweep;
-  void (*barrier)(void);
-  FILE *progress;
-  const volatile sig_atomic_t *stop;
-} xd_predict_options;
-
-typedef struct {
-  int reached;            /* the best estimate reaches the limit */
-  double cycles, tonnage; /* at the limit (1, kg), best estimate */
-  double band_lo, band_hi; /* kg: mean -+ 2 sd of the samples' tonnages */
-  double sample_mean, sample_sd;
-  size_t n_reached, n_samples;
-  double axle_load;       /* kg */
-  double max_cycles;
-} xd_predict_result;
-
-/* Run the prediction and write PRED.h5 (out_path may be NULL). */
-XD_API int xd_predict(const xd_predict_options *o, const char *out_path,
-                      const char *cmdline, xd_predict_result *r, xd_error *err);
+/* ---- the prediction: not implemented yet (issue #13, `crossdyn predict`;
+ * docs/calibration.md, "Status"). ---- */
 
 #ifdef __cplusplus
 }
