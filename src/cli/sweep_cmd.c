@@ -93,7 +93,9 @@ static int runner(void *ctx, const xd_case *c, xd_params *p, const char *path,
   xd_cli_case_run r = {c,       NULL, NULL, 0, path, cmdline,
                        resume ? path : NULL, NULL, 1};
   int rc = xd_cli_run_case(&r, p, err);
-  if (rc == XD_ERR_INPUT && resume) { /* a .partial it cannot continue */
+  /* a .partial it cannot continue (no snapshot yet, or torn by a killed
+   * rank: an HDF5 read error) is run afresh */
+  if (resume && (rc == XD_ERR_INPUT || rc == XD_ERR_IO)) {
     remove(partial);
     xd_error_clear(err);
     r.restart_path = NULL;
