@@ -44,10 +44,10 @@ review before editing) and always exits 0.
    results/ of local runs; binary files, those with a NUL byte, are
    skipped: HDF5 outputs and PNGs record where they were made by design;
    this file is skipped because it spells the patterns). A line fails when
-   - it names a path under the machine's workspace or home directories:
-     "/work/", "/home/" or "/root/" after a character that cannot belong
-     to a relative path (so "docs/root/x" does not match);
-   - it cites "../shared" (the notes outside the repository);
+   - it names an absolute path under this machine's workspace or home
+     directories (ABS_PATH below) after a character that cannot belong
+     to a relative path (so a relative "docs/<dir>/x" does not match);
+   - it cites the shared notes outside the repository (SHARED below);
    - it names a file under "/tmp/": allowed only for the directory itself
      ("/tmp", "/tmp/" followed by a space, a quote or the end of the
      line), a mkstemp/mkdtemp template (the name holds "XXXXXX"), or a line
@@ -415,7 +415,7 @@ def check_paths(repo):
                     fails.append("%s:%d: an absolute path of this machine: "
                                  "%s" % (rel, ln, line.strip()[:120]))
                 if SHARED.search(line):
-                    fails.append("%s:%d: cites ../shared (outside the "
+                    fails.append("%s:%d: cites the shared notes (outside the "
                                  "repository; cite docs/model-notes.md): %s"
                                  % (rel, ln, line.strip()[:120]))
                 for m in TMP.finditer(line):
