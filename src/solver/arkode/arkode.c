@@ -32,7 +32,7 @@ typedef struct {
   N_Vector y;
   SUNMatrix J;
   SUNLinearSolver LS;
-  char msg[512];
+  char msg[XD_SOLVER_MSG_MAX];
   xd_error_weights ew;
   double *z; /* scratch (N + 1): the initial static deflection */
 } ark_run;
@@ -65,13 +65,6 @@ static int ewt_fn(N_Vector y, N_Vector ewt, void *data) {
   ark_run *R = data;
   return xd_error_weights_eval(&R->ew, &R->sys, N_VGetArrayPointer(y),
                                N_VGetArrayPointer(ewt));
-}
-
-static void err_fn(int code, const char *module, const char *function,
-                   char *msg, void *data) {
-  ark_run *R = data;
-  snprintf(R->msg, sizeof R->msg, "%s %s (%d): %s", module, function, code,
-           msg);
 }
 
 static int check(ark_run *R, int flag, const char *what, xd_error *err) {
@@ -112,7 +105,8 @@ static int start(ark_run *R, const xd_params *par, xd_error *err) {
   R->mem = ARKStepCreate(NULL, rhs_fn, 0.0, R->y, R->ctx);
   if (!R->mem) return xd_error_set(err, XD_ERR_NOMEM, "ARKStepCreate failed");
   void *m = R->mem;
-  XD_TRY(check(R, ARKStepSetErrHandlerFn(m, err_fn, R), "set-up", err));
+  XD_TRY(check(R, ARKStepSetErrHandlerFn(m, xd_dense_keep_message, R->msg),
+               "set-up", err));
   XD_TRY(check(R, ARKStepSetUserData(m, R), "ARKStepSetUserData", err));
   xd_error_weights_init(&R->ew, &R->sys, par->solver.rtol,
                         N_VGetArrayPointer(R->ode.atol));

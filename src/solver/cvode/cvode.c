@@ -27,7 +27,7 @@ typedef struct {
   N_Vector y;
   SUNMatrix J;
   SUNLinearSolver LS;
-  char msg[512];
+  char msg[XD_SOLVER_MSG_MAX];
   xd_error_weights ew;
   double *z; /* scratch (N + 1): the initial static deflection */
 } cv_run;
@@ -52,13 +52,6 @@ static int ewt_fn(N_Vector y, N_Vector ewt, void *data) {
   cv_run *R = data;
   return xd_error_weights_eval(&R->ew, &R->sys, N_VGetArrayPointer(y),
                                N_VGetArrayPointer(ewt));
-}
-
-static void err_fn(int code, const char *module, const char *function,
-                   char *msg, void *data) {
-  cv_run *R = data;
-  snprintf(R->msg, sizeof R->msg, "%s %s (%d): %s", module, function, code,
-           msg);
 }
 
 static int check(cv_run *R, int flag, const char *what, xd_error *err) {
@@ -101,7 +94,8 @@ static int setup(cv_run *R, const xd_params *par, xd_error *err) {
 static int start(cv_run *R, const xd_params *par, double t0, xd_error *err) {
   void *m = R->mem;
   XD_TRY(check(R, CVodeInit(m, rhs_fn, t0, R->y), "CVodeInit", err));
-  XD_TRY(check(R, CVodeSetErrHandlerFn(m, err_fn, R), "set-up", err));
+  XD_TRY(check(R, CVodeSetErrHandlerFn(m, xd_dense_keep_message, R->msg),
+               "set-up", err));
   XD_TRY(check(R, CVodeSetUserData(m, R), "CVodeSetUserData", err));
   xd_error_weights_init(&R->ew, &R->sys, par->solver.rtol,
                         N_VGetArrayPointer(R->ode.atol));

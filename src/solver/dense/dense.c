@@ -1,6 +1,7 @@
 /* crossdyn: the integration loop of the adaptive solvers, on their dense
  * output (dense_impl.h). */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 
 #include "solver/dense/dense_impl.h"
@@ -171,4 +172,10 @@ int xd_dense_integrate(const xd_adaptive_ops *ops, void *ctx, xd_bsys *sys,
   N_VDestroy(d.ytb);
   free(d.z);
   return rc;
+}
+
+void xd_dense_keep_message(int code, const char *module, const char *function,
+                           char *msg, void *buffer) {
+  snprintf(buffer, XD_SOLVER_MSG_MAX, "%s %s (%d): %s", module, function,
+           code, msg);
 }

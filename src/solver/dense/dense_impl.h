@@ -55,6 +55,14 @@ int xd_dense_integrate(const xd_adaptive_ops *ops, void *ctx, xd_bsys *sys,
                        const xd_geometry *geom, const double *yp0,
                        xd_sink *sink, xd_solver_stats *st, xd_error *err);
 
+/* SUNDIALS' error handler for every adaptive solver (IDASetErrHandlerFn,
+ * CVodeSetErrHandlerFn, ARKStepSetErrHandlerFn with the solver's message
+ * buffer of XD_SOLVER_MSG_MAX characters as its data): keeps the last
+ * message, which the solver's failure reports. */
+enum { XD_SOLVER_MSG_MAX = 512 };
+void xd_dense_keep_message(int code, const char *module, const char *function,
+                           char *msg, void *buffer);
+
 /* The error weights of the adaptive solvers (IDAWFtolerances,
  * CVodeWFtolerances): w_i = s_i / (rtol |y_i| + atol_i). The WRMS norm of
  * SUNDIALS averages over all unknowns, which suits the rail's grid values

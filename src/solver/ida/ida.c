@@ -27,7 +27,7 @@ typedef struct {
   N_Vector y, yp, atol, id;
   SUNMatrix J;
   SUNLinearSolver LS;
-  char msg[512]; /* last message of IDA */
+  char msg[XD_SOLVER_MSG_MAX]; /* last message of IDA */
   xd_error_weights ew;
   double *z;     /* scratch (N + 1): the initial static deflection */
 } ida_run;
@@ -73,13 +73,6 @@ static int ewt_fn(N_Vector y, N_Vector ewt, void *data) {
   ida_run *R = data;
   return xd_error_weights_eval(&R->ew, &R->sys, N_VGetArrayPointer(y),
                                N_VGetArrayPointer(ewt));
-}
-
-static void err_fn(int code, const char *module, const char *function,
-                   char *msg, void *data) {
-  ida_run *R = data;
-  snprintf(R->msg, sizeof R->msg, "%s %s (%d): %s", module, function, code,
-           msg);
 }
 
 static void ida_free(ida_run *R) {
@@ -138,7 +131,8 @@ static int setup(ida_run *R, const xd_params *par, xd_error *err) {
   a[XD_IZS(s)] = a[XD_IZU(s)] = az;
   a[XD_IUS(s)] = a[XD_IUU(s)] = av;
   N_VConst(1.0, R->id); /* every unknown is differential */
-  XD_TRY(check(R, IDASetErrHandlerFn(R->mem, err_fn, R), "set-up", err));
+  XD_TRY(check(R, IDASetErrHandlerFn(R->mem, xd_dense_keep_message, R->msg),
+               "set-up", err));
   XD_TRY(check(R, IDAInit(R->mem, res_fn, 0.0, R->y, R->yp), "IDAInit", err));
   XD_TRY(check(R, IDASetUserData(R->mem, R), "IDASetUserData", err));
   xd_error_weights_init(&R->ew, s, par->solver.rtol, a);
