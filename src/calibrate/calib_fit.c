@@ -37,10 +37,14 @@ static int lifecycle_overrides(xd_calibration *c, xd_error *err) {
   char buf[4096];
   if (!has_set(&c->o, "longterm.tolerance")) /* jump noise << FD change */
     XD_TRY(add_fixed(c, "longterm.tolerance=1e-3", err));
-  if (!has_set(&c->o, "longterm.cycles")) {
-    snprintf(buf, sizeof buf, "longterm.cycles=%.15g", ceil(1.01 * last));
+  if (!has_set(&c->o, "longterm.cycles")) { /* the last snapshot: the end */
+    snprintf(buf, sizeof buf, "longterm.cycles=%.15g", ceil(last));
     XD_TRY(add_fixed(c, buf, err));
   }
+  /* no log-spaced snapshots: they would be jump limits that move with the
+   * end, and the jump sequence (so the state at a campaign) with them */
+  if (!has_set(&c->o, "longterm.snapshots"))
+    XD_TRY(add_fixed(c, "longterm.snapshots=1", err));
   if (!has_set(&c->o, "longterm.snapshot_cycles")) {
     size_t len = (size_t)snprintf(buf, sizeof buf, "longterm.snapshot_cycles=");
     for (size_t k = 0; k < m->n_camp && len < sizeof buf - 40; ++k)
