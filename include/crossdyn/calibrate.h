@@ -141,8 +141,63 @@ XD_API double xd_calibration_std_error(const xd_calibration *c, size_t j);
 XD_API double xd_calibration_correlation(const xd_calibration *c, size_t i,
                                          size_t j);
 
-/* ---- the prediction: not implemented yet (issue #13, `crossdyn predict`;
- * docs/calibration.md, "Status"). ---- */
+/* ---- the prediction (src/calibrate/predict.c, `crossdyn predict`) ---- */
+
+/** What a maintenance limit is set on. */
+typedef enum {
+  XD_PREDICT_NOSE_SETTLEMENT = 0 /**< settlement at the node nearest the
+                                      nose (m), as a sweep's index */
+} xd_predict_quantity;
+
+/** Options of a prediction: a lifecycle of the fitted case (FIT.h5, or a
+ * case without a band) long enough to reach the limit, and the same at
+ * parameter samples drawn from the fit's covariance (in the fit's internal
+ * coordinates u), all as one sweep. */
+typedef struct {
+  const char *fit_path;          /**< FIT.h5 of `calibrate`, or NULL */
+  const char *case_path;         /**< without fit_path: a case (NULL: the
+                                      embedded default case) */
+  const char *const *sets;       /**< overrides of every run */
+  size_t n_sets;
+  xd_predict_quantity quantity;
+  double limit;                  /**< SI (m) */
+  double max_cycles;             /**< 0: 10 x the case's longterm.cycles,
+                                      at least 1e6 */
+  size_t samples;                /**< band samples (0: no band; ignored
+                                      without a fit) */
+  unsigned long long seed;       /**< of the samples (0: 1) */
+  double daily_tonnage;          /**< kg/s (0: no years) */
+  const char *work_dir;          /**< the sweep's directory (created) */
+  xd_sweep_runner run;           /**< the path of `crossdyn run` */
+  void *run_ctx;
+  xd_calib_sweep_fn sweep;       /**< NULL: xd_sweep_run */
+  void (*barrier)(void);         /**< after the sweep (MPI), or NULL */
+  FILE *progress;                /**< a line when the runs start, or NULL */
+  const volatile sig_atomic_t *stop;
+} xd_predict_options;
+
+typedef struct xd_prediction xd_prediction;
+
+/** Read FIT.h5 (its /fit/case, values, covariance, bounds, campaigns) or the
+ * case, check the limit and draw the samples: XD_ERR_INPUT naming the file
+ * and dataset or key. Nothing is run. */
+XD_API int xd_prediction_create(const xd_predict_options *o,
+                                xd_prediction **out, xd_error *err);
+XD_API void xd_prediction_destroy(xd_prediction **p);
+/** The runs (one sweep) and the crossings of the limit. */
+XD_API int xd_prediction_run(xd_prediction *p, xd_error *err);
+/** The summary: the cycles, tonnage (and years) at the limit, the band. */
+XD_API void xd_prediction_print(const xd_prediction *p, FILE *f);
+/** PRED.h5 (as .partial, renamed). */
+XD_API int xd_prediction_write(const xd_prediction *p, const char *path,
+                               const char *cmdline, xd_error *err);
+/** Cycles at the limit for the fitted parameters (NAN: not reached). */
+XD_API double xd_prediction_cycles(const xd_prediction *p);
+/** The band of the cycles at the limit: the 5 % and 95 % quantiles over the
+ * samples (hi = inf when more than 5 % of them do not reach it; both NAN
+ * without samples). */
+XD_API void xd_prediction_band(const xd_prediction *p, double *lo,
+                               double *hi);
 
 #ifdef __cplusplus
 }

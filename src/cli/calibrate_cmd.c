@@ -47,17 +47,15 @@ typedef struct {
   char work[XD_PATH_MAX + 16];
 } cal_args;
 
-static int file_exists(const char *path) {
-  struct stat st;
-  return stat(path, &st) == 0;
-}
-
-static int runner(void *ctx, const xd_case *c, xd_params *p, const char *path,
-                  const char *cmdline, xd_error *err) {
+/* The runs of calibrate and predict: `crossdyn run` of the case afresh (a
+ * stale PATH.partial removed). */
+int xd_cli_fresh_runner(void *ctx, const xd_case *c, xd_params *p,
+                        const char *path, const char *cmdline, xd_error *err) {
   (void)ctx;
   char partial[XD_PATH_MAX + 16];
+  struct stat st;
   snprintf(partial, sizeof partial, "%s.partial", path);
-  if (file_exists(partial)) remove(partial);
+  if (stat(partial, &st) == 0) remove(partial);
   xd_cli_case_run r = {c, NULL, NULL, 0, path, cmdline, NULL, NULL, 1};
   return xd_cli_run_case(&r, p, err);
 }
@@ -225,7 +223,7 @@ int xd_cli_calibrate(int argc, char **argv) {
   if (code == 0) {
     snprintf(a.work, sizeof a.work, "%s.work", a.out);
     a.o.sets = a.sets, a.o.n_sets = a.n_sets, a.o.work_dir = a.work;
-    a.o.run = runner, a.o.stop = xd_cli_stop_flag();
+    a.o.run = xd_cli_fresh_runner, a.o.stop = xd_cli_stop_flag();
     int rank = 0, mpi = 0;
 #ifdef XD_HAVE_MPI
     int size = 1;

@@ -36,6 +36,11 @@ typedef struct {
 } xd_cli_case_run;
 int xd_cli_run_case(const xd_cli_case_run *r, xd_params *p, xd_error *err);
 
+/* The runner of calibrate and predict (calibrate_cmd.c): xd_cli_run_case
+ * afresh, a stale PATH.partial removed. */
+int xd_cli_fresh_runner(void *ctx, const xd_case *c, xd_params *p,
+                        const char *path, const char *cmdline, xd_error *err);
+
 /* crossdyn sweep (sweep_cmd.c); returns the exit status. */
 int xd_cli_sweep(int argc, char **argv);
 

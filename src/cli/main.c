@@ -61,6 +61,9 @@ static const char usage_text[] =
     "                 (sweep --help; docs/sweeps.md)\n"
     "  calibrate CASE CAMP.h5 --fit KEY[,KEY...] -o FIT.h5\n"
     "                 fit case keys to measured campaigns (calibrate --help)\n"
+    "  predict FIT.h5|CASE --limit nose_settlement=VALUE [-o PRED.h5]\n"
+    "                 cycles and tonnage at a maintenance limit, with a band\n"
+    "                 (predict --help)\n"
     "  keys           print the Markdown reference of every case key\n"
     "\n"
     "options (run, check, static; rerun takes -o and --quiet only):\n"
@@ -454,6 +457,7 @@ static int do_command(const cli_args *a, int argc, char **argv) {
 
 static int xd_cli_exit(int code);
 int xd_cli_calibrate(int argc, char **argv);
+int xd_cli_predict(int argc, char **argv);
 
 static int is_help(const char *s) {
   return strcmp(s, "--help") == 0 || strcmp(s, "-h") == 0;
@@ -487,6 +491,7 @@ int main(int argc, char **argv) {
   if (strcmp(cmd, "sensor") == 0) return xd_cli_exit(xd_cli_sensor(argc, argv));
   if (strcmp(cmd, "sweep") == 0) return xd_cli_exit(xd_cli_sweep(argc, argv));
   if (strcmp(cmd, "calibrate") == 0) return xd_cli_exit(xd_cli_calibrate(argc, argv));
+  if (strcmp(cmd, "predict") == 0) return xd_cli_exit(xd_cli_predict(argc, argv));
   if (strcmp(cmd, "compare") == 0) return xd_cli_exit(xd_cli_compare(argc, argv));
   if (strcmp(cmd, "campaign") == 0)
     return xd_cli_exit(xd_cli_campaign(argc, argv));
