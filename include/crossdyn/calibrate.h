@@ -36,6 +36,8 @@ typedef struct {
   double sign;   /* +1 or -1 (log-scaled) */
   double scale;  /* > 0 (linear) */
   double lo, hi; /* bounds in theta (-inf/+inf when none) */
+  double theta0, u0; /* the starting point: to_theta(u0) is theta0 exactly
+                        (exp(log(theta0)) is not) */
 } xd_calib_map;
 
 /* The map of a key whose value is theta0 within [lo, hi]: log-scaled when

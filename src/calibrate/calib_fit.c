@@ -9,6 +9,7 @@
 
 #include "calibrate/calibrate_impl.h"
 #include "crossdyn/case.h"
+#include "io/h5util_impl.h"
 
 
 
@@ -288,6 +289,22 @@ static int fitted_ini(const xd_calibration *c, char **text, xd_error *err) {
   return rc;
 }
 
+/* v with its non-finite values (a singular fit: no covariance) as the
+ * _FillValue, never NaN or inf (docs/calibration.md). */
+static int vec_filled(hid_t f, const char *path, const double *v, size_t r,
+                      size_t cols, const char *units, const char *long_name) {
+  double w[XD_CALIB_NMAX * XD_CALIB_NMAX], fv = XD_FILL_VALUE;
+  int any = 0;
+  for (size_t i = 0; i < r * cols; ++i) {
+    w[i] = isfinite(v[i]) ? v[i] : fv;
+    any |= !isfinite(v[i]);
+  }
+  int bad = (cols > 1 ? xd_calib_h5_mat(f, path, w, r, cols, units, long_name)
+                      : xd_calib_h5_vec(f, path, w, r, units, long_name)) < 0;
+  if (any) bad |= H5LTset_attribute_double(f, path, "_FillValue", &fv, 1) < 0;
+  return bad ? -1 : 0;
+}
+
 static int write_fit(const xd_calibration *c, hid_t f, const char *ini) {
   size_t n = c->n, nc = c->camp->n_camp;
   char keys[1024] = "", units[1024] = "";
@@ -308,18 +325,28 @@ static int write_fit(const xd_calibration *c, hid_t f, const char *ini) {
   bad |= H5LTset_attribute_string(f, "/fit", "residual",
                                   c->o.residual == XD_CALIB_NOSE
                                       ? "nose_depth" : "window") < 0;
-  bad |= H5LTset_attribute_double(f, "/fit", "condition_number", &c->cond, 1) < 0;
+  double cond = isfinite(c->cond) ? c->cond : XD_FILL_VALUE;
+  bad |= H5LTset_attribute_double(f, "/fit", "condition_number", &cond, 1) < 0;
   bad |= H5LTset_attribute_double(f, "/fit", "s2", &c->s2, 1) < 0;
   bad |= H5LTset_attribute_double(f, "/fit", "axle_load", &c->axle_load, 1) < 0;
   bad |= H5LTset_attribute_int(f, "/fit", "lmder_info", &c->info, 1) < 0;
   bad |= xd_calib_h5_vec(f, "/fit/value", c->theta, n, units, "fitted values (SI, units attribute of /fit per key)");
   bad |= xd_calib_h5_vec(f, "/fit/initial", t0, n, units, "starting values");
-  bad |= xd_calib_h5_vec(f, "/fit/standard_error", c->se, n, units, "standard errors, sqrt(diag(s^2 (J^T J)^-1))");
+  bad |= vec_filled(f, "/fit/standard_error", c->se, n, 1, units, "standard errors, sqrt(diag(s^2 (J^T J)^-1)) (_FillValue: singular)");
   bad |= xd_calib_h5_vec(f, "/fit/log_scaled", lg, n, "1", "1: fitted in log|value|");
-  bad |= xd_calib_h5_vec(f, "/fit/min", lo, n, units, "lower bounds");
-  bad |= xd_calib_h5_vec(f, "/fit/max", hi, n, units, "upper bounds");
-  bad |= xd_calib_h5_mat(f, "/fit/covariance", c->cov, n, n, "", "covariance of the values (SI units of the keys)");
-  bad |= xd_calib_h5_mat(f, "/fit/correlation", c->corr, n, n, "1", "correlation matrix");
+  double fv = XD_FILL_VALUE; /* no bound: the _FillValue, never inf */
+  for (size_t j = 0; j < n; ++j) {
+    if (!isfinite(lo[j])) lo[j] = fv;
+    if (!isfinite(hi[j])) hi[j] = fv;
+  }
+  bad |= xd_calib_h5_vec(f, "/fit/min", lo, n, units, "lower bounds (_FillValue: none)");
+  bad |= xd_calib_h5_vec(f, "/fit/max", hi, n, units, "upper bounds (_FillValue: none)");
+  bad |= H5LTset_attribute_double(f, "/fit/min", "_FillValue", &fv, 1) < 0;
+  bad |= H5LTset_attribute_double(f, "/fit/max", "_FillValue", &fv, 1) < 0;
+  double corr[XD_CALIB_NMAX * XD_CALIB_NMAX];
+  for (size_t i = 0; i < n * n; ++i) corr[i] = c->has_cov ? c->corr[i] : NAN;
+  bad |= vec_filled(f, "/fit/covariance", c->cov, n, n, "", "covariance of the values (SI units of the keys; _FillValue: singular)");
+  bad |= vec_filled(f, "/fit/correlation", corr, n, n, "1", "correlation matrix (_FillValue: singular)");
   bad |= H5LTmake_dataset_string(f, "/fit/case", ini) < 0;
   bad |= xd_calib_h5_vec(f, "/fit/tonnage", c->camp->tonnage, nc, "kg", "campaign tonnage");
   bad |= xd_calib_h5_vec(f, "/fit/nose_depth_measured", c->camp->nose_depth, nc, "m", "measured nose depth growth D_k");

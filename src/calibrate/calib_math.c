@@ -11,6 +11,8 @@ void xd_calib_map_init(xd_calib_map *m, double theta0, double lo, double hi) {
   m->log_scaled = theta0 != 0.0 && (lo >= 0.0 || hi <= 0.0);
   m->sign = theta0 < 0.0 ? -1.0 : 1.0;
   m->scale = theta0 != 0.0 ? fabs(theta0) : 1.0;
+  m->theta0 = theta0;
+  m->u0 = m->log_scaled ? log(theta0 / m->sign) : theta0 / m->scale;
 }
 
 double xd_calib_to_u(const xd_calib_map *m, double theta) {
@@ -19,7 +21,8 @@ double xd_calib_to_u(const xd_calib_map *m, double theta) {
 }
 
 double xd_calib_to_theta(const xd_calib_map *m, double u) {
-  double t = m->log_scaled ? m->sign * exp(u) : u * m->scale;
+  double t = u == m->u0 ? m->theta0
+                        : (m->log_scaled ? m->sign * exp(u) : u * m->scale);
   if (t < m->lo) t = m->lo;
   if (t > m->hi) t = m->hi;
   return t;

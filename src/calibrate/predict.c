@@ -139,6 +139,10 @@ static int read_fit(xd_prediction *p, hid_t f, xd_error *err) {
   XD_TRY(xd_calib_h5_read_vec(f, file, "/fit/covariance", p->cov, nk * nk, err));
   XD_TRY(xd_calib_h5_read_vec(f, file, "/fit/min", p->lo, nk, err));
   XD_TRY(xd_calib_h5_read_vec(f, file, "/fit/max", p->hi, nk, err));
+  for (size_t j = 0; j < nk; ++j) { /* the _FillValue: no bound */
+    if (fabs(p->lo[j]) >= 0.5 * XD_FILL_VALUE) p->lo[j] = -INFINITY;
+    if (fabs(p->hi[j]) >= 0.5 * XD_FILL_VALUE) p->hi[j] = INFINITY;
+  }
   for (size_t j = 0; j < nk; ++j)
     if (!isfinite(p->value[j]))
       return xd_error_set(err, XD_ERR_INPUT, "%s: dataset /fit/value, row "
@@ -235,7 +239,10 @@ static int draw(xd_prediction *p, xd_error *err) {
                           xd_calib_dtheta_du(&map[j], u[j]));
   xd_error e2;
   xd_error_clear(&e2);
-  if (xd_calib_cholesky(cov_u, n, L, &e2) != XD_OK)
+  int zero = 1; /* a fit with no residual: the band is the fit itself */
+  for (size_t i = 0; i < n * n; ++i) zero &= cov_u[i] == 0.0;
+  if (zero) memset(L, 0, sizeof L);
+  else if (xd_calib_cholesky(cov_u, n, L, &e2) != XD_OK)
     return xd_error_set(err, XD_ERR_INPUT,
                         "%s: dataset /fit/covariance is not positive definite "
                         "(the fit did not determine its parameters): no band; "

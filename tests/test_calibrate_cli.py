@@ -1,0 +1,285 @@
+#!/usr/bin/python3
+"""crossdyn calibrate and crossdyn predict from the command line
+(docs/calibration.md).
+
+usage: /usr/bin/python3 tests/test_calibrate_cli.py CROSSDYN SOURCE_DIR WORKDIR
+
+A small crossing (40 m beam, dx 50 mm, nose at 20 m, newmark-paper,
+settlement in the geometry): a "measured" campaign made by sensor,
+trajectory and campaign from a lifecycle with plastic_constant 0.12
+mm^2/N, then
+  - calibrate of plastic_constant alone, started at the truth, through
+    the same chain (calibrate.model=sensor): the runs repeat the measured
+    run's schedule, so the chained nose depths equal the measured ones to
+    1e-12 m and the value stays (recovery from elsewhere is
+    validation/calibration.py); FIT.h5 has no NaN or inf; FIT.ini holds
+    the value, and crossdyn check and run accept it;
+  - predict from FIT.h5 (its covariance set to (5 % of the value)^2) with
+    four samples: the crossing of the limit at
+    the fit equals the crossing of the nose settlement series of the run
+    file (case-0000.h5, read here with h5py, linear in log cycles) to
+    1e-9; the band's 5 % and 95 % equal numpy's quantiles of the samples'
+    crossings read from their files; no NaN or inf in PRED.h5;
+    plot_predict.py writes a PNG and a PDF;
+  - predict of a case with an unreachable limit: exit 0, "not reached",
+    the _FillValue;
+  - bad input: exit 2, one message naming the key, file or dataset, and
+    no output file.
+Prints one line per check; exits 1 if any failed.
+"""
+import os
+import shutil
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+
+FILL = 9.969209968386869e36
+FAILED = []
+GEOM = ["--set", "track.length=40m", "--set", "vehicle.x_start=2m",
+        "--set", "vehicle.x_end=38m", "--set", "geometry.nose_position=20m",
+        "--set", "track.dx=50mm",
+        "--set", "settlement.settlement_in_geometry=on"]
+CAMPAIGNS = [5000, 15000, 30000]
+REF = ["--set", "campaign.reference_start=-9m",
+       "--set", "campaign.reference_end=-6m"]
+
+
+def check(name, ok, detail=""):
+    print("%s  %s%s" % ("ok  " if ok else "FAIL", name,
+                        "" if ok or not detail else ": " + str(detail)))
+    if not ok:
+        FAILED.append(name)
+
+
+def run(argv, cwd, timeout=600):
+    p = subprocess.run(argv, cwd=cwd, capture_output=True, text=True,
+                       timeout=timeout)
+    return p.returncode, p.stdout, p.stderr
+
+
+def must(argv, cwd):
+    rc, out, err = run(argv, cwd)
+    if rc != 0:
+        print("FAIL  %s: exit %d\n%s%s" % (" ".join(argv), rc, out, err))
+        sys.exit(1)
+    return out
+
+
+def crossing(c, y, limit):
+    """First crossing of limit, linear in log(c) (NaN: not reached)."""
+    for i in range(len(c)):
+        if y[i] >= limit:
+            if i == 0:
+                return c[0]
+            f = (limit - y[i - 1]) / (y[i] - y[i - 1])
+            return np.exp(np.log(c[i - 1]) + f * (np.log(c[i]) -
+                                                  np.log(c[i - 1])))
+    return np.nan
+
+
+def nose_series(path):
+    """Cycles and the settlement at the node nearest the nose of a
+    lifecycle file."""
+    with h5py.File(path, "r") as f:
+        x = f["/longterm/x"][()]
+        nose = float(f["/input/parameters/geometry/nose_position"][()])
+        cy = f["/longterm/cycle"][()]
+        s = f["/longterm/settlement"][()]
+    i = int(np.argmin(np.abs(x - nose)))
+    return cy, s[:, i]
+
+
+def no_nonfinite(path):
+    bad = []
+    with h5py.File(path, "r") as f:
+        def visit(name, o):
+            if isinstance(o, h5py.Dataset) and o.dtype.kind == "f":
+                if not np.all(np.isfinite(o[()])):
+                    bad.append(name)
+            for k, v in o.attrs.items():
+                a = np.asarray(v)
+                if a.dtype.kind == "f" and not np.all(np.isfinite(a)):
+                    bad.append(name + "@" + k)
+        f.visititems(visit)
+    return bad
+
+
+def bad_input(cx, work, name, argv, words, out=None):
+    if out and os.path.exists(out):
+        os.remove(out)
+    rc, so, se = run([cx] + argv, work)
+    first = (se.splitlines() or [""])[0]  # a usage text may follow it
+    ok = rc == 2 and first.startswith("crossdyn: error: ") and \
+        all(w in first for w in words) and \
+        (out is None or not os.path.exists(out))
+    check("bad input: " + name, ok, "exit %d, stderr %r" % (rc, se))
+
+
+def main():
+    cx, src, work = sys.argv[1], os.path.abspath(sys.argv[2]), sys.argv[3]
+    cx = os.path.abspath(cx)
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    snaps = ",".join(str(c) for c in CAMPAIGNS)
+    # the measured campaign: the truth through sensor, trajectory, campaign
+    must([cx, "run"] + GEOM +
+          ["--set", "settlement.plastic_constant=0.12 mm^2/N",
+           "--set", "longterm.cycles=%d" % CAMPAIGNS[-1],
+           "--set", "longterm.snapshots=1",
+           "--set", "longterm.tolerance=1e-3",
+           "--set", "longterm.snapshot_cycles=" + snaps,
+           "-o", "life.h5", "-q"], work)
+    trajs = []
+    for c in CAMPAIGNS:
+        must([cx, "sensor", "life.h5", "--cycle", str(c), "-o",
+              "rec%d.h5" % c, "-q"], work)
+        must([cx, "trajectory", "rec%d.h5" % c, "-o", "traj%06d.h5" % c,
+              "-q"], work)
+        trajs.append("traj%06d.h5" % c)
+    must([cx, "campaign"] + trajs + ["-o", "camp.h5", "-q"] + REF, work)
+
+    # calibrate one key, started at the truth: the runs repeat the measured
+    # run's schedule, so the chained campaign equals the measured one
+    out = must([cx, "calibrate", "default", "camp.h5"] + GEOM +
+               ["--fit", "settlement.plastic_constant",
+                "--set", "settlement.plastic_constant=0.12 mm^2/N",
+                "--set", "calibrate.model=sensor", "-o", "fit.h5"], work)
+    with h5py.File(os.path.join(work, "fit.h5"), "r") as f:
+        v = f["/fit/value"][0]
+        dm = f["/fit/nose_depth_measured"][()]
+        df = f["/fit/nose_depth_fitted"][()]
+    check("calibrate at the truth: the chained nose depths equal the "
+          "measured ones (max difference %.3g m <= 1e-12 m, growth up to "
+          "%.3g mm)" % (np.max(np.abs(dm - df)), 1e3 * np.max(dm)),
+          np.max(np.abs(dm - df)) <= 1e-12 and np.max(dm) > 1e-6, out)
+    check("calibrate at the truth: the value stays 0.12 mm^2/N (%.9g)"
+          % (v * 1e6), abs(v / 0.12e-6 - 1) < 1e-9)
+    check("calibrate: no NaN or inf in FIT.h5",
+          not no_nonfinite(os.path.join(work, "fit.h5")),
+          no_nonfinite(os.path.join(work, "fit.h5")))
+    vals = [l.split("=")[1].split()[0] for l in
+            open(os.path.join(work, "fit.ini")).read().splitlines()
+            if l.split("=")[0].strip() == "plastic_constant"]
+    check("calibrate: FIT.ini holds the fitted value",
+          len(vals) == 1 and abs(float(vals[0]) / v - 1) < 1e-12, vals)
+    rc, so, se_ = run([cx, "check", "fit.ini"], work)
+    check("calibrate: crossdyn check FIT.ini accepts it", rc == 0, se_)
+
+    # predict from FIT.h5, at a limit past the fitted run's end
+    must([cx, "run", "fit.ini", "-o", "fitrun.h5", "-q"], work)
+    limit = nose_series(os.path.join(work, "fitrun.h5"))[1][-1] * 1.01
+    # a covariance of 5 % in the value, so that the samples differ
+    shutil.copy(os.path.join(work, "fit.h5"), os.path.join(work, "fitcov.h5"))
+    with h5py.File(os.path.join(work, "fitcov.h5"), "r+") as f:
+        f["/fit/covariance"][...] = (0.05 * v) ** 2
+    out = must([cx, "predict", "fitcov.h5", "--limit",
+                "nose_settlement=%.9g mm" % (limit * 1e3),
+                "--set", "predict.cycles=200000", "--set", "predict.samples=4",
+                "--set", "predict.daily_tonnage=60000 t/day",
+                "-o", "pred.h5"], work)
+    with h5py.File(os.path.join(work, "pred.h5"), "r") as f:
+        limit = float(f["/predict"].attrs["limit"])  # as the program read it
+    pw = os.path.join(work, "pred.h5.work")
+    at = []
+    for i in range(5):
+        cy, s = nose_series(os.path.join(pw, "case-%04d.h5" % i))
+        at.append(crossing(cy, s, limit))
+    with h5py.File(os.path.join(work, "pred.h5"), "r") as f:
+        g = f["/predict"]
+        c0 = float(g.attrs["cycles_at_limit"])
+        b5, b95 = float(g.attrs["band_cycles_5"]), float(g.attrs["band_cycles_95"])
+        yrs = float(g.attrs["years_at_limit"])
+        axle = float(g.attrs["axle_load"])
+    check("predict: samples differ (%d distinct crossings)" % len(set(at)),
+          len(set(at)) == 5)
+    check("predict: cycles at the limit %.10g = the run file's crossing %.10g"
+          % (c0, at[0]), np.isfinite(at[0]) and abs(c0 / at[0] - 1) < 1e-9)
+    samp = np.array([a if np.isfinite(a) else np.inf for a in at[1:]])
+    q5, q95 = np.quantile(samp, 0.05), np.quantile(samp, 0.95)
+    okb = abs(b5 / q5 - 1) < 1e-9 and (abs(b95 / q95 - 1) < 1e-9 if
+                                       np.isfinite(q95) else b95 >= 0.5 * FILL)
+    check("predict: band %.6g..%.6g = numpy's quantiles %.6g..%.6g"
+          % (b5, b95, q5, q95), okb)
+    check("predict: years = tonnage / (60000 t/day)",
+          abs(yrs / (c0 * axle / (6e7 / 86400 * 365.25 * 86400)) - 1) < 1e-12)
+    check("predict: no NaN or inf in PRED.h5",
+          not no_nonfinite(os.path.join(work, "pred.h5")),
+          no_nonfinite(os.path.join(work, "pred.h5")))
+    plot = os.path.join(src, "postprocess", "plot_predict.py")
+    for fmt, magic in (("png", b"\x89PNG"), ("pdf", b"%PDF")):
+        rc, so, se_ = run(["/usr/bin/python3", plot, "pred.h5", "--format",
+                           fmt, "-o", "pred." + fmt], work)
+        p = os.path.join(work, "pred." + fmt)
+        ok = rc == 0 and os.path.exists(p) and os.path.getsize(p) > 10000 \
+            and open(p, "rb").read(4) == magic
+        check("plot_predict.py: a %s figure" % fmt, ok, se_)
+
+    # a case, a limit it does not reach
+    rc, so, se_ = run([cx, "predict", "default"] + GEOM +
+                      ["--limit", "nose_settlement=1 m",
+                       "--set", "predict.cycles=200", "-o", "nr.h5"], work)
+    with h5py.File(os.path.join(work, "nr.h5"), "r") as f:
+        c = float(f["/predict"].attrs["cycles_at_limit"])
+        r = int(f["/predict"].attrs["reached"])
+    check("predict: a limit not reached: exit 0, said, the _FillValue",
+          rc == 0 and "not reached by 200 cycles" in so and c == FILL and
+          r == 0, so + se_)
+
+    # bad input: exit 2, one message, nothing written
+    P = os.path.join(work, "bad.h5")
+    pr = [cx, "predict", "fit.h5"]
+    bad_input(cx, work, "no --limit", ["predict", "fit.h5", "-o", P],
+              ["--limit"], P)
+    bad_input(cx, work, "unknown quantity",
+              ["predict", "fit.h5", "--limit", "depth=1 mm", "-o", P],
+              ["--limit depth=1 mm", "nose_settlement"], P)
+    bad_input(cx, work, "negative limit",
+              ["predict", "fit.h5", "--limit", "nose_settlement=-1 mm",
+               "-o", P], ["nose_settlement", "> 0"], P)
+    bad_input(cx, work, "a limit in kg",
+              ["predict", "fit.h5", "--limit", "nose_settlement=3 kg",
+               "-o", P], ["nose_settlement", "3 kg"], P)
+    bad_input(cx, work, "predict.samples not a number",
+              ["predict", "fit.h5", "--limit", "nose_settlement=20 mm",
+               "--set", "predict.samples=many", "-o", P],
+              ["predict.samples=many"], P)
+    bad_input(cx, work, "unknown predict key",
+              ["predict", "fit.h5", "--limit", "nose_settlement=20 mm",
+               "--set", "predict.tolerance=1", "-o", P],
+              ["predict.tolerance"], P)
+    bad_input(cx, work, "a lifecycle file, not FIT.h5",
+              ["predict", "life.h5", "--limit", "nose_settlement=20 mm",
+               "-o", P], ["life.h5", "/fit"], P)
+    bad_input(cx, work, "no such file",
+              ["predict", "nothere.h5", "--limit", "nose_settlement=20 mm",
+               "-o", P], ["nothere.h5"], P)
+    bad_input(cx, work, "an unknown case key",
+              ["predict", "fit.h5", "--limit", "nose_settlement=20 mm",
+               "--set", "settlement.nokey=1", "-o", P], ["nokey"], P)
+    F = os.path.join(work, "badfit.h5")
+    bad_input(cx, work, "calibrate: an unknown key",
+              ["calibrate", "default", "camp.h5", "--fit",
+               "settlement.nokey", "-o", F], ["settlement.nokey"], F)
+    bad_input(cx, work, "calibrate: a key that is not a number",
+              ["calibrate", "default", "camp.h5", "--fit",
+               "solver.method", "-o", F], ["solver.method", "not a real"], F)
+    bad_input(cx, work, "calibrate: bounds that exclude the start",
+              ["calibrate", "default", "camp.h5", "--fit",
+               "settlement.plastic_constant", "--set",
+               "fit.settlement.plastic_constant.max=1e-9", "-o", F],
+              ["fit.settlement.plastic_constant.min/max"], F)
+    bad_input(cx, work, "calibrate: more keys than campaigns",
+              ["calibrate", "default", "camp.h5", "--fit",
+               "settlement.plastic_constant,settlement.viscoplastic_constant,"
+               "settlement.ballast_stiffness,vehicle.speed", "-o", F],
+              ["camp.h5", "residuals"], F)
+    del pr
+    if FAILED:
+        print("%d check(s) failed" % len(FAILED))
+        sys.exit(1)
+
+
+if __name__ == "__main__":
+    main()

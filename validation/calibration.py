@@ -1,0 +1,290 @@
+#!/usr/bin/python3
+"""Validation study of crossdyn calibrate and crossdyn predict (issue #13,
+docs/calibration.md; ctest validation_calibration, label slow).
+
+usage: /usr/bin/python3 validation/calibration.py CROSSDYN OUTDIR
+       [--parts A,B,C,D] [--mpiexec MPIEXEC]
+
+A synthetic crossing: the 45 m beam of docs/calibration.md (nose at 25 m,
+wheel run 5-40 m, dx 40 mm, newmark-paper, settlement in the geometry,
+longterm.tolerance 1e-4), the truth plastic_constant 0.12 mm^2/N and
+viscoplastic_constant -5e-6 (not the defaults 0.16 and -3e-6). Measured
+campaigns: `crossdyn sensor` / `trajectory` / `campaign` of the truth's
+lifecycle at the campaign cycles (reference zone -11 to -8 m from the
+nose). Every fit starts from the defaults and puts the model through the
+same chain (calibrate.model=sensor).
+
+  A  recovery without noise: both keys within 1 % of the truth;
+  B  sensor noise 0.5 m/s^2, five seeds (the measured chain only): the
+     truth within two standard errors in at least four of five fits;
+  C  identifiability: campaigns early in the life (c_P2 N <= 0.25), where
+     the growth is c_P1 |c_P2| N / 3 to first order: the pair is reported
+     as not separable (|correlation| > 0.98, the words "cannot be told
+     apart");
+  D  prediction: fits to the first 3, 4 and 5 campaigns, then `predict`
+     with 20 samples at a nose-settlement limit that the truth reaches
+     after the last campaign: the truth's tonnage at the limit inside each
+     band, and the band narrowing as campaigns are added.
+
+Writes OUTDIR/report.md (every figure below comes from this run) and
+OUTDIR/predict_*.png; prints one line per check; exits 1 if any failed.
+"""
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+
+GEOM = ["--set", "track.length=45m", "--set", "vehicle.x_end=40m",
+        "--set", "geometry.nose_position=25m", "--set", "track.dx=40mm",
+        "--set", "settlement.settlement_in_geometry=on",
+        "--set", "longterm.tolerance=1e-4"]
+REF = ["--set", "campaign.reference_start=-11m",
+       "--set", "campaign.reference_end=-8m"]
+TRUTH = {"settlement.plastic_constant": (0.12e-6, "0.12 mm^2/N"),
+         "settlement.viscoplastic_constant": (-5e-6, "-5e-6")}
+KEYS = "settlement.plastic_constant,settlement.viscoplastic_constant"
+CAMPAIGNS = [5000, 50000, 100000, 200000, 300000, 500000]
+EARLY = [2000, 10000, 20000, 35000, 50000]
+FILL = 9.969209968386869e36
+FAILED = []
+REPORT = []
+
+
+def check(name, ok, detail=""):
+    line = "%s  %s%s" % ("ok  " if ok else "FAIL", name,
+                         "" if ok or not detail else ": " + str(detail))
+    print(line)
+    sys.stdout.flush()
+    REPORT.append("- " + line)
+    if not ok:
+        FAILED.append(name)
+
+
+def must(argv, cwd, mpi=None):
+    t0 = time.time()
+    cmd = (mpi + argv) if mpi else argv
+    p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
+    if p.returncode != 0:
+        print("FAIL  %s: exit %d\n%s%s" % (" ".join(cmd), p.returncode,
+                                           p.stdout, p.stderr))
+        sys.exit(1)
+    return p.stdout, time.time() - t0
+
+
+def truth_sets():
+    s = []
+    for k, (_, text) in TRUTH.items():
+        s += ["--set", "%s=%s" % (k, text)]
+    return s
+
+
+def measured(cx, work, cycles, noise=0.0, seed=1):
+    """The truth's lifecycle (made once per schedule) and its campaign
+    through the measured chain; returns CAMP.h5."""
+    os.makedirs(work, exist_ok=True)
+    snaps = ",".join(str(c) for c in cycles)
+    life = "life.h5"
+    if not os.path.exists(os.path.join(work, life)):
+        must([cx, "run"] + GEOM + truth_sets() +
+             ["--set", "longterm.cycles=%d" % cycles[-1],
+              "--set", "longterm.snapshots=1",
+              "--set", "longterm.snapshot_cycles=" + snaps,
+              "-o", life, "-q"], work)
+    tag = "n%g_s%d" % (noise, seed)
+    trajs = []
+    for c in cycles:
+        rec, tr = "rec_%s_%d.h5" % (tag, c), "traj_%s_%07d.h5" % (tag, c)
+        sets = ["--set", "sensor.noise=%g m/s^2" % noise,
+                "--set", "sensor.seed=%d" % (seed * 1000 + cycles.index(c))]
+        must([cx, "sensor", life, "--cycle", str(c), "-o", rec, "-q"] + sets,
+             work)
+        must([cx, "trajectory", rec, "-o", tr, "-q"], work)
+        trajs.append(tr)
+    camp = "camp_%s.h5" % tag
+    must([cx, "campaign"] + trajs + ["-o", camp, "-q"] + REF, work)
+    return camp
+
+
+def fit(cx, work, camp, name, mpi=None, extra=()):
+    out, wall = must([cx, "calibrate", "default", camp] + GEOM +
+                     ["--fit", KEYS, "--set", "calibrate.model=sensor",
+                      "-o", name] + list(extra), work, mpi)
+    with h5py.File(os.path.join(work, name), "r") as f:
+        g = f["/fit"]
+        v = g["value"][()]
+        se = g["standard_error"][()]
+        se = np.where(np.abs(se) >= 0.5 * FILL, np.nan, se)
+        corr = g["correlation"][()]
+        words = g.attrs["identifiability"]
+        words = words.decode() if isinstance(words, bytes) else str(words)
+        nruns = len(os.listdir(os.path.join(work, name + ".work")))
+    return {"value": v, "se": se, "corr": corr, "words": words,
+            "wall": wall, "out": out, "sweeps": nruns}
+
+
+def part_a(cx, out):
+    work = os.path.join(out, "main")
+    camp = measured(cx, work, CAMPAIGNS)
+    r = fit(cx, work, camp, "fit_a.h5")
+    truth = [TRUTH[k][0] for k in KEYS.split(",")]
+    err = [r["value"][j] / truth[j] - 1 for j in range(2)]
+    REPORT.append("\n## A. Recovery without noise\n\ncampaigns at %s cycles; "
+                  "fitted %s = %.6g mm^2/N (%+.3f %%), %s = %.6g (%+.3f %%); "
+                  "%.0f s wall\n\n```\n%s```\n" % (
+                      CAMPAIGNS, "plastic_constant", r["value"][0] * 1e6,
+                      100 * err[0], "viscoplastic_constant", r["value"][1],
+                      100 * err[1], r["wall"], r["out"]))
+    check("A: plastic_constant %.6g mm^2/N within 1 %% of 0.12 (%+.2f %%)"
+          % (r["value"][0] * 1e6, 100 * err[0]), abs(err[0]) < 0.01)
+    check("A: viscoplastic_constant %.6g within 1 %% of -5e-6 (%+.2f %%)"
+          % (r["value"][1], 100 * err[1]), abs(err[1]) < 0.01)
+    return work, camp
+
+
+def part_b(cx, out):
+    work = os.path.join(out, "main")
+    truth = np.array([TRUTH[k][0] for k in KEYS.split(",")])
+    inside = 0
+    rows = []
+    for seed in range(1, 6):
+        camp = measured(cx, work, CAMPAIGNS, noise=0.5, seed=seed)
+        r = fit(cx, work, camp, "fit_b%d.h5" % seed)
+        z = np.abs(r["value"] - truth) / r["se"]
+        ok = bool(np.all(z <= 2.0))
+        inside += ok
+        rows.append("| %d | %.5g +- %.2g | %.4g +- %.2g | %.2f, %.2f | %s |" % (
+            seed, r["value"][0] * 1e6, r["se"][0] * 1e6, r["value"][1],
+            r["se"][1], z[0], z[1], "yes" if ok else "no"))
+        print("  B seed %d: %s" % (seed, rows[-1]))
+    REPORT.append("\n## B. Sensor noise 0.5 m/s^2, five seeds\n\n| seed | "
+                  "plastic_constant [mm^2/N] | viscoplastic_constant | "
+                  "|error| / SE | within 2 SE |\n|---|---|---|---|---|\n" +
+                  "\n".join(rows) + "\n")
+    check("B: the truth within two standard errors in %d of 5 fits (>= 4)"
+          % inside, inside >= 4)
+
+
+def part_c(cx, out):
+    work = os.path.join(out, "early")
+    camp = measured(cx, work, EARLY)
+    r = fit(cx, work, camp, "fit_c.h5")
+    c = r["corr"][0][1]
+    REPORT.append("\n## C. Identifiability (campaigns at %s cycles)\n\n"
+                  "correlation %s, verdict: \"%s\"\n" % (EARLY, c, r["words"]))
+    check("C: early campaigns: |correlation| %.4f > 0.98 and said in words"
+          % abs(c), abs(c) > 0.98 and "cannot be told apart" in r["words"],
+          r["words"])
+
+
+def crossing(c, y, limit):
+    for i in range(len(c)):
+        if y[i] >= limit:
+            if i == 0:
+                return c[0]
+            f = (limit - y[i - 1]) / (y[i] - y[i - 1])
+            return float(np.exp(np.log(c[i - 1]) + f * (np.log(c[i]) -
+                                                        np.log(c[i - 1]))))
+    return np.nan
+
+
+def part_d(cx, out, src):
+    work = os.path.join(out, "main")
+    camp = measured(cx, work, CAMPAIGNS)
+    # the truth's nose settlement to 2e6 cycles, and a limit it reaches
+    # after the last campaign
+    pt, _ = must([cx, "predict", "default"] + GEOM + truth_sets() +
+                 ["--limit", "nose_settlement=1 m",
+                  "--set", "predict.cycles=2000000", "-o", "pred_truth.h5",
+                  "-q"], work)
+    with h5py.File(os.path.join(work, "pred_truth.h5"), "r") as f:
+        cy = f["/predict/cycle"][()]
+        s = f["/predict/nose_settlement"][0]
+        axle = float(f["/predict"].attrs["axle_load"])
+    s_last = np.interp(np.log(CAMPAIGNS[-1]), np.log(cy), s)
+    limit = s_last + 0.5 * (s[-1] - s_last)
+    c_true = crossing(cy, s, limit)
+    REPORT.append("\n## D. Prediction\n\nlimit nose_settlement = %.4f mm, "
+                  "reached by the truth at %.4g cycles (%.4g Mt)\n\n| "
+                  "campaigns | fitted plastic_constant, viscoplastic_constant "
+                  "| predicted | 5-95 %% band [Mt] | width [Mt] | truth "
+                  "inside |\n|---|---|---|---|---|---|\n" % (
+                      limit * 1e3, c_true, c_true * axle / 1e9))
+    widths = []
+    # the first k campaigns: the first, then k - 1 more
+    for k in (3, 4, 5):
+        sub = os.path.join(out, "d%d" % k)
+        os.makedirs(sub, exist_ok=True)
+        cyc = CAMPAIGNS[:k]
+        trajs = []
+        for c in cyc:
+            t = "traj_n0_s1_%07d.h5" % c
+            shutil.copy(os.path.join(work, t), os.path.join(sub, t))
+            trajs.append(t)
+        must([cx, "campaign"] + trajs + ["-o", "camp.h5", "-q"] + REF, sub)
+        r = fit(cx, sub, "camp.h5", "fit.h5")
+        must([cx, "predict", "fit.h5", "--limit",
+              "nose_settlement=%.9g mm" % (limit * 1e3),
+              "--set", "predict.cycles=2000000", "--set",
+              "longterm.tolerance=1e-3", "-o", "pred.h5", "-q"], sub)
+        with h5py.File(os.path.join(sub, "pred.h5"), "r") as f:
+            g = f["/predict"]
+            at = float(g.attrs["cycles_at_limit"])
+            lo = float(g.attrs["band_cycles_5"])
+            hi = float(g.attrs["band_cycles_95"])
+        hi_t = np.inf if hi >= 0.5 * FILL else hi
+        inside = lo <= c_true <= hi_t
+        widths.append(hi_t - lo)
+        REPORT.append("| %d | %.5g, %.4g | %.4g Mt | %.4g - %s | %s | %s |" % (
+            k, r["value"][0] * 1e6, r["value"][1], at * axle / 1e9,
+            lo * axle / 1e9, "%.4g" % (hi_t * axle / 1e9), "%.4g" % (
+                (hi_t - lo) * axle / 1e9), "yes" if inside else "no"))
+        check("D: %d campaigns: the truth's %.4g cycles inside the band "
+              "%.4g..%.4g" % (k, c_true, lo, hi_t), inside)
+        png = os.path.join(out, "predict_%d.png" % k)
+        must(["/usr/bin/python3", os.path.join(src, "postprocess",
+                                                "plot_predict.py"),
+              os.path.join(sub, "pred.h5"), "-o", png], sub)
+    check("D: the band narrows as campaigns are added (%s cycles)" %
+          ", ".join("%.3g" % w for w in widths),
+          widths[0] > widths[1] > widths[2])
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("crossdyn")
+    ap.add_argument("outdir")
+    ap.add_argument("--parts", default="A,B,C,D")
+    a = ap.parse_args()
+    cx = os.path.abspath(a.crossdyn)
+    out = os.path.abspath(a.outdir)
+    src = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    os.makedirs(out, exist_ok=True)
+    REPORT.append("# Validation: calibration and prediction\n\nCommand: "
+                  "`/usr/bin/python3 validation/calibration.py CROSSDYN "
+                  "OUTDIR --parts %s`; machine and load as the run's.\n" %
+                  a.parts)
+    t0 = time.time()
+    parts = a.parts.split(",")
+    if "A" in parts:
+        part_a(cx, out)
+    if "B" in parts:
+        part_b(cx, out)
+    if "C" in parts:
+        part_c(cx, out)
+    if "D" in parts:
+        part_d(cx, out, src)
+    REPORT.append("\nTotal wall time %.0f s.\n" % (time.time() - t0))
+    with open(os.path.join(out, "report.md"), "w") as fh:
+        fh.write("\n".join(REPORT) + "\n")
+    if FAILED:
+        print("%d check(s) failed" % len(FAILED))
+        sys.exit(1)
+
+
+if __name__ == "__main__":
+    main()
