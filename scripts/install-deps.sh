@@ -1,7 +1,18 @@
 #!/usr/bin/env bash
 # Install the Debian 12 packages crossdyn needs, when they are missing.
 # Idempotent; runs `apt-get update` first when something must be installed.
+#   --paraview  also python3-paraview (pvpython, about 800 MB) for the slow
+#               CTest `paraview` (docs/output.md); CI does not install it,
+#               and the test is skipped without it.
 set -euo pipefail
+extra=()
+for a in "$@"; do
+  case "$a" in
+    --paraview) extra+=(python3-paraview) ;;
+    -h|--help) sed -n '2,6p' "$0"; exit 0 ;;
+    *) echo "install-deps: unknown option $a (--paraview)" >&2; exit 2 ;;
+  esac
+done
 pkgs=(build-essential cmake pkg-config git
       libsundials-dev libsuitesparse-dev liblapack-dev libhdf5-dev
       libcmocka-dev libinih-dev libudunits2-dev libmd-dev libliquid-dev
@@ -9,6 +20,7 @@ pkgs=(build-essential cmake pkg-config git
       python3 python3-h5py python3-numpy python3-matplotlib \
       python3-xarray python3-netcdf4 python3-h5netcdf netcdf-bin python3-pip
       help2man doxygen)
+pkgs+=("${extra[@]}")
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

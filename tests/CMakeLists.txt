@@ -126,3 +126,11 @@ add_test(NAME python_package
                  ${CMAKE_SOURCE_DIR}/python/tests/test_package.py
                  $<TARGET_FILE:crossdyn_cli> ${CMAKE_CURRENT_BINARY_DIR}/pypkg)
 set_tests_properties(python_package PROPERTIES LABELS unit TIMEOUT 300)
+# The XDMF sidecars in ParaView's reader (pvpython offscreen; label slow,
+# skipped when python3-paraview is absent: scripts/install-deps.sh
+# --paraview; docs/output.md).
+add_test(NAME paraview
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_paraview.py
+                 $<TARGET_FILE:crossdyn_cli> ${CMAKE_CURRENT_BINARY_DIR}/paraview)
+set_tests_properties(paraview PROPERTIES LABELS slow TIMEOUT 900
+                     SKIP_RETURN_CODE 77)
