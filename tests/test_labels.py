@@ -400,6 +400,8 @@ def check_paths(repo):
             path = os.path.join(d, f)
             if os.path.realpath(path) == self_path or os.path.islink(path):
                 continue
+            if top and f == ".git":  # a git worktree's pointer to its gitdir
+                continue
             try:
                 with open(path, "rb") as fh:
                     data = fh.read()
