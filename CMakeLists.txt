@@ -184,6 +184,10 @@ install(FILES ${CMAKE_BINARY_DIR}/crossdyn.pc
 install(DIRECTORY cases/ DESTINATION ${CMAKE_INSTALL_DATADIR}/crossdyn/cases)
 install(DIRECTORY postprocess/ DESTINATION ${CMAKE_INSTALL_DATADIR}/crossdyn/postprocess
         FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
+# the crossdyn Python package beside them (the scripts import it from
+# ../python; docs/python.md)
+install(DIRECTORY python/crossdyn DESTINATION ${CMAKE_INSTALL_DATADIR}/crossdyn/python
+        FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
 install(FILES scripts/bash-completion/crossdyn
         DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions)
 

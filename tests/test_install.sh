@@ -4,6 +4,8 @@
 #   - bin/crossdyn starts (RUNPATH relative to itself), runs a case of
 #     share/crossdyn/cases, and uses share/crossdyn/postprocess (a stub
 #     script proves the installed copy is the one run, not the source tree's)
+#   - the installed plot scripts import the installed crossdyn package
+#     (share/crossdyn/python) and draw a figure
 #   - the prefix moved elsewhere still works (nothing absolute)
 #   - a downstream CMake project: find_package(crossdyn), crossdyn::crossdyn
 #   - a downstream pkg-config build: cc ... $(pkg-config --cflags --libs)
@@ -41,6 +43,16 @@ printf 'import sys\nopen(sys.argv[3], "w").write("installed script")\n' \
 env -u CROSSDYN_POSTPROCESS "$exe" compare a.h5 a.h5 -o cmp.h5 >/dev/null
 grep -q "installed script" cmp.png 2>/dev/null \
   || fail "compare did not run the installed postprocess/plot_compare.py"
+
+# the installed figure scripts use the installed crossdyn package
+# (share/crossdyn/python), not the source tree's or a pip-installed one
+pkg=$(env -u PYTHONPATH /usr/bin/python3 -c 'import sys; sys.path.insert(0, sys.argv[1])
+import xdplot, crossdyn; print(crossdyn.__file__)' "$share/postprocess")
+[ "$pkg" = "$share/python/crossdyn/__init__.py" ] \
+  || fail "the installed scripts import crossdyn from '$pkg'"
+env -u PYTHONPATH /usr/bin/python3 "$share/postprocess/plot_pass.py" a.h5 \
+  --outdir figs --format svg >/dev/null || fail "installed plot_pass.py"
+[ -s figs/a_contact_force.svg ] || fail "installed plot_pass.py wrote no SVG"
 
 # downstream CMake project
 "$cmake" -S "$src/tests/install/cmake" -B "$tmp/ds-cmake" \

@@ -1,9 +1,23 @@
-"""crossdyn.figures: the figures of a pass and of a lifecycle.
+"""crossdyn.figures: the figures of crossdyn's files and studies.
 
-plot_pass(path) and plot_longterm(path) write their figures next to the
-file (or in outdir) in crossdyn.plot.FORMAT and return the paths; the
-command lines postprocess/plot_pass.py and plot_longterm.py call them.
+Each figure has a builder that returns matplotlib Figures without writing
+anything ({name: Figure}, or one Figure) and a plot_* function that writes
+them in PNG, PDF or SVG and returns the paths; the command lines in
+postprocess/ (plot_pass.py, plot_longterm.py, ...) call the plot_*
+functions. Values are drawn in the display units of crossdyn.plot.DISPLAY
+(kN, mm, N/mm^2, ...), converted from each dataset's units attribute.
+
+    files:   pass_figures / plot_pass            one pass (/pass)
+             longterm_figures / plot_longterm    a lifecycle (/longterm)
+             campaign_figures / plot_campaign    a campaign (/campaign)
+             compare_figure / plot_compare       crossdyn compare (/compare)
+    studies: converge_figure / plot_converge     crossdyn converge's CSV
+             workprecision_figure / plot_workprecision   its bench's CSV
+             sweep_figure / plot_sweep           a sweep's index.h5
+             settlement_laws_figure / plot_settlement_laws   lifecycles
+                                                 of several laws
 """
+import os
 import sys
 
 import numpy as np
@@ -11,43 +25,56 @@ import numpy as np
 from . import plot as P
 
 
-def plot_contact_force(f, d, x_nose, path):
+def _save_all(figs, path, outdir, fmt):
+    return [P.save(fig, P.output_path(path, outdir, name), fmt=fmt)
+            for name, fig in figs.items()]
+
+
+def _set_format(fmt):
+    if fmt:
+        P.set_format(fmt)
+    return fmt or P.FORMAT
+
+
+# ---- one pass ---------------------------------------------------------------
+
+def _contact_force(name, d, x_nose):
     fig, (ax,) = P.figure()
     ax.plot(d["x_contact"], d["contact_force"] / 1e3, color="C0",
             linewidth=1.0, label="contact force $F_C$")
     P.mark_nose(ax, x_nose)
     ax.set_xlabel(P.label("contact point $x_c$", "m"))
     ax.set_ylabel(P.label("contact force $F_C$ (compression > 0)", "kN"))
-    P.title(ax, f, "contact force")
+    ax.set_title(f"{name}: contact force")
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize="small")
-    return P.save(fig, path)
+    return fig
 
 
-def plot_displacement(f, d, x_nose, path):
+def _displacement(name, d, x_nose):
     fig, (ax,) = P.figure()
     ax.plot(d["x_contact"], d["wheel_displacement"] * 1e3, color="C1",
             linewidth=1.0, label="wheel $z_U$")
     ax.plot(d["x_contact"], d["rail_displacement"] * 1e3, color="C2",
-            linewidth=1.0, label="rail at contact $z_T(x_c)$")
+            linewidth=1.0, label="rail at the contact $z_T(x_c)$")
     P.mark_nose(ax, x_nose)
     ax.invert_yaxis()  # downward displacement drawn downward
     ax.set_xlabel(P.label("contact point $x_c$", "m"))
     ax.set_ylabel(P.label("displacement, positive downward", "mm"))
-    P.title(ax, f, "wheel trajectory and rail displacement")
+    ax.set_title(f"{name}: wheel trajectory and rail displacement")
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize="small")
-    return P.save(fig, path)
+    return fig
 
 
-def plot_envelopes(f, d, x_nose, path):
+def _envelopes(name, d, x_nose):
     x = d["x"]
     fig, (ax_q, ax_z) = P.figure(2, sharex=True)
     ax_q.plot(x, P.finite(d["support_load_max"]) / 1e3, color="C3",
               linewidth=1.0, label=r"$\max_t\,(k z + \eta z_t)$, eq. (44)")
     P.mark_nose(ax_q, x_nose)
-    ax_q.set_ylabel(P.label("support load envelope", "kN/m"))
-    P.title(ax_q, f, "envelopes over the pass")
+    ax_q.set_ylabel(P.label("support load envelope $q_0$", "kN/m"))
+    ax_q.set_title(f"{name}: envelopes over the pass")
     ax_q.grid(True, alpha=0.3)
     ax_q.legend(loc="best", fontsize="small")
     ax_z.plot(x, P.finite(d["deflection_max"]) * 1e3, color="C0",
@@ -60,27 +87,38 @@ def plot_envelopes(f, d, x_nose, path):
     ax_z.set_ylabel(P.label("rail deflection, positive downward", "mm"))
     ax_z.grid(True, alpha=0.3)
     ax_z.legend(loc="best", fontsize="small")
-    return P.save(fig, path)
+    return fig
 
+
+def pass_figures(path, group="/pass"):
+    """{"contact_force", "displacement", "envelopes": Figure} of a pass:
+    F_C (kN) and z_U, z_T(x_c) (mm, downward) against x_c (m), the support
+    load (kN/m) and deflection (mm) envelopes against x (m)."""
+    with P.open_result(path) as f:
+        if group not in f:
+            raise KeyError(f"no {group} group (not a pass)")
+        d = P.read_pass(f, group)
+        x_nose = P.nose_position(f)
+        name = P.case_name(f)
+    if d["t"].size == 0:
+        print(f"note: {group} in {path} has no samples", file=sys.stderr)
+    return {"contact_force": _contact_force(name, d, x_nose),
+            "displacement": _displacement(name, d, x_nose),
+            "envelopes": _envelopes(name, d, x_nose)}
 
 
 def plot_pass(path, outdir=None, group="/pass", fmt=None):
-    """The contact force, displacement and envelope figures of a pass."""
-    if fmt:
-        P.set_format(fmt)
-    with P.open_result(path) as f:
-        d = P.read_pass(f, group)
-        x_nose = P.nose_position(f)
-        if d["t"].size == 0:
-            print(f"note: {group} in {path} has no samples", file=sys.stderr)
-        out = lambda s: P.output_path(path, outdir, s)  # noqa: E731
-        return [plot_contact_force(f, d, x_nose, out("contact_force")),
-                plot_displacement(f, d, x_nose, out("displacement")),
-                plot_envelopes(f, d, x_nose, out("envelopes"))]
+    """Write pass_figures(path) as <stem>_<name>.<fmt> next to the file
+    (or in outdir); returns the paths."""
+    fmt = _set_format(fmt)
+    return _save_all(pass_figures(path, group), path, outdir, fmt)
 
+
+# ---- a lifecycle ------------------------------------------------------------
 
 def pick_rows(cycles, wanted):
-    """Indices of the snapshot rows closest to the wanted cycles."""
+    """Indices of the snapshot rows closest to the wanted cycles (log
+    scale); none wanted: up to 7 rows spread over the run."""
     if not wanted:
         n = len(cycles)
         return sorted(set(np.linspace(0, n - 1, min(n, 7)).astype(int)))
@@ -92,68 +130,218 @@ def pick_rows(cycles, wanted):
     return rows
 
 
-
-
-def plot_longterm(path, outdir=None, cycles=(), fmt=None):
-    """The settlement/stiffness profiles, the nose settlement against
-    tonnage and the cycle jumps of a lifecycle."""
-    if fmt:
-        P.set_format(fmt)
-    wanted = list(cycles)
-    written = []
+def longterm_figures(path, cycles=()):
+    """{"profiles", "nose", "jumps": Figure} of a lifecycle: settlement
+    (mm, downward) and bed stiffness k_T along x at the snapshot rows
+    closest to cycles (the stiffness in the display unit of its units
+    attribute: N/m^2 -> N/mm^2), the nose settlement against tonnage, the
+    cycle jumps."""
     with P.open_result(path) as f:
         if "/longterm/cycle" not in f:
-            raise KeyError(f"{path}: no /longterm group (not a long-term run)")
+            raise KeyError("no /longterm group (not a long-term run)")
         x = np.asarray(f["/mesh/x"][()], dtype=float)
         g = f["/longterm"]
         cyc = np.asarray(g["cycle"][()], dtype=float)
-        mt = np.asarray(g["tonnage"][()], dtype=float)
-        s = np.asarray(g["settlement"][()], dtype=float)
-        k = np.asarray(g["stiffness"][()], dtype=float)
+        mt, mt_u = P.display(g["tonnage"][()], P.units_of(f, "/longterm/tonnage"))
+        s, s_u = P.display(g["settlement"][()],
+                           P.units_of(f, "/longterm/settlement"))
+        k, k_u = P.display(g["stiffness"][()],
+                           P.units_of(f, "/longterm/stiffness"))
         x_nose = P.nose_position(f)
-        rows = pick_rows(cyc, wanted)
-
-        fig, (ax1, ax2) = P.figure(2, sharex=True)
-        for i in rows:
-            lab = f"n = {cyc[i]:.3g} ({mt[i]:.3g} Mt)"
-            ax1.plot(x, 1e3 * s[i], lw=1.1, label=lab)
-            ax2.plot(x, 1e-6 * k[i], lw=1.1, label=lab)
-        ax1.invert_yaxis()
-        ax1.set_ylabel("settlement $s$ (mm, downward)")
-        ax2.set_ylabel("bed stiffness $k_T$ (N/mm$^2$)")  # k in N/m^2 x 1e-6
-        ax2.set_xlabel("position along the track $x$ (m)")
-        for ax in (ax1, ax2):
-            P.mark_nose(ax, x_nose)
-            ax.grid(alpha=0.3)
-        ax1.legend(fontsize=7, ncol=2)
-        P.title(ax1, f, "settlement and stiffness profiles")
-        written.append(P.save(fig, P.output_path(path, outdir, "profiles")))
-
-        fig, (ax,) = P.figure(1)
-        if x_nose is not None:
-            p = int(np.argmin(np.abs(x - x_nose)))
-            ax.plot(mt, 1e3 * s[:, p], "o-", ms=3, label=f"x = {x[p]:.2f} m")
-        ax.plot(mt, 1e3 * np.nanmax(s, axis=1), "s--", ms=3,
-                label="largest along the track")
-        ax.set_xlabel("tonnage (Mt)")
-        ax.set_ylabel("settlement (mm)")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-        P.title(ax, f, "settlement under the nose")
-        written.append(P.save(fig, P.output_path(path, outdir, "nose")))
-
-        fig, (ax,) = P.figure(1)
+        name = P.case_name(f)
         j = f["/longterm/jumps"]
-        if len(j["dN"]) > 0:
-            jc = np.asarray(j["jump_cycle"][()], dtype=float)
-            dn = np.asarray(j["dN"][()], dtype=float)
-            ok = np.asarray(j["accepted"][()], dtype=float) > 0.5
-            ax.loglog(jc[ok] + 1, dn[ok], ".", ms=4, label="accepted")
-            ax.loglog(jc[~ok] + 1, dn[~ok], "x", ms=4, label="rejected")
-            ax.legend(fontsize=8)
-        ax.set_xlabel("load cycle $N$ at the jump")
-        ax.set_ylabel(r"jump size $\Delta N$ (cycles)")
-        ax.grid(alpha=0.3, which="both")
-        P.title(ax, f, "cycle jumps")
-        written.append(P.save(fig, P.output_path(path, outdir, "jumps")))
-    return written
+        jc = np.asarray(j["jump_cycle"][()], dtype=float)
+        dn = np.asarray(j["dN"][()], dtype=float)
+        acc = np.asarray(j["accepted"][()], dtype=float) > 0.5
+    rows = pick_rows(cyc, list(cycles))
+    out = {}
+
+    fig, (ax1, ax2) = P.figure(2, sharex=True)
+    for i in rows:
+        lab = f"$N$ = {cyc[i]:.3g} ({mt[i]:.3g} {mt_u})"
+        ax1.plot(x, s[i], lw=1.1, label=lab)
+        ax2.plot(x, k[i], lw=1.1, label=lab)
+    ax1.invert_yaxis()
+    ax1.set_ylabel(P.label("settlement $s$, downward", s_u))
+    ax2.set_ylabel(P.label("bed stiffness $k_T$", k_u))
+    ax2.set_xlabel(P.label("position along the track $x$", "m"))
+    for ax in (ax1, ax2):
+        P.mark_nose(ax, x_nose)
+        ax.grid(alpha=0.3)
+    ax1.legend(fontsize=7, ncol=2)
+    ax1.set_title(f"{name}: settlement and stiffness profiles")
+    out["profiles"] = fig
+
+    fig, (ax,) = P.figure(1)
+    if x_nose is not None:
+        p = int(np.argmin(np.abs(x - x_nose)))
+        ax.plot(mt, s[:, p], "o-", ms=3, label=f"at the nose, x = {x[p]:.2f} m")
+    ax.plot(mt, np.nanmax(s, axis=1), "s--", ms=3,
+            label="largest along the track")
+    ax.set_xlabel(P.label("tonnage", mt_u))
+    ax.set_ylabel(P.label("settlement $s$", s_u))
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(f"{name}: settlement under the nose")
+    out["nose"] = fig
+
+    fig, (ax,) = P.figure(1)
+    if dn.size > 0:
+        ax.loglog(jc[acc] + 1, dn[acc], ".", ms=4, label="accepted")
+        ax.loglog(jc[~acc] + 1, dn[~acc], "x", ms=4, label="rejected")
+        ax.legend(fontsize=8)
+    ax.set_xlabel("load cycle $N$ at the jump")
+    ax.set_ylabel(r"jump size $\Delta N$ (cycles)")
+    ax.grid(alpha=0.3, which="both")
+    ax.set_title(f"{name}: cycle jumps")
+    out["jumps"] = fig
+    return out
+
+
+def plot_longterm(path, outdir=None, cycles=(), fmt=None):
+    """Write longterm_figures(path, cycles) as <stem>_<name>.<fmt>; returns
+    the paths."""
+    fmt = _set_format(fmt)
+    return _save_all(longterm_figures(path, cycles), path, outdir, fmt)
+
+
+# ---- a campaign -------------------------------------------------------------
+
+def campaign_figures(path):
+    """{"growth", "nose": Figure} of a campaign file: the measured growth
+    d_k(x) since the first campaign over x from the nose (the paper's
+    Fig. 12) and, with a --compare, the simulated growth (Fig. 11) on the
+    same axis; the growth at the nose against tonnage."""
+    with P.open_result(path) as f:
+        if "/campaign" not in f:
+            raise KeyError("no /campaign group (not a campaign file)")
+        x = P.filled(f, "/campaign/x_from_nose")
+        mt = P.filled(f, "/campaign/tonnage_mt")
+        d, d_u = P.display(P.filled(f, "/campaign/growth"),
+                           P.units_of(f, "/campaign/growth"))
+        nose, nose_u = P.display(P.filled(f, "/campaign/nose_depth"),
+                                 P.units_of(f, "/campaign/nose_depth"))
+        ga = f["/campaign"].attrs
+        zone = (float(ga["reference_start"]), float(ga["reference_end"]))
+        crossing = P.text(f.attrs.get("crossing", ""))
+        sim = None
+        if "/compare" in f:
+            sim = {"growth": P.display(P.filled(f, "/compare/growth_sim"),
+                                       P.units_of(f, "/compare/growth_sim"))[0],
+                   "nose": P.display(P.filled(f, "/compare/nose_depth_sim"),
+                                     P.units_of(f, "/compare/nose_depth_sim"))[0],
+                   "case": P.text(f["/compare"].attrs.get("case_name", ""))}
+    out = {}
+    ncol = 2 if sim else 1
+    fig, axes = P.plt.subplots(1, ncol, sharey=True, figsize=(6.0 * ncol, 4.2),
+                               squeeze=False)
+    axes = axes[0]
+    cmap = P.plt.get_cmap("viridis")
+    colors = [cmap(i / max(1, len(mt) - 1)) for i in range(len(mt))]
+    panels = [(axes[0], d, "measured")]
+    if sim:
+        panels.append((axes[1], sim["growth"],
+                       "simulated" + (f" ({sim['case']})" if sim["case"]
+                                      else "")))
+    for ax, dd, what in panels:
+        for i in range(len(mt)):
+            ax.plot(x, dd[i], color=colors[i], linewidth=1.2,
+                    label=f"{mt[i]:.4g} Mt")
+        ax.axvspan(zone[0], zone[1], color="0.9", label="reference zone")
+        ax.axvline(0.0, color="0.3", linestyle="--", linewidth=1.0,
+                   label="crossing nose")
+        ax.set_xlabel(P.label("position from the nose $x - x_{ED}$", "m"))
+        ax.set_title(f"{what}: growth since {mt[0]:.4g} Mt")
+        ax.grid(True, alpha=0.3)
+    axes[0].set_ylabel(P.label("settlement growth $d_k$, downward", d_u))
+    axes[0].invert_yaxis()  # settlement downward, like the paper's figures
+    axes[-1].legend(fontsize=8, loc="lower right")
+    fig.suptitle(f"campaign of crossing '{crossing}'")
+    out["growth"] = fig
+
+    fig, (ax,) = P.figure(1)
+    ax.plot(mt, nose, "o", color="C0", label="measured")
+    if sim:
+        ax.plot(mt, sim["nose"], "-", color="C1",
+                label="simulated (band-passed $z_U$)")
+    ax.set_xlabel(P.label("tonnage", "Mt"))
+    ax.set_ylabel(P.label("growth at the nose since the first campaign",
+                          nose_u))
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(f"crossing '{crossing}': growth at the nose")
+    out["nose"] = fig
+    return out
+
+
+def plot_campaign(path, outdir=None, fmt=None):
+    """Write campaign_figures(path) as <stem>_growth.<fmt> and
+    <stem>_nose.<fmt>; returns the paths."""
+    fmt = _set_format(fmt)
+    return _save_all(campaign_figures(path), path, outdir, fmt)
+
+
+# ---- crossdyn compare -------------------------------------------------------
+
+def _compare_panel(ax, q, name):
+    fa, ua = (1.0, "m") if q["axis"] != "t" else (1.0, "s")
+    a = q["a"] * fa
+    r, ur = P.display(q["reference"], q["units"])
+    o, _ = P.display(q["other"], q["units"])
+    ax.plot(a, r, color="k", linewidth=1.2, label="REF")
+    ax.plot(a, o, color="tab:red", linewidth=0.9, linestyle="--",
+            label="OTHER (linear onto REF's axis)")
+    ax.set_xlabel(P.label(q["axis"], ua))
+    ax.set_ylabel(P.label(name.replace("_", " "), ur))
+    tw = ax.twinx()
+    tw.plot(a, o - r, color="tab:blue", linewidth=0.6, alpha=0.6)
+    tw.set_ylabel(P.label("OTHER - REF", ur), color="tab:blue")
+    ax.set_title("%s: L2 rel %.2e, max rel %.2e, peak rel %.2e, lag %.3g %s"
+                 % (name.replace("_", " "), q["l2_rel"], q["max_rel"],
+                    q["peak_rel"], q["lag"] * fa, ua), fontsize=9)
+    ax.legend(loc="upper left", fontsize=7)
+
+
+def compare_figure(path):
+    """The Figure of a `crossdyn compare` file: one panel per compared
+    quantity, REF and OTHER on the common axis (left scale), OTHER - REF
+    (right scale), the relative norms in the panel's title."""
+    with P.open_result(path) as f:
+        if "/compare" not in f or "quantities" not in f["/compare"].attrs:
+            raise KeyError("no /compare group of crossdyn compare")
+        c = f["/compare"]
+        names = [n for n in P.text(c.attrs["quantities"]).split(",") if n]
+        qs = {}
+        for n in names:
+            g = c[n]
+            axis = P.text(g.attrs["axis"])
+            qs[n] = {"axis": axis, "units": P.text(g.attrs["units"]),
+                     "a": np.asarray(g[axis][()], dtype=float),
+                     "reference": np.asarray(g["reference"][()], dtype=float),
+                     "other": np.asarray(g["other"][()], dtype=float)}
+            for k in ("l2_rel", "max_rel", "peak_rel", "lag"):
+                qs[n][k] = float(g[k][()])
+        case = P.text(c.attrs.get("case_name", "")) or "REF"
+        other = os.path.basename(P.text(c.attrs.get("other", "")))
+        ref = os.path.basename(P.text(c.attrs.get("reference", "")))
+    h = 2.9 * len(names) + 0.8
+    fig, axes = P.plt.subplots(len(names), 1, squeeze=False, figsize=(9.0, h))
+    for ax, n in zip(axes[:, 0], names):
+        _compare_panel(ax, qs[n], n)
+    fig.suptitle(f"{case}: {other} vs {ref}")
+    fig.tight_layout(rect=(0, 0, 1, 1 - 0.25 / h))
+    return fig
+
+
+def plot_compare(path, output=None, fmt=None):
+    """Write compare_figure(path) to output (default: CMP.<fmt> beside
+    CMP.h5; its suffix picks the format when fmt is None); returns the
+    path."""
+    out, fmt = P.output_file(output, fmt, os.path.splitext(path)[0])
+    return P.save(compare_figure(path), out, dpi=110, fmt=fmt)
+
+
+from .studies import (converge_figure, plot_converge,  # noqa: E402,F401
+                      workprecision_figure, plot_workprecision,
+                      sweep_figure, plot_sweep,
+                      settlement_laws_figure, plot_settlement_laws)

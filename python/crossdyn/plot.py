@@ -1,9 +1,10 @@
 """crossdyn.plot: shared helpers for the figures (and postprocess/ scripts).
 
-Reading a crossdyn HDF5 file (layout: docs/output.md) with h5py, labelling
-axes from the datasets' units/long_name, marking the crossing nose and writing
-PNG, PDF or SVG files (FORMAT, set by --format). matplotlib is switched to the Agg backend on import, so the
-scripts run without a display.
+Reading a crossdyn HDF5 file (layout: docs/output.md) with h5py, the
+display units of the figures (display(): SI -> kN, mm, N/mm^2, ...),
+labelling axes, marking the crossing nose and writing PNG, PDF or SVG files
+(save(); FORMAT, set by --format, or the suffix of -o FILE). matplotlib is
+switched to the Agg backend on import, so the scripts run without a display.
 """
 import os
 
@@ -12,11 +13,13 @@ import matplotlib
 import numpy as np
 
 matplotlib.use("Agg")
+matplotlib.rcParams["svg.hashsalt"] = "crossdyn"  # reproducible SVG ids
 import matplotlib.pyplot as plt  # noqa: E402  (after the backend is set)
 
 NOSE_PARAM = "/input/parameters/geometry/nose_position"
 FORMATS = ("png", "pdf", "svg")
 FORMAT = "png"  # the format save() writes; set_format() changes it
+ECHO = True  # save() prints each path it writes
 
 
 def set_format(fmt):
@@ -27,10 +30,86 @@ def set_format(fmt):
     FORMAT = fmt
 
 
-def add_format_argument(ap):
+def add_format_argument(ap, default="png"):
     """--format png|pdf|svg on an argparse parser."""
-    ap.add_argument("--format", default="png", choices=FORMATS,
-                    help="figure format (png, pdf or svg; default png)")
+    ap.add_argument("--format", default=default, choices=FORMATS,
+                    help="figure format (png, pdf or svg; default png%s)"
+                    % ("" if default else ", or the suffix of -o"))
+
+
+def add_output_arguments(ap, what="the figure"):
+    """-o/--output FILE and --format png|pdf|svg (default: FILE's suffix,
+    else png); resolve them with output_file()."""
+    ap.add_argument("-o", "--output", help=f"{what} (its suffix .png, .pdf "
+                    "or .svg picks the format)")
+    add_format_argument(ap, default=None)
+
+
+def format_of(path):
+    """"png", "pdf" or "svg" from path's suffix, else None."""
+    ext = os.path.splitext(path or "")[1].lower().lstrip(".")
+    return ext if ext in FORMATS else None
+
+
+def output_file(output, fmt, default):
+    """The path to write and its format from -o OUTPUT and --format FMT:
+    FMT, else OUTPUT's suffix, else png; OUTPUT (default: DEFAULT with
+    the format's suffix) gets the format's suffix when it has none of
+    png/pdf/svg. A FMT that contradicts OUTPUT's suffix is a ValueError."""
+    have = format_of(output)
+    if fmt and have and fmt != have:
+        raise ValueError(f"--format {fmt} but -o {output} ends in .{have}")
+    fmt = fmt or have or "png"
+    if fmt not in FORMATS:
+        raise ValueError(f"format {fmt!r}: not one of {', '.join(FORMATS)}")
+    path = output or default
+    if format_of(path):
+        path = os.path.splitext(path)[0]
+    return path + "." + fmt, fmt
+
+
+#: SI unit (as the files' units attribute spells it) -> (factor, unit
+#: shown): the figures' display units, as the paper writes them
+DISPLAY = {"N": (1e-3, "kN"), "N/m": (1e-3, "kN/m"),
+           "N/m^2": (1e-6, "N/mm^2"), "m": (1e3, "mm"),
+           "m/s": (1e3, "mm/s"), "m/s^2": (1.0, "m/s^2"), "s": (1.0, "s"),
+           "kg": (1e-3, "t"), "Mt": (1.0, "Mt"), "1": (1.0, "")}
+
+
+def text(v):
+    """An attribute as str (h5py gives bytes or str)."""
+    return v.decode("utf-8", "replace") if isinstance(v, bytes) else str(v)
+
+
+def display(values, units, table=None):
+    """values (in units, SI as in the file) in the figures' display unit:
+    (values x factor, unit shown); units not in the table stay as they
+    are."""
+    units = text(units) if units is not None else ""
+    factor, shown = (table or DISPLAY).get(units, (1.0, units))
+    return np.asarray(values, dtype=float) * factor, shown
+
+
+def units_of(f, path):
+    """The units attribute of a dataset ("" when it has none)."""
+    return text(f[path].attrs.get("units", ""))
+
+
+def unit_text(unit):
+    """A unit as mathtext for a label: N/mm^2 -> N/mm$^2$."""
+    import re
+    return re.sub(r"\^(-?[0-9]+)", r"$^{\1}$", unit)
+
+
+def filled(f, path):
+    """A dataset as floats with its _FillValue (never reached) as NaN."""
+    ds = f[path]
+    v = np.array(ds[()], dtype=float)
+    fill = ds.attrs.get("_FillValue")
+    if fill is not None:
+        v[v == float(np.asarray(fill).ravel()[0])] = np.nan
+    v[~np.isfinite(v)] = np.nan
+    return v
 
 
 def open_result(path):
@@ -78,9 +157,9 @@ def finite(values):
     return values
 
 
-def label(text, unit):
-    """An axis label 'text (unit)'."""
-    return f"{text} ({unit})" if unit else text
+def label(what, unit):
+    """An axis label 'what (unit)', unit in mathtext (N/mm$^2$)."""
+    return f"{what} ({unit_text(unit)})" if unit and unit != "1" else what
 
 
 def mark_nose(ax, x_nose):
@@ -119,16 +198,35 @@ def read_csv(path):
     return cols
 
 
-def save(fig, path, dpi=150):
-    """Write fig in FORMAT (path's extension replaced), close it, print and
-    return the path written."""
-    root, ext = os.path.splitext(path)
-    if ext.lower() in (".png", ".pdf", ".svg"):
-        path = root + "." + FORMAT
-    fig.savefig(path, dpi=dpi, bbox_inches="tight")
-    plt.close(fig)
-    print(path)
+def save(fig, path, dpi=150, fmt=None):
+    """Write fig in fmt (default FORMAT; path's .png/.pdf/.svg suffix
+    replaced, else one appended) as PATH.partial renamed to PATH, close
+    it, print (if ECHO) and return the path written."""
+    fmt = fmt or FORMAT
+    if fmt not in FORMATS:
+        raise ValueError(f"format {fmt!r}: not one of {', '.join(FORMATS)}")
+    root = os.path.splitext(path)[0] if format_of(path) else path
+    path = root + "." + fmt
+    partial = path + ".partial"
+    try:
+        fig.savefig(partial, dpi=dpi, bbox_inches="tight", format=fmt,
+                    metadata=_METADATA[fmt])
+        os.replace(partial, path)
+    finally:
+        plt.close(fig)
+        if os.path.exists(partial):
+            os.remove(partial)
+    if ECHO:
+        print(path)
     return path
+
+
+# no creation date or software version in the files: the same figure
+# from the same data is the same file
+_METADATA = {"png": {"Software": None},
+             "pdf": {"Creator": None, "Producer": None,
+                     "CreationDate": None},
+             "svg": {"Creator": None, "Date": None}}
 
 
 def figure(nrows=1, sharex=False):

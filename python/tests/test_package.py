@@ -1,21 +1,41 @@
 #!/usr/bin/python3
 """The crossdyn Python package: pip install ./python --target TMP (offline,
 no build isolation), import it from there, open every group kind with
-crossdyn.open (values equal h5py's), draw the figures in png/pdf/svg
-through the postprocess/ command lines, the stiffness axis in N/mm^2.
+crossdyn.open (values equal h5py's), and every figure of crossdyn.figures
+on real files of the crossdyn program (a pass, a lifecycle, a campaign
+with --compare, a compare file, a sweep, a convergence study, a small
+work-precision table of crossdyn runs, the lifecycles of two settlement
+laws):
+
+- each figure's builder draws the data as h5py (or the CSV) gives them, in
+  the display unit the figure's axis label names (kN, mm, N/mm^2, km/h),
+  to 1e-12 relative; the long-term stiffness axis is N/mm^2 of the file's
+  N/m^2 values (1 N/mm^2 = 1e6 N/m^2), never kN/mm^2;
+- each plot_* function writes PNG and PDF, and its postprocess/ command
+  line writes SVG (--format svg) and picks the format from -o's suffix;
+  every file is valid and non-trivial: the PNG signature, a decodable
+  image of at least 400 x 250 pixels, more than 1 % of them drawn and
+  0.05 % in colour (the data lines; axes, text and grids are grey);
+  %PDF- ... %%EOF with a page and a coloured stroke or fill in its
+  content; an <svg> root with more than 20 drawn elements, one coloured.
 
 usage: test_package.py CROSSDYN WORKDIR"""
+import csv
 import os
 import shutil
+import struct
 import subprocess
 import sys
+import xml.etree.ElementTree as ET
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
+POST = os.path.join(ROOT, "postprocess")
 sys.path.insert(0, os.path.join(ROOT, "tests"))
 import test_netcdf_files  # noqa: E402
 
 FAILS = []
+RTOL = 1e-12
 
 
 def check(what, ok, detail=""):
@@ -23,6 +43,375 @@ def check(what, ok, detail=""):
                         "" if ok else ": %s" % (detail,)))
     if not ok:
         FAILS.append(what)
+
+
+def run(cmd, cwd):
+    p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
+    if p.returncode != 0:
+        raise RuntimeError("%s: exit %d: %s" % (" ".join(cmd), p.returncode,
+                                                 p.stderr[-400:]))
+    return p
+
+
+# ---- files the figures need beyond test_netcdf_files ------------------------
+
+def make_more(xd, work, files):
+    """A convergence study (3 grids), a work-precision table of real runs
+    (ida, cvode, newmark-paper against an ida rtol 1e-8 reference; the
+    bench's CSV columns, errors computed here with h5py) and a short
+    lifecycle of a second settlement law."""
+    import h5py
+    import numpy as np
+    j = lambda n: os.path.join(work, n)  # noqa: E731
+    run([xd, "converge", "--dx", "0.04,0.02,0.01", "--no-plot", "--quiet",
+         "-o", j("conv")], work)
+    files["converge"] = j("conv.csv")
+    base = ["--set", "track.dx=40 mm", "--quiet"]
+    hertz = ["--set", "solver.contact=hertz"]
+    runs = [("ref", "ida", 1e-8, hertz + ["--set", "solver.rtol=1e-8",
+                                          "--set", "solver.atol=1e-11 m",
+                                          "--set",
+                                          "solver.atol_velocity=1e-6 m/s"])]
+    for rtol in (1e-4, 1e-5, 1e-6):
+        runs.append(("ida", "ida", rtol, hertz + ["--set",
+                                                  "solver.rtol=%g" % rtol]))
+    for rtol in (1e-4, 1e-5):
+        runs.append(("cvode", "cvode", rtol,
+                     hertz + ["--set", "solver.rtol=%g" % rtol]))
+    for k in (1, 2):  # dt = dx/v, dx/(2v); v = 100 km/h (the default)
+        dt = 0.04 / (100 / 3.6) / k
+        runs.append(("newmark", "newmark-paper", dt,
+                     ["--set", "solver.dt=%.17g s" % dt]))
+    got = []
+    for i, (tag, method, value, sets) in enumerate(runs):
+        out = j("wp%d.h5" % i)
+        run([xd, "run", "--set", "solver.method=" + method, "-o", out]
+            + base + sets, work)
+        with h5py.File(out, "r") as f:
+            x = f["/pass/x"][()]
+            x0 = float(f["/input/parameters/vehicle/x_start"][()])
+            x1 = float(f["/input/parameters/vehicle/x_end"][()])
+            q = f["/pass/support_load_max"][()]
+            inside = (x >= x0) & (x <= x1)
+            got.append((tag, value, q[inside],
+                        float(np.max(f["/pass/contact_force"][()])),
+                        float(f["/pass"].attrs["wall_time"]),
+                        int(f["/pass"].attrs["n_steps"])))
+    ref = got[0]
+    with open(j("wp.csv"), "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["method", "value", "max_order", "atol_v_factor",
+                    "cpu_time", "wall_time", "steps", "peak_contact_force",
+                    "q_ref", "err_support_load", "err_peak_force"])
+        for tag, value, q, peak, wall, steps in got[1:]:
+            w.writerow([tag, "%.6g" % value, 2, 1, "%.6g" % wall,
+                        "%.6g" % wall, steps, "%.10g" % peak,
+                        "%.10g" % np.max(ref[2]),
+                        "%.6g" % (np.max(np.abs(q - ref[2]))
+                                  / np.max(ref[2])),
+                        "%.6g" % (abs(peak - ref[3]) / ref[3])])
+    files["workprecision"] = j("wp.csv")
+    run([xd, "run", "--set", "longterm.cycles=10", "--set",
+         "longterm.snapshot_cycles=5,10", "--set", "settlement.law=sato",
+         "-o", j("sato.h5")], work)
+    files["sato"] = j("sato.h5")
+
+
+# ---- validity of the written files ------------------------------------------
+
+def _colour(rgb):
+    """Whether an (r, g, b) in [0, 1] is a colour, not white/grey/black
+    (the data lines are coloured; frames, ticks, text and grids are not)."""
+    return max(rgb) - min(rgb) > 0.15
+
+
+def valid(path, fmt):
+    """None if path is a valid, non-trivial figure file of fmt, else why:
+    the format's signature and structure, and coloured ink (a figure with
+    axes but no data has none)."""
+    import re
+    import zlib
+    import matplotlib.image
+    import numpy as np
+    if not os.path.isfile(path):
+        return "not written"
+    data = open(path, "rb").read()
+    if fmt == "png":
+        if not data.startswith(b"\x89PNG\r\n\x1a\n") or data[12:16] != b"IHDR":
+            return "no PNG signature"
+        w, h = struct.unpack(">II", data[16:24])
+        img = np.asarray(matplotlib.image.imread(path))[..., :3]
+        ink = float(np.mean(np.any(img < 0.9, axis=-1)))
+        colour = float(np.mean(img.max(axis=-1) - img.min(axis=-1) > 0.15))
+        if img.shape[:2] != (h, w) or w < 400 or h < 250 or ink < 0.01 \
+                or colour < 5e-4:
+            return "%dx%d, %.4f drawn, %.4f in colour" % (w, h, ink, colour)
+    elif fmt == "pdf":
+        if not data.startswith(b"%PDF-") or b"%%EOF" not in data[-32:] \
+                or b"/Type /Page" not in data:
+            return "not a PDF with a page (%d bytes)" % len(data)
+        ops = []
+        for m in re.finditer(rb"stream\r?\n(.*?)\r?\nendstream", data, re.S):
+            try:
+                ops += re.findall(rb"([0-9.]+) ([0-9.]+) ([0-9.]+) (?:RG|rg)",
+                                  zlib.decompress(m.group(1)))
+            except zlib.error:
+                pass
+        if not any(_colour([float(v) for v in op]) for op in ops):
+            return "no coloured ink in the page (%d colour operators)" % len(ops)
+    else:
+        try:
+            root = ET.fromstring(data)
+        except ET.ParseError as e:
+            return "not XML: %s" % e
+        ns = "{http://www.w3.org/2000/svg}"
+        drawn = sum(1 for e in root.iter() if e.tag in (
+            ns + "path", ns + "use", ns + "line", ns + "polyline",
+            ns + "rect", ns + "text"))
+        colours = re.findall(r"(?:stroke|fill): #([0-9a-f]{6})",
+                             data.decode("utf-8", "replace"))
+        if root.tag != ns + "svg" or drawn <= 20 or not any(
+                _colour([int(c[i:i + 2], 16) / 255 for i in (0, 2, 4)])
+                for c in colours):
+            return "root %s, %d drawn elements, colours %s" % (
+                root.tag, drawn, sorted(set(colours)))
+    return None
+
+
+# ---- the figures' data against h5py and the CSV -----------------------------
+
+def same(a, b):
+    import numpy as np
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return a.shape == b.shape and bool(np.allclose(
+        a, b, rtol=RTOL, atol=0, equal_nan=True))
+
+
+def data_lines(ax):
+    """The data lines of an axes (not the nose marker or guides)."""
+    return [ln for ln in ax.get_lines()
+            if not ln.get_label().startswith(("crossing nose", "slope"))]
+
+
+def check_data(crossdyn, files):
+    """Each builder against h5py/CSV; returns nothing, records checks."""
+    import h5py
+    import numpy as np
+    import matplotlib.pyplot as plt
+    F = crossdyn.figures
+
+    figs = F.pass_figures(files["pass"])
+    with h5py.File(files["pass"], "r") as f:
+        xc, fc = f["/pass/x_contact"][()], f["/pass/contact_force"][()]
+        unit = f["/pass/contact_force"].attrs["units"]
+    ln = data_lines(figs["contact_force"].axes[0])[0]
+    ylab = figs["contact_force"].axes[0].get_ylabel()
+    check("pass_figures: F_C in kN = h5py's N / 1e3 over x_c",
+          unit in ("N", b"N") and "(kN)" in ylab and same(ln.get_xdata(), xc)
+          and same(ln.get_ydata(), fc / 1e3), ylab)
+    for fig in figs.values():
+        plt.close(fig)
+
+    figs = F.longterm_figures(files["lifecycle"], cycles=(1, 2000))
+    with h5py.File(files["lifecycle"], "r") as f:
+        k = f["/longterm/stiffness"][()]
+        k_units = f["/longterm/stiffness"].attrs["units"]
+        s = f["/longterm/settlement"][()]
+        cyc = f["/longterm/cycle"][()]
+    ax_s, ax_k = figs["profiles"].axes[:2]
+    lk, ls = data_lines(ax_k), data_lines(ax_s)
+    rows = [0, len(cyc) - 1]
+    check("longterm_figures: rows at cycles 1 and 2000",
+          cyc[0] == 1 and cyc[-1] == 2000 and len(lk) == 2 and len(ls) == 2,
+          (cyc[[0, -1]], len(lk)))
+    check("longterm_figures: stiffness axis N/mm^2 = h5py's N/m^2 x 1e-6",
+          k_units in ("N/m^2", b"N/m^2") and "N/mm$^{2}$" in
+          ax_k.get_ylabel() and "kN" not in ax_k.get_ylabel() and
+          len(lk) == 2 and all(same(lk[i].get_ydata(), k[r] * 1e-6)
+                               for i, r in enumerate(rows)),
+          (k_units, ax_k.get_ylabel(),
+           [float(np.max(ln.get_ydata())) for ln in lk],
+           float(np.max(k))))
+    check("longterm_figures: settlement in mm = h5py's m x 1e3",
+          "(mm)" in ax_s.get_ylabel() and len(ls) == 2 and
+          all(same(ls[i].get_ydata(), s[r] * 1e3) for i, r in enumerate(rows)),
+          ax_s.get_ylabel())
+    for fig in figs.values():
+        plt.close(fig)
+
+    figs = F.campaign_figures(files["campaign"])
+    with h5py.File(files["campaign"], "r") as f:
+        g = f["/campaign/growth"][()]
+        gs = f["/compare/growth_sim"][()]
+        xn = f["/campaign/x_from_nose"][()]
+    m, sim = (data_lines(a) for a in figs["growth"].axes[:2])
+    check("campaign_figures: measured and simulated growth in mm over x "
+          "from the nose",
+          len(m) == len(g) and len(sim) == len(gs) and
+          all(same(m[i].get_ydata(), g[i] * 1e3) and
+              same(m[i].get_xdata(), xn) for i in range(len(g))) and
+          all(same(sim[i].get_ydata(), gs[i] * 1e3) for i in range(len(gs))),
+          (len(m), len(sim)))
+    for fig in figs.values():
+        plt.close(fig)
+
+    fig = F.compare_figure(files["compare"])
+    with h5py.File(files["compare"], "r") as f:
+        c = f["/compare"]
+        names = [n for n in c.attrs["quantities"].split(",") if n] \
+            if isinstance(c.attrs["quantities"], str) else \
+            [n for n in c.attrs["quantities"].decode().split(",") if n]
+        ref0 = c[names[0]]["reference"][()]
+        u0 = c[names[0]].attrs["units"]
+    ln = data_lines(fig.axes[0])[0]
+    factor = {"N": 1e-3, "N/m": 1e-3, "m": 1e3}.get(
+        u0.decode() if isinstance(u0, bytes) else u0)
+    check("compare_figure: a panel per quantity, REF in display units",
+          factor is not None and len(fig.axes) == 2 * len(names) and
+          same(ln.get_ydata(), ref0 * factor), (u0, len(fig.axes)))
+    plt.close(fig)
+
+    fig = F.converge_figure(files["converge"])
+    with open(files["converge"], newline="") as fh:
+        rows_c = list(csv.DictReader(fh))
+    h = np.array([float(r["value"]) for r in rows_c])
+    qmax = np.array([float(r["q_max"]) for r in rows_c])
+    qref = float(rows_c[-1]["q_ref"])
+    lines = {ln.get_label(): ln for ln in fig.axes[0].get_lines()}
+    ln = lines.get("support load, max")
+    check("converge_figure: support load max-norm difference / finest max "
+          "over the coarser dx",
+          ln is not None and same(ln.get_xdata(), h[:-1]) and
+          same(ln.get_ydata(), qmax[:-1] / qref), sorted(lines))
+    plt.close(fig)
+
+    fig = F.workprecision_figure(files["workprecision"])
+    with open(files["workprecision"], newline="") as fh:
+        rows_w = list(csv.DictReader(fh))
+    ida = [r for r in rows_w if r["method"] == "ida"]
+    ln = [ln for ln in fig.axes[1].get_lines()
+          if ln.get_label().startswith("ida")]
+    check("workprecision_figure: ida's peak-force error over CPU time",
+          len(ln) == 1 and same(ln[0].get_xdata(),
+                                [float(r["cpu_time"]) for r in ida])
+          and same(ln[0].get_ydata(),
+                   [float(r["err_peak_force"]) for r in ida]),
+          [x.get_label() for x in fig.axes[1].get_lines()])
+    plt.close(fig)
+
+    sweep = os.path.dirname(files["sweep_index"])
+    fig = F.sweep_figure(sweep, "vehicle.speed", "peak_contact_force")
+    with h5py.File(files["sweep_index"], "r") as f:
+        v = f["/axes/vehicle.speed"][()]
+        pk = f["/metrics/peak_contact_force"][()]
+    ln = fig.axes[0].get_lines()
+    o = np.argsort(v)
+    check("sweep_figure: peak contact force (kN) over the speed (km/h)",
+          len(ln) == 1 and "(km/h)" in fig.axes[0].get_xlabel() and
+          "(kN)" in fig.axes[0].get_ylabel() and
+          same(ln[0].get_xdata(), v[o] * 3.6) and
+          same(ln[0].get_ydata(), pk[o] / 1e3),
+          (fig.axes[0].get_xlabel(), fig.axes[0].get_ylabel()))
+    plt.close(fig)
+
+    runs = [("paper", files["lifecycle"]), ("sato", files["sato"])]
+    fig = F.settlement_laws_figure(runs)
+    ok = True
+    for i, (law, path) in enumerate(runs):
+        with h5py.File(path, "r") as f:
+            x = f["/mesh/x"][()]
+            nose = f["/input/parameters/geometry/nose_position"][()]
+            p = int(np.argmin(np.abs(x - nose)))
+            mt = f["/longterm/tonnage"][()]
+            s = f["/longterm/settlement"][()]
+        ln = fig.axes[0].get_lines()[i]
+        ok = ok and ln.get_label() == law and same(ln.get_xdata(), mt) and \
+            same(ln.get_ydata(), s[:, p] * 1e3)
+    check("settlement_laws_figure: nose settlement (mm) over tonnage (Mt) "
+          "per law", ok)
+    plt.close(fig)
+
+
+# ---- writing every figure -----------------------------------------------------
+
+def check_writers(crossdyn, files, work):
+    F = crossdyn.figures
+    crossdyn.plot.ECHO = False
+    sweep = os.path.dirname(files["sweep_index"])
+    runs = [("paper", files["lifecycle"]), ("sato", files["sato"])]
+    for fmt in ("png", "pdf"):
+        d = os.path.join(work, "fig_" + fmt)
+        os.makedirs(d, exist_ok=True)
+        o = lambda n: os.path.join(d, n)  # noqa: E731
+        written = {
+            "plot_pass": F.plot_pass(files["pass"], d, fmt=fmt),
+            "plot_longterm": F.plot_longterm(files["lifecycle"], d, fmt=fmt),
+            "plot_campaign": F.plot_campaign(files["campaign"], d, fmt=fmt),
+            "plot_compare": [F.plot_compare(files["compare"], o("cmp"), fmt)],
+            "plot_converge": [F.plot_converge(files["converge"], o("conv"),
+                                              fmt)],
+            "plot_workprecision": [F.plot_workprecision(
+                files["workprecision"], o("wp"), fmt)],
+            "plot_sweep": [F.plot_sweep(sweep, "vehicle.speed",
+                                        "peak_contact_force", o("sw"), fmt)],
+            "plot_settlement_laws": [F.plot_settlement_laws(
+                runs, o("laws"), fmt)]}
+        counts = {"plot_pass": 3, "plot_longterm": 3, "plot_campaign": 2}
+        for name, paths in written.items():
+            bad = {p: valid(p, fmt) for p in paths}
+            bad = {p: why for p, why in bad.items() if why or
+                   not p.endswith("." + fmt)}
+            check("%s(..., %s): %d valid %s files" % (
+                name, fmt, counts.get(name, 1), fmt.upper()),
+                len(paths) == counts.get(name, 1) and not bad, bad or paths)
+
+    # the command lines: --format svg, and -o's suffix picks the format
+    d = os.path.join(work, "fig_cli")
+    os.makedirs(d, exist_ok=True)
+    o = lambda n: os.path.join(d, n)  # noqa: E731
+    stem = lambda k: os.path.splitext(os.path.basename(files[k]))[0]  # noqa
+    py = sys.executable
+    clis = [
+        ("plot_pass.py", [files["pass"], "--outdir", d, "--format", "svg"],
+         [o(stem("pass") + "_%s.svg" % s) for s in
+          ("contact_force", "displacement", "envelopes")]),
+        ("plot_longterm.py", [files["lifecycle"], "--outdir", d, "--format",
+                              "svg", "--cycles", "1,2000"],
+         [o(stem("lifecycle") + "_%s.svg" % s) for s in
+          ("profiles", "nose", "jumps")]),
+        ("plot_campaign.py", [files["campaign"], "--outdir", d, "--format",
+                              "svg"],
+         [o(stem("campaign") + "_%s.svg" % s) for s in ("growth", "nose")]),
+        ("plot_compare.py", [files["compare"], "-o", o("cmp.svg")],
+         [o("cmp.svg")]),
+        ("plot_converge.py", [files["converge"], "-o", o("conv"), "--format",
+                              "svg", "--title", "convergence"],
+         [o("conv.svg")]),
+        ("plot_workprecision.py", [files["workprecision"], "-o",
+                                   o("wp.svg")], [o("wp.svg")]),
+        ("plot_sweep.py", [sweep, "--x", "vehicle.speed", "--y",
+                           "peak_contact_force", "-o", o("sw.svg")],
+         [o("sw.svg")]),
+        ("plot_settlement_laws.py", [o("laws.svg"),
+                                     "paper=" + files["lifecycle"],
+                                     "sato=" + files["sato"]],
+         [o("laws.svg")])]
+    for script, args, outs in clis:
+        p = subprocess.run([py, os.path.join(POST, script)] + args,
+                           capture_output=True, text=True, cwd=work)
+        bad = {x: valid(x, "svg") for x in outs}
+        bad = {x: why for x, why in bad.items() if why}
+        check("%s: SVG (%s)" % (script, " ".join(
+            a for a in args if a.startswith("-"))),
+            p.returncode == 0 and not bad, (p.returncode, p.stderr[-300:],
+                                            bad))
+    p = subprocess.run([py, os.path.join(POST, "plot_compare.py"),
+                        files["compare"], "-o", o("x.png"), "--format",
+                        "pdf"], capture_output=True, text=True, cwd=work)
+    check("plot_compare.py -o x.png --format pdf: refused (exit != 0), "
+          "nothing written", p.returncode != 0 and "--format pdf" in
+          p.stderr and not os.path.exists(o("x.png"))
+          and not os.path.exists(o("x.pdf")), (p.returncode, p.stderr))
 
 
 def main():
@@ -38,11 +427,16 @@ def main():
           p.stderr[-500:])
     sys.path.insert(0, target)
     import crossdyn
+    import crossdyn.figures
     import h5py
     import numpy as np
     check("imported from the install", crossdyn.__file__.startswith(target),
           crossdyn.__file__)
+    check("the install has every module", all(os.path.isfile(os.path.join(
+        target, "crossdyn", m)) for m in ("__init__.py", "plot.py",
+                                          "figures.py", "studies.py")))
     files = test_netcdf_files.make(xd, work)
+    make_more(xd, work, files)
     cases = [("pass", None, "pass", "contact_force"),
              ("pass", "pass/fields", "pass/fields", "z"),
              ("lifecycle", None, "longterm", "settlement"),
@@ -58,23 +452,8 @@ def main():
     idx = crossdyn.open(os.path.dirname(files["sweep_index"]))
     check("open(sweep dir): the index's cases", idx.attrs["group"] == "/cases"
           and len(idx.data_vars) > 0)
-    post = os.path.join(ROOT, "postprocess")
-    for script, kind, stems in [
-            ("plot_pass.py", "pass", ["contact_force", "envelopes"]),
-            ("plot_longterm.py", "lifecycle", ["profiles", "nose", "jumps"])]:
-        for fmt in ("png", "pdf", "svg"):
-            out = os.path.join(work, "fig_" + fmt)
-            p = subprocess.run([sys.executable, os.path.join(post, script),
-                                files[kind], "--outdir", out, "--format",
-                                fmt], capture_output=True, text=True)
-            stem = os.path.splitext(os.path.basename(files[kind]))[0]
-            ok = p.returncode == 0 and all(
-                os.path.getsize(os.path.join(out, "%s_%s.%s" % (stem, s, fmt)))
-                > 1000 for s in stems)
-            check("%s --format %s" % (script, fmt), ok, p.stderr[-300:])
-    svg = open(os.path.join(work, "fig_svg", "life_profiles.svg")).read()
-    check("stiffness axis in N/mm^2 (not kN/mm^2)",
-          "kN/mm" not in svg and "N/mm" in svg)
+    check_data(crossdyn, files)
+    check_writers(crossdyn, files, work)
     print("%d failed" % len(FAILS))
     return 1 if FAILS else 0
 
