@@ -23,55 +23,109 @@
 extern "C" {
 #endif
 
+/** The rail as a finite-difference beam: N + 1 nodes x_p = p dx and the
+ * per-node fields (mass, bed stiffness and viscosity, EI). Opaque. */
 typedef struct xd_beam xd_beam;
 
-/** A beam of n_cells cells of length dx, all fields zero. */
+/** A beam of n_cells cells of length dx, all fields zero.
+ * @param n_cells N, the number of cells
+ * @param dx cell length (m)
+ * @param bc end conditions
+ * @param out the new beam (xd_beam_destroy)
+ * @param err set on failure
+ * @return XD_OK or an XD_ERR_* code (err says why) */
 XD_API int xd_beam_create(size_t n_cells, double dx, xd_boundary bc,
                           xd_beam **out, xd_error *err);
 /** A beam from [track]: checks that dx divides length into whole cells and
- * fills uniform fields. */
+ * fills uniform fields.
+ * @param t the resolved [track] section
+ * @param out the new beam (xd_beam_destroy)
+ * @param err set on failure
+ * @return XD_OK, XD_ERR_INPUT (dx does not divide the length) or
+ *         XD_ERR_NOMEM */
 XD_API int xd_beam_create_from_params(const xd_track_params *t, xd_beam **out,
                                       xd_error *err);
+/** Free a beam and set *b to NULL (NULL and *b NULL allowed).
+ * @param b the handle (*b is freed) */
 XD_API void xd_beam_destroy(xd_beam **b);
 
-XD_API size_t xd_beam_num_nodes(const xd_beam *b); /**< N + 1 */
+/** @param b the beam @return N + 1, the number of nodes (ends included) */
+XD_API size_t xd_beam_num_nodes(const xd_beam *b);
+/** @param b the beam @return the grid spacing dx (m) */
 XD_API double xd_beam_dx(const xd_beam *b);
+/** @param b the beam @return the end conditions */
 XD_API xd_boundary xd_beam_boundary(const xd_beam *b);
-XD_API double xd_beam_x(const xd_beam *b, size_t p); /**< p dx */
+/** @param b the beam @param p node index (0..N) @return x_p = p dx (m) */
+XD_API double xd_beam_x(const xd_beam *b, size_t p);
 
-/** Per-node fields (length N + 1), writable: the bed that a pass sees. */
-XD_API double *xd_beam_mass(xd_beam *b);      /**< m (kg/m) */
-XD_API double *xd_beam_stiffness(xd_beam *b); /**< k (N/m^2) */
-XD_API double *xd_beam_viscosity(xd_beam *b); /**< eta (N s/m^2) */
-XD_API double *xd_beam_ei(xd_beam *b);        /**< EI (N m^2) */
+/** @name Per-node fields (N + 1 entries each), writable: the bed a pass sees
+ * @{ */
+/** @param b the beam @return the mass per length m (kg/m) */
+XD_API double *xd_beam_mass(xd_beam *b);
+/** @param b the beam @return the bed stiffness k (N/m^2) */
+XD_API double *xd_beam_stiffness(xd_beam *b);
+/** @param b the beam @return the bed viscosity eta (N s/m^2) */
+XD_API double *xd_beam_viscosity(xd_beam *b);
+/** @param b the beam @return the bending stiffness EI (N m^2) */
+XD_API double *xd_beam_ei(xd_beam *b);
+/** @} */
+/** @name The same fields read-only
+ * @{ */
+/** @param b the beam @return the mass per length m (kg/m) */
 XD_API const double *xd_beam_mass_c(const xd_beam *b);
+/** @param b the beam @return the bed stiffness k (N/m^2) */
 XD_API const double *xd_beam_stiffness_c(const xd_beam *b);
+/** @param b the beam @return the bed viscosity eta (N s/m^2) */
 XD_API const double *xd_beam_viscosity_c(const xd_beam *b);
+/** @param b the beam @return the bending stiffness EI (N m^2) */
 XD_API const double *xd_beam_ei_c(const xd_beam *b);
+/** @} */
 
+/** Set every node's fields to the same values.
+ * @param b the beam
+ * @param m mass per length (kg/m)
+ * @param k bed stiffness (N/m^2)
+ * @param eta bed viscosity (N s/m^2)
+ * @param EI bending stiffness (N m^2) */
 XD_API void xd_beam_set_uniform(xd_beam *b, double m, double k, double eta,
                                 double EI);
 
-/** Bending operator only, (EI z_xx)_xx at nodes 1..N-1 (N/m per m of beam):
- * out[p] for p = 1..N-1 from z[0..N] (z[0] and z[N] used as given);
- * out[0] = out[N] = 0. */
+/** Bending operator only, (EI z_xx)_xx at nodes 1..N-1 (N/m per m of beam).
+ * @param b the beam
+ * @param z N + 1 displacements (m; z[0] and z[N] used as given)
+ * @param out N + 1 values: out[p] for p = 1..N-1, out[0] = out[N] = 0 */
 XD_API void xd_beam_apply_bending(const xd_beam *b, const double *z,
                                   double *out);
 
 /** Stiffness matrix K (bending + diag k) of the interior unknowns
  * i = p - 1 = 0..N-2 as three diagonals of the symmetric pentadiagonal:
  * d0[i] = K(i,i), d1[i] = K(i,i+1), d2[i] = K(i,i+2) (N-1 entries each,
- * trailing ones zero). Units N/m^2 per m (line load per displacement). */
+ * trailing ones zero). Units N/m^2 per m (line load per displacement).
+ * @param b the beam
+ * @param d0 N - 1 main diagonal entries
+ * @param d1 N - 1 first super-diagonal entries
+ * @param d2 N - 1 second super-diagonal entries
+ * @param err set on failure
+ * @return XD_OK or an XD_ERR_* code (err says why) */
 XD_API int xd_beam_stiffness_diagonals(const xd_beam *b, double *d0, double *d1,
                                        double *d2, xd_error *err);
 
-/** Index of the node nearest to x (the paper's operation vector delta,
- * eq. (7)), clamped to 1..N-1. */
+/** The node nearest to x (the paper's operation vector delta, eq. (7)).
+ * @param b the beam
+ * @param x position (m)
+ * @return the node index, clamped to 1..N-1 */
 XD_API size_t xd_beam_nearest_node(const xd_beam *b, double x);
 
-/** Static deflection under a point load P (N, downward) shared by n_load
- * nodes with weights w (sum 1): K z = P/dx sum w_i e_{node_i}.
- * z has N + 1 entries (ends zero). */
+/** Static deflection under a point load shared by n_load nodes:
+ * K z = P/dx sum w_i e_{node_i}.
+ * @param b the beam
+ * @param n_load number of loaded nodes
+ * @param nodes their indices (1..N-1)
+ * @param w their weights (sum 1)
+ * @param P the load (N, downward)
+ * @param z N + 1 deflections (m, downward; ends zero)
+ * @param err set on failure
+ * @return XD_OK or an XD_ERR_* code (err says why) */
 XD_API int xd_beam_static(const xd_beam *b, size_t n_load, const size_t *nodes,
                           const double *w, double P, double *z, xd_error *err);
 

@@ -34,26 +34,36 @@ extern "C" {
 
 /** One trajectory file as read (the layout of `crossdyn trajectory`). */
 typedef struct {
-  char path[XD_PATH_MAX];
-  char crossing[XD_NAME_MAX];
-  char date[64];
-  char record_sha256[80];
-  char filter[XD_NAME_MAX];
+  char path[XD_PATH_MAX];     /**< the file */
+  char crossing[XD_NAME_MAX]; /**< root attribute crossing */
+  char date[64];              /**< root attribute date */
+  char record_sha256[80];     /**< the record's hash (root attribute) */
+  char filter[XD_NAME_MAX];   /**< the band-pass in words (attribute) */
   double tonnage;       /**< kg (root attribute tonnage_kg) */
   double nose_position; /**< m in the file's x */
   xd_trajectory_params band; /**< lambda_min, lambda_max, order, taper, dx */
   double v_mean;                      /**< m/s */
-  double x_first_valid, x_last_valid; /**< m */
-  size_t n;
-  double *x, *z; /**< m; z positive downward (a trough is positive) */
+  /** @{ m: the part of the record the trajectory kept */
+  double x_first_valid, x_last_valid;
+  /** @} */
+  size_t n; /**< points of x and z */
+  /** @{ m; z positive downward (a trough is positive) */
+  double *x, *z;
+  /** @} */
 } xd_campaign_input;
 
-/** Read PATH; XD_ERR_INPUT naming the file and the attribute or dataset
- * when it is not a trajectory (missing /trajectory/x or z, an attribute
- * missing or of the wrong kind, x not uniform at dx, a value not finite,
- * no nose_position). */
+/** Read a trajectory file.
+ * @param path TRAJ.h5
+ * @param in filled (xd_campaign_input_free)
+ * @param err set on failure
+ * @return XD_OK, or XD_ERR_INPUT naming the file and the attribute or
+ *         dataset when it is not a trajectory (missing /trajectory/x or z,
+ *         an attribute missing or of the wrong kind, x not uniform at dx, a
+ *         value not finite, no nose_position) */
 XD_API int xd_campaign_input_read(const char *path, xd_campaign_input *in,
                                   xd_error *err);
+/** Free the arrays of in (not in itself) and set them to NULL.
+ * @param in the struct whose arrays are freed */
 XD_API void xd_campaign_input_free(xd_campaign_input *in);
 
 /** Table 5 readings a campaign can give (docs/campaign.md). The has_ flags
@@ -61,57 +71,79 @@ XD_API void xd_campaign_input_free(xd_campaign_input *in);
 typedef struct {
   double overall; /**< m/kg: (D_n - D_1) / (T_n - T_1), first to last */
   double initial; /**< m/kg: (D_2 - D_1) / (T_2 - T_1), first two */
-  int has_O_b;
+  int has_O_b; /**< O_b is defined */
   double O_b; /**< m/kg: (D_n - D(1 Mt)) / (T_n - 1 Mt), needs T_1 <= 1 Mt */
-  int has_I_c1;
+  int has_I_c1; /**< I_c1 is defined */
   double I_c1; /**< m: D(T_1 + 1 Mt) - D_1, needs T_n >= T_1 + 1 Mt */
 } xd_campaign_intensity;
 
 /** The simulated side (--compare LIFE.h5). */
 typedef struct {
-  char path[XD_PATH_MAX];
-  char case_name[XD_NAME_MAX];
-  double axle_load, speed, nose_position; /**< kg, m/s, m (the run's) */
+  char path[XD_PATH_MAX];      /**< LIFE.h5 */
+  char case_name[XD_NAME_MAX]; /**< its case */
+  /** @{ kg, m/s, m (the run's) */
+  double axle_load, speed, nose_position;
+  /** @} */
   double *cycle;       /**< n_camp: load cycles at each campaign's tonnage */
-  double *z, *growth;  /**< n_camp x n_x, levelled band-passed z_U, growth */
+  /** @{ n_camp x n_x, levelled band-passed z_U, growth */
+  double *z, *growth;
+  /** @} */
+  /** @{ n_camp: the features of the simulated growth (as xd_campaign's) */
   double *nose_depth, *trough_position, *trough_depth, *wave_length;
+  /** @} */
   double *rms;             /**< m: RMS over x of d_k - d_sim_k */
   double *nose_depth_diff; /**< m: measured minus simulated */
   double *trough_diff;     /**< m: measured minus simulated (NONE at k = 1) */
-  xd_campaign_intensity intensity;
+  xd_campaign_intensity intensity; /**< the simulated Table 5 readings */
 } xd_campaign_sim;
 
+/** A campaign: the trajectories of one crossing on a common grid, levelled,
+ * their growth and its features (docs/campaign.md). */
 typedef struct {
+  /** @{ campaigns (trajectories) and grid nodes */
   size_t n_camp, n_x;
+  /** @} */
   xd_campaign_input *in; /**< n_camp, sorted by tonnage */
-  xd_campaign_params p;
+  xd_campaign_params p;  /**< the [campaign] section used */
   double dx;         /**< m */
   double nose;       /**< m: the nose in x (the first trajectory's) */
   double *x;         /**< n_x, m: the first trajectory's x */
   double *x_rel;     /**< n_x, m: x - nose */
   double *tonnage;   /**< n_camp, kg */
   double *offset;    /**< n_camp, m: each one's mean over the reference zone */
-  double *z, *growth;            /**< n_camp x n_x (row k = campaign k) */
+  /** @{ n_camp x n_x (row k = campaign k): levelled z, growth d_k */
+  double *z, *growth;
+  /** @} */
   double *nose_depth;            /**< n_camp, m: d_k at the node nearest nose */
   double *trough_position;       /**< n_camp, m from the nose */
   double *trough_depth;          /**< n_camp, m: d_k there */
   double *wave_length;           /**< n_camp, m */
   double *growth_rate;           /**< n_camp, m/kg: from campaign k-1 */
   size_t i_nose;                 /**< node of the nose */
-  size_t ref_lo, ref_hi;         /**< nodes of the reference zone */
-  xd_campaign_intensity intensity;
+  /** @{ nodes of the reference zone */
+  size_t ref_lo, ref_hi;
+  /** @} */
+  xd_campaign_intensity intensity; /**< the measured Table 5 readings */
   xd_campaign_sim *sim; /**< NULL without a comparison */
 } xd_campaign;
 
 /** The campaign of the n trajectory files (read, checked, sorted, on the
- * common grid, levelled, analysed). XD_ERR_INPUT, naming the file and the
- * attribute (or the [campaign] key), when n < 2, a file is not a
- * trajectory, the crossings or bands differ, two have the same tonnage,
- * the valid parts do not overlap, or the reference zone is not inside the
- * common grid. */
+ * common grid, levelled, analysed).
+ * @param paths the trajectory files
+ * @param n their number (>= 2)
+ * @param p the [campaign] section
+ * @param out the new campaign (xd_campaign_destroy)
+ * @param err set on failure
+ * @return XD_OK, or XD_ERR_INPUT, naming the file and the attribute (or the
+ *         [campaign] key), when n < 2, a file is not a trajectory, the
+ *         crossings or bands differ, two have the same tonnage, the valid
+ *         parts do not overlap, or the reference zone is not inside the
+ *         common grid; another XD_ERR_* code otherwise */
 XD_API int xd_campaign_build(const char *const *paths, size_t n,
                              const xd_campaign_params *p, xd_campaign **out,
                              xd_error *err);
+/** Free a campaign and set *c to NULL (NULL and *c NULL allowed).
+ * @param c the handle (*c is freed) */
 XD_API void xd_campaign_destroy(xd_campaign **c);
 
 /** The analysis of one growth curve d over x_rel (n nodes, nose at node
@@ -120,15 +152,28 @@ XD_API void xd_campaign_destroy(xd_campaign **c);
  * nodes around it) and its depth, and the wave length (the extent of the
  * connected region around the trough where d > wave_fraction times the
  * trough depth, its ends by linear interpolation, cut at the grid's
- * ends). trough and wave are XD_CAMPAIGN_NONE when d has no positive
- * maximum in the window. */
+ * ends).
+ * @param x_rel positions from the nose (m)
+ * @param d the growth (m)
+ * @param n nodes
+ * @param i_nose the nose's node
+ * @param p search_half_width and wave_fraction
+ * @param nose_depth d at the nose (m)
+ * @param trough the trough's position from the nose (m), or
+ *        XD_CAMPAIGN_NONE when d has no positive maximum in the window
+ * @param trough_depth d there (m), or XD_CAMPAIGN_NONE
+ * @param wave the wave length (m), or XD_CAMPAIGN_NONE */
 XD_API void xd_campaign_features(const double *x_rel, const double *d, size_t n,
                                  size_t i_nose, const xd_campaign_params *p,
                                  double *nose_depth, double *trough,
                                  double *trough_depth, double *wave);
 
-/** The readings of the nose depth series D (m) over tonnage T (kg), n >= 2
- * increasing tonnages, by linear interpolation in T between campaigns. */
+/** The Table 5 readings of a nose depth series, by linear interpolation in
+ * T between campaigns.
+ * @param T tonnages (kg), increasing
+ * @param D nose depths (m)
+ * @param n their number (>= 2)
+ * @param out the readings */
 XD_API void xd_campaign_intensities(const double *T, const double *D, size_t n,
                                     xd_campaign_intensity *out);
 
@@ -138,14 +183,24 @@ XD_API void xd_campaign_intensities(const double *T, const double *D, size_t n,
  * trajectories' band-pass (xd_trajectory_bandpass_x over the wheel's run,
  * v = the run's speed, 2 lambda_max dropped at each end), resampled onto
  * the campaign's grid (aligned at the nose), levelled on the same zone and
- * taken relative to the simulated first campaign. XD_ERR_INPUT naming the
- * file and the dataset, or the tonnage outside the run's snapshots, or
- * the campaign's grid outside the run's filtered part. */
+ * taken relative to the simulated first campaign.
+ * @param c the campaign; its sim is set
+ * @param life_path LIFE.h5
+ * @param err set on failure
+ * @return XD_OK, or XD_ERR_INPUT naming the file and the dataset, or the
+ *         tonnage outside the run's snapshots, or the campaign's grid
+ *         outside the run's filtered part; another XD_ERR_* code
+ *         otherwise */
 XD_API int xd_campaign_compare(xd_campaign *c, const char *life_path,
                                xd_error *err);
 
 /** Write CAMP.h5 (as PATH.partial, renamed on success; the layout of
- * docs/campaign.md). */
+ * docs/campaign.md).
+ * @param path the file
+ * @param c the campaign
+ * @param command_line the command, for the history attribute
+ * @param err set on failure
+ * @return XD_OK or an XD_ERR_* code (err says why) */
 XD_API int xd_campaign_write(const char *path, const xd_campaign *c,
                              const char *command_line, xd_error *err);
 

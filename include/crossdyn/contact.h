@@ -21,6 +21,7 @@
 extern "C" {
 #endif
 
+/** The cubic B-spline weights of a contact point and their derivatives. */
 typedef struct {
   long i0;       /**< first of the four nodes (may be < 1 or > N-1 near ends) */
   double B[4];   /**< weights */
@@ -28,13 +29,20 @@ typedef struct {
   double d2B[4]; /**< d^2 B / d x_c^2 (1/m^2) */
 } xd_contact_weights;
 
-/** Weights for the contact point x_c on a grid of spacing dx. */
+/** Weights for the contact point x_c on a grid of spacing dx.
+ * @param dx grid spacing (m)
+ * @param x_c contact point (m from the beam's start)
+ * @param w filled with the four nodes' weights and derivatives */
 XD_API void xd_contact_weights_eval(double dx, double x_c,
                                     xd_contact_weights *w);
 
 /** Weights restricted to the beam's unknowns: nodes outside 1..N-1 carry
- * z = 0 and get weight 0. Returns the number of active entries (0..4) and
- * writes their nodes and weights (for xd_beam_static). */
+ * z = 0 and get weight 0 (for xd_beam_static).
+ * @param b the beam
+ * @param x_c contact point (m)
+ * @param nodes the active entries' node indices
+ * @param w the active entries' weights
+ * @return the number of active entries (0..4) */
 XD_API size_t xd_contact_load_nodes(const xd_beam *b, double x_c,
                                     size_t nodes[4], double w[4]);
 

@@ -29,7 +29,7 @@ typedef struct {
   double *a;   /**< vertical axle-box acceleration (m/s^2), positive downward */
   double *x;   /**< position along the crossing's x (m), n values, or NULL */
   double *v;   /**< speed (m/s): n values (n_v = n), one (n_v = 1), or NULL */
-  size_t n_v;
+  size_t n_v;  /**< entries of v: n, 1 or 0 */
   double fs;   /**< sample rate 1/(t[1] - t[0]) (Hz) */
   /** attributes */
   char crossing[XD_NAME_MAX]; /**< a name for the crossing ("" if none) */
@@ -39,24 +39,39 @@ typedef struct {
   char source[XD_PATH_MAX];   /**< file it came from, for messages */
 } xd_record;
 
-/** An empty record with n samples (t, a allocated; x and v as asked:
- * with_x != 0 allocates x, n_v = 0, 1 or n allocates v). */
+/** An empty record with n samples (t, a allocated; x and v as asked).
+ * @param n samples
+ * @param with_x non-zero: allocate the position channel x
+ * @param n_v 0, 1 or n: entries of the speed channel v
+ * @param out the new record (xd_record_destroy)
+ * @param err set on failure
+ * @return XD_OK or an XD_ERR_* code (err says why) */
 XD_API int xd_record_create(size_t n, int with_x, size_t n_v, xd_record **out,
                             xd_error *err);
+/** Free a record and set *r to NULL (NULL and *r NULL allowed).
+ * @param r the handle (*r is freed) */
 XD_API void xd_record_destroy(xd_record **r);
 
 /** Check a record as a reader would (t strictly increasing and uniform to
  * 1e-6 of its step, every value finite, position or speed present, speeds
- * > 0, positions increasing); XD_ERR_INPUT naming r->source, the dataset
- * and the first bad row. */
+ * > 0, positions increasing).
+ * @param r the record
+ * @param err set on failure
+ * @return XD_OK, or XD_ERR_INPUT naming r->source, the dataset and the
+ *         first bad row */
 XD_API int xd_record_check(const xd_record *r, xd_error *err);
 
-/** The speed at sample k (m/s): the speed channel, else the position's
- * derivative (central differences). */
+/** The speed at sample k: the speed channel, else the position's
+ * derivative (central differences).
+ * @param r the record (checked)
+ * @param k sample index (< r->n)
+ * @return the speed (m/s) */
 XD_API double xd_record_speed(const xd_record *r, size_t k);
 
-/** The positions of all n samples into x (m): the position channel, else
- * the integral of the speed from x = 0 at the first sample (trapezoid). */
+/** The positions of all n samples: the position channel, else the
+ * integral of the speed from x = 0 at the first sample (trapezoid).
+ * @param r the record (checked)
+ * @param x r->n positions (m) */
 XD_API void xd_record_positions(const xd_record *r, double *x);
 
 /** Where and when the pass that a sensor records ran. */
@@ -66,7 +81,7 @@ typedef struct {
   double speed;         /**< m/s */
   double nose_position; /**< m, in the pass's x */
   double tonnage;       /**< kg carried before this pass */
-  char crossing[XD_NAME_MAX];
+  char crossing[XD_NAME_MAX]; /**< the crossing's name for the record */
 } xd_sensor_frame;
 
 /** The virtual sensor: the pass's wheel_acceleration (its samples on the
@@ -75,7 +90,13 @@ typedef struct {
  * polyphase resampler), low-passed (anti_alias, causal Butterworth of
  * order 4), with gain (1 + scale_error), bias and seeded white noise; the
  * position channel is the odometer's x_start + (1 + speed_error) v t, and
- * the record's nose_position the nose in that channel. */
+ * the record's nose_position the nose in that channel.
+ * @param p the pass (its series on a regular grid)
+ * @param sp the [sensor] section
+ * @param fr where and when the pass ran
+ * @param out the new record (xd_record_destroy)
+ * @param err set on failure
+ * @return XD_OK or an XD_ERR_* code (err says why) */
 XD_API int xd_sensor_record(const xd_pass *p, const xd_sensor_params *sp,
                             const xd_sensor_frame *fr, xd_record **out,
                             xd_error *err);
@@ -87,12 +108,24 @@ XD_API int xd_sensor_record(const xd_pass *p, const xd_sensor_params *sp,
  * Values are converted to SI (udunits2; "g" is standard gravity), an
  * acceleration with the attribute positive = "up" is flipped; the given
  * attributes of overrides (may be NULL: [record] keys, NAN / "" = not
- * given) replace the file's. Then xd_record_check. */
+ * given) replace the file's. Then xd_record_check.
+ * @param path HDF5 or CSV file
+ * @param overrides [record] attributes to use instead of the file's, or NULL
+ * @param out the new record (xd_record_destroy)
+ * @param err set on failure
+ * @return XD_OK or an XD_ERR_* code: XD_ERR_INPUT for a bad or unreadable
+ *         record, naming the file, the dataset or column and the first bad
+ *         row */
 XD_API int xd_record_read(const char *path, const xd_record_params *overrides,
                           xd_record **out, xd_error *err);
 
 /** Write a record as HDF5 (PATH.partial, renamed on success), SI units,
- * positive downward. */
+ * positive downward.
+ * @param path the file
+ * @param r the record
+ * @param command_line the command, for the history attribute
+ * @param err set on failure
+ * @return XD_OK or an XD_ERR_* code (err says why) */
 XD_API int xd_record_write(const char *path, const xd_record *r,
                            const char *command_line, xd_error *err);
 

@@ -24,9 +24,13 @@
 extern "C" {
 #endif
 
+/** The results of one pass: the series at the contact, the envelopes
+ * over the nodes, statistics, contact events, probes and fields; also the
+ * default sink of the solvers (xd_pass_sink). docs/output.md, /pass. */
 typedef struct {
-  /** time series (n_t samples) */
+  /** @{ time series: n_t samples (cap_t allocated) */
   size_t n_t, cap_t;
+  /** @} */
   double *t;                  /**< time (s) */
   double *x_contact;          /**< contact point x_c (m) */
   double *contact_force;      /**< F_C (N), positive in compression */
@@ -44,19 +48,24 @@ typedef struct {
   /** statistics */
   long n_steps;       /**< time steps taken */
   double wall_time;   /**< seconds spent in the solver */
-  xd_solver_stats stats;
-  /** the impulse of the rigid wheel at the nose kink (N s; 0 if none) and
+  xd_solver_stats stats; /**< the integrator's counters */
+  /** @{ the impulse of the rigid wheel at the nose kink (N s; 0 if none) and
    * where it acted (m) */
   double nose_impulse, nose_x;
-  /** Hertz contact: where contact was lost (kind -1) or regained (+1) */
+  /** @} */
+  /** @{ Hertz contact: where contact was lost (kind -1) or regained (+1):
+   * n_events events (cap_events allocated) at times event_t (s), places
+   * event_x (m) */
   size_t n_events, cap_events;
   double *event_t, *event_x;
   int *event_kind;
+  /** @} */
   /** set by the caller: a flag (a signal handler's) that, once non-zero,
    * stops the solver with XD_ERR_INTERRUPTED; NULL = never */
   const volatile sig_atomic_t *stop;
-  /** set by xd_pass_sink: the bed (k, eta over the N + 1 nodes) */
+  /** @{ set by xd_pass_sink: the bed (k, eta over the N + 1 nodes) */
   const double *bed_k, *bed_eta;
+  /** @} */
   /** probes (xd_pass_set_probes): z, z_t and the support load at fixed x,
    * one row per time sample, row-major (sample, probe) */
   size_t n_probes;
@@ -69,7 +78,9 @@ typedef struct {
   /** fields (xd_pass_set_field_interval): snapshots of z and the support
    * load over all nodes every field_interval, row-major (snapshot, node) */
   double field_interval; /**< s; 0 = none */
+  /** @{ snapshots taken, allocated */
   size_t n_fields, cap_fields;
+  /** @} */
   double *field_t;     /**< s */
   double *field_z;     /**< m */
   double *field_q;     /**< N/m */
@@ -78,25 +89,56 @@ typedef struct {
    * the fraction done (the contact's way from x_start to x_end, in
    * [0, 1]); NULL = none (the CLI draws a line on a terminal with it) */
   void (*progress)(void *ctx, double fraction);
-  void *progress_ctx;
-  /** set by xd_pass_run: the contact's way and the last report's time */
+  void *progress_ctx; /**< passed to progress */
+  /** @{ set by xd_pass_run: the contact's way and the last report's time */
   double progress_x0, progress_x1, progress_last;
+  /** @} */
 } xd_pass;
 
 /** Seconds of wall time between two calls of xd_pass::progress. */
 #define XD_PASS_PROGRESS_INTERVAL 0.25
 
+/** An empty pass for a beam of n_nodes nodes (envelopes reset).
+ * @param n_nodes N + 1
+ * @param out the new pass (xd_pass_destroy)
+ * @param err set on failure
+ * @return XD_OK or XD_ERR_NOMEM */
 XD_API int xd_pass_create(size_t n_nodes, xd_pass **out, xd_error *err);
+/** Free a pass and set *p to NULL (NULL and *p NULL allowed).
+ * @param p the handle (*p is freed) */
 XD_API void xd_pass_destroy(xd_pass **p);
-/** Forget samples and reset envelopes (max = -inf, min = +inf). */
+/** Forget samples and reset envelopes (max = -inf, min = +inf).
+ * @param p the pass */
 XD_API void xd_pass_reset(xd_pass *p);
+/** Append one series sample (the arrays grow as needed).
+ * @param p the pass
+ * @param t time (s)
+ * @param x_c contact point (m)
+ * @param F_C contact force (N, compression > 0)
+ * @param z_U wheel displacement (m, downward)
+ * @param z_R rail displacement at the contact (m, downward)
+ * @param z_S sprung mass displacement (m, downward)
+ * @param a_U wheel acceleration (m/s^2, downward)
+ * @param err set on failure
+ * @return XD_OK or XD_ERR_NOMEM */
 XD_API int xd_pass_append(xd_pass *p, double t, double x_c, double F_C,
                           double z_U, double z_R, double z_S, double a_U,
                           xd_error *err);
-/** Record a loss (kind -1) or regain (+1) of contact at time t, place x. */
+/** Record a loss or regain of contact.
+ * @param p the pass
+ * @param t time (s)
+ * @param x place (m)
+ * @param kind -1 lost, +1 regained
+ * @param err set on failure
+ * @return XD_OK or XD_ERR_NOMEM */
 XD_API int xd_pass_add_event(xd_pass *p, double t, double x, int kind,
                              xd_error *err);
-/** Fold one state z, zd (N + 1 nodes) into the envelopes. */
+/** Fold one state into the envelopes.
+ * @param p the pass
+ * @param k bed stiffness per node (N/m^2)
+ * @param eta bed viscosity per node (N s/m^2)
+ * @param z displacements (N + 1 nodes, m)
+ * @param zd velocities (N + 1 nodes, m/s) */
 XD_API void xd_pass_update_envelopes(xd_pass *p, const double *k,
                                      const double *eta, const double *z,
                                      const double *zd);
@@ -106,39 +148,86 @@ XD_API void xd_pass_update_envelopes(xd_pass *p, const double *k,
  * minimum over the span are found in closed form (the zeros of its
  * derivative, a quadratic). Exact for an integrator's interpolant of
  * degree <= 3 (IDA and CVODE at BDF order <= 3); docs/output.md,
- * "Envelopes". */
+ * "Envelopes".
+ * @param p the pass
+ * @param k bed stiffness per node (N/m^2)
+ * @param eta bed viscosity per node (N s/m^2)
+ * @param sp the integrator step */
 XD_API void xd_pass_fold_span(xd_pass *p, const double *k, const double *eta,
                               const xd_pass_span *sp);
 
 /** The largest and smallest value over s in [0, 1] of the cubic Hermite
- * polynomial with p(0) = q0, p(1) = q1, p'(0) = h d0, p'(1) = h d1. */
+ * polynomial with p(0) = q0, p(1) = q1, p'(0) = h d0, p'(1) = h d1.
+ * @param q0 value at s = 0
+ * @param d0 time derivative at s = 0
+ * @param q1 value at s = 1
+ * @param d1 time derivative at s = 1
+ * @param h the step (time per unit s)
+ * @param max the largest value
+ * @param min the smallest value */
 XD_API void xd_hermite_extrema(double q0, double d0, double q1, double d1,
                                double h, double *max, double *min);
 
-/** Probes at x[0..n-1] (within the beam): each reads the cubic Lagrange
- * interpolant through the four nearest nodes (exact at a node). */
+/** Probes at fixed positions: each reads the cubic Lagrange interpolant
+ * through the four nearest nodes (exact at a node).
+ * @param p the pass
+ * @param beam the beam
+ * @param x n positions within the beam (m)
+ * @param n their number (0: no probes)
+ * @param err set on failure
+ * @return XD_OK, XD_ERR_INPUT (a position outside the beam, a beam of
+ *         fewer than 3 cells, a pass that already has samples) or
+ *         XD_ERR_NOMEM */
 XD_API int xd_pass_set_probes(xd_pass *p, const xd_beam *beam, const double *x,
                               size_t n, xd_error *err);
-/** Snapshots of the whole rail every dt seconds (0 = none). */
+/** Snapshots of the whole rail at a fixed interval.
+ * @param p the pass
+ * @param dt the interval (s); 0 = none
+ * @param err set on failure
+ * @return XD_OK, or XD_ERR_INPUT when dt is negative or not finite */
 XD_API int xd_pass_set_field_interval(xd_pass *p, double dt, xd_error *err);
-/** The probes of the last sample appended, from the nodal state z, zd
- * (N + 1 nodes); a no-op without probes. */
+/** The probes of the last sample appended, from the nodal state; a no-op
+ * without probes.
+ * @param p the pass
+ * @param k bed stiffness per node (N/m^2)
+ * @param eta bed viscosity per node (N s/m^2)
+ * @param z displacements (N + 1 nodes, m)
+ * @param zd velocities (N + 1 nodes, m/s) */
 XD_API void xd_pass_sample_probes(xd_pass *p, const double *k,
                                   const double *eta, const double *z,
                                   const double *zd);
-/** Append one field snapshot at t from the nodal state. */
+/** Append one field snapshot from the nodal state.
+ * @param p the pass
+ * @param t time (s)
+ * @param k bed stiffness per node (N/m^2)
+ * @param eta bed viscosity per node (N s/m^2)
+ * @param z displacements (N + 1 nodes, m)
+ * @param zd velocities (N + 1 nodes, m/s)
+ * @param err set on failure
+ * @return XD_OK or XD_ERR_NOMEM */
 XD_API int xd_pass_add_field(xd_pass *p, double t, const double *k,
                              const double *eta, const double *z,
                              const double *zd, xd_error *err);
 
 /** Run one pass with the solver of params->solver.method (the registry of
  * solver.h; its capability rules are checked first) on the given bed, the
- * pass as the solver's sink. */
+ * pass as the solver's sink.
+ * @param params the resolved case
+ * @param beam the beam and its bed
+ * @param geom the geometry error
+ * @param out the pass (reset first; probes and fields as set on it)
+ * @param err set on failure; it names the time t and the contact x of a
+ *        solver failure
+ * @return XD_OK, XD_ERR_INPUT (a capability rule), XD_ERR_SOLVER,
+ *         XD_ERR_INTERRUPTED or another XD_ERR_* code */
 XD_API int xd_pass_run(const xd_params *params, const xd_beam *beam,
                        const xd_geometry *geom, xd_pass *out, xd_error *err);
 
-/** The pass as a sink of a solver's results (what xd_pass_run uses), with
- * the bed's k and eta (N + 1 nodes) for the support load. */
+/** The pass as a sink of a solver's results (what xd_pass_run uses).
+ * @param p the pass
+ * @param k the bed's stiffness per node (N + 1, N/m^2), for the support load
+ * @param eta the bed's viscosity per node (N + 1, N s/m^2)
+ * @param sink filled */
 XD_API void xd_pass_sink(xd_pass *p, const double *k, const double *eta,
                          xd_sink *sink);
 

@@ -30,6 +30,8 @@
 extern "C" {
 #endif
 
+/** The long-term state of the underlay: load history, settlement,
+ * curvature and stiffness per node, and the evaluated window. Opaque. */
 typedef struct xd_settlement xd_settlement;
 
 /* ---- settlement laws: a law is a row (docs/settlement.md) -------------- */
@@ -38,16 +40,20 @@ enum { XD_LAW_FIELDS_MAX = 4 }; /**< a law's own per-node fields, at most */
 
 /** A per-node output field of a law (an HDF5 dataset under /longterm). */
 typedef struct {
+  /** @{ the dataset's name and its units and long_name attributes */
   const char *name, *units, *long_name;
+  /** @} */
 } xd_settlement_field;
 
 /** The per-node arrays a law reads and writes (n entries each). H is the
  * load history max(q_0) of eq. (45), kept for every law; s = s_T1 + s_T2;
  * field[k] are the law's own fields. */
 typedef struct {
-  size_t n;
+  size_t n; /**< nodes */
+  /** @{ load history (N/m), plastic, viscoplastic and total settlement (m) */
   double *H, *s_T1, *s_T2, *s;
-  double *field[XD_LAW_FIELDS_MAX];
+  /** @} */
+  double *field[XD_LAW_FIELDS_MAX]; /**< the law's own fields */
 } xd_settlement_nodes;
 
 /** A settlement law, the way gsl_odeiv2_step_type is a stepper: a name and
@@ -61,7 +67,7 @@ typedef struct {
    * rebuilds it from H, eq. (45)); 0: the state is s itself */
   int history_state;
   size_t n_fields; /**< its own fields, besides plastic and viscoplastic */
-  const xd_settlement_field *fields;
+  const xd_settlement_field *fields; /**< n_fields descriptions */
   /** its keys: finite and in range, else a message naming the key */
   int (*check)(const xd_settlement_params *sp, xd_error *err);
   /** s(N) at a fixed support load q (N/m) from s = 0 (m); 0 for q <= 0 */
@@ -84,10 +90,15 @@ typedef struct {
 /** The rows, index = xd_settlement_law_id, NULL-terminated; and their
  * names in the same order (the words of the case key). */
 extern XD_API const xd_settlement_law *const xd_settlement_laws[];
+/** The laws' names, NULL-terminated, in the order of xd_settlement_laws. */
 extern XD_API const char *const xd_settlement_law_words[];
+/** The number of laws (not exported from the shared library: count
+ * xd_settlement_laws up to its NULL instead). */
 extern const size_t xd_settlement_num_laws;
 
-/** The row of sp->law (the paper's for an index out of range). */
+/** The law of a [settlement] section.
+ * @param sp the section
+ * @return the row of sp->law (the paper's for an index out of range) */
 XD_API const xd_settlement_law *
 xd_settlement_law_of(const xd_settlement_params *sp);
 
@@ -95,24 +106,38 @@ xd_settlement_law_of(const xd_settlement_params *sp);
 
 /** Settlement at a fixed support load q (N/m) after c load cycles by the
  * case's law; the paper's is eq. (43):
- * s(c) = c_P1 q (1 + (1 - exp(c_P2 c))/3) (m). q <= 0 gives 0. */
+ * s(c) = c_P1 q (1 + (1 - exp(c_P2 c))/3) (m).
+ * @param sp the [settlement] section
+ * @param q support load (N/m)
+ * @param c load cycles
+ * @return s (m); 0 for q <= 0 */
 XD_API double xd_settlement_closed_form(const xd_settlement_params *sp,
                                         double q, double c);
 
 /** Underlay stiffness (N/m^2) for settlement s (m) and curvature kappa (1/m),
  * eq. (49) with k_S = k_P = k_B0 (K4) and the clamps of K5:
  * k_T = min(b k_B0 / (2 + a), k_B0/2), a = clamp(1 - s/s_T0, 0, 1),
- * b = max(1 - kappa/kappa_0, 0). b = 0 is a void, k_T = 0. */
+ * b = max(1 - kappa/kappa_0, 0). b = 0 is a void, k_T = 0.
+ * @param sp the [settlement] section
+ * @param s settlement (m)
+ * @param kappa curvature (1/m)
+ * @return k_T (N/m^2) */
 XD_API double xd_settlement_stiffness_of(const xd_settlement_params *sp,
                                          double s, double kappa);
 
 /** Tonnage (Mt) carried by `cycles` load cycles: one cycle is one axle
- * passage (L6), cycles * axle_load / 1e9 with axle_load in kg. */
+ * passage (L6), cycles * axle_load / 1e9 with axle_load in kg.
+ * @param sp the [settlement] section
+ * @param cycles load cycles
+ * @return Mt */
 XD_API double xd_settlement_tonnage(const xd_settlement_params *sp,
                                     double cycles);
 
 /** Influence length 1/beta (m) of the new track, beta = (k/(4 EI))^(1/4)
- * with k = k_B0/3 (50) and EI = bending stiffness (N m^2). */
+ * with k = k_B0/3 (50) and EI = bending stiffness (N m^2).
+ * @param sp the [settlement] section
+ * @param EI bending stiffness (N m^2)
+ * @return 1/beta (m) */
 XD_API double xd_settlement_influence_length(const xd_settlement_params *sp,
                                              double EI);
 
@@ -122,8 +147,18 @@ XD_API double xd_settlement_influence_length(const xd_settlement_params *sp,
  * |x - x_c| < ell; kappa = -(its second derivative). x_c = x_p, except
  * within ell of a window edge, where the fit window is shifted inward to
  * lie in [x_a, x_b] (exact for any parabola up to the edge). Outside the
- * window kappa takes the value at the nearest edge. Needs ell >= 2 dx and
- * (i_b - i_a) dx >= 2 ell; kappa has n entries. */
+ * window kappa takes the value at the nearest edge.
+ * @param n nodes of s and kappa
+ * @param dx their spacing (m)
+ * @param s the line (m)
+ * @param i_a first node of the window
+ * @param i_b last node of the window
+ * @param ell the half-width (m); needs ell >= 2 dx and (i_b - i_a) dx >=
+ *        2 ell
+ * @param kappa n curvatures (1/m)
+ * @param err set on failure
+ * @return XD_OK, or XD_ERR_INPUT when ell or the window is too short;
+ *         XD_ERR_NOMEM */
 XD_API int xd_settlement_curvature_of(size_t n, double dx, const double *s,
                                       size_t i_a, size_t i_b, double ell,
                                       double *kappa, xd_error *err);
@@ -131,18 +166,25 @@ XD_API int xd_settlement_curvature_of(size_t n, double dx, const double *s,
 /* ---- stability of the coupling loop (docs/longterm.md) ----------------- */
 
 /** F(z), z = kap ell: the smoothed curvature (K7, dx -> 0) of cos(kap x)
- * over kap^2. F(0) = 1; it falls like z^-3 with sign changes. */
+ * over kap^2. F(0) = 1; it falls like z^-3 with sign changes.
+ * @param z kap ell (-)
+ * @return F(z) (-) */
 XD_API double xd_settlement_curvature_transfer(double z);
 
 /** T(kap): relative support-load ripple per relative stiffness ripple of
  * wavenumber kap (1/m) for a slow point load on a Winkler beam of stiffness
- * k (N/m^2) and bending stiffness EI (N m^2); T(0) = 1/4, T(inf) = 1. */
+ * k (N/m^2) and bending stiffness EI (N m^2); T(0) = 1/4, T(inf) = 1.
+ * @param kap wavenumber (1/m)
+ * @param k bed stiffness (N/m^2)
+ * @param EI bending stiffness (N m^2)
+ * @return T (-) */
 XD_API double xd_settlement_load_transfer(double kap, double k, double EI);
 
 /** The ratchet (45) clips the negative half of a ripple, so the multiplier
  * per pass of the fundamental is |1 - G|/2: the loop is stable for G < 3. */
 #define XD_LOOP_GAIN_LIMIT 3.0
 
+/** The linear stability of the coupling loop (xd_settlement_loop_stability). */
 typedef struct {
   double settlement;  /**< uniform settled s0 of a new straight track (m) */
   double stiffness;   /**< its k_T (N/m^2) */
@@ -154,7 +196,13 @@ typedef struct {
 /** The linear gain of the map s -> kappa -> k_T -> q_0 -> s for a settlement
  * ripple on the settled straight track under the wheel load (N), with the
  * case's curvature_length. A crossing settles more than the straight track
- * (a larger s0), so it needs a longer curvature_length than this bound. */
+ * (a larger s0), so it needs a longer curvature_length than this bound.
+ * @param sp the [settlement] section
+ * @param EI bending stiffness (N m^2)
+ * @param wheel_load the static wheel load (N)
+ * @param out the gain and what it is made of
+ * @param err set on failure
+ * @return XD_OK or an XD_ERR_* code (err says why) */
 XD_API int xd_settlement_loop_stability(const xd_settlement_params *sp,
                                         double EI, double wheel_load,
                                         xd_settlement_stability *out,
@@ -163,33 +211,62 @@ XD_API int xd_settlement_loop_stability(const xd_settlement_params *sp,
 /* ---- the state -------------------------------------------------------- */
 
 /** The evaluated window (K8) of a case: [x_start + m L_i, x_end - m L_i],
- * m = settlement.window_margin, L_i = the influence length above. Fails
- * (naming the keys) if it is shorter than 2 curvature_length. */
+ * m = settlement.window_margin, L_i = the influence length above.
+ * @param p the resolved case
+ * @param x_a the window's start (m)
+ * @param x_b its end (m)
+ * @param err set on failure
+ * @return XD_OK, or XD_ERR_INPUT (naming the keys) if it is shorter than
+ *         2 curvature_length */
 XD_API int xd_settlement_window(const xd_params *p, double *x_a, double *x_b,
                                 xd_error *err);
 
 /** A new track (48), (50): H = s = kappa = 0, k_T = k_B0/3 everywhere.
  * n_nodes = N + 1 nodes of spacing dx; the window [x_a, x_b] (m) snaps
- * inward to nodes and must hold at least 2 ell_kappa. */
+ * inward to nodes and must hold at least 2 ell_kappa.
+ * @param sp the [settlement] section
+ * @param n_nodes N + 1
+ * @param dx node spacing (m)
+ * @param x_a the window's start (m)
+ * @param x_b its end (m)
+ * @param out the new state (xd_settlement_destroy)
+ * @param err set on failure
+ * @return XD_OK or an XD_ERR_* code (err says why) */
 XD_API int xd_settlement_create(const xd_settlement_params *sp, size_t n_nodes,
                                 double dx, double x_a, double x_b,
                                 xd_settlement **out, xd_error *err);
 /** The same from a resolved case: grid from [track], window from
- * xd_settlement_window. */
+ * xd_settlement_window.
+ * @param p the resolved case
+ * @param out the new state (xd_settlement_destroy)
+ * @param err set on failure
+ * @return XD_OK or an XD_ERR_* code (err says why) */
 XD_API int xd_settlement_create_from_params(const xd_params *p,
                                             xd_settlement **out, xd_error *err);
+/** Free a state and set *st to NULL (NULL and *st NULL allowed).
+ * @param st the handle (*st is freed) */
 XD_API void xd_settlement_destroy(xd_settlement **st);
 
 /** Copy the whole state of src into dst (same node count), so that a
- * cycle-jump loop can save and restore it. */
+ * cycle-jump loop can save and restore it.
+ * @param dst the copy
+ * @param src the state
+ * @param err set on failure
+ * @return XD_OK, or XD_ERR_INPUT when the node counts differ */
 XD_API int xd_settlement_copy(xd_settlement *dst, const xd_settlement *src,
                               xd_error *err);
 
 /** After pass c (c >= 0 load cycles so far, real-valued for cycle jumps):
  * eq. (45) H = max(H, q_0), (41) s_T1 = c_P1 H, (46) s_T2, (47) s; then the
  * smoothed curvature (K7, K8) and the stiffness for the next pass (49).
- * q_0 has n_nodes entries (xd_pass.support_load_max, N/m); they must be
- * finite. */
+ * @param st the state
+ * @param q_0 the pass's support-load envelope (xd_pass.support_load_max,
+ *        N/m), finite
+ * @param n its entries (the state's n_nodes)
+ * @param c load cycles so far
+ * @param err set on failure
+ * @return XD_OK, or XD_ERR_INPUT (n differs, a value not finite); another
+ *         XD_ERR_* code otherwise */
 XD_API int xd_settlement_update(xd_settlement *st, const double *q_0, size_t n,
                                 double c, xd_error *err);
 
@@ -197,46 +274,81 @@ XD_API int xd_settlement_update(xd_settlement *st, const double *q_0, size_t n,
  * history H and the settlement s of a snapshot (n entries each). A law
  * whose state is H (the paper's) rebuilds everything from H and c, as
  * xd_settlement_update from a new track (s may then be NULL); the others
- * take s as it is. */
+ * take s as it is.
+ * @param st the state
+ * @param H the snapshot's load history (N/m)
+ * @param s its settlement (m), or NULL for a law whose state is H
+ * @param n entries of H and s (the state's n_nodes)
+ * @param c the snapshot's cycle
+ * @param err set on failure
+ * @return XD_OK or an XD_ERR_* code (err says why) */
 XD_API int xd_settlement_restore(xd_settlement *st, const double *H,
                                  const double *s, size_t n, double c,
                                  xd_error *err);
 
 /** The jump check of node i (the law's miss): the settlement (m) by which
  * dN cycles from state st at the load q_act would differ from the same at
- * the predicted q_pred. */
+ * the predicted q_pred.
+ * @param st the state
+ * @param i the node
+ * @param dN cycles of the jump
+ * @param q_pred the predicted support load (N/m)
+ * @param q_act the actual one (N/m)
+ * @return the difference (m) */
 XD_API double xd_settlement_jump_miss(const xd_settlement *st, size_t i,
                                       double dN, double q_pred, double q_act);
 
-/** The law of the state and its own fields (k < its n_fields). */
+/** @param st the state @return its law */
 XD_API const xd_settlement_law *
 xd_settlement_law_of_state(const xd_settlement *st);
+/** @param st the state @param k a field of its law (k < n_fields)
+ * @return the field's n_nodes values */
 XD_API const double *xd_settlement_law_field(const xd_settlement *st, size_t k);
 
 /** Write k_T into the beam's bed stiffness (xd_beam_stiffness). The beam
- * must have the state's node count and dx. */
+ * must have the state's node count and dx.
+ * @param st the state
+ * @param beam the beam
+ * @param err set on failure
+ * @return XD_OK, or XD_ERR_INPUT when the grids differ */
 XD_API int xd_settlement_apply(const xd_settlement *st, xd_beam *beam,
                                xd_error *err);
 
-/** Read-only views of the per-node arrays (n_nodes entries each). */
+/** @param st the state @return the number of nodes, N + 1 */
 XD_API size_t xd_settlement_num_nodes(const xd_settlement *st);
+/** @param st the state @return the node spacing (m) */
 XD_API double xd_settlement_dx(const xd_settlement *st);
+/** @param st the state @return c of the last update (load cycles) */
 XD_API double
-xd_settlement_cycles(const xd_settlement *st); /**< c of last update */
-/** Window nodes i_a..i_b (inclusive). */
+xd_settlement_cycles(const xd_settlement *st);
+/** The window's nodes.
+ * @param st the state
+ * @param i_a its first node
+ * @param i_b its last node (inclusive) */
 XD_API void xd_settlement_window_nodes(const xd_settlement *st, size_t *i_a,
                                        size_t *i_b);
-XD_API const double *xd_settlement_history(const xd_settlement *st); /**< H */
-XD_API const double *xd_settlement_plastic(const xd_settlement *st); /**< s_T1 */
+/** @name Read-only views of the per-node arrays (n_nodes entries each)
+ * @{ */
+/** @param st the state @return the load history H (N/m) */
+XD_API const double *xd_settlement_history(const xd_settlement *st);
+/** @param st the state @return the plastic settlement s_T1 (m) */
+XD_API const double *xd_settlement_plastic(const xd_settlement *st);
+/** @param st the state @return the viscoplastic settlement s_T2 (m) */
 XD_API const double *
-xd_settlement_viscoplastic(const xd_settlement *st);               /**< s_T2 */
-XD_API const double *xd_settlement_total(const xd_settlement *st); /**< s */
+xd_settlement_viscoplastic(const xd_settlement *st);
+/** @param st the state @return the total settlement s (m) */
+XD_API const double *xd_settlement_total(const xd_settlement *st);
 /** The settlement line as the model uses it: s inside the window, held at
- * the edge value outside (for the wheel's path under L7). */
+ * the edge value outside (for the wheel's path under L7).
+ * @param st the state
+ * @return the line (m) */
 XD_API const double *xd_settlement_line(const xd_settlement *st);
+/** @param st the state @return the smoothed curvature kappa (1/m) */
 XD_API const double *
-xd_settlement_curvature(const xd_settlement *st); /**< kappa */
-XD_API const double *xd_settlement_stiffness(const xd_settlement *st); /**< k_T */
+xd_settlement_curvature(const xd_settlement *st);
+/** @param st the state @return the stiffness k_T for the next pass (N/m^2) */
+XD_API const double *xd_settlement_stiffness(const xd_settlement *st);
+/** @} */
 
 #ifdef __cplusplus
 }

@@ -35,10 +35,15 @@ extern "C" {
 /** Integrator statistics (adaptive solvers; the fixed-step scheme fills
  * steps and last_step only). */
 typedef struct {
+  /** @{ steps taken; residual (right-hand side) and Jacobian evaluations,
+   * linear solver setups, nonlinear iterations and failures, error test
+   * failures, restarts at known events (the nose kink): the integrator's
+   * own counters */
   long steps, res_evals, jac_evals, lin_setups, nonlin_iters, nonlin_fails,
       err_test_fails, restarts;
+  /** @} */
   double last_step; /**< s */
-  int last_order;
+  int last_order;   /**< the method order of the last step */
 } xd_solver_stats;
 
 /** One sample of the series at the contact. */
@@ -58,9 +63,13 @@ typedef struct {
  * from 0 = node `first`). The support load is q = k z + eta u, with
  * q_t = k z_t + eta u_t. */
 typedef struct {
+  /** @{ the nodes: `count` from node `first` */
   size_t first, count;
+  /** @} */
   double h; /**< s */
-  const double *z[2], *z_t[2], *u[2], *u_t[2]; /**< [0]: t_a, [1]: t_a + h */
+  /** @{ [0]: t_a, [1]: t_a + h */
+  const double *z[2], *z_t[2], *u[2], *u_t[2];
+  /** @} */
 } xd_pass_span;
 
 /** What a sink does with a solver's results. Nodal arrays have N + 1
@@ -84,19 +93,28 @@ typedef struct {
   void (*finish)(void *ctx, const xd_solver_stats *st, double wall_time);
 } xd_sink_ops;
 
+/** Where a solver's results go: the operations and their context. */
 typedef struct {
-  const xd_sink_ops *ops;
-  void *ctx;
+  const xd_sink_ops *ops; /**< the operations */
+  void *ctx;              /**< passed to each operation */
   double field_interval; /**< s: snapshots wanted every this; 0 = none */
   /** a flag (a signal handler's) that, once non-zero, stops the solver
    * with XD_ERR_INTERRUPTED; NULL = never */
   const volatile sig_atomic_t *stop;
 } xd_sink;
 
-/** What every solver calls on each new state (t, contact at x_c):
- * XD_ERR_SOLVER when a value of z, zd (n nodes) is not finite, naming t,
- * x_c and the node, and XD_ERR_INTERRUPTED when the sink's stop flag is
- * set. */
+/** What every solver calls on each new state.
+ * @param sink the sink (its stop flag)
+ * @param z displacements (n nodes)
+ * @param zd velocities (n nodes)
+ * @param n nodes
+ * @param t time (s)
+ * @param x_c contact point (m)
+ * @param solver the solver's name, for the message
+ * @param err set on failure
+ * @return XD_OK; XD_ERR_SOLVER when a value of z, zd is not finite, naming
+ *         t, x_c and the node; XD_ERR_INTERRUPTED when the sink's stop flag
+ *         is set */
 XD_API int xd_sink_check_state(const xd_sink *sink, const double *z,
                                const double *zd, size_t n, double t, double x_c,
                                const char *solver, xd_error *err);
@@ -112,31 +130,42 @@ enum {
                                      the wheel's mass on the diagonal) */
 };
 
+/** A solver's run function: one pass of params on the beam and geometry,
+ * its results into sink; XD_OK or an XD_ERR_* code with err set. */
 typedef int (*xd_solver_run_fn)(const xd_params *params, const xd_beam *beam,
                                 const xd_geometry *geom, xd_sink *sink,
                                 xd_error *err);
 
+/** A row of the solver registry. */
 typedef struct {
-  const char *name;    /**< the case word: `[solver] method = <name>` */
+  const char *name;    /**< the case word: `[solver] method = NAME` */
   unsigned caps;       /**< XD_SOLVER_* */
-  xd_solver_run_fn run;
+  xd_solver_run_fn run; /**< the solver */
   const char *summary; /**< one line for docs and --help */
 } xd_solver_type;
 
 /** The registry: rows in a fixed order (the row's index is the value of
- * `[solver] method` in xd_params; XD_METHOD_* name the first three). */
+ * `[solver] method` in xd_params; XD_METHOD_* name the first three:
+ * newmark-paper, ida, cvode; row 3 is arkode).
+ * @return the number of rows */
 XD_API size_t xd_solver_count(void);
+/** @param index a row index @return the row, or NULL when index >=
+ * xd_solver_count() */
 XD_API const xd_solver_type *xd_solver_at(size_t index);
-/** The row of a name, or NULL. */
+/** @param name a case word ("ida", ...) @return its row, or NULL */
 XD_API const xd_solver_type *xd_solver_find(const char *name);
-/** The row of params->solver.method (NULL when out of range). */
+/** @param params a resolved case
+ * @return the row of params->solver.method (NULL when out of range) */
 XD_API const xd_solver_type *xd_solver_of(const xd_params *params);
 /** The names in row order, NULL-terminated (the words of the case key). */
 extern XD_API const char *const xd_solver_words[];
 
-/** The capability rules, in one place: XD_ERR_INPUT naming [solver] method
- * (and the key that conflicts) when the case asks what the solver cannot
- * do. */
+/** The capability rules, in one place.
+ * @param type the solver's row (NULL: an unknown method)
+ * @param params the resolved case
+ * @param err set on failure
+ * @return XD_OK, or XD_ERR_INPUT naming [solver] method (and the key that
+ *         conflicts) when the case asks what the solver cannot do */
 XD_API int xd_solver_check(const xd_solver_type *type, const xd_params *params,
                            xd_error *err);
 

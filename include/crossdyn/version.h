@@ -9,8 +9,10 @@
 extern "C" {
 #endif
 
-XD_API const char *xd_version(void);    /**< "0.1.0" */
-XD_API const char *xd_git_commit(void); /**< commit the library was built from */
+/** @return the library's version, "0.1.0" */
+XD_API const char *xd_version(void);
+/** @return the commit the library was built from */
+XD_API const char *xd_git_commit(void);
 
 #ifdef __cplusplus
 }
