@@ -83,6 +83,15 @@ add_test(NAME sweep_cli
 set_tests_properties(sweep_cli PROPERTIES LABELS validation TIMEOUT 900
                      PROCESSORS 2)
 
+# crossdyn calibrate and predict from the command line: the chain exact at
+# the truth, predict's crossing and band against its run files, the figure,
+# bad input (tests/test_calibrate_cli.py, h5py; about 30 s).
+add_test(NAME calibrate_cli
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_calibrate_cli.py
+                 $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/calibrate_cli)
+set_tests_properties(calibrate_cli PROPERTIES LABELS validation TIMEOUT 600)
+
 # Heavy sweep studies (label slow): the speed sweep against the sensitivity
 # table of docs/reproduction.md, and the Slurm templates on a single-node
 # Slurm the test starts and stops itself (scripts/slurm/local-slurm.sh).

@@ -21,12 +21,13 @@ exported = {line.split()[-1] for line in out.splitlines() if line.strip()}
 exported -= {"_init", "_fini", "__bss_start", "_edata", "_end"}
 
 decl = re.compile(r"^\s*(?:extern\s+)?(XD_API\s+)?[A-Za-z_][^;(){}]*?"
-                  r"[\s*](xd_[a-z0-9_]+)\s*[(\[]", re.M)
+                  r"[\s*](xd_[a-z0-9_]+)\s*[(\[;]", re.M)
 declared, unmarked = set(), set()
 for h in sorted(glob.glob(os.path.join(src, "include", "crossdyn", "*.h"))):
     text = re.sub(r"/\*.*?\*/", " ", open(h).read(), flags=re.S)
     text = re.sub(r"^#.*?(?<!\\)$", " ", text, flags=re.M | re.S)
     text = re.sub(r"typedef[^;]*;", " ", text)
+    text = re.sub(r"\bstruct\s+xd_\w+\s*;", " ", text)  # forward declarations
     for m in decl.finditer(text):
         (declared if m.group(1) else unmarked).add(m.group(2))
 

@@ -93,3 +93,14 @@ add_test(NAME validation_settlement_laws
                  ${CMAKE_BINARY_DIR}/validation/settlement_laws)
 set_tests_properties(validation_settlement_laws PROPERTIES
                      LABELS "validation;slow" TIMEOUT 3600)
+
+# Calibration and prediction (issue #13, validation/calibration.py,
+# docs/calibration.md): recovery of two settlement constants from synthetic
+# campaigns, with sensor noise, identifiability, the prediction's band
+# (label slow; tens of minutes on 2 cores).
+add_test(NAME validation_calibration
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/calibration.py
+                 $<TARGET_FILE:crossdyn_cli>
+                 ${CMAKE_BINARY_DIR}/validation/calibration)
+set_tests_properties(validation_calibration PROPERTIES
+                     LABELS "validation;slow" TIMEOUT 7200)

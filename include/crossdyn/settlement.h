@@ -92,9 +92,8 @@ typedef struct {
 extern XD_API const xd_settlement_law *const xd_settlement_laws[];
 /** The laws' names, NULL-terminated, in the order of xd_settlement_laws. */
 extern XD_API const char *const xd_settlement_law_words[];
-/** The number of laws (not exported from the shared library: count
- * xd_settlement_laws up to its NULL instead). */
-extern const size_t xd_settlement_num_laws;
+/** The number of laws. */
+extern XD_API const size_t xd_settlement_num_laws;
 
 /** The law of a [settlement] section.
  * @param sp the section

@@ -341,6 +341,95 @@ def plot_compare(path, output=None, fmt=None):
     return P.save(compare_figure(path), out, dpi=110, fmt=fmt)
 
 
+# ---- a prediction (crossdyn predict) ------------------------------------------
+
+_FILL = 9.969209968386869e36
+
+
+def _pred_values(f, path):
+    """A dataset as floats, its _FillValue as NaN."""
+    v = np.asarray(f[path][()], dtype=float)
+    v[np.abs(v) >= 0.5 * _FILL] = np.nan
+    return v
+
+
+def _pred_attr(g, name):
+    v = float(g.attrs[name])
+    return np.nan if abs(v) >= 0.5 * _FILL else v
+
+
+def predict_figure(path):
+    """The Figure of a `crossdyn predict` file (PRED.h5): the predicted
+    settlement at the nose against tonnage with the 5-95 % band of the
+    samples, the limit and the tonnage at it (with its band), the campaigns'
+    tonnages marked; below, with a fit, the campaigns' measured in-band
+    nose depth growth against the fitted one."""
+    with P.open_result(path) as f:
+        g = f["/predict"]
+        mt = _pred_values(f, "/predict/tonnage") / 1e9
+        s = _pred_values(f, "/predict/nose_settlement") * 1e3
+        lo = _pred_values(f, "/predict/nose_settlement_5") * 1e3 \
+            if "nose_settlement_5" in g else None
+        hi = _pred_values(f, "/predict/nose_settlement_95") * 1e3 \
+            if "nose_settlement_95" in g else None
+        limit = _pred_attr(g, "limit") * 1e3
+        axle = _pred_attr(g, "axle_load")
+        at = _pred_attr(g, "cycles_at_limit") * axle / 1e9
+        b5 = _pred_attr(g, "band_cycles_5") * axle / 1e9
+        b95 = _pred_attr(g, "band_cycles_95") * axle / 1e9
+        camp = "campaign_tonnage" in g
+        if camp:
+            ct = _pred_values(f, "/predict/campaign_tonnage") / 1e9
+            cm = _pred_values(f, "/predict/campaign_nose_depth_measured") * 1e3
+            cf = _pred_values(f, "/predict/campaign_nose_depth_fitted") * 1e3
+    rows = 2 if camp else 1
+    fig, axes = P.plt.subplots(rows, 1, figsize=(6.4, 3.2 * rows + 0.6),
+                             squeeze=False)
+    ax = axes[0][0]
+    if lo is not None:
+        ax.fill_between(mt, lo, hi, color="C0", alpha=0.25, lw=0,
+                        label="5-95 %% of %d samples" % (s.shape[0] - 1))
+    ax.plot(mt, s[0], color="C0", label="fitted parameters")
+    ax.axhline(limit, color="C3", ls="--", lw=1,
+               label="limit %.4g mm" % limit)
+    if np.isfinite(at):
+        ax.axvline(at, color="C3", lw=1)
+        txt = "%.3g Mt" % at
+        if np.isfinite(b5):
+            ax.axvspan(b5, b95 if np.isfinite(b95) else mt[-1], color="C3",
+                       alpha=0.1, lw=0)
+            txt += " (%.3g-%s Mt)" % (b5, "%.3g" % b95 if np.isfinite(b95)
+                                      else "beyond %.3g" % mt[-1])
+        ax.annotate(txt, (at, limit), xytext=(5, -14),
+                    textcoords="offset points", color="C3", fontsize=8)
+    if camp:
+        for t in ct:
+            ax.axvline(t, color="0.6", lw=0.6, ls=":")
+    ax.set_xscale("log")
+    ax.set_xlabel("tonnage [Mt]")
+    ax.set_ylabel("settlement at the nose [mm]")
+    ax.legend(fontsize=8, loc="upper left")
+    ax.grid(True, which="both", alpha=0.3)
+    if camp:
+        ax = axes[1][0]
+        ax.plot(ct, cm, "o", color="k", ms=4, label="measured")
+        ax.plot(ct, cf, "-", color="C0", label="fitted")
+        ax.set_xlabel("tonnage [Mt]")
+        ax.set_ylabel("in-band nose depth growth [mm]")
+        ax.legend(fontsize=8)
+        ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def plot_predict(path, output=None, fmt=None):
+    """Write predict_figure(path) to output (default: PRED.<fmt> beside
+    PRED.h5; its suffix picks the format when fmt is None); returns the
+    path."""
+    out, fmt = P.output_file(output, fmt, os.path.splitext(path)[0])
+    return P.save(predict_figure(path), out, dpi=150, fmt=fmt)
+
+
 from .studies import (converge_figure, plot_converge,  # noqa: E402,F401
                       workprecision_figure, plot_workprecision,
                       sweep_figure, plot_sweep,
