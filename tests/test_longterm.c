@@ -87,10 +87,11 @@ static void jump_vs_brute_force(const char *mode) {
   const char *brute[] = {"longterm.cycles=600", "longterm.cycle_jump=off",
                          "geometry.wear_rate=2e-3 mm"};
   const char *jump[] = {"longterm.cycles=600", jump_mode,
-                        "geometry.wear_rate=2e-3 mm"};
+                        "geometry.wear_rate=2e-3 mm",
+                        "longterm.jump_ratio=0.1"}; /* geometric only */
   xd_params pb, pj;
   resolve(brute, 3, &pb);
-  resolve(jump, 3, &pj);
+  resolve(jump, 4, &pj);
   last_snap a, b;
   run_loop(&pb, &a);
   run_loop(&pj, &b);
@@ -124,6 +125,50 @@ static void test_jump_vs_brute_force(void **state) {
 static void test_settled_jump_vs_brute_force(void **state) {
   (void)state;
   jump_vs_brute_force("settled");
+}
+
+static void test_geometric_jump_vs_brute_force(void **state) {
+  (void)state;
+  jump_vs_brute_force("geometric");
+}
+
+/* A fixed schedule (cycle_jump = geometric): the same passes whatever the
+ * parameters, so the state is a smooth function of them where the model is
+ * (settlement not in the geometry): plastic_constant x (1 + e) changes the
+ * settlement linearly in e, the change at e = 2e-6 twice the one at 1e-6
+ * within 1 % at every node that settles (an adaptive run's accept/reject
+ * decisions do not promise this). Every jump of the log is accepted. */
+static void test_geometric_schedule_smooth(void **state) {
+  (void)state;
+  const char *base[] = {"longterm.cycles=3000",
+                        "longterm.cycle_jump=geometric",
+                        "settlement.plastic_constant=0.12 mm^2/N"};
+  const char *vals[] = {"settlement.plastic_constant=0.12 mm^2/N",
+                        "settlement.plastic_constant=0.12000012 mm^2/N",
+                        "settlement.plastic_constant=0.12000024 mm^2/N"};
+  last_snap r[3];
+  for (int k = 0; k < 3; ++k) {
+    const char *sets[] = {base[0], base[1], vals[k]};
+    xd_params p;
+    resolve(sets, 3, &p);
+    run_loop(&p, &r[k]);
+    assert_int_equal(r[k].passes, r[0].passes);
+    assert_int_equal(r[k].jump_rejected, 0);
+  }
+  assert_true(r[0].jumps > 10);
+  double worst = 0.0, smax = 0.0;
+  for (size_t i = 0; i < r[0].n; ++i) smax = fmax(smax, fabs(r[0].s[i]));
+  for (size_t i = 0; i < r[0].n; ++i) {
+    double d1 = r[1].s[i] - r[0].s[i], d2 = r[2].s[i] - r[0].s[i];
+    if (fabs(r[0].s[i]) < 0.5 * smax) continue;
+    assert_true(fabs(d1) > 1e-9 * smax);
+    worst = fmax(worst, fabs(d2 / (2.0 * d1) - 1.0));
+  }
+  print_message("geometric schedule: %ld passes, %ld jumps; the settlement's "
+                "change at 2e-6 over twice that at 1e-6: worst |ratio - 1| "
+                "%.3g\n", r[0].passes, r[0].jumps, worst);
+  assert_true(worst <= 0.01);
+  for (int k = 0; k < 3; ++k) free(r[k].s);
 }
 
 static void test_snapshot_cycles(void **state) {
@@ -276,6 +321,8 @@ int main(void) {
       cmocka_unit_test(test_snapshot_cycles),
       cmocka_unit_test(test_jump_vs_brute_force),
       cmocka_unit_test(test_settled_jump_vs_brute_force),
+      cmocka_unit_test(test_geometric_jump_vs_brute_force),
+      cmocka_unit_test(test_geometric_schedule_smooth),
       cmocka_unit_test(test_restart_after_sigkill),
       cmocka_unit_test(test_settled_restart_after_sigkill),
   };

@@ -161,9 +161,13 @@ typedef enum {
 typedef enum {
   XD_CYCLE_JUMP_OFF = 0,      /**< one pass per load cycle (brute force) */
   XD_CYCLE_JUMP_ADAPTIVE = 1, /**< extrapolate over cycles, tolerance-driven */
-  XD_CYCLE_JUMP_SETTLED = 2   /**< the same, with one plain pass after every
+  XD_CYCLE_JUMP_SETTLED = 2,  /**< the same, with one plain pass after every
                                    accepted jump; the rate spans settled
                                    passes */
+  XD_CYCLE_JUMP_GEOMETRIC = 3 /**< settled jumps of a fixed schedule, dN =
+                                   floor(jump_ratio N), none rejected: the
+                                   state a smooth function of the
+                                   parameters (calibration) */
 } xd_cycle_jump;
 
 /** `[settlement]`: the long-term underlay model, eq. (34)-(50),
@@ -232,6 +236,7 @@ typedef struct {
   double max_change;      /**< cycle jump: largest predicted change of s per
                              jump (relative to s_T0) and of k_T (relative
                              to k_B0) (-) */
+  double jump_ratio;      /**< cycle_jump = geometric: dN / N (-) */
 } xd_longterm_params;
 
 /** `[sensor]`: the virtual axle-box sensor (`crossdyn sensor`,

@@ -26,7 +26,8 @@ static const char *const linsol_words[] = {"band", "klu", NULL};
 static const char *const arkode_words[] = {"esdirk3", "esdirk4", "sdirk4",
                                            NULL};
 static const char *const onoff_words[] = {"off", "on", NULL};
-static const char *const jump_words[] = {"off", "adaptive", "settled", NULL};
+static const char *const jump_words[] = {"off", "adaptive", "settled",
+                                         "geometric", NULL};
 
 const char *const xd_case_sections[] = {
     "track",    "vehicle", "geometry",   "solver", "output", "settlement",
@@ -355,7 +356,9 @@ const xd_key xd_case_keys[] = {
     E("longterm", "cycle_jump", jump_words, "settled", longterm.cycle_jump,
       "off: one pass per cycle; adaptive: extrapolate the settlement over "
       "many cycles within tolerance; settled: adaptive with one plain pass "
-      "after each accepted jump (fewer passes at tight tolerances)",
+      "after each accepted jump (fewer passes at tight tolerances); "
+      "geometric: settled jumps of the fixed schedule dN = jump_ratio N, "
+      "none rejected (a state smooth in the parameters: calibration)",
       "validation-anchors 6"),
     {"longterm", "tolerance", XD_KIND_REAL, "", "1e-2", 0, XD_RANGE_POSITIVE,
      0.0, 0.0, OFF(longterm.tolerance), 0, NULL,
@@ -369,6 +372,11 @@ const xd_key xd_case_keys[] = {
      0.0, 0.0, OFF(longterm.max_change), 0, NULL,
      "cycle jump: largest predicted change of the settlement (per s_T0) and "
      "of the stiffness (per k_B0) over one jump",
+     "docs/longterm.md"},
+    {"longterm", "jump_ratio", XD_KIND_REAL, "", "0.02", 0, XD_RANGE_POSITIVE,
+     0.0, 0.0, OFF(longterm.jump_ratio), 0, NULL,
+     "cycle_jump = geometric: each jump's dN / N (the first jump when N >= "
+     "1/jump_ratio; plain passes before)",
      "docs/longterm.md"},
     {"longterm", "snapshot_cycles", XD_KIND_STRING, "", "", 0, XD_RANGE_ANY,
      0.0, 0.0, OFF(longterm.snapshot_cycles), SZ(longterm.snapshot_cycles),

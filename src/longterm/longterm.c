@@ -84,10 +84,11 @@ static int run_pass(lt_loop *L, const xd_settlement *st, double c,
   XD_TRY_CTX(err, xd_settlement_apply(st, L->beam, err),
              "lifecycle: the bed of the pass at cycle %.0f", c);
   xd_geometry_set_cycles(L->geom, c);
+  const double *line = xd_settlement_line(st);
   if (L->par->settlement.settlement_in_geometry == XD_SETTLEMENT_GEOMETRY_ON)
     XD_TRY_CTX(err,
                xd_geometry_set_settlement(L->geom, L->n, xd_beam_dx(L->beam),
-                                          xd_settlement_line(st), err),
+                                          line, err),
                "lifecycle: the geometry of the pass at cycle %.0f", c);
   XD_TRY_CTX(err, xd_pass_run(L->par, L->beam, L->geom, L->pass, err),
              "lifecycle: the pass at cycle %.0f (pass %ld)", c,
@@ -212,8 +213,10 @@ static int predict(lt_loop *L, double dN, double *ds, double *dk,
  * pass. */
 static int step(lt_loop *L, double limit, xd_error *err) {
   const xd_longterm_params *lt = &L->par->longterm;
-  const int settled = lt->cycle_jump == XD_CYCLE_JUMP_SETTLED;
-  double dN = fmin(floor(L->dN), limit - L->N - (settled ? 2.0 : 1.0));
+  const int geometric = lt->cycle_jump == XD_CYCLE_JUMP_GEOMETRIC;
+  const int settled = lt->cycle_jump == XD_CYCLE_JUMP_SETTLED || geometric;
+  double dN = fmin(floor(geometric ? lt->jump_ratio * L->N : L->dN),
+                   limit - L->N - (settled ? 2.0 : 1.0));
   if (lt->cycle_jump == XD_CYCLE_JUMP_OFF || dN < 1.0 || L->N_prev <= 0.0 ||
       L->plain > 0) {
     if (L->plain > 0) L->plain--;
@@ -221,9 +224,11 @@ static int step(lt_loop *L, double limit, xd_error *err) {
     return accept(L, L->st, L->N + 1.0, err);
   }
   double ds = 0.0, dk = 0.0;
-  for (;;) { /* limit the predicted change of the state */
+  for (;;) { /* limit the predicted change of the state (not on a fixed
+               * schedule: the halving would be a decision that moves with
+               * the parameters) */
     XD_TRY(predict(L, dN, &ds, &dk, err));
-    if (fmax(ds, dk) <= lt->max_change || dN < 2.0) break;
+    if (geometric || fmax(ds, dk) <= lt->max_change || dN < 2.0) break;
     dN = floor(0.5 * dN);
   }
   XD_TRY(run_pass(L, L->trial, L->N + dN + 1.0, err));
@@ -246,8 +251,8 @@ static int step(lt_loop *L, double limit, xd_error *err) {
     dq_act = fmax(dq_act, fabs(act - L->q_last[i]));
   }
   double e = miss / sp->settlement_limit;
-  xd_longterm_jump j = {L->N, dN, e <= lt->tolerance, dq_pred / qs,
-                        dq_act / qs, e};
+  xd_longterm_jump j = {L->N, dN, geometric || e <= lt->tolerance,
+                        dq_pred / qs, dq_act / qs, e};
   L->jumps++;
   if (L->sink && L->sink->jump) XD_TRY(L->sink->jump(L->sink->ctx, &j, err));
   /* step-size control: the miss grows about like dN^2 */
