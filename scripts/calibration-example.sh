@@ -28,7 +28,7 @@ cd "$out"
 geom=(--set track.length=45m --set vehicle.x_end=40m
       --set geometry.nose_position=25m --set track.dx=40mm
       --set settlement.settlement_in_geometry=on
-      --set longterm.tolerance=1e-4)
+      --set longterm.cycle_jump=geometric)
 cycles=(5000 50000 100000 200000 300000)
 snaps=$(IFS=,; echo "${cycles[*]}")
 "$cx" run "${geom[@]}" --set "settlement.plastic_constant=0.12 mm^2/N" \
@@ -49,7 +49,7 @@ done
   --fit settlement.plastic_constant,settlement.viscoplastic_constant \
   --set calibrate.model=sensor -o fit.h5
 "${mpi[@]}" "$cx" predict fit.h5 --limit "nose_settlement=12 mm" \
-  --set predict.cycles=2e6 --set longterm.tolerance=1e-3 \
+  --set predict.cycles=2e6 \
   --set "predict.daily_tonnage=60000 t/day" -o prediction.h5
 /usr/bin/python3 "$root/postprocess/plot_predict.py" prediction.h5 \
   -o prediction.png

@@ -128,7 +128,7 @@ def main():
           ["--set", "settlement.plastic_constant=0.12 mm^2/N",
            "--set", "longterm.cycles=%d" % CAMPAIGNS[-1],
            "--set", "longterm.snapshots=1",
-           "--set", "longterm.tolerance=1e-3",
+           "--set", "longterm.cycle_jump=geometric",
            "--set", "longterm.snapshot_cycles=" + snaps,
            "-o", "life.h5", "-q"], work)
     trajs = []

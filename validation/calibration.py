@@ -7,7 +7,8 @@ usage: /usr/bin/python3 validation/calibration.py CROSSDYN OUTDIR
 
 A synthetic crossing: the 45 m beam of docs/calibration.md (nose at 25 m,
 wheel run 5-40 m, dx 40 mm, newmark-paper, settlement in the geometry,
-longterm.tolerance 1e-4), the truth plastic_constant 0.12 mm^2/N and
+the fixed jump schedule longterm.cycle_jump = geometric, as calibrate's
+runs use by default), the truth plastic_constant 0.12 mm^2/N and
 viscoplastic_constant -5e-6 (not the defaults 0.16 and -3e-6). Measured
 campaigns: `crossdyn sensor` / `trajectory` / `campaign` of the truth's
 lifecycle at the campaign cycles (reference zone -11 to -8 m from the
@@ -42,7 +43,7 @@ import numpy as np
 GEOM = ["--set", "track.length=45m", "--set", "vehicle.x_end=40m",
         "--set", "geometry.nose_position=25m", "--set", "track.dx=40mm",
         "--set", "settlement.settlement_in_geometry=on",
-        "--set", "longterm.tolerance=1e-4"]
+        "--set", "longterm.cycle_jump=geometric"]
 REF = ["--set", "campaign.reference_start=-11m",
        "--set", "campaign.reference_end=-8m"]
 TRUTH = {"settlement.plastic_constant": (0.12e-6, "0.12 mm^2/N"),
@@ -229,8 +230,7 @@ def part_d(cx, out, src):
         r = fit(cx, sub, "camp.h5", "fit.h5")
         must([cx, "predict", "fit.h5", "--limit",
               "nose_settlement=%.9g mm" % (limit * 1e3),
-              "--set", "predict.cycles=2000000", "--set",
-              "longterm.tolerance=1e-3", "-o", "pred.h5", "-q"], sub)
+              "--set", "predict.cycles=2000000", "-o", "pred.h5", "-q"], sub)
         with h5py.File(os.path.join(sub, "pred.h5"), "r") as f:
             g = f["/predict"]
             at = float(g.attrs["cycles_at_limit"])

@@ -36,7 +36,11 @@ static int lifecycle_overrides(xd_calibration *c, xd_error *err) {
   const xd_campaign *m = c->camp;
   double last = m->tonnage[m->n_camp - 1] / c->axle_load;
   char buf[4096];
-  if (!has_set(&c->o, "longterm.tolerance")) /* jump noise << FD change */
+  /* a fixed jump schedule: the residual smooth in the parameters, not
+   * broken by the adaptive control's decisions (docs/longterm.md) */
+  if (!has_set(&c->o, "longterm.cycle_jump"))
+    XD_TRY(add_fixed(c, "longterm.cycle_jump=geometric", err));
+  if (!has_set(&c->o, "longterm.tolerance")) /* when adaptive is asked for */
     XD_TRY(add_fixed(c, "longterm.tolerance=1e-3", err));
   if (!has_set(&c->o, "longterm.cycles")) { /* the last snapshot: the end */
     snprintf(buf, sizeof buf, "longterm.cycles=%.15g", ceil(last));
