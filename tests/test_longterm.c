@@ -271,6 +271,129 @@ static void test_settled_restart_after_sigkill(void **state) {
                         XD_TEST_TMPDIR "/lt_cut_settled.h5");
 }
 
+/* ---- settlement in the wheel's path (L7): the loop's short-wave gain ---- */
+
+/* The whole state of the last snapshot, as a restart reads it. */
+typedef struct {
+  xd_longterm_restart r;
+} keep_state;
+
+static int keep_restart(void *ctx, const xd_longterm_snapshot *s,
+                        xd_error *err) {
+  (void)err;
+  xd_longterm_restart *r = &((keep_state *)ctx)->r;
+  size_t n = s->n_nodes, sz = n * sizeof(double);
+  if (!r->history) {
+    r->history = malloc(sz), r->q_last = malloc(sz), r->q_prev = malloc(sz);
+    r->settlement = malloc(sz);
+  }
+  memcpy(r->history, s->history, sz);
+  memcpy(r->q_last, s->support_load, sz);
+  memcpy(r->q_prev, s->q_prev, sz);
+  memcpy(r->settlement, s->settlement, sz);
+  r->n_nodes = n, r->cycle = s->cycle, r->N_prev = s->N_prev, r->dN = s->dN;
+  r->passes = s->passes, r->rejected = s->rejected, r->jumps = s->jumps;
+  return XD_OK;
+}
+
+/* Run the loop of p from `from` (NULL: the new track) into *out; the text
+ * written on the warning stream into *warn_text (malloc'ed) if asked. */
+static void run_state(const xd_params *p, const xd_longterm_restart *from,
+                      keep_state *out, char **warn_text) {
+  xd_beam *b = NULL;
+  xd_geometry *g = NULL;
+  xd_pass *pass = NULL;
+  xd_error err;
+  xd_error_clear(&err);
+  assert_int_equal(xd_beam_create_from_params(&p->track, &b, &err), XD_OK);
+  assert_int_equal(xd_geometry_create(&p->geometry, "t", &g, &err), XD_OK);
+  assert_int_equal(xd_pass_create(xd_beam_num_nodes(b), &pass, &err), XD_OK);
+  char *text = NULL;
+  size_t len = 0;
+  FILE *warn = warn_text ? open_memstream(&text, &len) : NULL;
+  xd_longterm_sink sink = {keep_restart, NULL, out, NULL, NULL};
+  int rc = xd_longterm_run(p, b, g, pass, from, &sink, warn, &err);
+  if (warn) fclose(warn);
+  if (rc != XD_OK) fail_msg("%s", err.msg);
+  if (warn_text) *warn_text = text;
+  xd_pass_destroy(&pass);
+  xd_geometry_destroy(&g);
+  xd_beam_destroy(&b);
+}
+
+/* The gain the loop reports, or 0 when it does not warn. */
+static double reported_gain(const char *text) {
+  const char *w = text ? strstr(text, "settlement_in_geometry = on") : NULL;
+  const char *c = w ? strstr(w, "comes back ") : NULL;
+  return c ? strtod(c + strlen("comes back "), NULL) : 0.0;
+}
+
+/* With the settlement in the wheel's path (L7), one pass per cycle
+ * (cycle_jump = off, no extrapolation) amplifies a settlement bump of one
+ * node: 1 N/m more load history at x = 12 m (0.16 um of settlement,
+ * eq. (41)) on the short case's state after 2 cycles is more than 10 um
+ * after 20 more passes (measured 10.9 um, carried downstream); with the
+ * path off it does not grow (0.02 um). The loop's warning reports a gain
+ * above 1 with the path on, none off and none for a law whose one pass
+ * settles little (sato); the two diagnostic passes change nothing. */
+static void test_path_gain(void **state) {
+  (void)state;
+  const char *on[] = {"longterm.cycles=2", "longterm.cycle_jump=off",
+                      "longterm.snapshots=1",
+                      "settlement.settlement_in_geometry=on"};
+  const char *off[] = {"longterm.cycles=2", "longterm.cycle_jump=off",
+                       "longterm.snapshots=1",
+                       "settlement.settlement_in_geometry=off"};
+  double grown[2];
+  for (int k = 0; k < 2; ++k) {
+    xd_params p;
+    resolve(k == 0 ? on : off, 4, &p);
+    keep_state s0 = {{0}}, a = {{0}}, b = {{0}}, quiet = {{0}};
+    char *text = NULL;
+    run_state(&p, NULL, &s0, &text);
+    double G = reported_gain(text);
+    print_message("path %s: reported gain %.3g\n", k == 0 ? "on" : "off", G);
+    if (k == 0) assert_true(G > 1.0);
+    else assert_true(G == 0.0);
+    run_state(&p, NULL, &quiet, NULL); /* no warning stream: no extra pass */
+    size_t n = s0.r.n_nodes;
+    assert_memory_equal(quiet.r.settlement, s0.r.settlement,
+                        n * sizeof(double));
+    assert_true(quiet.r.passes == s0.r.passes && s0.r.passes == 2);
+    free(text);
+    p.longterm.cycles = 22;
+    run_state(&p, &s0.r, &a, NULL);
+    size_t i = (size_t)round(12.0 / p.track.dx);
+    s0.r.history[i] += 1.0;
+    double d0 = p.settlement.plastic_constant * 1.0;
+    run_state(&p, &s0.r, &b, NULL);
+    double d = 0.0;
+    for (size_t j = 0; j < n; ++j)
+      d = fmax(d, fabs(b.r.settlement[j] - a.r.settlement[j]));
+    grown[k] = d / d0;
+    print_message("path %s: a one-node bump of %.3g um is %.3g um after 20 "
+                  "passes\n", k == 0 ? "on" : "off", 1e6 * d0, 1e6 * d);
+    xd_longterm_restart_free(&s0.r);
+    xd_longterm_restart_free(&a.r);
+    xd_longterm_restart_free(&b.r);
+    xd_longterm_restart_free(&quiet.r);
+  }
+  assert_true(grown[0] > 50.0);
+  assert_true(grown[1] < 1.0);
+  /* a law that settles little in one pass: no warning with the path on */
+  const char *sato[] = {"longterm.cycles=1", "longterm.snapshots=1",
+                        "settlement.settlement_in_geometry=on",
+                        "settlement.law=sato"};
+  xd_params p;
+  resolve(sato, 4, &p);
+  keep_state s = {{0}};
+  char *text = NULL;
+  run_state(&p, NULL, &s, &text);
+  assert_true(reported_gain(text) == 0.0);
+  free(text);
+  xd_longterm_restart_free(&s.r);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_snapshot_cycles),
@@ -278,6 +401,7 @@ int main(void) {
       cmocka_unit_test(test_settled_jump_vs_brute_force),
       cmocka_unit_test(test_restart_after_sigkill),
       cmocka_unit_test(test_settled_restart_after_sigkill),
+      cmocka_unit_test(test_path_gain),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

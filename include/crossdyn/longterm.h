@@ -82,7 +82,10 @@ XD_API int xd_longterm_snapshot_cycles(const xd_longterm_params *lt,
 
 /** Run the loop to params->longterm.cycles. beam and geom are changed (bed
  * stiffness, wear, settlement in the path); pass is scratch. Warns on warn
- * when track.bed_stiffness differs from k_B0/3 (eq. 50). */
+ * when track.bed_stiffness differs from k_B0/3 (eq. 50), and, with the
+ * settlement in the wheel's path (model-notes L7), when a one-node
+ * settlement bump comes back larger at the next pass (two extra passes at
+ * the start, not counted, the state untouched; docs/longterm.md). */
 XD_API int xd_longterm_run(const xd_params *params, xd_beam *beam,
                            xd_geometry *geom, xd_pass *pass,
                            const xd_longterm_restart *restart,

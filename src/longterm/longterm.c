@@ -282,6 +282,70 @@ static int step(lt_loop *L, double limit, xd_error *err) {
   return XD_OK;
 }
 
+/* The short-wave gain of the settlement in the wheel's path (L7; eq. (41),
+ * (44), (45); docs/longterm.md, "Settlement in the wheel's path"): bumps of
+ * one node and depth b, 2 m apart over the evaluated window, are added to
+ * the path of a pass on the current state (the bed unchanged); G is the
+ * largest rise of the support load q_0 near and after a bump per b, times
+ * the settlement one pass puts in per unit of load (the law's one_pass,
+ * c_P1 for the paper's law). G > 1: a ratcheted settlement bump comes back
+ * larger at the next pass. Two extra passes, not counted and not kept:
+ * the state and the loop's pass sequence are unchanged. Warns only. */
+static int path_gain(lt_loop *L, FILE *warn, xd_error *err) {
+  const xd_params *p = L->par;
+  if (!warn ||
+      p->settlement.settlement_in_geometry != XD_SETTLEMENT_GEOMETRY_ON)
+    return XD_OK;
+  const size_t n = L->n;
+  const double dx = xd_beam_dx(L->beam), c = L->N + 1.0;
+  const double b = 1e-4 * p->settlement.settlement_limit;
+  const size_t step = (size_t)fmax(8.0, round(2.0 / dx));
+  double *q0 = xd_calloc(2 * n, sizeof *q0, err);
+  if (!q0) return XD_ERR_NOMEM;
+  double *line = q0 + n;
+  const double *s = xd_settlement_line(L->st);
+  int rc = XD_OK;
+  for (int k = 0; k < 2 && rc == XD_OK; ++k) {
+    memcpy(line, s, n * sizeof *line);
+    for (size_t i = L->i_a + step / 2; k && i + step / 2 <= L->i_b; i += step)
+      line[i] += b;
+    rc = xd_settlement_apply(L->st, L->beam, err);
+    if (rc == XD_OK) {
+      xd_geometry_set_cycles(L->geom, c);
+      rc = xd_geometry_set_settlement(L->geom, n, dx, line, err);
+    }
+    if (rc == XD_OK) rc = xd_pass_run(p, L->beam, L->geom, L->pass, err);
+    if (rc != XD_OK)
+      xd_error_context(err, "lifecycle: the path-gain pass at cycle %.0f", c);
+    else if (k == 0)
+      memcpy(q0, L->pass->support_load_max, n * sizeof *q0);
+  }
+  double G = 0.0, x_G = 0.0;
+  const xd_settlement_law *law = xd_settlement_law_of(&p->settlement);
+  for (size_t i = L->i_a + step / 2; rc == XD_OK && i + step / 2 <= L->i_b;
+       i += step) {
+    double rise = 0.0, q = fmax(q0[i], 1.0);
+    for (size_t j = i - step / 4; j < i + step / 2; ++j)
+      rise = fmax(rise, L->pass->support_load_max[j] - q0[j]);
+    double ds_dq = (law->one_pass(&p->settlement, 1.01 * q) -
+                    law->one_pass(&p->settlement, q)) / (0.01 * q);
+    if (ds_dq * rise / b > G) G = ds_dq * rise / b, x_G = (double)i * dx;
+  }
+  free(q0);
+  if (rc == XD_OK && G > 1.0)
+    fprintf(warn,
+            "crossdyn: warning: [settlement] settlement_in_geometry = on: a "
+            "settlement bump of one node (dx = %.3g m) in the wheel's path "
+            "comes back %.2f times larger at the next pass (at x = %.3g m, "
+            "cycle %.0f): the loop amplifies short-wave settlement, and "
+            "perturbations as small as a cycle jump's error set off "
+            "settlement events, so the results depend on the jump sequence "
+            "(snapshot cycles, tolerance) once one occurs (docs/longterm.md, "
+            "settlement in the wheel's path)\n",
+            dx, G, x_G, c);
+  return rc;
+}
+
 static int loop_init(lt_loop *L, const xd_longterm_restart *r, FILE *warn,
                      xd_error *err) {
   const xd_params *p = L->par;
@@ -341,6 +405,7 @@ int xd_longterm_run(const xd_params *params, xd_beam *beam, xd_geometry *geom,
   L.par = params, L.beam = beam, L.geom = geom, L.pass = pass, L.sink = sink;
   L.t_start = xd_wall_seconds();
   int rc = loop_init(&L, restart, warn, err);
+  if (rc == XD_OK) rc = path_gain(&L, warn, err);
   const double C = floor(params->longterm.cycles);
   while (rc == XD_OK && L.N < C) {
     if (sink && sink->stop && *sink->stop) {
