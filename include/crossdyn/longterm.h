@@ -113,8 +113,11 @@ XD_API int xd_longterm_snapshot_cycles(const xd_longterm_params *lt,
  * @param pass scratch for each dynamic pass
  * @param restart a state to continue from, or NULL
  * @param sink where snapshots and jumps go, or NULL
- * @param warn warnings (track.bed_stiffness not k_B0/3, eq. 50; a loop
- *        gain above the stability limit), or NULL
+ * @param warn warnings, or NULL: track.bed_stiffness not k_B0/3 (eq. 50);
+ *        a loop gain above the stability limit; with the settlement in the
+ *        wheel's path (model-notes L7), a one-node settlement bump that
+ *        comes back larger at the next pass (two extra passes at the start,
+ *        not counted, the state untouched; docs/longterm.md)
  * @param err set on failure; it names the cycle and the pass
  * @return XD_OK or an XD_ERR_* code (a failing pass's, a sink's, or
  *         XD_ERR_INTERRUPTED when the stop flag was set) */
