@@ -18,6 +18,9 @@ same chain (calibrate.model=sensor).
   A  recovery without noise: both keys within 1 % of the truth;
   B  sensor noise 0.5 m/s^2, five seeds (the measured chain only): the
      truth within two standard errors in at least four of five fits;
+  A1 one key where the lifecycle is well determined (campaigns up to 1e5
+     cycles, viscoplastic_constant fixed at the truth): plastic_constant
+     within 1 % of the truth from 0.16 mm^2/N;
   C  identifiability: campaigns early in the life (c_P2 N <= 0.25), where
      the growth is c_P1 |c_P2| N / 3 to first order: the pair is reported
      as not separable (|correlation| > 0.98, the words "cannot be told
@@ -51,6 +54,7 @@ TRUTH = {"settlement.plastic_constant": (0.12e-6, "0.12 mm^2/N"),
 KEYS = "settlement.plastic_constant,settlement.viscoplastic_constant"
 CAMPAIGNS = [5000, 50000, 100000, 200000, 300000, 500000]
 EARLY = [2000, 10000, 20000, 35000, 50000]
+REGULAR = [5000, 25000, 50000, 75000, 100000]
 FILL = 9.969209968386869e36
 FAILED = []
 REPORT = []
@@ -145,6 +149,28 @@ def part_a(cx, out):
     check("A: viscoplastic_constant %.6g within 1 %% of -5e-6 (%+.2f %%)"
           % (r["value"][1], 100 * err[1]), abs(err[1]) < 0.01)
     return work, camp
+
+
+def part_a1(cx, out):
+    work = os.path.join(out, "regular")
+    camp = measured(cx, work, REGULAR)
+    t0 = time.time()
+    out_, _ = must([cx, "calibrate", "default", camp] + GEOM +
+                   ["--fit", "settlement.plastic_constant",
+                    "--set", "settlement.viscoplastic_constant=-5e-6",
+                    "--set", "calibrate.model=sensor", "-o", "fit_a1.h5"],
+                   work)
+    with h5py.File(os.path.join(work, "fit_a1.h5"), "r") as f:
+        v = f["/fit/value"][0]
+        se = f["/fit/standard_error"][0]
+    err = v / 0.12e-6 - 1
+    REPORT.append("\n## A1. One key, campaigns at %s cycles\n\nfitted "
+                  "plastic_constant = %.6g +- %.2g mm^2/N (%+.3f %%), %.0f s "
+                  "wall\n\n```\n%s```\n" % (REGULAR, v * 1e6, se * 1e6,
+                                              100 * err, time.time() - t0,
+                                              out_))
+    check("A1: plastic_constant %.6g mm^2/N within 1 %% of 0.12 (%+.2f %%)"
+          % (v * 1e6, 100 * err), abs(err) < 0.01)
 
 
 def part_b(cx, out):
@@ -258,7 +284,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("crossdyn")
     ap.add_argument("outdir")
-    ap.add_argument("--parts", default="A,B,C,D")
+    ap.add_argument("--parts", default="A,A1,B,C,D")
     a = ap.parse_args()
     cx = os.path.abspath(a.crossdyn)
     out = os.path.abspath(a.outdir)
@@ -272,6 +298,8 @@ def main():
     parts = a.parts.split(",")
     if "A" in parts:
         part_a(cx, out)
+    if "A1" in parts:
+        part_a1(cx, out)
     if "B" in parts:
         part_b(cx, out)
     if "C" in parts:
