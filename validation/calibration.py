@@ -58,6 +58,7 @@ REGULAR = [5000, 25000, 50000, 75000, 100000]
 FILL = 9.969209968386869e36
 FAILED = []
 REPORT = []
+CHECKS = []
 
 
 def check(name, ok, detail=""):
@@ -65,9 +66,14 @@ def check(name, ok, detail=""):
                          "" if ok or not detail else ": " + str(detail))
     print(line)
     sys.stdout.flush()
-    REPORT.append("- " + line)
+    CHECKS.append("- " + line)
     if not ok:
         FAILED.append(name)
+
+
+def unfill(v, missing=np.nan):
+    """An attribute's value, its _FillValue as missing."""
+    return missing if abs(v) >= 0.5 * FILL else v
 
 
 def must(argv, cwd, mpi=None):
@@ -259,16 +265,18 @@ def part_d(cx, out, src):
               "--set", "predict.cycles=2000000", "-o", "pred.h5", "-q"], sub)
         with h5py.File(os.path.join(sub, "pred.h5"), "r") as f:
             g = f["/predict"]
-            at = float(g.attrs["cycles_at_limit"])
-            lo = float(g.attrs["band_cycles_5"])
-            hi = float(g.attrs["band_cycles_95"])
-        hi_t = np.inf if hi >= 0.5 * FILL else hi
+            at = unfill(float(g.attrs["cycles_at_limit"]))
+            lo = unfill(float(g.attrs["band_cycles_5"]), np.inf)
+            hi_t = unfill(float(g.attrs["band_cycles_95"]), np.inf)
         inside = lo <= c_true <= hi_t
         widths.append(hi_t - lo)
-        REPORT.append("| %d | %.5g, %.4g | %.4g Mt | %.4g - %s | %s | %s |" % (
-            k, r["value"][0] * 1e6, r["value"][1], at * axle / 1e9,
-            lo * axle / 1e9, "%.4g" % (hi_t * axle / 1e9), "%.4g" % (
-                (hi_t - lo) * axle / 1e9), "yes" if inside else "no"))
+        def mt(c):
+            return "%.4g" % (c * axle / 1e9) if np.isfinite(c) else \
+                "not reached by 2e6 cycles"
+        REPORT.append("| %d | %.5g, %.4g | %s | %s - %s | %s | %s |" % (
+            k, r["value"][0] * 1e6, r["value"][1], mt(at), mt(lo), mt(hi_t),
+            mt(hi_t - lo) if np.isfinite(hi_t - lo) else "-",
+            "yes" if inside else "no"))
         check("D: %d campaigns: the truth's %.4g cycles inside the band "
               "%.4g..%.4g" % (k, c_true, lo, hi_t), inside)
         png = os.path.join(out, "predict_%d.png" % k)
@@ -306,6 +314,7 @@ def main():
         part_c(cx, out)
     if "D" in parts:
         part_d(cx, out, src)
+    REPORT.append("\n## Checks\n\n" + "\n".join(CHECKS) + "\n")
     REPORT.append("\nTotal wall time %.0f s.\n" % (time.time() - t0))
     with open(os.path.join(out, "report.md"), "w") as fh:
         fh.write("\n".join(REPORT) + "\n")
