@@ -89,8 +89,9 @@ set_tests_properties(sweep_cli PROPERTIES LABELS validation TIMEOUT 900
 add_test(NAME calibrate_cli
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_calibrate_cli.py
                  $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR}
-                 ${CMAKE_CURRENT_BINARY_DIR}/calibrate_cli)
-set_tests_properties(calibrate_cli PROPERTIES LABELS validation TIMEOUT 600)
+                 ${CMAKE_CURRENT_BINARY_DIR}/calibrate_cli "${XD_MPIEXEC}")
+set_tests_properties(calibrate_cli PROPERTIES LABELS validation TIMEOUT 600
+                     PROCESSORS 2)
 
 # Heavy sweep studies (label slow): the speed sweep against the sensitivity
 # table of docs/reproduction.md, and the Slurm templates on a single-node

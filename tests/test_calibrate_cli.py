@@ -3,6 +3,7 @@
 (docs/calibration.md).
 
 usage: /usr/bin/python3 tests/test_calibrate_cli.py CROSSDYN SOURCE_DIR WORKDIR
+       [MPIEXEC]
 
 A small crossing (40 m beam, dx 50 mm, nose at 20 m, newmark-paper,
 settlement in the geometry): a "measured" campaign made by sensor,
@@ -14,6 +15,10 @@ mm^2/N, then
     1e-12 m and the value stays (recovery from elsewhere is
     validation/calibration.py); FIT.h5 has no NaN or inf; FIT.ini holds
     the value, and crossdyn check and run accept it;
+  - with MPIEXEC: the same calibration under `MPIEXEC -n 2
+    --allow-run-as-root --oversubscribe` gives the same FIT values and
+    nose depths (every rank computes the residual; the chain's files are
+    each process's own);
   - predict from FIT.h5 (its covariance set to (5 % of the value)^2) with
     four samples: the crossing of the limit at
     the fit equals the crossing of the nose settlement series of the run
@@ -159,6 +164,20 @@ def main():
     check("calibrate: no NaN or inf in FIT.h5",
           not no_nonfinite(os.path.join(work, "fit.h5")),
           no_nonfinite(os.path.join(work, "fit.h5")))
+    mpiexec = sys.argv[4] if len(sys.argv) > 4 and sys.argv[4] else None
+    if mpiexec:
+        out = must([mpiexec, "-n", "2", "--allow-run-as-root",
+                    "--oversubscribe", cx, "calibrate", "default", "camp.h5"]
+                   + GEOM + ["--fit", "settlement.plastic_constant",
+                             "--set", "settlement.plastic_constant=0.12 mm^2/N",
+                             "--set", "calibrate.model=sensor",
+                             "-o", "fit_mpi.h5"], work)
+        with h5py.File(os.path.join(work, "fit_mpi.h5"), "r") as f:
+            vm = f["/fit/value"][0]
+            dfm = f["/fit/nose_depth_fitted"][()]
+        check("calibrate under %s -n 2: the serial fit's value and nose "
+              "depths (bitwise)" % os.path.basename(mpiexec),
+              vm == v and np.array_equal(dfm, df), out)
     vals = [l.split("=")[1].split()[0] for l in
             open(os.path.join(work, "fit.ini")).read().splitlines()
             if l.split("=")[0].strip() == "plastic_constant"]

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "calibrate/calib_impl.h"
 #include "calibrate/calibrate_impl.h"
@@ -81,14 +82,24 @@ static int chain_campaign(xd_calibration *c, const char *life,
       rc = xd_error_set(err, XD_ERR_NOMEM, "out of memory");
       break;
     }
-    snprintf(paths[k], len, "%s.traj%zu.h5", life, k);
+    /* every MPI rank computes the residual from the shared run files:
+     * the chain's own files are the process's (no two writers) */
+    snprintf(paths[k], len, "%s.traj%zu.p%ld.h5", life, k, (long)getpid());
     rc = c->o.chain(c->o.chain_ctx, life, c->camp->tonnage[k] / c->axle_load,
                     paths[k], err);
   }
   if (rc == XD_OK)
     rc = xd_campaign_build((const char *const *)paths, n, &c->camp->p, sim,
                            err);
-  for (size_t k = 0; paths && k < n; ++k) free(paths[k]);
+  for (size_t k = 0; paths && k < n; ++k) { /* intermediate: removed */
+    if (paths[k]) {
+      char xmf[XD_PATH_MAX + 64];
+      snprintf(xmf, sizeof xmf, "%s.xmf", paths[k]);
+      remove(paths[k]);
+      remove(xmf);
+    }
+    free(paths[k]);
+  }
   free(paths);
   return rc;
 }
