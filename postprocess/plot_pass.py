@@ -17,18 +17,8 @@ import argparse
 import os
 import sys
 
-def _find_package():
-    """Use the crossdyn package beside this script (the source or build
-    tree: ../python), else the installed one."""
-    here = os.path.dirname(os.path.abspath(__file__))
-    for d in (os.path.join(here, "..", "python"),
-              os.path.join(here, "..", "..", "python")):
-        if os.path.isfile(os.path.join(d, "crossdyn", "__init__.py")):
-            sys.path.insert(0, os.path.abspath(d))
-            return
-
-
-_find_package()
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import xdplot  # noqa: E402,F401  (finds the crossdyn package)
 from crossdyn import figures  # noqa: E402
 from crossdyn import plot  # noqa: E402
 
