@@ -107,6 +107,70 @@ static void test_static_hetenyi(void **state) {
   }
 }
 
+/* The rail's line over a settled bed (xd_beam_rest_line, L7 `rail`)
+ * against the continuum: w = C + int k G(x - u) (s(u) - C) du with
+ * Hetenyi's point-load line G(x) = beta/(2k) e^(-beta|x|) (cos beta|x| +
+ * sin beta|x|) (validation-anchors 1), by a fine trapezoidal quadrature
+ * that does not use the grid. A Gaussian trough of depth A and standard
+ * deviation sigma = 1/beta on a uniform settlement C: within 1e-3 A at
+ * dx = 1/(10 beta) (measured 2.3e-4), the error falling as dx^2; C alone is followed
+ * exactly, and a trough much longer than 1/beta nearly so. */
+static void test_rest_line(void **state) {
+  (void)state;
+  const double k = XD_T1_K, beta = xd_hetenyi_beta(k, XD_T1_EI);
+  const double A = 2e-3, C = 5e-3, sig = 1.0 / beta;
+  double e[2];
+  for (int g = 0; g < 2; ++g) {
+    const double dx = 1.0 / (10.0 * beta) / (double)(1 << g);
+    const size_t n = (size_t)(600 << g), mid = n / 2;
+    xd_beam *b = make_beam(n, dx, (xd_boundary)g, k);
+    double *s = calloc(2 * (n + 1), sizeof *s), *w = s + n + 1;
+    assert_non_null(s);
+    for (size_t p = 0; p <= n; ++p)
+      s[p] = C + A * exp(-0.5 * pow(((double)p - (double)mid) * dx / sig, 2));
+    assert_int_equal(xd_beam_rest_line(b, s, w, NULL), XD_OK);
+    assert_true(w[0] == s[0] && w[n] == s[n]);
+    double err = 0.0;
+    for (size_t p = mid - (size_t)(8.0 / (beta * dx)); p <= mid; p += 7) {
+      double x = ((double)p - (double)mid) * dx, h = 1e-3 / beta, ref = C;
+      for (double u = -12.0 / beta; u <= 12.0 / beta; u += h)
+        ref += h * k * xd_hetenyi_w(1.0, k, XD_T1_EI, x - u) * A *
+               exp(-0.5 * pow(u / sig, 2));
+      err = fmax(err, fabs(w[p] - ref));
+    }
+    e[g] = err / A;
+    print_message("dx = %.4f m: trough %.4f of its depth in the rail's "
+                  "line, largest error %.2e of the depth\n",
+                  dx, (w[mid] - C) / A, e[g]);
+    /* far from the trough the uniform settlement is followed exactly */
+    XD_ASSERT_REL(w[10], C, 1e-12);
+    XD_ASSERT_REL(w[n - 10], C, 1e-12);
+    free(s);
+    xd_beam_destroy(&b);
+  }
+  assert_true(e[0] < 1e-3);
+  assert_true(e[1] < 0.35 * e[0]); /* about dx^2 */
+  /* a trough 20 / beta long is followed to within 1 % of its depth, and a
+   * one-node bump is bridged: under 3 % of it reaches the rail */
+  const double dx = 0.05;
+  const size_t n = 2000, mid = 1000;
+  xd_beam *b = make_beam(n, dx, XD_BOUNDARY_SIMPLY_SUPPORTED, k);
+  double *s = calloc(2 * (n + 1), sizeof *s), *w = s + n + 1;
+  assert_non_null(s);
+  for (size_t p = 0; p <= n; ++p)
+    s[p] = A * exp(-0.5 * pow(((double)p - (double)mid) * dx * beta / 20.0, 2));
+  assert_int_equal(xd_beam_rest_line(b, s, w, NULL), XD_OK);
+  assert_true(fabs(w[mid] - A) < 0.01 * A);
+  memset(s, 0, (n + 1) * sizeof *s);
+  s[mid] = A;
+  assert_int_equal(xd_beam_rest_line(b, s, w, NULL), XD_OK);
+  print_message("a one-node bump: %.4f of it in the rail's line\n",
+                w[mid] / A);
+  assert_true(w[mid] > 0.0 && w[mid] < 0.03 * A);
+  free(s);
+  xd_beam_destroy(&b);
+}
+
 /* Clamped and simply supported ends give the same w0 on a long beam. */
 static void test_boundary_far_field(void **state) {
   (void)state;
@@ -194,6 +258,7 @@ int main(void) {
       cmocka_unit_test(test_stiffness_matches_operator),
       cmocka_unit_test(test_static_hetenyi),
       cmocka_unit_test(test_boundary_far_field),
+      cmocka_unit_test(test_rest_line),
       cmocka_unit_test(test_grid_must_fit),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

@@ -389,15 +389,19 @@ static void test_path_gain(void **state) {
   const char *off[] = {"longterm.cycles=2", "longterm.cycle_jump=off",
                        "longterm.snapshots=1",
                        "settlement.settlement_in_geometry=off"};
-  double grown[2];
-  for (int k = 0; k < 2; ++k) {
+  const char *rail[] = {"longterm.cycles=2", "longterm.cycle_jump=off",
+                        "longterm.snapshots=1",
+                        "settlement.settlement_in_geometry=rail"};
+  const char *const *sets[] = {on, off, rail}, *name[] = {"on", "off", "rail"};
+  double grown[3];
+  for (int k = 0; k < 3; ++k) {
     xd_params p;
-    resolve(k == 0 ? on : off, 4, &p);
+    resolve(sets[k], 4, &p);
     keep_state s0 = {{0}}, a = {{0}}, b = {{0}}, quiet = {{0}};
     char *text = NULL;
     run_state(&p, NULL, &s0, &text);
     double G = reported_gain(text);
-    print_message("path %s: reported gain %.3g\n", k == 0 ? "on" : "off", G);
+    print_message("path %s: reported gain %.3g\n", name[k], G);
     if (k == 0) assert_true(G > 1.0);
     else assert_true(G == 0.0);
     run_state(&p, NULL, &quiet, NULL); /* no warning stream: no extra pass */
@@ -417,7 +421,7 @@ static void test_path_gain(void **state) {
       d = fmax(d, fabs(b.r.settlement[j] - a.r.settlement[j]));
     grown[k] = d / d0;
     print_message("path %s: a one-node bump of %.3g um is %.3g um after 20 "
-                  "passes\n", k == 0 ? "on" : "off", 1e6 * d0, 1e6 * d);
+                  "passes\n", name[k], 1e6 * d0, 1e6 * d);
     xd_longterm_restart_free(&s0.r);
     xd_longterm_restart_free(&a.r);
     xd_longterm_restart_free(&b.r);
@@ -425,6 +429,7 @@ static void test_path_gain(void **state) {
   }
   assert_true(grown[0] > 50.0);
   assert_true(grown[1] < 1.0);
+  assert_true(grown[2] < 1.0); /* the rail bridges it */
   /* a law that settles little in one pass: no warning with the path on */
   const char *sato[] = {"longterm.cycles=1", "longterm.snapshots=1",
                         "settlement.settlement_in_geometry=on",
@@ -439,6 +444,46 @@ static void test_path_gain(void **state) {
   xd_longterm_restart_free(&s.r);
 }
 
+/* With the rail's line as the wheel's path (L7 `rail`) the lifecycle is
+ * a function of the case, not of the jump schedule: two snapshot sets (the
+ * snapshots are jump limits, so the jumps differ) give the same settlement
+ * at 3e5 cycles within 1e-5 of the largest, and the difference falls with
+ * the tolerance (measured: 4.4e-5 at 1e-4, 5e-7 at 1e-5). With `on` the
+ * same pair differs by 1.3e-4 at 1e-4 and 4.4e-5 at 1e-5 on this case, by
+ * 0.66 mm on the calibration's (docs/longterm.md). */
+static void test_rail_schedule_independent(void **state) {
+  (void)state;
+  double d[2], smax = 0.0;
+  const char *tol[] = {"longterm.tolerance=1e-4", "longterm.tolerance=1e-5"};
+  for (int k = 0; k < 2; ++k) {
+    const char *a[] = {"longterm.cycles=3e5", "longterm.snapshots=12",
+                       "settlement.settlement_in_geometry=rail", tol[k]};
+    const char *b[] = {"longterm.cycles=3e5", "longterm.snapshots=1",
+                       "longterm.snapshot_cycles=1e5",
+                       "settlement.settlement_in_geometry=rail", tol[k]};
+    xd_params pa, pb;
+    resolve(a, 4, &pa);
+    resolve(b, 5, &pb);
+    last_snap A, B;
+    run_loop(&pa, &A);
+    run_loop(&pb, &B);
+    assert_true(A.cycle == 3e5 && B.cycle == 3e5);
+    d[k] = 0.0;
+    for (size_t i = 0; i < A.n; ++i) {
+      d[k] = fmax(d[k], fabs(A.s[i] - B.s[i]));
+      smax = fmax(smax, fabs(A.s[i]));
+    }
+    print_message("%s: the schedules differ by %.3g um (largest settlement "
+                  "%.4g mm; %ld and %ld passes)\n",
+                  tol[k], 1e6 * d[k], 1e3 * smax, A.passes, B.passes);
+    free(A.s);
+    free(B.s);
+  }
+  assert_true(smax > 5e-3);
+  assert_true(d[1] < 1e-5 * smax);
+  assert_true(d[1] < 0.2 * d[0]);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_snapshot_cycles),
@@ -449,6 +494,7 @@ int main(void) {
       cmocka_unit_test(test_restart_after_sigkill),
       cmocka_unit_test(test_settled_restart_after_sigkill),
       cmocka_unit_test(test_path_gain),
+      cmocka_unit_test(test_rail_schedule_independent),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -45,7 +45,7 @@ import numpy as np
 
 GEOM = ["--set", "track.length=45m", "--set", "vehicle.x_end=40m",
         "--set", "geometry.nose_position=25m", "--set", "track.dx=40mm",
-        "--set", "settlement.settlement_in_geometry=on",
+        "--set", "settlement.settlement_in_geometry=rail",
         "--set", "longterm.cycle_jump=geometric"]
 REF = ["--set", "campaign.reference_start=-11m",
        "--set", "campaign.reference_end=-8m"]

@@ -129,6 +129,20 @@ XD_API size_t xd_beam_nearest_node(const xd_beam *b, double x);
 XD_API int xd_beam_static(const xd_beam *b, size_t n_load, const size_t *nodes,
                           const double *w, double P, double *z, xd_error *err);
 
+/** The unloaded beam's line over a bed whose rest position is s (L7,
+ * `settlement_in_geometry = rail`): (K_bend + diag k) w = diag(k) s at the
+ * interior nodes with the bed stiffness the beam holds, w = s at the two
+ * end nodes. The rail follows settlement longer than the influence length
+ * 1/beta and bridges shorter one: for a uniform beam the transfer is
+ * k / (k + EI xi^4) (docs/settlement.md, "Settlement in the wheel's path").
+ * @param b the beam (its k and EI)
+ * @param s N + 1 rest positions of the bed (m, downward)
+ * @param w N + 1 beam positions (m, downward); may not alias s
+ * @param err set on failure
+ * @return XD_OK or an XD_ERR_* code (err says why) */
+XD_API int xd_beam_rest_line(const xd_beam *b, const double *s, double *w,
+                             xd_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -154,7 +154,12 @@ typedef struct {
  * the wheel's path (L7). */
 typedef enum {
   XD_SETTLEMENT_GEOMETRY_OFF = 0, /**< settlement changes the stiffness only */
-  XD_SETTLEMENT_GEOMETRY_ON = 1   /**< ... and enters the wheel's path, L7 */
+  XD_SETTLEMENT_GEOMETRY_ON = 1,  /**< ... and the settlement line is the
+                                       wheel's path, L7 */
+  XD_SETTLEMENT_GEOMETRY_RAIL = 2 /**< ... and the rail's line over the
+                                       settled bed is the wheel's path (the
+                                       beam bridges short-wave settlement,
+                                       xd_beam_rest_line), L7 */
 } xd_settlement_geometry;
 
 /** `[longterm] cycle_jump`: how the lifecycle advances over load cycles. */

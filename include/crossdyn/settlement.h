@@ -313,6 +313,31 @@ XD_API const double *xd_settlement_law_field(const xd_settlement *st, size_t k);
 XD_API int xd_settlement_apply(const xd_settlement *st, xd_beam *beam,
                                xd_error *err);
 
+/** The wheel's path under L7 (`settlement.settlement_in_geometry`): s
+ * held at its values at the window's edge nodes outside [i_a, i_b] (the
+ * settlement line, K8); with `on` that line, with `rail` the rail's line
+ * over the bed settled by it (xd_beam_rest_line, with the bed stiffness the
+ * beam holds: call xd_settlement_apply first); with `off` zeros.
+ * @param sp the [settlement] section (its settlement_in_geometry)
+ * @param beam the beam of the pass
+ * @param i_a the window's first node
+ * @param i_b its last node
+ * @param s the settlement (m), n_nodes of the beam
+ * @param path the path (m, downward), n_nodes; may not alias s for `rail`
+ * @param err set on failure
+ * @return XD_OK or an XD_ERR_* code (err says why) */
+XD_API int xd_settlement_path(const xd_settlement_params *sp,
+                              const xd_beam *beam, size_t i_a, size_t i_b,
+                              const double *s, double *path, xd_error *err);
+/** The same for a state: its window and its total settlement.
+ * @param st the state
+ * @param beam the beam of the pass (its grid the state's)
+ * @param path the path (m), n_nodes
+ * @param err set on failure
+ * @return XD_OK or an XD_ERR_* code (err says why) */
+XD_API int xd_settlement_path_of(const xd_settlement *st, const xd_beam *beam,
+                                 double *path, xd_error *err);
+
 /** @param st the state @return the number of nodes, N + 1 */
 XD_API size_t xd_settlement_num_nodes(const xd_settlement *st);
 /** @param st the state @return the node spacing (m) */

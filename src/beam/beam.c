@@ -177,3 +177,37 @@ int xd_beam_static(const xd_beam *b, size_t n_load, const size_t *nodes,
   free(d);
   return rc;
 }
+
+/* L7 (`settlement_in_geometry = rail`): the unloaded beam over a bed whose
+ * rest position is s, (K_b + diag k) w = diag(k) s, solved as w = s + d,
+ * (K_b + diag k) d = -K_b s with d = 0 at the end nodes, so that the rail
+ * follows a settlement that is flat at the ends exactly. K_b s takes the
+ * moments M_q = EI_q (s_{q-1} - 2 s_q + s_{q+1}) inside and M_0 = M_N = 0
+ * (no ghost nodes: the settlement is not pinned), S1 and eq. (3). For a
+ * uniform beam this is the beam-on-elastic-foundation low pass
+ * k / (k + EI xi^4) of the continuum, to O(dx^2). */
+int xd_beam_rest_line(const xd_beam *b, const double *s, double *w,
+                      xd_error *err) {
+  const size_t N = b->n_cells, n = N - 1;
+  const double r = 1.0 / pow(b->dx, 4);
+  double *d = xd_calloc(4 * n + 2, sizeof *d, err);
+  if (!d) return XD_ERR_NOMEM;
+  double *M = d + 3 * n; /* N + 1 moments over nodes 0..N */
+  xd_band *band = NULL;
+  int rc = xd_beam_stiffness_diagonals(b, d, d + n, d + 2 * n, err);
+  if (rc == XD_OK) rc = xd_band_create(n, d, d + n, d + 2 * n, &band, err);
+  if (rc == XD_OK) {
+    M[0] = M[N] = 0.0;
+    for (size_t q = 1; q < N; ++q)
+      M[q] = b->EI[q] * (s[q - 1] - 2.0 * s[q] + s[q + 1]);
+    for (size_t p = 1; p < N; ++p)
+      w[p] = -r * (M[p - 1] - 2.0 * M[p] + M[p + 1]);
+    rc = xd_band_solve(band, w + 1, err);
+    w[0] = s[0];
+    w[N] = s[N];
+    for (size_t p = 1; rc == XD_OK && p < N; ++p) w[p] += s[p];
+  }
+  xd_band_destroy(&band);
+  free(d);
+  return rc;
+}

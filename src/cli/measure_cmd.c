@@ -136,10 +136,23 @@ static int from_snapshot(sensor_state *S, const char *path, double wanted,
                                  cycle, S->k, S->s, err));
   memcpy(xd_beam_stiffness(S->beam), S->k, n * sizeof *S->k);
   xd_geometry_set_cycles(S->geom, *cycle);
-  if (S->p.settlement.settlement_in_geometry == XD_SETTLEMENT_GEOMETRY_ON)
-    XD_TRY(xd_geometry_set_settlement(S->geom, n, xd_beam_dx(S->beam), S->s,
-                                      err));
-  return XD_OK;
+  if (S->p.settlement.settlement_in_geometry == XD_SETTLEMENT_GEOMETRY_OFF)
+    return XD_OK;
+  /* the wheel's path as the lifecycle's pass had it (L7) */
+  xd_settlement *st = NULL;
+  size_t i_a, i_b;
+  XD_TRY(xd_settlement_create_from_params(&S->p, &st, err));
+  xd_settlement_window_nodes(st, &i_a, &i_b);
+  xd_settlement_destroy(&st);
+  double *zp = xd_calloc(n, sizeof *zp, err);
+  if (!zp) return XD_ERR_NOMEM;
+  int rc = xd_settlement_path(&S->p.settlement, S->beam, i_a, i_b, S->s,
+                              zp, err);
+  if (rc == XD_OK)
+    rc = xd_geometry_set_settlement(S->geom, n, xd_beam_dx(S->beam), zp,
+                                    err);
+  free(zp);
+  return rc;
 }
 
 static int run_sensor(const xd_cli_measure_args *a, sensor_state *S,

@@ -25,7 +25,7 @@ static const char *const initial_words[] = {"static", "rest", NULL};
 static const char *const linsol_words[] = {"band", "klu", NULL};
 static const char *const arkode_words[] = {"esdirk3", "esdirk4", "sdirk4",
                                            NULL};
-static const char *const onoff_words[] = {"off", "on", NULL};
+static const char *const path_words[] = {"off", "on", "rail", NULL};
 static const char *const jump_words[] = {"off", "adaptive", "settled",
                                          "geometric", NULL};
 
@@ -241,11 +241,13 @@ const xd_key xd_case_keys[] = {
       settlement.axle_load,
       "axle load as a mass: one load cycle carries this tonnage",
       "model-notes L6"),
-    E("settlement", "settlement_in_geometry", onoff_words, "off",
+    E("settlement", "settlement_in_geometry", path_words, "off",
       settlement.settlement_in_geometry,
       "off: settlement changes the stiffness only (the paper's reading); "
-      "on: it also enters the wheel's path",
-      "model-notes L7"),
+      "on: the settlement line is also the wheel's path (short-wave "
+      "unstable); rail: the rail's static line over the settled bed is, "
+      "the beam bridging settlement shorter than its influence length",
+      "model-notes L7; docs/settlement.md"),
     /* [settlement] law and the laws' own keys (issue #11) */
     E("settlement", "law", xd_settlement_law_words, "paper", settlement.law,
       "settlement law: paper (eq. (41)-(47)), sato, shenton, li-selig, "

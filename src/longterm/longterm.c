@@ -21,7 +21,7 @@ typedef struct {
   double N, N_prev, dN;   /* accepted cycle, the one before, next jump */
   long plain, backoff;    /* plain passes still to do; their next count */
   long passes, rejected, jumps;
-  double *q_last, *q_prev, *q_pred, *zE, *traj;
+  double *q_last, *q_prev, *q_pred, *zE, *traj, *path;
   double F_max;           /* peak contact force of the last accepted pass */
   double *snaps;
   size_t n_snaps, next_snap;
@@ -77,6 +77,15 @@ int xd_longterm_snapshot_cycles(const xd_longterm_params *lt, double **out,
   return XD_OK;
 }
 
+/* L7: the wheel's path from the settlement s (the beam holds the pass's
+ * bed): the settlement line, or the rail's line over it. */
+static int set_path(lt_loop *L, const double *s, xd_error *err) {
+  XD_TRY(xd_settlement_path(&L->par->settlement, L->beam, L->i_a, L->i_b, s,
+                            L->path, err));
+  return xd_geometry_set_settlement(L->geom, L->n, xd_beam_dx(L->beam),
+                                    L->path, err);
+}
+
 /* One dynamic pass at cycle number c with the stiffness of state st:
  * wear (G3), settlement in the path (L7) and the bed, then the pass. */
 static int run_pass(lt_loop *L, const xd_settlement *st, double c,
@@ -84,11 +93,8 @@ static int run_pass(lt_loop *L, const xd_settlement *st, double c,
   XD_TRY_CTX(err, xd_settlement_apply(st, L->beam, err),
              "lifecycle: the bed of the pass at cycle %.0f", c);
   xd_geometry_set_cycles(L->geom, c);
-  const double *line = xd_settlement_line(st);
-  if (L->par->settlement.settlement_in_geometry == XD_SETTLEMENT_GEOMETRY_ON)
-    XD_TRY_CTX(err,
-               xd_geometry_set_settlement(L->geom, L->n, xd_beam_dx(L->beam),
-                                          line, err),
+  if (L->par->settlement.settlement_in_geometry != XD_SETTLEMENT_GEOMETRY_OFF)
+    XD_TRY_CTX(err, set_path(L, xd_settlement_total(st), err),
                "lifecycle: the geometry of the pass at cycle %.0f", c);
   XD_TRY_CTX(err, xd_pass_run(L->par, L->beam, L->geom, L->pass, err),
              "lifecycle: the pass at cycle %.0f (pass %ld)", c,
@@ -299,7 +305,7 @@ static int step(lt_loop *L, double limit, xd_error *err) {
 static int path_gain(lt_loop *L, FILE *warn, xd_error *err) {
   const xd_params *p = L->par;
   if (!warn ||
-      p->settlement.settlement_in_geometry != XD_SETTLEMENT_GEOMETRY_ON)
+      p->settlement.settlement_in_geometry == XD_SETTLEMENT_GEOMETRY_OFF)
     return XD_OK;
   const size_t n = L->n;
   const double dx = xd_beam_dx(L->beam), c = L->N + 1.0;
@@ -317,7 +323,7 @@ static int path_gain(lt_loop *L, FILE *warn, xd_error *err) {
     rc = xd_settlement_apply(L->st, L->beam, err);
     if (rc == XD_OK) {
       xd_geometry_set_cycles(L->geom, c);
-      rc = xd_geometry_set_settlement(L->geom, n, dx, line, err);
+      rc = set_path(L, line, err);
     }
     if (rc == XD_OK) rc = xd_pass_run(p, L->beam, L->geom, L->pass, err);
     if (rc != XD_OK)
@@ -339,14 +345,19 @@ static int path_gain(lt_loop *L, FILE *warn, xd_error *err) {
   free(q0);
   if (rc == XD_OK && G > 1.0)
     fprintf(warn,
-            "crossdyn: warning: [settlement] settlement_in_geometry = on: a "
+            "crossdyn: warning: [settlement] settlement_in_geometry = %s: a "
             "settlement bump of one node (dx = %.3g m) in the wheel's path "
             "comes back %.2f times larger at the next pass (at x = %.3g m, "
             "cycle %.0f): the loop amplifies short-wave settlement, and "
             "perturbations as small as a cycle jump's error set off "
             "settlement events, so the results depend on the jump sequence "
-            "(snapshot cycles, tolerance) once one occurs (docs/longterm.md, "
+            "(snapshot cycles, tolerance) once one occurs; `rail` lets the "
+            "rail bridge short-wave settlement (docs/longterm.md, "
             "settlement in the wheel's path)\n",
+            p->settlement.settlement_in_geometry ==
+                    XD_SETTLEMENT_GEOMETRY_RAIL
+                ? "rail"
+                : "on",
             dx, G, x_G, c);
   return rc;
 }
@@ -358,10 +369,11 @@ static int loop_init(lt_loop *L, const xd_longterm_restart *r, FILE *warn,
   XD_TRY(xd_settlement_create_from_params(p, &L->st, err));
   XD_TRY(xd_settlement_create_from_params(p, &L->trial, err));
   xd_settlement_window_nodes(L->st, &L->i_a, &L->i_b);
-  L->q_last = xd_calloc(5 * L->n, sizeof(double), err);
+  L->q_last = xd_calloc(6 * L->n, sizeof(double), err);
   if (!L->q_last) return XD_ERR_NOMEM;
   L->q_prev = L->q_last + L->n, L->q_pred = L->q_prev + L->n;
   L->zE = L->q_pred + L->n, L->traj = L->zE + L->n;
+  L->path = L->traj + L->n;
   XD_TRY(xd_longterm_snapshot_cycles(&p->longterm, &L->snaps, &L->n_snaps,
                                      err));
   double k0 = p->settlement.ballast_stiffness / 3.0;

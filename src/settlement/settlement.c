@@ -345,6 +345,48 @@ int xd_settlement_apply(const xd_settlement *st, xd_beam *beam, xd_error *err) {
   return XD_OK;
 }
 
+/* L7: the wheel's path from a settlement: s held at the window's edge
+ * values outside [i_a, i_b] (the line of K8), then that line (`on`) or the
+ * rail's unloaded line over the bed settled by it (`rail`,
+ * xd_beam_rest_line with the beam's current k_T). */
+int xd_settlement_path(const xd_settlement_params *sp, const xd_beam *beam,
+                       size_t i_a, size_t i_b, const double *s, double *path,
+                       xd_error *err) {
+  const size_t n = xd_beam_num_nodes(beam);
+  if (i_a > i_b || i_b >= n)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "settlement path: window nodes %zu..%zu outside the "
+                        "beam's %zu nodes",
+                        i_a, i_b, n);
+  if (sp->settlement_in_geometry == XD_SETTLEMENT_GEOMETRY_OFF) {
+    memset(path, 0, n * sizeof *path);
+    return XD_OK;
+  }
+  double *line = path;
+  if (sp->settlement_in_geometry == XD_SETTLEMENT_GEOMETRY_RAIL) {
+    line = xd_calloc(n, sizeof *line, err);
+    if (!line) return XD_ERR_NOMEM;
+  }
+  for (size_t p = 0; p < n; ++p)
+    line[p] = s[p < i_a ? i_a : (p > i_b ? i_b : p)];
+  int rc = XD_OK;
+  if (line != path) {
+    rc = xd_beam_rest_line(beam, line, path, err);
+    free(line);
+  }
+  return rc;
+}
+
+int xd_settlement_path_of(const xd_settlement *st, const xd_beam *beam,
+                          double *path, xd_error *err) {
+  if (!st || !beam || xd_beam_num_nodes(beam) != st->n)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "settlement path: no state, or the beam's grid is "
+                        "not the state's");
+  return xd_settlement_path(&st->sp, beam, st->i_a, st->i_b, st->s, path,
+                            err);
+}
+
 /* ---- accessors -------------------------------------------------------- */
 
 size_t xd_settlement_num_nodes(const xd_settlement *st) { return st->n; }
