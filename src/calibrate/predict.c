@@ -342,7 +342,7 @@ static double quantile(const double *v, size_t n, double q) {
 static void band(xd_prediction *p) {
   size_t S = p->samples;
   if (!S) return;
-  double *v = malloc(S * sizeof *v);
+  double *v = calloc(S, sizeof *v);
   if (!v) return;
   for (size_t s = 0; s < S; ++s) /* not reached: above every reached one */
     v[s] = isnan(p->at[1 + s]) ? INFINITY : p->at[1 + s];

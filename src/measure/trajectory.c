@@ -43,6 +43,7 @@ static double speed_at(const xd_record *r, size_t k) {
 static void positions(const xd_record *r, size_t M, size_t m, double *xd,
                       double ends[4]) {
   const size_t n = r->n, idx[4] = {0, m, n - 1 - m, n - 1};
+  for (size_t i = 0; i < 4; ++i) ends[i] = 0.0; /* n = 0: nothing to read */
   if (r->x) {
     for (size_t j = 0; j * M < n; ++j) xd[j] = r->x[j * M];
     for (size_t i = 0; i < 4; ++i) ends[i] = r->x[idx[i]];
