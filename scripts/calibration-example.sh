@@ -27,7 +27,7 @@ cd "$out"
 # zone 8-11 m before the nose
 geom=(--set track.length=45m --set vehicle.x_end=40m
       --set geometry.nose_position=25m --set track.dx=40mm
-      --set settlement.settlement_in_geometry=on
+      --set settlement.settlement_in_geometry=rail
       --set longterm.cycle_jump=geometric)
 cycles=(5000 50000 100000 200000 300000)
 snaps=$(IFS=,; echo "${cycles[*]}")

@@ -5,9 +5,9 @@
 usage: /usr/bin/python3 tests/test_calibrate_cli.py CROSSDYN SOURCE_DIR WORKDIR
        [MPIEXEC]
 
-A small crossing (40 m beam, dx 50 mm, nose at 20 m, newmark-paper,
-settlement in the geometry): a "measured" campaign made by sensor,
-trajectory and campaign from a lifecycle with plastic_constant 0.12
+A small crossing (40 m beam, dx 50 mm, nose at 20 m, newmark-paper, the
+rail's line over the settlement in the path): a "measured" campaign made
+by sensor, trajectory and campaign from a lifecycle with plastic_constant 0.12
 mm^2/N, then
   - calibrate of plastic_constant alone, started at the truth, through
     the same chain (calibrate.model=sensor): the runs repeat the measured
@@ -45,7 +45,7 @@ FAILED = []
 GEOM = ["--set", "track.length=40m", "--set", "vehicle.x_start=2m",
         "--set", "vehicle.x_end=38m", "--set", "geometry.nose_position=20m",
         "--set", "track.dx=50mm",
-        "--set", "settlement.settlement_in_geometry=on"]
+        "--set", "settlement.settlement_in_geometry=rail"]
 CAMPAIGNS = [5000, 15000, 30000]
 REF = ["--set", "campaign.reference_start=-9m",
        "--set", "campaign.reference_end=-6m"]
@@ -157,8 +157,8 @@ def main():
         df = f["/fit/nose_depth_fitted"][()]
     check("calibrate at the truth: the chained nose depths equal the "
           "measured ones (max difference %.3g m <= 1e-12 m, growth up to "
-          "%.3g mm)" % (np.max(np.abs(dm - df)), 1e3 * np.max(dm)),
-          np.max(np.abs(dm - df)) <= 1e-12 and np.max(dm) > 1e-6, out)
+          "%.3g mm > 1e-4 mm)" % (np.max(np.abs(dm - df)), 1e3 * np.max(dm)),
+          np.max(np.abs(dm - df)) <= 1e-12 and np.max(dm) > 1e-7, out)
     check("calibrate at the truth: the value stays 0.12 mm^2/N (%.9g)"
           % (v * 1e6), abs(v / 0.12e-6 - 1) < 1e-9)
     check("calibrate: no NaN or inf in FIT.h5",
