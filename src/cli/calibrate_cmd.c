@@ -11,9 +11,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#ifdef XD_HAVE_MPI
-#include <mpi.h>
-#endif
 
 #include "cli/cli_impl.h"
 #include "cli/measure_cmd.h"
@@ -96,16 +93,6 @@ static int split_fit(cal_args *a, const char *s) {
   return 0;
 }
 
-static int number(const char *set, const char *v, double *x) {
-  char *end = NULL;
-  *x = strtod(v, &end);
-  if (end == v || *end || !isfinite(*x)) {
-    fprintf(stderr, "crossdyn: error: --set %s: expected an SI number\n", set);
-    return XD_CLI_EXIT_USAGE;
-  }
-  return 0;
-}
-
 /* fit.KEY.min/max and calibrate.*: the command's own --set. */
 static int own_set(cal_args *a, const char *s, int *taken) {
   const char *eq = strchr(s, '=');
@@ -119,11 +106,11 @@ static int own_set(cal_args *a, const char *s, int *taken) {
     else if (strncmp(k, "residual=", 9) == 0 && strcmp(v, "window") == 0) a->o.residual = XD_CALIB_WINDOW;
     else if (strncmp(k, "model=", 6) == 0 && strcmp(v, "sensor") == 0) a->o.chain = chain;
     else if (strncmp(k, "model=", 6) == 0 && strcmp(v, "simulated") == 0) a->o.chain = NULL;
-    else if (strncmp(k, "step=", 5) == 0) return number(s, v, &a->o.step);
-    else if (strncmp(k, "window_start=", 13) == 0) return number(s, v, &a->o.window_start);
-    else if (strncmp(k, "window_end=", 11) == 0) return number(s, v, &a->o.window_end);
+    else if (strncmp(k, "step=", 5) == 0) return xd_cli_set_number(s, v, &a->o.step);
+    else if (strncmp(k, "window_start=", 13) == 0) return xd_cli_set_number(s, v, &a->o.window_start);
+    else if (strncmp(k, "window_end=", 11) == 0) return xd_cli_set_number(s, v, &a->o.window_end);
     else if (strncmp(k, "max_iter=", 9) == 0) {
-      if (number(s, v, &x)) return XD_CLI_EXIT_USAGE;
+      if (xd_cli_set_number(s, v, &x)) return XD_CLI_EXIT_USAGE;
       a->o.max_iter = (int)x;
     } else {
       fprintf(stderr, "crossdyn: error: --set %s: [calibrate] knows residual "
@@ -139,8 +126,10 @@ static int own_set(cal_args *a, const char *s, int *taken) {
     size_t n = strlen(a->o.fit[j]);
     const char *k = s + 4;
     if (strncmp(k, a->o.fit[j], n) != 0) continue;
-    if (strncmp(k + n, ".min=", 5) == 0) return number(s, eq + 1, &a->o.lo[j]);
-    if (strncmp(k + n, ".max=", 5) == 0) return number(s, eq + 1, &a->o.hi[j]);
+    if (strncmp(k + n, ".min=", 5) == 0)
+      return xd_cli_set_number(s, eq + 1, &a->o.lo[j]);
+    if (strncmp(k + n, ".max=", 5) == 0)
+      return xd_cli_set_number(s, eq + 1, &a->o.hi[j]);
   }
   fprintf(stderr, "crossdyn: error: --set %s: expected fit.KEY.min or "
           "fit.KEY.max of a key given to --fit (before it)\n", s);
@@ -178,10 +167,6 @@ static int parse(int argc, char **argv, cal_args *a) {
   a->o.camp_path = pos[1];
   return 0;
 }
-
-#ifdef XD_HAVE_MPI
-static void barrier(void) { MPI_Barrier(MPI_COMM_WORLD); }
-#endif
 
 static void ini_name(const char *out, char *ini, size_t n) {
   snprintf(ini, n, "%s", out);
@@ -224,18 +209,11 @@ int xd_cli_calibrate(int argc, char **argv) {
     snprintf(a.work, sizeof a.work, "%s.work", a.out);
     a.o.sets = a.sets, a.o.n_sets = a.n_sets, a.o.work_dir = a.work;
     a.o.run = xd_cli_fresh_runner, a.o.stop = xd_cli_stop_flag();
-    int rank = 0, mpi = 0;
-#ifdef XD_HAVE_MPI
-    int size = 1;
-    mpi = xd_sweep_mpi_init(&argc, &argv, &rank, &size);
-    if (mpi) a.o.sweep = xd_sweep_run_mpi, a.o.barrier = barrier;
-#endif
+    int rank = 0, mpi = xd_cli_mpi_begin(&argc, &argv, &rank);
+    if (mpi) a.o.sweep = xd_cli_mpi_sweep, a.o.barrier = xd_cli_mpi_barrier;
     a.o.progress = rank == 0 ? stderr : NULL;
     code = calibrate(&a, cmdline, rank);
-#ifdef XD_HAVE_MPI
-    if (mpi) xd_sweep_mpi_finalize();
-#endif
-    (void)mpi;
+    xd_cli_mpi_end(mpi);
   }
   free(cmdline);
   free(a.sets);

@@ -1,10 +1,15 @@
 /* crossdyn CLI: messages and exit codes shared by the commands. */
+#include <math.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+
+#ifdef XD_HAVE_MPI
+#include <mpi.h>
+#endif
 
 #include "cli/cli_impl.h"
 #include "core/clock_impl.h"
@@ -46,6 +51,64 @@ const volatile sig_atomic_t *xd_cli_stop_flag(void) { return &stop_signal; }
 int xd_cli_signal_received(void) {
   return stop_signal == SIGINT || stop_signal == SIGTERM ? (int)stop_signal
                                                           : SIGTERM;
+}
+
+/* ---- MPI: the one place that knows whether the build has it ---- */
+
+#ifdef XD_HAVE_MPI
+int xd_cli_mpi_begin(int *argc, char ***argv, int *rank) {
+  int size = 1;
+  return xd_sweep_mpi_init(argc, argv, rank, &size);
+}
+
+int xd_cli_mpi_sweep(const xd_sweep *sw, const xd_sweep_options *o,
+                     xd_sweep_result *res, xd_error *err) {
+  return xd_sweep_run_mpi(sw, o, res, err);
+}
+
+void xd_cli_mpi_barrier(void) { MPI_Barrier(MPI_COMM_WORLD); }
+
+void xd_cli_mpi_end(int mpi) {
+  if (mpi) xd_sweep_mpi_finalize();
+}
+#else
+/* without MPI (libcrossdyn_mpi not built) every process is rank 0 of one */
+int xd_cli_mpi_begin(int *argc, char ***argv, int *rank) {
+  (void)argc, (void)argv;
+  *rank = 0;
+  return 0;
+}
+
+int xd_cli_mpi_sweep(const xd_sweep *sw, const xd_sweep_options *o,
+                     xd_sweep_result *res, xd_error *err) {
+  return xd_sweep_run(sw, o, res, err);
+}
+
+void xd_cli_mpi_barrier(void) {}
+
+void xd_cli_mpi_end(int mpi) { (void)mpi; }
+#endif
+
+/* ---- the numbers of the commands' own --set ---- */
+
+/* v as a whole finite number: strtod's rules, nothing after it */
+static int finite_number(const char *v, double *x) {
+  char *end = NULL;
+  *x = strtod(v, &end);
+  return end != v && !*end && isfinite(*x);
+}
+
+int xd_cli_set_number(const char *set, const char *v, double *x) {
+  if (finite_number(v, x)) return 0;
+  fprintf(stderr, "crossdyn: error: --set %s: expected an SI number\n", set);
+  return XD_CLI_EXIT_USAGE;
+}
+
+int xd_cli_set_whole(const char *set, const char *v, double lo, double *x) {
+  if (finite_number(v, x) && *x >= lo && *x == floor(*x)) return 0;
+  fprintf(stderr, "crossdyn: error: --set %s: expected a whole number\n",
+          set);
+  return XD_CLI_EXIT_USAGE;
 }
 
 int xd_cli_usage(const char *what, const char *arg, const char *usage) {

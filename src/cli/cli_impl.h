@@ -44,6 +44,27 @@ int xd_cli_fresh_runner(void *ctx, const xd_case *c, xd_params *p,
 /* crossdyn sweep (sweep_cmd.c); returns the exit status. */
 int xd_cli_sweep(int argc, char **argv);
 
+/* MPI for the commands that run under mpirun (sweep, calibrate, predict),
+ * so that only cli_common.c knows whether the program was built with it
+ * (XD_HAVE_MPI) and includes <mpi.h>. xd_cli_mpi_begin: MPI initialised
+ * when the process was started by mpirun (xd_sweep_mpi_init): 1 and this
+ * rank; else, or without MPI in the build, 0 and rank 0. The sweep and the
+ * barrier are for a process where it returned 1: xd_sweep_run_mpi and
+ * MPI_Barrier (xd_sweep_run and nothing in a build without MPI).
+ * xd_cli_mpi_end(mpi): MPI_Finalize when mpi. */
+int xd_cli_mpi_begin(int *argc, char ***argv, int *rank);
+int xd_cli_mpi_sweep(const xd_sweep *sw, const xd_sweep_options *o,
+                     xd_sweep_result *res, xd_error *err);
+void xd_cli_mpi_barrier(void);
+void xd_cli_mpi_end(int mpi);
+
+/* The number VALUE of the command's own "--set KEY=VALUE" (set: the whole
+ * argument, named in the message): 0, or the usage exit status (2) after
+ * "--set SET: expected an SI number" (any finite number) or "expected a
+ * whole number" (an integer >= lo). */
+int xd_cli_set_number(const char *set, const char *v, double *x);
+int xd_cli_set_whole(const char *set, const char *v, double lo, double *x);
+
 #include <signal.h>
 
 /* Exit status: 0 ok, 1 internal error, 2 bad input or usage, 3 solver

@@ -12,9 +12,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#ifdef XD_HAVE_MPI
-#include <mpi.h>
-#endif
 
 #include "cli/cli_impl.h"
 #include "crossdyn/calibrate.h"
@@ -56,14 +53,6 @@ static int usage_error(const char *fmt, const char *arg) {
   return XD_CLI_EXIT_USAGE;
 }
 
-static int whole(const char *set, const char *v, double lo, double *x) {
-  char *end = NULL;
-  *x = strtod(v, &end);
-  if (end == v || *end || !isfinite(*x) || *x < lo || *x != floor(*x))
-    return usage_error("--set %s: expected a whole number", set);
-  return 0;
-}
-
 static int quantity(const char *what, const char *text, const char *si,
                     double *x) {
   xd_units *u = NULL;
@@ -93,14 +82,14 @@ static int own_set(pred_args *a, const char *s, int *taken) {
   size_t kl = (size_t)(eq - k);
   double x;
   if (kl == 6 && strncmp(k, "cycles", 6) == 0)
-    return whole(s, v, 1.0, &a->o.max_cycles);
+    return xd_cli_set_whole(s, v, 1.0, &a->o.max_cycles);
   if (kl == 7 && strncmp(k, "samples", 7) == 0) {
-    if (whole(s, v, 0.0, &x)) return XD_CLI_EXIT_USAGE;
+    if (xd_cli_set_whole(s, v, 0.0, &x)) return XD_CLI_EXIT_USAGE;
     a->o.samples = (size_t)x;
     return 0;
   }
   if (kl == 4 && strncmp(k, "seed", 4) == 0) {
-    if (whole(s, v, 0.0, &x)) return XD_CLI_EXIT_USAGE;
+    if (xd_cli_set_whole(s, v, 0.0, &x)) return XD_CLI_EXIT_USAGE;
     a->o.seed = (unsigned long long)x;
     return 0;
   }
@@ -180,10 +169,6 @@ static int classify(pred_args *a) {
   return 0;
 }
 
-#ifdef XD_HAVE_MPI
-static void barrier(void) { MPI_Barrier(MPI_COMM_WORLD); }
-#endif
-
 static int predict(pred_args *a, const char *cmdline, int rank) {
   xd_error err;
   xd_error_clear(&err);
@@ -218,18 +203,11 @@ int xd_cli_predict(int argc, char **argv) {
     snprintf(a.work, sizeof a.work, "%s.work", a.out ? a.out : "predict");
     a.o.sets = a.sets, a.o.n_sets = a.n_sets, a.o.work_dir = a.work;
     a.o.run = xd_cli_fresh_runner, a.o.stop = xd_cli_stop_flag();
-    int rank = 0, mpi = 0;
-#ifdef XD_HAVE_MPI
-    int size = 1;
-    mpi = xd_sweep_mpi_init(&argc, &argv, &rank, &size);
-    if (mpi) a.o.sweep = xd_sweep_run_mpi, a.o.barrier = barrier;
-#endif
+    int rank = 0, mpi = xd_cli_mpi_begin(&argc, &argv, &rank);
+    if (mpi) a.o.sweep = xd_cli_mpi_sweep, a.o.barrier = xd_cli_mpi_barrier;
     a.o.progress = rank == 0 && !a.quiet ? stderr : NULL;
     code = predict(&a, cmdline, rank);
-#ifdef XD_HAVE_MPI
-    if (mpi) xd_sweep_mpi_finalize();
-#endif
-    (void)mpi;
+    xd_cli_mpi_end(mpi);
   }
   free(cmdline);
   free(a.sets);

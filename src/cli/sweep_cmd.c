@@ -200,12 +200,8 @@ static int run_all(const sweep_args *a, const xd_sweep *sw,
     if (rc == XD_OK) rc = xd_sweep_write_index(sw, a->dir, res, &err);
   } else {
     xd_cli_catch_signals();
-#ifdef XD_HAVE_MPI
-    rc = mpi ? xd_sweep_run_mpi(sw, o, res, &err) : xd_sweep_run(sw, o, res, &err);
-#else
-    (void)mpi;
-    rc = xd_sweep_run(sw, o, res, &err);
-#endif
+    rc = mpi ? xd_cli_mpi_sweep(sw, o, res, &err)
+             : xd_sweep_run(sw, o, res, &err);
   }
   int code = 0;
   if (rank != 0)
@@ -246,14 +242,10 @@ int xd_cli_sweep(int argc, char **argv) {
   int code = parse(argc, argv, &a);
   if (code) return code < 0 ? 0 : code;
   int mpi = 0, rank = 0;
-#ifdef XD_HAVE_MPI
-  int size = 1;
+  /* --case, --index and --list are one process's work: no MPI */
   if (!a.one_case && !a.index && !a.list)
-    mpi = xd_sweep_mpi_init(&argc, &argv, &rank, &size);
-#endif
+    mpi = xd_cli_mpi_begin(&argc, &argv, &rank);
   code = sweep(&a, argc, argv, mpi, rank);
-#ifdef XD_HAVE_MPI
-  if (mpi) xd_sweep_mpi_finalize();
-#endif
+  xd_cli_mpi_end(mpi);
   return code;
 }
