@@ -11,23 +11,12 @@
 #include "crossdyn/case.h"
 #include "io/h5util_impl.h"
 
-
-
 static int has_set(const xd_calib_options *o, const char *key) {
-  size_t n = strlen(key);
-  for (size_t i = 0; i < o->n_sets; ++i)
-    if (strncmp(o->sets[i], key, n) == 0 && o->sets[i][n] == '=') return 1;
-  return 0;
+  return xd_calib_has_set(o->sets, o->n_sets, key);
 }
 
 static int add_fixed(xd_calibration *c, const char *s, xd_error *err) {
-  char **f = realloc(c->fixed, (c->n_fixed + 1) * sizeof *f);
-  if (!f) return xd_error_set(err, XD_ERR_NOMEM, "out of memory");
-  c->fixed = f;
-  if (!(f[c->n_fixed] = malloc(strlen(s) + 1)))
-    return xd_error_set(err, XD_ERR_NOMEM, "out of memory");
-  strcpy(f[c->n_fixed++], s);
-  return XD_OK;
+  return xd_calib_add_fixed(&c->fixed, &c->n_fixed, s, err);
 }
 
 /* The lifecycle of every run: to the last campaign, snapshots at each. */

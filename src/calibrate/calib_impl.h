@@ -29,6 +29,13 @@ int xd_calib_h5_read_vec(hid_t f, const char *file, const char *path,
 int xd_calib_key(const char *name, const xd_params *p, double *value,
                  const char **units, double *lo, double *hi, xd_error *err);
 
+/* The runs' overrides ("section.key=value", calibrate and predict): a copy
+ * of s appended to the list (*list, *n); XD_ERR_NOMEM. */
+int xd_calib_add_fixed(char ***list, size_t *n, const char *s, xd_error *err);
+/* 1 when one of the n sets "KEY=VALUE" gives key ("section.key"): the
+ * user's override wins over the command's default for it. */
+int xd_calib_has_set(const char *const *sets, size_t n, const char *key);
+
 /* Run the cases of sw in dir with the options' runner (and barrier). */
 int xd_calib_run_sweep(const xd_sweep *sw, const char *dir,
                        xd_sweep_runner run, void *ctx, xd_calib_sweep_fn fn,

@@ -38,6 +38,23 @@ int xd_calib_key(const char *name, const xd_params *p, double *value,
   return XD_OK;
 }
 
+int xd_calib_add_fixed(char ***list, size_t *n, const char *s, xd_error *err) {
+  char **f = realloc(*list, (*n + 1) * sizeof *f);
+  if (!f) return xd_error_set(err, XD_ERR_NOMEM, "out of memory");
+  *list = f;
+  if (!(f[*n] = malloc(strlen(s) + 1)))
+    return xd_error_set(err, XD_ERR_NOMEM, "out of memory");
+  strcpy(f[(*n)++], s);
+  return XD_OK;
+}
+
+int xd_calib_has_set(const char *const *sets, size_t n, const char *key) {
+  size_t len = strlen(key);
+  for (size_t i = 0; i < n; ++i)
+    if (strncmp(sets[i], key, len) == 0 && sets[i][len] == '=') return 1;
+  return 0;
+}
+
 int xd_calib_run_sweep(const xd_sweep *sw, const char *dir,
                        xd_sweep_runner run, void *ctx, xd_calib_sweep_fn fn,
                        void (*barrier)(void),

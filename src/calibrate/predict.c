@@ -171,20 +171,7 @@ static int load_fit(xd_prediction *p, xd_error *err) {
 /* ---- the runs ---- */
 
 static int add_fixed(xd_prediction *p, const char *s, xd_error *err) {
-  char **f = realloc(p->fixed, (p->n_fixed + 1) * sizeof *f);
-  if (!f) return xd_error_set(err, XD_ERR_NOMEM, "out of memory");
-  p->fixed = f;
-  if (!(f[p->n_fixed] = malloc(strlen(s) + 1)))
-    return xd_error_set(err, XD_ERR_NOMEM, "out of memory");
-  strcpy(f[p->n_fixed++], s);
-  return XD_OK;
-}
-
-static int has_set(const xd_predict_options *o, const char *key) {
-  size_t n = strlen(key);
-  for (size_t i = 0; i < o->n_sets; ++i)
-    if (strncmp(o->sets[i], key, n) == 0 && o->sets[i][n] == '=') return 1;
-  return 0;
+  return xd_calib_add_fixed(&p->fixed, &p->n_fixed, s, err);
 }
 
 /* The base case's parameters: longterm.cycles and the axle load. */
@@ -287,7 +274,7 @@ static int create(xd_prediction *p, xd_error *err) {
   char buf[128];
   snprintf(buf, sizeof buf, "longterm.cycles=%.15g", ceil(p->max_cycles));
   XD_TRY(add_fixed(p, buf, err));
-  if (!has_set(o, "longterm.snapshots")) {
+  if (!xd_calib_has_set(o->sets, o->n_sets, "longterm.snapshots")) {
     snprintf(buf, sizeof buf, "longterm.snapshots=%d", SNAPSHOTS);
     XD_TRY(add_fixed(p, buf, err));
   }
