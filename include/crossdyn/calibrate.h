@@ -133,7 +133,9 @@ XD_API void xd_calibration_destroy(xd_calibration **c);
 XD_API int xd_calibration_run(xd_calibration *c, xd_error *err);
 /* The summary (values, standard errors, correlation, identifiability). */
 XD_API void xd_calibration_print(const xd_calibration *c, FILE *f);
-/* FIT.h5 (as .partial, renamed) and the fitted case as INI (ini_path). */
+/* FIT.h5 and the fitted case as INI (ini_path, or NULL), each written as
+ * NAME.partial and renamed when both are written, FIT.h5 first; on failure
+ * the .partial files are removed and the files there were stay. */
 XD_API int xd_calibration_write(const xd_calibration *c, const char *path,
                                 const char *ini_path, const char *cmdline,
                                 xd_error *err);

@@ -370,30 +370,63 @@ static int write_ini(FILE *fp, const char *cmdline, const char *ini) {
   return bad ? -1 : 0;
 }
 
+/* FIT.ini into partial; a write error the stream buffered shows at fclose.
+ * A partial it made is removed on failure (never a file it did not make,
+ * such as a directory of that name). */
+static int write_ini_file(const char *partial, const char *cmdline,
+                          const char *ini, xd_error *err) {
+  FILE *fp = fopen(partial, "w");
+  if (!fp) return xd_error_set(err, XD_ERR_IO, "%s: cannot write", partial);
+  int bad = write_ini(fp, cmdline, ini) < 0;
+  bad |= fclose(fp) != 0;
+  if (!bad) return XD_OK;
+  remove(partial);
+  return xd_error_set(err, XD_ERR_IO, "%s: cannot write", partial);
+}
+
+/* FIT.h5 into partial, removed on failure as write_ini_file's. */
+static int write_h5_file(const xd_calibration *c, const char *partial,
+                         const char *cmdline, const char *ini, xd_error *err) {
+  hid_t f = H5Fcreate(partial, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (f < 0) return xd_error_set(err, XD_ERR_IO, "%s: cannot create", partial);
+  H5LTset_attribute_string(f, "/", "command_line", cmdline ? cmdline : "");
+  H5LTset_attribute_string(f, "/", "campaign_file", c->o.camp_path);
+  int bad = write_fit(c, f, ini) < 0;
+  bad |= H5Fclose(f) < 0;
+  if (!bad) return XD_OK;
+  remove(partial);
+  return xd_error_set(err, XD_ERR_IO, "%s: write failed", partial);
+}
+
 int xd_calibration_write(const xd_calibration *c, const char *path,
                          const char *ini_path, const char *cmdline,
                          xd_error *err) {
   char *ini = NULL;
   XD_TRY(fitted_ini(c, &ini, err));
+  char h5_partial[XD_PATH_MAX + 16], ini_partial[XD_PATH_MAX + 16] = "";
+  snprintf(h5_partial, sizeof h5_partial, "%s.partial", path);
   int rc = XD_OK;
   if (ini_path) {
-    FILE *fp = fopen(ini_path, "w");
-    if (!fp || write_ini(fp, cmdline ? cmdline : "calibrate", ini) < 0)
-      rc = xd_error_set(err, XD_ERR_IO, "%s: cannot write", ini_path);
-    if (fp) fclose(fp);
+    snprintf(ini_partial, sizeof ini_partial, "%s.partial", ini_path);
+    rc = write_ini_file(ini_partial, cmdline ? cmdline : "calibrate", ini,
+                        err);
   }
-  char partial[XD_PATH_MAX + 16];
-  snprintf(partial, sizeof partial, "%s.partial", path);
-  hid_t f = rc == XD_OK ? H5Fcreate(partial, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT) : -1;
-  if (rc == XD_OK && f < 0) rc = xd_error_set(err, XD_ERR_IO, "%s: cannot create", partial);
+  /* nothing renamed before both are written, so a failed run leaves the
+   * FIT.h5 and FIT.ini there were; FIT.h5 first, the fit's record (only
+   * a failing rename of FIT.ini, an I/O error, leaves a new FIT.h5 beside
+   * an old FIT.ini) */
   if (rc == XD_OK) {
-    H5LTset_attribute_string(f, "/", "command_line", cmdline ? cmdline : "");
-    H5LTset_attribute_string(f, "/", "campaign_file", c->o.camp_path);
-    if (write_fit(c, f, ini) < 0) rc = xd_error_set(err, XD_ERR_IO, "%s: write failed", partial);
+    rc = write_h5_file(c, h5_partial, cmdline, ini, err);
+    if (rc == XD_OK && rename(h5_partial, path) != 0) {
+      rc = xd_error_set(err, XD_ERR_IO, "%s: cannot rename to %s",
+                        h5_partial, path);
+      remove(h5_partial);
+    }
+    if (rc == XD_OK && ini_path && rename(ini_partial, ini_path) != 0)
+      rc = xd_error_set(err, XD_ERR_IO, "%s: cannot rename to %s",
+                        ini_partial, ini_path);
+    if (rc != XD_OK && ini_path) remove(ini_partial);
   }
-  if (f >= 0) H5Fclose(f);
-  if (rc == XD_OK && rename(partial, path) != 0)
-    rc = xd_error_set(err, XD_ERR_IO, "%s: cannot rename to %s", partial, path);
   free(ini);
   return rc;
 }
