@@ -29,7 +29,9 @@ mm^2/N, then
   - predict of a case with an unreachable limit: exit 0, "not reached",
     the _FillValue;
   - bad input: exit 2, one message naming the key, file or dataset, and
-    no output file.
+    no output file;
+  - a calibrate whose FIT.h5 cannot be written: exit 4, and the FIT.ini
+    and FIT.h5 of the first calibrate untouched.
 Prints one line per check; exits 1 if any failed.
 """
 import os
@@ -294,6 +296,24 @@ def main():
                "settlement.plastic_constant,settlement.viscoplastic_constant,"
                "settlement.ballast_stiffness,vehicle.speed", "-o", F],
               ["camp.h5", "residuals"], F)
+
+    # a calibrate that fails after its runs (FIT.h5.partial cannot be
+    # made: a directory of that name) leaves the FIT.ini and FIT.h5 there
+    # were, byte for byte and unwritten (its own FIT.ini would differ: the
+    # command line, --quiet)
+    kept = [os.path.join(work, n) for n in ("fit.ini", "fit.h5")]
+    before = [(open(k, "rb").read(), os.stat(k).st_mtime_ns) for k in kept]
+    os.mkdir(kept[1] + ".partial")
+    rc, so, se_ = run([cx, "calibrate", "default", "camp.h5"] + GEOM +
+                      ["--fit", "settlement.plastic_constant", "--set",
+                       "settlement.plastic_constant=0.12 mm^2/N", "--set",
+                       "calibrate.model=sensor", "-o", "fit.h5", "--quiet"],
+                      work)
+    os.rmdir(kept[1] + ".partial")
+    after = [(open(k, "rb").read(), os.stat(k).st_mtime_ns) for k in kept]
+    check("calibrate failing to write FIT.h5: exit 4, FIT.ini and FIT.h5 "
+          "untouched, no FIT.ini.partial", rc == 4 and after == before and
+          not os.path.exists(kept[0] + ".partial"), "exit %d, %s" % (rc, se_))
     del pr
     if FAILED:
         print("%d check(s) failed" % len(FAILED))
