@@ -50,6 +50,58 @@ static void test_covariance(void **state) {
                    XD_ERR_SOLVER);
 }
 
+/* The whitening of residuals relative to a first campaign: W = (I + 1
+ * 1^T)^(-1/2) gives W^T W (I + 1 1^T) = I to rounding (m = 1..6), and
+ * differences D_k = e_k - e_0 of independent unit-variance errors come out
+ * with unit covariance (Monte Carlo, 20000 draws: within 0.05 of I). */
+static double gauss(uint64_t *s) { /* Box-Muller on a 64-bit LCG */
+  double u[2];
+  for (int i = 0; i < 2; ++i) {
+    *s = *s * 6364136223846793005ULL + 1442695040888963407ULL;
+    u[i] = ((double)(*s >> 11) + 0.5) / 9007199254740992.0;
+  }
+  return sqrt(-2.0 * log(u[0])) * cos(6.283185307179586 * u[1]);
+}
+
+static void test_whiten(void **state) {
+  (void)state;
+  for (size_t m = 1; m <= 6; ++m) {
+    double W[36] = {0};
+    for (size_t i = 0; i < m; ++i) W[i * m + i] = 1.0; /* columns e_i */
+    for (size_t i = 0; i < m; ++i) xd_calib_whiten(W + i * m, m, 1);
+    for (size_t i = 0; i < m; ++i)
+      for (size_t j = 0; j < m; ++j) {
+        double v = 0.0; /* (W^T W (I + 1 1^T))_ij */
+        for (size_t l = 0; l < m; ++l) {
+          double wtw = 0.0;
+          for (size_t k = 0; k < m; ++k) wtw += W[i * m + k] * W[l * m + k];
+          v += wtw * ((l == j) + 1.0);
+        }
+        assert_true(fabs(v - (i == j)) < 1e-13);
+      }
+  }
+  /* per = 2: the columns are whitened separately */
+  double f[6] = {1, 10, 2, 20, 3, 30}, g[3] = {1, 2, 3}, h[3] = {10, 20, 30};
+  xd_calib_whiten(f, 3, 2);
+  xd_calib_whiten(g, 3, 1);
+  xd_calib_whiten(h, 3, 1);
+  for (size_t k = 0; k < 3; ++k)
+    assert_true(f[2 * k] == g[k] && f[2 * k + 1] == h[k]);
+  enum { M = 4, DRAWS = 20000 };
+  uint64_t s = 12345;
+  double C[M * M] = {0};
+  for (int d = 0; d < DRAWS; ++d) {
+    double e0 = gauss(&s), D[M];
+    for (size_t k = 0; k < M; ++k) D[k] = gauss(&s) - e0;
+    xd_calib_whiten(D, M, 1);
+    for (size_t i = 0; i < M; ++i)
+      for (size_t j = 0; j < M; ++j) C[i * M + j] += D[i] * D[j] / DRAWS;
+  }
+  for (size_t i = 0; i < M; ++i)
+    for (size_t j = 0; j < M; ++j)
+      assert_true(fabs(C[i * M + j] - (i == j)) < 0.05);
+}
+
 /* Eigenvalues of [[2,1],[1,2]] are 1 and 3 (condition 3); of a 3x3
  * correlation with rho: 1 - rho (twice) and 1 + 2 rho. */
 static void test_eigen(void **state) {
@@ -105,6 +157,7 @@ static void test_normal(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_map),       cmocka_unit_test(test_covariance),
+      cmocka_unit_test(test_whiten),
       cmocka_unit_test(test_eigen),     cmocka_unit_test(test_cholesky),
       cmocka_unit_test(test_crossing),  cmocka_unit_test(test_normal),
   };

@@ -291,6 +291,18 @@ def main():
                "settlement.plastic_constant", "--set",
                "fit.settlement.plastic_constant.max=1e-9", "-o", F],
               ["fit.settlement.plastic_constant.min/max"], F)
+    bad_input(cx, work, "calibrate: a sigma in kg",
+              ["calibrate", "default", "camp.h5", "--fit",
+               "settlement.plastic_constant", "--set", "calibrate.sigma=2 kg",
+               "-o", F], ["calibrate.sigma"], F)
+    bad_input(cx, work, "calibrate: a negative sigma",
+              ["calibrate", "default", "camp.h5", "--fit",
+               "settlement.plastic_constant", "--set",
+               "calibrate.sigma=-2 um", "-o", F], ["calibrate.sigma"], F)
+    bad_input(cx, work, "calibrate: max_iter not a whole number",
+              ["calibrate", "default", "camp.h5", "--fit",
+               "settlement.plastic_constant", "--set",
+               "calibrate.max_iter=2.5", "-o", F], ["calibrate.max_iter"], F)
     bad_input(cx, work, "calibrate: more keys than campaigns",
               ["calibrate", "default", "camp.h5", "--fit",
                "settlement.plastic_constant,settlement.viscoplastic_constant,"

@@ -16,8 +16,10 @@ nose). Every fit starts from the defaults and puts the model through the
 same chain (calibrate.model=sensor).
 
   A  recovery without noise: both keys within 1 % of the truth;
-  B  sensor noise 0.5 m/s^2, five seeds (the measured chain only): the
-     truth within two standard errors in at least four of five fits;
+  B  sensor noise 0.5 m/s^2, five seeds, campaigns every 5e4 cycles to
+     5e5 (the measured chain only): the truth within two standard errors
+     (s^2 from the residual) in at least four of five fits; and the noise
+     level of one campaign's nose value, noisy minus noise-free;
   A1 one key where the lifecycle is well determined (campaigns up to 1e5
      cycles, viscoplastic_constant fixed at the truth): plastic_constant
      within 1 % of the truth from 0.16 mm^2/N;
@@ -25,10 +27,12 @@ same chain (calibrate.model=sensor).
      the growth is c_P1 |c_P2| N / 3 to first order: the pair is reported
      as not separable (|correlation| > 0.98, the words "cannot be told
      apart");
-  D  prediction: fits to the first 3, 4 and 5 campaigns, then `predict`
-     with 20 samples at a nose-settlement limit that the truth reaches
-     after the last campaign: the truth's tonnage at the limit inside each
-     band, and the band narrowing as campaigns are added.
+  D  prediction: fits to the first 3, 4 and 5 of noisy campaigns (seed
+     1) with calibrate.sigma = B's noise level (3 campaigns leave no
+     degree of freedom for s^2), then `predict` with 20 samples at a
+     nose-settlement limit that the truth reaches after the last campaign:
+     the truth's tonnage at the limit inside each band, and the band
+     narrowing as campaigns are added.
 
 Writes OUTDIR/report.md (every figure below comes from this run) and
 OUTDIR/predict_*.png; prints one line per check; exits 1 if any failed.
@@ -55,6 +59,13 @@ KEYS = "settlement.plastic_constant,settlement.viscoplastic_constant"
 CAMPAIGNS = [5000, 50000, 100000, 200000, 300000, 500000]
 EARLY = [2000, 10000, 20000, 35000, 50000]
 REGULAR = [5000, 25000, 50000, 75000, 100000]
+# B: the campaigns of A and five more between them (10 residuals, 8 degrees
+# of freedom for s^2)
+NOISY = [5000, 50000, 100000, 150000, 200000, 250000, 300000, 350000,
+         400000, 450000, 500000]
+# D: the first 3, 4 and 5 of these, with noise (seed 1)
+PRED = [5000, 100000, 200000, 300000, 400000, 500000]
+SIGMA = []  # B's measured standard error of one campaign's nose value (m)
 FILL = 9.969209968386869e36
 FAILED = []
 REPORT = []
@@ -121,6 +132,13 @@ def measured(cx, work, cycles, noise=0.0, seed=1):
     return camp
 
 
+def nose_values(work, camp):
+    """Each campaign's levelled trajectory at the nose (m)."""
+    with h5py.File(os.path.join(work, camp), "r") as f:
+        xr = f["/campaign/x_from_nose"][()]
+        return f["/campaign/z"][()][:, int(np.argmin(np.abs(xr)))]
+
+
 def fit(cx, work, camp, name, mpi=None, extra=()):
     out, wall = must([cx, "calibrate", "default", camp] + GEOM +
                      ["--fit", KEYS, "--set", "calibrate.model=sensor",
@@ -180,12 +198,14 @@ def part_a1(cx, out):
 
 
 def part_b(cx, out):
-    work = os.path.join(out, "main")
+    work = os.path.join(out, "noisy")
     truth = np.array([TRUTH[k][0] for k in KEYS.split(",")])
+    clean = nose_values(work, measured(cx, work, NOISY))
     inside = 0
-    rows = []
+    rows, noise = [], []
     for seed in range(1, 6):
-        camp = measured(cx, work, CAMPAIGNS, noise=0.5, seed=seed)
+        camp = measured(cx, work, NOISY, noise=0.5, seed=seed)
+        noise += list(nose_values(work, camp) - clean)
         r = fit(cx, work, camp, "fit_b%d.h5" % seed)
         z = np.abs(r["value"] - truth) / r["se"]
         ok = bool(np.all(z <= 2.0))
@@ -194,9 +214,16 @@ def part_b(cx, out):
             seed, r["value"][0] * 1e6, r["se"][0] * 1e6, r["value"][1],
             r["se"][1], z[0], z[1], "yes" if ok else "no"))
         print("  B seed %d: %s" % (seed, rows[-1]))
-    REPORT.append("\n## B. Sensor noise 0.5 m/s^2, five seeds\n\n| seed | "
+        sys.stdout.flush()
+    sigma = float(np.sqrt(np.mean(np.square(noise))))
+    SIGMA.append(sigma)
+    REPORT.append("\n## B. Sensor noise 0.5 m/s^2, five seeds (campaigns at "
+                  "%s cycles)\n\nThe noise of one campaign's levelled "
+                  "trajectory at the nose (noisy minus noise-free, %d "
+                  "campaigns): %.3g um rms.\n\n| seed | "
                   "plastic_constant [mm^2/N] | viscoplastic_constant | "
-                  "|error| / SE | within 2 SE |\n|---|---|---|---|---|\n" +
+                  "|error| / SE | within 2 SE |\n|---|---|---|---|---|\n" % (
+                      NOISY, len(noise), sigma * 1e6) +
                   "\n".join(rows) + "\n")
     check("B: the truth within two standard errors in %d of 5 fits (>= 4)"
           % inside, inside >= 4)
@@ -226,8 +253,12 @@ def crossing(c, y, limit):
 
 
 def part_d(cx, out, src):
-    work = os.path.join(out, "main")
-    camp = measured(cx, work, CAMPAIGNS)
+    work = os.path.join(out, "pred")
+    if not SIGMA:  # B not run: its noise level from one seed here
+        clean = nose_values(work, measured(cx, work, PRED))
+        SIGMA.append(float(np.sqrt(np.mean(np.square(nose_values(
+            work, measured(cx, work, PRED, noise=0.5, seed=2)) - clean)))))
+    camp = measured(cx, work, PRED, noise=0.5, seed=1)
     # the truth's nose settlement to 2e6 cycles, and a limit it reaches
     # after the last campaign
     pt, _ = must([cx, "predict", "default"] + GEOM + truth_sets() +
@@ -238,28 +269,32 @@ def part_d(cx, out, src):
         cy = f["/predict/cycle"][()]
         s = f["/predict/nose_settlement"][0]
         axle = float(f["/predict"].attrs["axle_load"])
-    s_last = np.interp(np.log(CAMPAIGNS[-1]), np.log(cy), s)
+    s_last = np.interp(np.log(PRED[-1]), np.log(cy), s)
     limit = s_last + 0.5 * (s[-1] - s_last)
     c_true = crossing(cy, s, limit)
-    REPORT.append("\n## D. Prediction\n\nlimit nose_settlement = %.4f mm, "
+    REPORT.append("\n## D. Prediction\n\nCampaigns with sensor noise 0.5 "
+                  "m/s^2 (seed 1) at %s cycles, the first 3, 4 and 5 of them; "
+                  "calibrate.sigma = %.3g um (B's noise level). "
+                  "limit nose_settlement = %.4f mm, "
                   "reached by the truth at %.4g cycles (%.4g Mt)\n\n| "
                   "campaigns | fitted plastic_constant, viscoplastic_constant "
                   "| predicted | 5-95 %% band [Mt] | width [Mt] | truth "
                   "inside |\n|---|---|---|---|---|---|\n" % (
-                      limit * 1e3, c_true, c_true * axle / 1e9))
+                      PRED, SIGMA[0] * 1e6, limit * 1e3, c_true, c_true * axle / 1e9))
     widths = []
     # the first k campaigns: the first, then k - 1 more
     for k in (3, 4, 5):
         sub = os.path.join(out, "d%d" % k)
         os.makedirs(sub, exist_ok=True)
-        cyc = CAMPAIGNS[:k]
+        cyc = PRED[:k]
         trajs = []
         for c in cyc:
-            t = "traj_n0_s1_%07d.h5" % c
+            t = "traj_n0.5_s1_%07d.h5" % c
             shutil.copy(os.path.join(work, t), os.path.join(sub, t))
             trajs.append(t)
         must([cx, "campaign"] + trajs + ["-o", "camp.h5", "-q"] + REF, sub)
-        r = fit(cx, sub, "camp.h5", "fit.h5")
+        r = fit(cx, sub, "camp.h5", "fit.h5",
+                extra=["--set", "calibrate.sigma=%.6g m" % SIGMA[0]])
         must([cx, "predict", "fit.h5", "--limit",
               "nose_settlement=%.9g mm" % (limit * 1e3),
               "--set", "predict.cycles=2000000", "-o", "pred.h5", "-q"], sub)

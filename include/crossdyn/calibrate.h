@@ -49,6 +49,12 @@ XD_API double xd_calib_to_theta(const xd_calib_map *m, double u);
 /* d theta / d u at u (the chain rule of the covariance). */
 XD_API double xd_calib_dtheta_du(const xd_calib_map *m, double u);
 
+/* Generalised least squares for residuals relative to a first campaign
+ * (docs/calibration.md, "Statistics"): f holds m campaigns of per values
+ * each (f[k per + j]); every column j over k is multiplied in place by
+ * (I + 1 1^T)^(-1/2) = I + b 1 1^T, b = (1/sqrt(1 + m) - 1)/m. */
+XD_API void xd_calib_whiten(double *f, size_t m, size_t per);
+
 /* cov = s2 (J^T J)^-1 of the m x n Jacobian J (column-major, leading
  * dimension ldj >= m); XD_ERR_SOLVER when J^T J is not positive definite
  * (the parameters cannot be told apart at all). */
@@ -112,6 +118,9 @@ typedef struct {
   void (*barrier)(void);          /* after each sweep (MPI), or NULL */
   int max_iter;                   /* Jacobians (0: 20) */
   double step;                    /* forward-difference step in u (0: 0.05) */
+  double sigma;                   /* the standard error of one campaign's
+                                     measured value (m); 0: estimated from
+                                     the residual, s^2 = SSR / (m - n) */
   xd_calib_chain_fn chain;        /* NULL: the simulated in-band growth
                                      (campaign --compare); else the model
                                      side through the measured chain */

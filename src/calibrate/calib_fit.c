@@ -203,7 +203,8 @@ static int statistics(xd_calibration *c, xd_error *err) {
   size_t dof = c->m > c->n ? c->m - c->n : 0;
   double ssr = 0.0;
   for (size_t i = 0; i < c->m; ++i) ssr += c->f[i] * c->f[i];
-  c->s2 = ssr / (double)(dof ? dof : c->m);
+  c->s2 = c->o.sigma > 0.0 ? c->o.sigma * c->o.sigma
+                           : ssr / (double)(dof ? dof : c->m);
   for (size_t j = 0; j < c->n; ++j)
     c->theta[j] = xd_calib_to_theta(&c->map[j], c->u[j]);
   double cov_u[XD_CALIB_NMAX * XD_CALIB_NMAX];
@@ -321,6 +322,8 @@ static int write_fit(const xd_calibration *c, hid_t f, const char *ini) {
   double cond = isfinite(c->cond) ? c->cond : XD_FILL_VALUE;
   bad |= H5LTset_attribute_double(f, "/fit", "condition_number", &cond, 1) < 0;
   bad |= H5LTset_attribute_double(f, "/fit", "s2", &c->s2, 1) < 0;
+  const double sig = c->o.sigma > 0.0 ? c->o.sigma : XD_FILL_VALUE;
+  bad |= H5LTset_attribute_double(f, "/fit", "sigma", &sig, 1) < 0;
   bad |= H5LTset_attribute_double(f, "/fit", "axle_load", &c->axle_load, 1) < 0;
   bad |= H5LTset_attribute_int(f, "/fit", "lmder_info", &c->info, 1) < 0;
   bad |= xd_calib_h5_vec(f, "/fit/value", c->theta, n, units, "fitted values (SI, units attribute of /fit per key)");

@@ -165,3 +165,19 @@ double xd_calib_normal(unsigned long long *state) {
   }
   return sqrt(-2.0 * log(u[0])) * cos(6.283185307179586476925 * u[1]);
 }
+
+/* The campaigns after the first share its measurement: D_k = d_k - d_0,
+ * so with independent errors of equal variance in the d_k the residuals
+ * of one grid point have the covariance s^2 (I + 1 1^T) over k. Its
+ * inverse square root is I + b 1 1^T with (1 + b m)^2 = 1/(1 + m); the
+ * least squares of W f are then the generalised least squares of f, and
+ * s^2 (J^T J)^-1 of the whitened Jacobian the covariance of the keys. */
+void xd_calib_whiten(double *f, size_t m, size_t per) {
+  if (m == 0) return;
+  const double b = (1.0 / sqrt(1.0 + (double)m) - 1.0) / (double)m;
+  for (size_t j = 0; j < per; ++j) {
+    double s = 0.0;
+    for (size_t k = 0; k < m; ++k) s += f[k * per + j];
+    for (size_t k = 0; k < m; ++k) f[k * per + j] += b * s;
+  }
+}

@@ -121,7 +121,8 @@ static int chain_campaign(xd_calibration *c, const char *life,
   return rc;
 }
 
-/* Simulated (or chained) minus measured, per campaign after the first. */
+/* Simulated (or chained) minus measured, per campaign after the first,
+ * whitened for the first campaign they share (xd_calib_whiten). */
 static void residual_fill(const xd_calibration *c, const double *nose,
                           const double *growth, double *f) {
   const xd_campaign *m = c->camp;
@@ -135,6 +136,7 @@ static void residual_fill(const xd_calibration *c, const double *nose,
       if (m->x_rel[j] >= c->o.window_start && m->x_rel[j] <= c->o.window_end)
         f[r++] = growth[k * m->n_x + j] - m->growth[k * m->n_x + j];
   }
+  if (m->n_camp > 1) xd_calib_whiten(f, m->n_camp - 1, r / (m->n_camp - 1));
 }
 
 static double rms_diff(const double *a, const double *b, size_t n) {

@@ -32,6 +32,8 @@ static const char calibrate_usage[] =
     "  --set calibrate.model=sensor           the model side through sensor and\n"
     "        trajectory as the measurements (default simulated: --compare)\n"
     "  --set calibrate.step=H                 forward-difference step in u (0.05)\n"
+    "  --set calibrate.sigma=\"2 um\"         the standard error of one campaign's\n"
+    "        measured value (default: estimated from the residual)\n"
     "  --set section.key=value                any other: every run's case\n";
 
 typedef struct {
@@ -109,13 +111,22 @@ static int own_set(cal_args *a, const char *s, int *taken) {
     else if (strncmp(k, "step=", 5) == 0) return xd_cli_set_number(s, v, &a->o.step);
     else if (strncmp(k, "window_start=", 13) == 0) return xd_cli_set_number(s, v, &a->o.window_start);
     else if (strncmp(k, "window_end=", 11) == 0) return xd_cli_set_number(s, v, &a->o.window_end);
+    else if (strncmp(k, "sigma=", 6) == 0) {
+      if (xd_cli_set_quantity("calibrate.sigma", v, "m", &a->o.sigma))
+        return XD_CLI_EXIT_USAGE;
+      if (!(a->o.sigma > 0.0)) {
+        fprintf(stderr, "crossdyn: error: --set %s: calibrate.sigma must be "
+                "a positive length\n", s);
+        return XD_CLI_EXIT_USAGE;
+      }
+    }
     else if (strncmp(k, "max_iter=", 9) == 0) {
-      if (xd_cli_set_number(s, v, &x)) return XD_CLI_EXIT_USAGE;
-      a->o.max_iter = (int)x;
+      if (xd_cli_set_whole(s, v, 1.0, &x)) return XD_CLI_EXIT_USAGE;
+      a->o.max_iter = (int)fmin(x, 1e6);
     } else {
       fprintf(stderr, "crossdyn: error: --set %s: [calibrate] knows residual "
               "(nose, window), window_start, window_end, max_iter, model (simulated, "
-              "sensor), step\n", s);
+              "sensor), step, sigma\n", s);
       return XD_CLI_EXIT_USAGE;
     }
     return 0;

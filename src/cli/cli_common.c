@@ -13,6 +13,7 @@
 
 #include "cli/cli_impl.h"
 #include "core/clock_impl.h"
+#include "io/units_impl.h"
 
 int xd_cli_exit_code(int code) {
   switch (code) {
@@ -109,6 +110,24 @@ int xd_cli_set_whole(const char *set, const char *v, double lo, double *x) {
   fprintf(stderr, "crossdyn: error: --set %s: expected a whole number\n",
           set);
   return XD_CLI_EXIT_USAGE;
+}
+
+int xd_cli_set_quantity(const char *what, const char *text, const char *si,
+                        double *x) {
+  xd_units *u = NULL;
+  xd_error err;
+  xd_error_clear(&err);
+  char why[256] = "";
+  int rc = xd_units_create(&u, &err);
+  if (rc == XD_OK)
+    rc = xd_units_parse_quantity(u, text, si, x, why, sizeof why);
+  xd_units_destroy(&u);
+  if (rc != XD_OK || !isfinite(*x)) {
+    fprintf(stderr, "crossdyn: error: %s = '%s': %s\n", what, text,
+            why[0] ? why : "expected a number and a unit");
+    return XD_CLI_EXIT_USAGE;
+  }
+  return 0;
 }
 
 int xd_cli_usage(const char *what, const char *arg, const char *usage) {

@@ -64,6 +64,10 @@ void xd_cli_mpi_end(int mpi);
  * whole number" (an integer >= lo). */
 int xd_cli_set_number(const char *set, const char *v, double *x);
 int xd_cli_set_whole(const char *set, const char *v, double lo, double *x);
+/* A quantity with its unit ("2 um"), converted to the SI unit si; exit 2
+ * with a message naming what on failure. */
+int xd_cli_set_quantity(const char *what, const char *text, const char *si,
+                        double *x);
 
 #include <signal.h>
 

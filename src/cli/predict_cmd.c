@@ -53,24 +53,6 @@ static int usage_error(const char *fmt, const char *arg) {
   return XD_CLI_EXIT_USAGE;
 }
 
-static int quantity(const char *what, const char *text, const char *si,
-                    double *x) {
-  xd_units *u = NULL;
-  xd_error err;
-  xd_error_clear(&err);
-  char why[256] = "";
-  int rc = xd_units_create(&u, &err);
-  if (rc == XD_OK)
-    rc = xd_units_parse_quantity(u, text, si, x, why, sizeof why);
-  xd_units_destroy(&u);
-  if (rc != XD_OK || !isfinite(*x)) {
-    fprintf(stderr, "crossdyn: error: %s = '%s': %s\n", what, text,
-            why[0] ? why : "expected a number and a unit");
-    return XD_CLI_EXIT_USAGE;
-  }
-  return 0;
-}
-
 /* predict.*: the command's own --set. */
 static int own_set(pred_args *a, const char *s, int *taken) {
   const char *eq = strchr(s, '=');
@@ -94,7 +76,7 @@ static int own_set(pred_args *a, const char *s, int *taken) {
     return 0;
   }
   if (kl == 13 && strncmp(k, "daily_tonnage", 13) == 0) {
-    if (quantity("predict.daily_tonnage", v, "kg/s", &a->o.daily_tonnage))
+    if (xd_cli_set_quantity("predict.daily_tonnage", v, "kg/s", &a->o.daily_tonnage))
       return XD_CLI_EXIT_USAGE;
     if (!(a->o.daily_tonnage > 0.0))
       return usage_error("--set %s: expected a traffic > 0", s);
@@ -111,7 +93,7 @@ static int parse_limit(pred_args *a) {
     return usage_error("--limit %s: expected nose_settlement=VALUE (a length)",
                        a->limit);
   a->o.quantity = XD_PREDICT_NOSE_SETTLEMENT;
-  if (quantity("--limit nose_settlement", eq + 1, "m", &a->o.limit))
+  if (xd_cli_set_quantity("--limit nose_settlement", eq + 1, "m", &a->o.limit))
     return XD_CLI_EXIT_USAGE;
   if (!(a->o.limit > 0.0))
     return usage_error("--limit %s: expected a length > 0", a->limit);
