@@ -303,6 +303,15 @@ def main():
               ["calibrate", "default", "camp.h5", "--fit",
                "settlement.plastic_constant", "--set",
                "calibrate.max_iter=2.5", "-o", F], ["calibrate.max_iter"], F)
+    shutil.copy(os.path.join(work, "fit.ini"), os.path.join(work, "own.ini"))
+    before = open(os.path.join(work, "own.ini"), "rb").read()
+    bad_input(cx, work, "calibrate: FIT.ini would be the case file",
+              ["calibrate", "own.ini", "camp.h5", "--fit",
+               "settlement.plastic_constant", "-o",
+               os.path.join(work, "own.h5")], ["-o", "case file"],
+              os.path.join(work, "own.h5"))
+    check("calibrate: the case file own.ini is untouched",
+          open(os.path.join(work, "own.ini"), "rb").read() == before)
     bad_input(cx, work, "calibrate: more keys than campaigns",
               ["calibrate", "default", "camp.h5", "--fit",
                "settlement.plastic_constant,settlement.viscoplastic_constant,"

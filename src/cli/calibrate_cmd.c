@@ -194,6 +194,10 @@ static int calibrate(cal_args *a, char *cmdline, int rank) {
   ini_name(a->out, ini, sizeof ini);
   int rc = xd_cli_check_output_path(a->out, "-o", a->o.case_path,
                                     a->o.camp_path, &err);
+  /* the fitted case beside it must not overwrite the case it starts from */
+  if (rc == XD_OK)
+    rc = xd_cli_check_output_path(ini, "-o, its fitted case (.ini)",
+                                  a->o.case_path, a->o.camp_path, &err);
   if (rc == XD_OK) rc = xd_calibration_create(&a->o, &c, &err);
   if (rc == XD_OK) {
     xd_cli_catch_signals();

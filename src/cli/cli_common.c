@@ -182,7 +182,7 @@ int xd_cli_check_output_path(const char *path, const char *label,
     why = "exists and is not a regular file";
   if (!why) return XD_OK;
   return xd_error_set(err, XD_ERR_INPUT,
-                      "%s: %s; expected another name for the HDF5 output",
+                      "%s: %s; expected another name for the output",
                       label, why);
 }
 
