@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # The worked example of docs/calibration.md: a synthetic crossing measured
-# five times, the settlement constants fitted to the campaign, and the
+# eleven times, the settlement constants fitted to the campaign, and the
 # tonnage at a maintenance limit predicted with its band.
 #
 #   1. the "truth": a lifecycle with plastic_constant 0.12 mm^2/N and
 #      viscoplastic_constant -5e-6 (not the defaults 0.16 and -3e-6);
 #   2. its measurements: crossdyn sensor (0.5 m/s^2 noise), trajectory and
-#      campaign at 5e3, 5e4, 1e5, 2e5 and 3e5 cycles;
+#      campaign at 5e3 cycles and every 5e4 cycles to 5e5;
 #   3. crossdyn calibrate of both constants from the defaults;
 #   4. crossdyn predict of the tonnage at a nose settlement of 12 mm, with
 #      the band of 20 parameter samples, and its figure.
@@ -29,7 +29,8 @@ geom=(--set track.length=45m --set vehicle.x_end=40m
       --set geometry.nose_position=25m --set track.dx=40mm
       --set settlement.settlement_in_geometry=rail
       --set longterm.cycle_jump=geometric)
-cycles=(5000 50000 100000 200000 300000)
+cycles=(5000 50000 100000 150000 200000 250000 300000 350000 400000 450000
+        500000)
 snaps=$(IFS=,; echo "${cycles[*]}")
 "$cx" run "${geom[@]}" --set "settlement.plastic_constant=0.12 mm^2/N" \
   --set settlement.viscoplastic_constant=-5e-6 \
