@@ -27,9 +27,10 @@ same chain (calibrate.model=sensor).
      the growth is c_P1 |c_P2| N / 3 to first order: the pair is reported
      as not separable (|correlation| > 0.98, the words "cannot be told
      apart");
-  D  prediction: fits to the first 3, 4 and 5 of noisy campaigns (seed
-     1) with calibrate.sigma = B's noise level (3 campaigns leave no
-     degree of freedom for s^2), then `predict` with 20 samples at a
+  D  prediction: fits to the first 3, 4 and 5 of campaigns with sensor
+     noise PRED_NOISE (seed 1) and calibrate.sigma = that noise's level in
+     one campaign's nose value (3 campaigns leave no degree of freedom
+     for s^2), then `predict` with 20 samples at a
      nose-settlement limit that the truth reaches after the last campaign:
      the truth's tonnage at the limit inside each band, and the band
      narrowing as campaigns are added.
@@ -63,9 +64,11 @@ REGULAR = [5000, 25000, 50000, 75000, 100000]
 # of freedom for s^2)
 NOISY = [5000, 50000, 100000, 150000, 200000, 250000, 300000, 350000,
          400000, 450000, 500000]
-# D: the first 3, 4 and 5 of these, with noise (seed 1)
+# D: the first 3, 4 and 5 of these, with noise (seed 1) of PRED_NOISE m/s^2:
+# at B's 0.5 m/s^2 the crossing of a nose-settlement limit is not determined
+# (the bands were unbounded for 3, 4 and 5 campaigns, docs/calibration.md)
 PRED = [5000, 100000, 200000, 300000, 400000, 500000]
-SIGMA = []  # B's measured standard error of one campaign's nose value (m)
+PRED_NOISE = 0.05
 FILL = 9.969209968386869e36
 FAILED = []
 REPORT = []
@@ -216,7 +219,6 @@ def part_b(cx, out):
         print("  B seed %d: %s" % (seed, rows[-1]))
         sys.stdout.flush()
     sigma = float(np.sqrt(np.mean(np.square(noise))))
-    SIGMA.append(sigma)
     REPORT.append("\n## B. Sensor noise 0.5 m/s^2, five seeds (campaigns at "
                   "%s cycles)\n\nThe noise of one campaign's levelled "
                   "trajectory at the nose (noisy minus noise-free, %d "
@@ -254,11 +256,11 @@ def crossing(c, y, limit):
 
 def part_d(cx, out, src):
     work = os.path.join(out, "pred")
-    if not SIGMA:  # B not run: its noise level from one seed here
-        clean = nose_values(work, measured(cx, work, PRED))
-        SIGMA.append(float(np.sqrt(np.mean(np.square(nose_values(
-            work, measured(cx, work, PRED, noise=0.5, seed=2)) - clean)))))
-    camp = measured(cx, work, PRED, noise=0.5, seed=1)
+    # the noise level of one campaign's value at PRED_NOISE, from seed 2
+    clean = nose_values(work, measured(cx, work, PRED))
+    sigma = float(np.sqrt(np.mean(np.square(nose_values(
+        work, measured(cx, work, PRED, noise=PRED_NOISE, seed=2)) - clean))))
+    camp = measured(cx, work, PRED, noise=PRED_NOISE, seed=1)
     # the truth's nose settlement to 2e6 cycles, and a limit it reaches
     # after the last campaign
     pt, _ = must([cx, "predict", "default"] + GEOM + truth_sets() +
@@ -272,15 +274,16 @@ def part_d(cx, out, src):
     s_last = np.interp(np.log(PRED[-1]), np.log(cy), s)
     limit = s_last + 0.5 * (s[-1] - s_last)
     c_true = crossing(cy, s, limit)
-    REPORT.append("\n## D. Prediction\n\nCampaigns with sensor noise 0.5 "
+    REPORT.append("\n## D. Prediction\n\nCampaigns with sensor noise %g "
                   "m/s^2 (seed 1) at %s cycles, the first 3, 4 and 5 of them; "
-                  "calibrate.sigma = %.3g um (B's noise level). "
+                  "calibrate.sigma = %.3g um (the noise of one campaign's "
+                  "nose value at that level, seed 2 against noise-free). "
                   "limit nose_settlement = %.4f mm, "
                   "reached by the truth at %.4g cycles (%.4g Mt)\n\n| "
                   "campaigns | fitted plastic_constant, viscoplastic_constant "
                   "| predicted | 5-95 %% band [Mt] | width [Mt] | truth "
-                  "inside |\n|---|---|---|---|---|---|\n" % (
-                      PRED, SIGMA[0] * 1e6, limit * 1e3, c_true, c_true * axle / 1e9))
+                  "inside |\n|---|---|---|---|---|---|" % (
+                      PRED_NOISE, PRED, sigma * 1e6, limit * 1e3, c_true, c_true * axle / 1e9))
     widths = []
     # the first k campaigns: the first, then k - 1 more
     for k in (3, 4, 5):
@@ -289,12 +292,12 @@ def part_d(cx, out, src):
         cyc = PRED[:k]
         trajs = []
         for c in cyc:
-            t = "traj_n0.5_s1_%07d.h5" % c
+            t = "traj_n%g_s1_%07d.h5" % (PRED_NOISE, c)
             shutil.copy(os.path.join(work, t), os.path.join(sub, t))
             trajs.append(t)
         must([cx, "campaign"] + trajs + ["-o", "camp.h5", "-q"] + REF, sub)
         r = fit(cx, sub, "camp.h5", "fit.h5",
-                extra=["--set", "calibrate.sigma=%.6g m" % SIGMA[0]])
+                extra=["--set", "calibrate.sigma=%.6g m" % sigma])
         must([cx, "predict", "fit.h5", "--limit",
               "nose_settlement=%.9g mm" % (limit * 1e3),
               "--set", "predict.cycles=2000000", "-o", "pred.h5", "-q"], sub)
