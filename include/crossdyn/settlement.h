@@ -329,14 +329,6 @@ XD_API int xd_settlement_apply(const xd_settlement *st, xd_beam *beam,
 XD_API int xd_settlement_path(const xd_settlement_params *sp,
                               const xd_beam *beam, size_t i_a, size_t i_b,
                               const double *s, double *path, xd_error *err);
-/** The same for a state: its window and its total settlement.
- * @param st the state
- * @param beam the beam of the pass (its grid the state's)
- * @param path the path (m), n_nodes
- * @param err set on failure
- * @return XD_OK or an XD_ERR_* code (err says why) */
-XD_API int xd_settlement_path_of(const xd_settlement *st, const xd_beam *beam,
-                                 double *path, xd_error *err);
 
 /** @param st the state @return the number of nodes, N + 1 */
 XD_API size_t xd_settlement_num_nodes(const xd_settlement *st);

@@ -248,14 +248,18 @@ static void settle(xd_settlement *st, const double *q_0, double c) {
   st->law->settle(&st->sp, &nd, q_0, c_prev, c);
 }
 
+/* K8: s held at its window-edge values outside [i_a, i_b]. */
+static void hold(size_t n, size_t i_a, size_t i_b, const double *s,
+                 double *line) {
+  for (size_t p = 0; p < n; ++p)
+    line[p] = s[p < i_a ? i_a : (p > i_b ? i_b : p)];
+}
+
 /* K8: the line the model uses, held at the window edges outside; K7: the
  * smoothed curvature from the window; (49): k_T for the next pass. */
 static int finish(xd_settlement *st, xd_error *err) {
   size_t n = st->n;
-  for (size_t p = 0; p < n; ++p) {
-    size_t q = p < st->i_a ? st->i_a : (p > st->i_b ? st->i_b : p);
-    st->line[p] = st->s[q];
-  }
+  hold(n, st->i_a, st->i_b, st->s, st->line);
   XD_TRY(xd_settlement_curvature_of(n, st->dx, st->s, st->i_a, st->i_b,
                                     st->sp.curvature_length, st->kappa, err));
   for (size_t p = 0; p < n; ++p)
@@ -362,29 +366,16 @@ int xd_settlement_path(const xd_settlement_params *sp, const xd_beam *beam,
     memset(path, 0, n * sizeof *path);
     return XD_OK;
   }
-  double *line = path;
-  if (sp->settlement_in_geometry == XD_SETTLEMENT_GEOMETRY_RAIL) {
-    line = xd_calloc(n, sizeof *line, err);
-    if (!line) return XD_ERR_NOMEM;
+  if (sp->settlement_in_geometry == XD_SETTLEMENT_GEOMETRY_ON) {
+    hold(n, i_a, i_b, s, path);
+    return XD_OK;
   }
-  for (size_t p = 0; p < n; ++p)
-    line[p] = s[p < i_a ? i_a : (p > i_b ? i_b : p)];
-  int rc = XD_OK;
-  if (line != path) {
-    rc = xd_beam_rest_line(beam, line, path, err);
-    free(line);
-  }
+  double *line = xd_calloc(n, sizeof *line, err);
+  if (!line) return XD_ERR_NOMEM;
+  hold(n, i_a, i_b, s, line);
+  int rc = xd_beam_rest_line(beam, line, path, err);
+  free(line);
   return rc;
-}
-
-int xd_settlement_path_of(const xd_settlement *st, const xd_beam *beam,
-                          double *path, xd_error *err) {
-  if (!st || !beam || xd_beam_num_nodes(beam) != st->n)
-    return xd_error_set(err, XD_ERR_INPUT,
-                        "settlement path: no state, or the beam's grid is "
-                        "not the state's");
-  return xd_settlement_path(&st->sp, beam, st->i_a, st->i_b, st->s, path,
-                            err);
 }
 
 /* ---- accessors -------------------------------------------------------- */
