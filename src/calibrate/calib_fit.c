@@ -152,8 +152,7 @@ void xd_calibration_destroy(xd_calibration **cp) {
   xd_calibration *c = *cp;
   if (!c) return;
   xd_campaign_destroy(&c->camp);
-  for (size_t i = 0; i < c->n_fixed; ++i) free(c->fixed[i]);
-  free(c->fixed);
+  xd_calib_free_paths(c->fixed, c->n_fixed);
   free(c->f), free(c->J), free(c->rms), free(c->nose_fit), free(c->nose_init);
   free(c->nose_last), free(c->rms_last);
   free(c->hist_theta), free(c->hist_ssr), free(c->hist_iter);

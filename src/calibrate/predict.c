@@ -305,8 +305,7 @@ void xd_prediction_destroy(xd_prediction **pp) {
   free(p->case_text);
   free(p->camp_tonnage);
   free(p->theta);
-  for (size_t i = 0; i < p->n_fixed; ++i) free(p->fixed[i]);
-  free(p->fixed);
+  xd_calib_free_paths(p->fixed, p->n_fixed);
   free(p->cycle), free(p->nose), free(p->at);
   free(p);
   *pp = NULL;
