@@ -39,6 +39,11 @@ typedef struct {
 static int keep_last(void *ctx, const xd_longterm_snapshot *s, xd_error *err) {
   (void)err;
   last_snap *L = ctx;
+  if (!L->s) { /* the first snapshot: the beam's node count */
+    L->n = s->n_nodes;
+    L->s = calloc(L->n, sizeof(double));
+    assert_non_null(L->s);
+  }
   memcpy(L->s, s->settlement, L->n * sizeof(double));
   L->cycle = s->cycle;
   L->passes = s->passes;
@@ -55,7 +60,10 @@ static int count_jump(void *ctx, const xd_longterm_jump *j, xd_error *err) {
   return XD_OK;
 }
 
-static void run_loop(const xd_params *p, last_snap *out) {
+/* The loop of p from `from` (NULL: the new track) into sink, warnings to
+ * warn (or NULL), on a beam, geometry and pass of its own. */
+static void run_with(const xd_params *p, const xd_longterm_restart *from,
+                     const xd_longterm_sink *sink, FILE *warn) {
   xd_beam *b = NULL;
   xd_geometry *g = NULL;
   xd_pass *pass = NULL;
@@ -64,16 +72,19 @@ static void run_loop(const xd_params *p, last_snap *out) {
   assert_int_equal(xd_beam_create_from_params(&p->track, &b, &err), XD_OK);
   assert_int_equal(xd_geometry_create(&p->geometry, "t", &g, &err), XD_OK);
   assert_int_equal(xd_pass_create(xd_beam_num_nodes(b), &pass, &err), XD_OK);
-  out->n = xd_beam_num_nodes(b);
-  out->s = calloc(out->n, sizeof(double));
-  assert_non_null(out->s);
-  out->jump_rows = out->jump_rejected = 0;
-  xd_longterm_sink sink = {keep_last, count_jump, out, NULL, NULL};
-  int rc = xd_longterm_run(p, b, g, pass, NULL, &sink, NULL, &err);
+  int rc = xd_longterm_run(p, b, g, pass, from, sink, warn, &err);
+  if (warn) fclose(warn);
   if (rc != XD_OK) fail_msg("%s", err.msg);
   xd_pass_destroy(&pass);
   xd_geometry_destroy(&g);
   xd_beam_destroy(&b);
+}
+
+static void run_loop(const xd_params *p, last_snap *out) {
+  out->n = 0, out->s = NULL;
+  out->jump_rows = out->jump_rejected = 0;
+  xd_longterm_sink sink = {keep_last, count_jump, out, NULL, NULL};
+  run_with(p, NULL, &sink, NULL);
 }
 
 /* Cycle jumping against one pass per cycle over 600 cycles with a fast
@@ -345,30 +356,17 @@ static int keep_restart(void *ctx, const xd_longterm_snapshot *s,
  * written on the warning stream into *warn_text (malloc'ed) if asked. */
 static void run_state(const xd_params *p, const xd_longterm_restart *from,
                       keep_state *out, char **warn_text) {
-  xd_beam *b = NULL;
-  xd_geometry *g = NULL;
-  xd_pass *pass = NULL;
-  xd_error err;
-  xd_error_clear(&err);
-  assert_int_equal(xd_beam_create_from_params(&p->track, &b, &err), XD_OK);
-  assert_int_equal(xd_geometry_create(&p->geometry, "t", &g, &err), XD_OK);
-  assert_int_equal(xd_pass_create(xd_beam_num_nodes(b), &pass, &err), XD_OK);
   char *text = NULL;
   size_t len = 0;
   FILE *warn = warn_text ? open_memstream(&text, &len) : NULL;
   xd_longterm_sink sink = {keep_restart, NULL, out, NULL, NULL};
-  int rc = xd_longterm_run(p, b, g, pass, from, &sink, warn, &err);
-  if (warn) fclose(warn);
-  if (rc != XD_OK) fail_msg("%s", err.msg);
+  run_with(p, from, &sink, warn);
   if (warn_text) *warn_text = text;
-  xd_pass_destroy(&pass);
-  xd_geometry_destroy(&g);
-  xd_beam_destroy(&b);
 }
 
 /* The gain the loop reports, or 0 when it does not warn. */
 static double reported_gain(const char *text) {
-  const char *w = text ? strstr(text, "settlement_in_geometry = on") : NULL;
+  const char *w = text ? strstr(text, "settlement_in_geometry = ") : NULL;
   const char *c = w ? strstr(w, "comes back ") : NULL;
   return c ? strtod(c + strlen("comes back "), NULL) : 0.0;
 }
