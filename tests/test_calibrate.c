@@ -50,6 +50,29 @@ static void test_covariance(void **state) {
                    XD_ERR_SOLVER);
 }
 
+/* The Gauss-Newton step of a linear residual f(u) = J u - y is the
+ * least-squares solution: the line y = a + b x through (0,1), (1,3), (2,4)
+ * from u = 0 gives a = 7/6, b = 3/2 (the normal equations by hand); the
+ * new residual is orthogonal to J's columns; a singular J is refused. */
+static void test_gauss_newton(void **state) {
+  (void)state;
+  double J[6] = {1, 1, 1, 0, 1, 2}, y[3] = {1, 3, 4}, f[3], p[2];
+  xd_error err;
+  xd_error_clear(&err);
+  for (int i = 0; i < 3; ++i) f[i] = -y[i]; /* at u = 0 */
+  assert_int_equal(xd_calib_gauss_newton(J, 3, 2, 3, f, p, &err), XD_OK);
+  assert_true(fabs(p[0] - 7.0 / 6.0) < 1e-12 && fabs(p[1] - 1.5) < 1e-12);
+  for (int j = 0; j < 2; ++j) {
+    double g = 0.0;
+    for (int i = 0; i < 3; ++i)
+      g += J[j * 3 + i] * (J[i] * p[0] + J[3 + i] * p[1] - y[i]);
+    assert_true(fabs(g) < 1e-12);
+  }
+  double S[6] = {1, 1, 0, 1, 1, 0};
+  assert_int_equal(xd_calib_gauss_newton(S, 3, 2, 3, f, p, &err),
+                   XD_ERR_SOLVER);
+}
+
 /* The whitening of residuals relative to a first campaign: W = (I + 1
  * 1^T)^(-1/2) gives W^T W (I + 1 1^T) = I to rounding (m = 1..6), and
  * differences D_k = e_k - e_0 of independent unit-variance errors come out
@@ -157,7 +180,7 @@ static void test_normal(void **state) {
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_map),       cmocka_unit_test(test_covariance),
-      cmocka_unit_test(test_whiten),
+      cmocka_unit_test(test_whiten),    cmocka_unit_test(test_gauss_newton),
       cmocka_unit_test(test_eigen),     cmocka_unit_test(test_cholesky),
       cmocka_unit_test(test_crossing),  cmocka_unit_test(test_normal),
   };

@@ -188,6 +188,48 @@ def main():
     rc, so, se_ = run([cx, "check", "fit.ini"], work)
     check("calibrate: crossdyn check FIT.ini accepts it", rc == 0, se_)
 
+    # from a start 67 % off, with two quasi-random starting points: LM
+    # from the best of the three, to the truth, and the solution's run not
+    # repeated (every evaluation is one LM needs)
+    out = must([cx, "calibrate", "default", "camp.h5"] + GEOM +
+               ["--fit", "settlement.plastic_constant",
+                "--set", "settlement.plastic_constant=0.2 mm^2/N",
+                "--set", "calibrate.starts=2",
+                "--set", "calibrate.model=sensor", "-o", "fit_ms.h5"], work)
+    with h5py.File(os.path.join(work, "fit_ms.h5"), "r") as f:
+        vs = f["/fit/value"][0]
+        hv = f["/history/value"][:, 0]
+        stop = f["/fit"].attrs["stop"]
+        stop = stop.decode() if isinstance(stop, bytes) else stop
+    check("calibrate.starts=2 from 0.2 mm^2/N: the truth 0.12 mm^2/N within "
+          "1e-4 (%.9g), %s" % (vs * 1e6, stop),
+          abs(vs / 0.12e-6 - 1) < 1e-4 and stop.startswith("converged"), out)
+    check("calibrate.starts=2: the start and two points within a factor 2 "
+          "(%s mm^2/N) first in the history" % (hv[:3] * 1e6),
+          abs(hv[0] / 0.2e-6 - 1) < 1e-12 and
+          all(0.1e-6 - 1e-15 <= h <= 0.4e-6 + 1e-15 for h in hv[:3]) and
+          len(set(hv[:3])) == 3)
+    runs = len(os.listdir(os.path.join(work, "fit_ms.h5.work")))
+    check("calibrate: no 'solution' run repeats an evaluation (%d sweeps)"
+          % runs, not os.path.exists(os.path.join(work, "fit_ms.h5.work",
+                                                  "solution-%03d" % 0)) and
+          not any(d.startswith("solution") for d in
+                  os.listdir(os.path.join(work, "fit_ms.h5.work"))))
+
+    # a fit stopped by max_iter before it converged: exit 3, nothing written
+    rc, so, se_ = run([cx, "calibrate", "default", "camp.h5"] + GEOM +
+                      ["--fit", "settlement.plastic_constant",
+                       "--set", "settlement.plastic_constant=0.2 mm^2/N",
+                       "--set", "calibrate.max_iter=1",
+                       "--set", "calibrate.model=sensor", "-o", "fit_nc.h5"],
+                      work)
+    check("calibrate: a fit stopped by max_iter = 1 from 0.2 mm^2/N exits 3 "
+          "with 'did not converge', FIT.h5 and FIT.ini not written",
+          rc == 3 and "did not converge" in se_ and
+          se_.count("crossdyn: error") == 1
+          and not os.path.exists(os.path.join(work, "fit_nc.h5")) and
+          not os.path.exists(os.path.join(work, "fit_nc.ini")), se_)
+
     # predict from FIT.h5, at a limit past the fitted run's end
     must([cx, "run", "fit.ini", "-o", "fitrun.h5", "-q"], work)
     limit = nose_series(os.path.join(work, "fitrun.h5"))[1][-1] * 1.01
@@ -303,6 +345,13 @@ def main():
               ["calibrate", "default", "camp.h5", "--fit",
                "settlement.plastic_constant", "--set",
                "calibrate.max_iter=2.5", "-o", F], ["calibrate.max_iter"], F)
+    for key, val in (("tolerance", "0"), ("step", "-0.01"),
+                     ("start_spread", "0"), ("starts", "1.5")):
+        bad_input(cx, work, "calibrate: %s = %s" % (key, val),
+                  ["calibrate", "default", "camp.h5", "--fit",
+                   "settlement.plastic_constant", "--set",
+                   "calibrate.%s=%s" % (key, val), "-o", F],
+                  ["calibrate.%s" % key], F)
     shutil.copy(os.path.join(work, "fit.ini"), os.path.join(work, "own.ini"))
     before = open(os.path.join(work, "own.ini"), "rb").read()
     bad_input(cx, work, "calibrate: FIT.ini would be the case file",

@@ -60,6 +60,12 @@ XD_API void xd_calib_whiten(double *f, size_t m, size_t per);
  * (the parameters cannot be told apart at all). */
 XD_API int xd_calib_covariance(const double *J, size_t m, size_t n, size_t ldj,
                                double s2, double *cov, xd_error *err);
+/* The Gauss-Newton step p = -(J^T J)^-1 J^T f of the residual f (m) with
+ * the Jacobian J (as xd_calib_covariance's): the least-squares solution of
+ * J p = -f. XD_ERR_SOLVER when J^T J is not positive definite. */
+XD_API int xd_calib_gauss_newton(const double *J, size_t m, size_t n,
+                                 size_t ldj, const double *f, double *p,
+                                 xd_error *err);
 /* corr_ij = cov_ij / sqrt(cov_ii cov_jj). */
 XD_API void xd_calib_correlation(const double *cov, size_t n, double *corr);
 /* Eigenvalues of the symmetric n x n matrix a (Jacobi rotations),
@@ -118,6 +124,14 @@ typedef struct {
   void (*barrier)(void);          /* after each sweep (MPI), or NULL */
   int max_iter;                   /* Jacobians (0: 20) */
   double step;                    /* forward-difference step in u (0: 0.05) */
+  size_t starts;                  /* quasi-random starting points evaluated
+                                     (one sweep, with the start) before LM,
+                                     which starts from the best (0: none) */
+  double start_spread;            /* their half-width in u (0: ln 2, a
+                                     factor 2 for a log-scaled key) */
+  double tolerance;               /* converged when the Gauss-Newton step
+                                     predicted at an accepted point is below
+                                     this in every u (0: 1e-4) */
   double sigma;                   /* the standard error of one campaign's
                                      measured value (m); 0: estimated from
                                      the residual, s^2 = SSR / (m - n) */

@@ -105,8 +105,11 @@ static int count_residuals(xd_calibration *c, xd_error *err) {
   c->nose_fit = calloc(m->n_camp, sizeof *c->nose_fit);
   c->nose_last = calloc(m->n_camp, sizeof *c->nose_last);
   c->rms_last = calloc(m->n_camp, sizeof *c->rms_last);
+  c->best_f = calloc(c->m, sizeof *c->best_f);
+  c->best_nose = calloc(m->n_camp, sizeof *c->best_nose);
+  c->best_rms = calloc(m->n_camp, sizeof *c->best_rms);
   if (!c->f || !c->J || !c->rms || !c->nose_fit || !c->nose_last ||
-      !c->rms_last)
+      !c->rms_last || !c->best_f || !c->best_nose || !c->best_rms)
     return xd_error_set(err, XD_ERR_NOMEM, "out of memory");
   return XD_OK;
 }
@@ -142,6 +145,8 @@ int xd_calibration_create(const xd_calib_options *o, xd_calibration **out,
   c->n = o->n_fit;
   c->step = o->step > 0 ? o->step : 0.05;
   c->max_iter = o->max_iter > 0 ? o->max_iter : 20;
+  c->tol = o->tolerance > 0 ? o->tolerance : 1e-4;
+  c->gn_step = c->gn_offset = NAN;
   int rc = create(c, err);
   if (rc != XD_OK) xd_calibration_destroy(&c);
   *out = c;
@@ -155,6 +160,7 @@ void xd_calibration_destroy(xd_calibration **cp) {
   xd_calib_free_paths(c->fixed, c->n_fixed);
   free(c->f), free(c->J), free(c->rms), free(c->nose_fit), free(c->nose_init);
   free(c->nose_last), free(c->rms_last);
+  free(c->best_f), free(c->best_nose), free(c->best_rms);
   free(c->hist_theta), free(c->hist_ssr), free(c->hist_iter);
   free(c);
   *cp = NULL;
@@ -188,16 +194,40 @@ static void verdict(xd_calibration *c) {
 }
 
 static int statistics(xd_calibration *c, xd_error *err) {
-  /* the solution's run: its residual, per-campaign RMS and nose depths */
-  XD_TRY(xd_calib_evaluate(c, c->u, 1, "solution", c->f, err));
-  for (size_t k = 0; k < c->camp->n_camp; ++k) {
-    c->rms[k] = c->rms_last[k];
-    c->nose_fit[k] = c->nose_last[k];
+  /* the solution's residual, per-campaign RMS and nose depths: of its
+   * evaluation during the fit, or of one more run */
+  size_t nc = c->camp->n_camp;
+  if (c->has_best && memcmp(c->best_u, c->u, c->n * sizeof *c->u) == 0) {
+    memcpy(c->f, c->best_f, c->m * sizeof *c->f);
+    memcpy(c->rms, c->best_rms, nc * sizeof *c->rms);
+    memcpy(c->nose_fit, c->best_nose, nc * sizeof *c->nose_fit);
+  } else {
+    XD_TRY(xd_calib_evaluate(c, c->u, 1, "solution", c->f, err));
+    memcpy(c->rms, c->rms_last, nc * sizeof *c->rms);
+    memcpy(c->nose_fit, c->nose_last, nc * sizeof *c->nose_fit);
   }
-  if (!c->has_jac || memcmp(c->u_jac, c->u, c->n * sizeof *c->u) != 0) {
+  /* LM's last Jacobian serves when its base point lies within a tenth of
+   * the difference step of the solution (inside its own stencil) */
+  if (!c->has_jac || xd_calib_distance(c, c->u, c->u_jac) > 0.1 * c->step) {
     if (c->o.progress)
       fprintf(c->o.progress, "calibrate: the Jacobian at the solution\n");
     XD_TRY(xd_calib_jacobian(c, c->u, c->f, c->J, c->m, err));
+    memcpy(c->u_jac, c->u, c->n * sizeof *c->u);
+    c->has_jac = 1;
+  }
+  if (!c->converged) { /* LM's own stop, or max_iter: test the solution */
+    double s, off;
+    int ok = xd_calib_predicted_step(c, c->J, c->u, c->f, &s, &off) == 0;
+    c->gn_step = s, c->gn_offset = off;
+    /* a singular J^T J (said in the verdict): lmder's own convergence */
+    c->converged = ok ? s <= c->tol || off <= XD_CALIB_OFFSET_TOL
+                      : c->info >= 1 && c->info <= 4;
+    if (ok && c->converged && s > c->tol) {
+      size_t len = strlen(c->stop);
+      snprintf(c->stop + len, sizeof c->stop - len, "; converged: the "
+               "Gauss-Newton step is %.3g standard errors (at most %.3g)",
+               off, XD_CALIB_OFFSET_TOL);
+    }
   }
   size_t dof = c->m > c->n ? c->m - c->n : 0;
   double ssr = 0.0;
@@ -224,7 +254,25 @@ static int statistics(xd_calibration *c, xd_error *err) {
 
 int xd_calibration_run(xd_calibration *c, xd_error *err) {
   XD_TRY(xd_calib_lm(c, err));
-  return statistics(c, err);
+  XD_TRY(statistics(c, err));
+  if (c->converged) return XD_OK;
+  char at[512];
+  size_t len = 0;
+  at[0] = 0;
+  for (size_t j = 0; j < c->n && len < sizeof at - 100; ++j)
+    len += (size_t)snprintf(at + len, sizeof at - len, "%s%s=%.6g%s%s",
+                            j ? ", " : "", c->o.fit[j], c->theta[j],
+                            c->units[j][0] ? " " : "", c->units[j]);
+  return xd_error_set(err, XD_ERR_SOLVER,
+                      "calibrate: the fit did not converge (%s): at %s the "
+                      "Gauss-Newton step is still %.3g in u (calibrate."
+                      "tolerance %.3g) and %.3g standard errors (at most "
+                      "%.3g), so this is not a minimum of the residual and "
+                      "its standard errors mean nothing; nothing written. "
+                      "Start elsewhere (--set KEY=VALUE, calibrate.starts), "
+                      "give more campaigns, or fix a key (docs/calibration.md,"
+                      " \"When the fit does not converge\")", c->stop, at,
+                      c->gn_step, c->tol, c->gn_offset, XD_CALIB_OFFSET_TOL);
 }
 
 size_t xd_calibration_num_params(const xd_calibration *c) { return c->n; }
@@ -241,8 +289,8 @@ double xd_calibration_correlation(const xd_calibration *c, size_t i,
 
 void xd_calibration_print(const xd_calibration *c, FILE *f) {
   fprintf(f, "calibrate: %zu parameters, %zu residuals, %zu lifecycle runs, "
-          "%d iterations (lmder info %d)\n", c->n, c->m, c->n_runs,
-          c->iteration, c->info);
+          "%d iterations (lmder info %d)\n  %s\n", c->n, c->m, c->n_runs,
+          c->iteration, c->info, c->stop);
   for (size_t j = 0; j < c->n; ++j)
     fprintf(f, "  %-40s %.8g +- %.3g %s (start %.6g)\n", c->o.fit[j],
             c->theta[j], c->se[j], c->units[j], c->theta0[j]);
@@ -325,6 +373,12 @@ static int write_fit(const xd_calibration *c, hid_t f, const char *ini) {
   bad |= H5LTset_attribute_double(f, "/fit", "sigma", &sig, 1) < 0;
   bad |= H5LTset_attribute_double(f, "/fit", "axle_load", &c->axle_load, 1) < 0;
   bad |= H5LTset_attribute_int(f, "/fit", "lmder_info", &c->info, 1) < 0;
+  bad |= H5LTset_attribute_string(f, "/fit", "stop", c->stop) < 0;
+  const double gn = isfinite(c->gn_step) ? c->gn_step : XD_FILL_VALUE;
+  bad |= H5LTset_attribute_double(f, "/fit", "gauss_newton_step", &gn, 1) < 0;
+  bad |= H5LTset_attribute_double(f, "/fit", "tolerance", &c->tol, 1) < 0;
+  const double ro = isfinite(c->gn_offset) ? c->gn_offset : XD_FILL_VALUE;
+  bad |= H5LTset_attribute_double(f, "/fit", "relative_offset", &ro, 1) < 0;
   bad |= xd_calib_h5_vec(f, "/fit/value", c->theta, n, units, "fitted values (SI, units attribute of /fit per key)");
   bad |= xd_calib_h5_vec(f, "/fit/initial", t0, n, units, "starting values");
   bad |= vec_filled(f, "/fit/standard_error", c->se, n, 1, units, "standard errors, sqrt(diag(s^2 (J^T J)^-1)) (_FillValue: singular)");

@@ -70,7 +70,7 @@ static void chol_inverse(const double *L, size_t n, double *inv) {
 
 int xd_calib_covariance(const double *J, size_t m, size_t n, size_t ldj,
                         double s2, double *cov, xd_error *err) {
-  double A[XD_CALIB_MAX_PARAMS * XD_CALIB_MAX_PARAMS];
+  double A[XD_CALIB_MAX_PARAMS * XD_CALIB_MAX_PARAMS] = {0};
   double L[XD_CALIB_MAX_PARAMS * XD_CALIB_MAX_PARAMS];
   if (n == 0 || n > XD_CALIB_MAX_PARAMS)
     return xd_error_set(err, XD_ERR_INPUT, "%zu parameters (1 to %d)", n,
@@ -84,6 +84,22 @@ int xd_calib_covariance(const double *J, size_t m, size_t n, size_t ldj,
   XD_TRY(xd_calib_cholesky(A, n, L, err));
   chol_inverse(L, n, cov);
   for (size_t i = 0; i < n * n; ++i) cov[i] *= s2;
+  return XD_OK;
+}
+
+int xd_calib_gauss_newton(const double *J, size_t m, size_t n, size_t ldj,
+                          const double *f, double *p, xd_error *err) {
+  double inv[XD_CALIB_MAX_PARAMS * XD_CALIB_MAX_PARAMS];
+  double g[XD_CALIB_MAX_PARAMS];
+  XD_TRY(xd_calib_covariance(J, m, n, ldj, 1.0, inv, err));
+  for (size_t j = 0; j < n; ++j) {
+    g[j] = 0.0;
+    for (size_t k = 0; k < m; ++k) g[j] += J[j * ldj + k] * f[k];
+  }
+  for (size_t i = 0; i < n; ++i) {
+    p[i] = 0.0;
+    for (size_t j = 0; j < n; ++j) p[i] -= inv[i * n + j] * g[j];
+  }
   return XD_OK;
 }
 

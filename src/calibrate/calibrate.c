@@ -280,6 +280,59 @@ static void progress(xd_calibration *c, const double *u, const double *f) {
   fflush(c->o.progress);
 }
 
+/* u's scale: the forward-difference step is c->step times it. */
+static double u_scale(const xd_calibration *c, size_t j, const double *u) {
+  return c->map[j].log_scaled ? 1.0 : fmax(1.0, fabs(u[j]));
+}
+
+double xd_calib_distance(const xd_calibration *c, const double *a,
+                         const double *b) {
+  double d = 0.0;
+  for (size_t j = 0; j < c->n; ++j)
+    d = fmax(d, fabs(a[j] - b[j]) / u_scale(c, j, a));
+  return d;
+}
+
+int xd_calib_predicted_step(const xd_calibration *c, const double *J,
+                            const double *u, const double *f, double *s,
+                            double *offset) {
+  double p[XD_CALIB_MAX_PARAMS];
+  xd_error e;
+  xd_error_clear(&e);
+  *s = *offset = NAN;
+  if (xd_calib_gauss_newton(J, c->m, c->n, c->m, f, p, &e) != XD_OK) return -1;
+  *s = 0.0;
+  for (size_t j = 0; j < c->n; ++j) {
+    double t = xd_calib_to_theta(&c->map[j], u[j]);
+    if (t == c->map[j].lo || t == c->map[j].hi) continue; /* held */
+    *s = fmax(*s, fabs(p[j]) / u_scale(c, j, u));
+  }
+  /* the relative offset: |J p| / (sqrt(n) s), s^2 = sigma^2 or SSR/dof */
+  size_t dof = c->m > c->n ? c->m - c->n : 0;
+  double s2 = c->o.sigma > 0.0 ? c->o.sigma * c->o.sigma
+              : dof ? sumsq(f, c->m) / (double)dof : NAN;
+  double jp2 = 0.0;
+  for (size_t k = 0; k < c->m; ++k) {
+    double r = 0.0;
+    for (size_t j = 0; j < c->n; ++j) r += J[j * c->m + k] * p[j];
+    jp2 += r * r;
+  }
+  if (s2 > 0.0) *offset = sqrt(jp2 / ((double)c->n * s2));
+  return 0;
+}
+
+/* The best point so far: its residual, nose depths and RMS kept, so the
+ * solution's run is not repeated (lmder's x is its best point). */
+static void keep_best(xd_calibration *c, const double *x, const double *f) {
+  double ssr = sumsq(f, c->m);
+  if (c->has_best && !(ssr < c->best_ssr)) return;
+  c->has_best = 1, c->best_ssr = ssr;
+  memcpy(c->best_u, x, c->n * sizeof *x);
+  memcpy(c->best_f, f, c->m * sizeof *f);
+  memcpy(c->best_nose, c->nose_last, c->camp->n_camp * sizeof *f);
+  memcpy(c->best_rms, c->rms_last, c->camp->n_camp * sizeof *f);
+}
+
 static int lm_fcn(void *p, int m, int n, const double *x, double *fvec,
                   double *fjac, int ldfjac, int iflag) {
   xd_calibration *c = p;
@@ -288,11 +341,27 @@ static int lm_fcn(void *p, int m, int n, const double *x, double *fvec,
     c->rc = xd_error_set(&c->err, XD_ERR_INTERRUPTED, "calibrate: stopped");
     return -1;
   }
+  if (iflag == 1 && c->reuse_best) { /* the best starting point */
+    c->reuse_best = 0;
+    if (c->has_best && memcmp(x, c->best_u, c->n * sizeof *x) == 0) {
+      memcpy(fvec, c->best_f, c->m * sizeof *fvec);
+      return 0;
+    }
+  }
   if (iflag == 1) {
     c->rc = xd_calib_evaluate(c, x, 1, "eval", fvec, &c->err);
     if (c->rc == XD_OK) record(c, x, sumsq(fvec, c->m), c->iteration);
+    if (c->rc == XD_OK) keep_best(c, x, fvec);
   } else if (iflag == 2) {
     progress(c, x, fvec);
+    /* converged when the next Gauss-Newton step (with the last Jacobian,
+     * from the point before) is negligible: no Jacobian more */
+    double s, off;
+    if (c->has_jac && xd_calib_predicted_step(c, c->J, x, fvec, &s, &off) == 0 &&
+        s <= c->tol) {
+      c->converged = 1, c->gn_step = s, c->gn_offset = off;
+      return -2;
+    }
     c->rc = xd_calib_jacobian(c, x, fvec, fjac, (size_t)ldfjac, &c->err);
     if (c->rc == XD_OK) {
       memcpy(c->u_jac, x, c->n * sizeof *x);
@@ -304,7 +373,55 @@ static int lm_fcn(void *p, int m, int n, const double *x, double *fvec,
   return c->rc == XD_OK ? 0 : -1;
 }
 
+/* The radical inverse of i in base b: the Halton sequence's coordinate. */
+static double halton(size_t i, unsigned b) {
+  double r = 0.0, f = 1.0;
+  for (; i; i /= b) f /= b, r += f * (double)(i % b);
+  return r;
+}
+
+/* calibrate.starts: the start and K Halton points within +-spread of it in
+ * u (clamped by the keys' bounds) as one sweep; LM starts from the point
+ * of least SSR, whose evaluation it reuses (keep_best). */
+static int multistart(xd_calibration *c, xd_error *err) {
+  static const unsigned base[] = {2, 3, 5, 7, 11, 13, 17, 19};
+  size_t k = c->o.starts, n = c->n, npts = k + 1;
+  double spread = c->o.start_spread > 0 ? c->o.start_spread : log(2.0);
+  double *U = calloc(npts * n, sizeof *U), *F = calloc(npts * c->m, sizeof *F);
+  int rc = U && F ? XD_OK : xd_error_set(err, XD_ERR_NOMEM, "out of memory");
+  for (size_t i = 0; rc == XD_OK && i < npts; ++i)
+    for (size_t j = 0; j < n; ++j) {
+      /* from the second Halton point: the first of base 2 is the centre */
+      double h = i ? 2.0 * halton(i + 1, base[j % 8]) - 1.0 : 0.0;
+      double u = c->u[j] + h * spread * (c->map[j].log_scaled ? 1.0 : fmax(1.0, fabs(c->u[j])));
+      /* within the bounds: through theta and back */
+      U[i * n + j] = xd_calib_to_u(&c->map[j], xd_calib_to_theta(&c->map[j], u));
+    }
+  if (rc == XD_OK && c->o.progress)
+    fprintf(c->o.progress, "calibrate: %zu starting points\n", npts);
+  if (rc == XD_OK) rc = xd_calib_evaluate(c, U, npts, "start", F, err);
+  size_t best = 0;
+  for (size_t i = 0; rc == XD_OK && i < npts; ++i) {
+    record(c, U + i * n, sumsq(F + i * c->m, c->m), 0);
+    if (sumsq(F + i * c->m, c->m) < sumsq(F + best * c->m, c->m)) best = i;
+  }
+  if (rc == XD_OK) { /* its nose depths and RMS: from its run again */
+    char path[XD_PATH_MAX + 48];
+    snprintf(path, sizeof path, "%s/start-%03d/case-%04zu.h5", c->o.work_dir,
+             c->n_sweeps - 1, best);
+    rc = residual_of(c, path, F + best * c->m, err);
+  }
+  if (rc == XD_OK) {
+    memcpy(c->u, U + best * n, n * sizeof *U);
+    keep_best(c, c->u, F + best * c->m);
+    c->reuse_best = 1;
+  }
+  free(U), free(F);
+  return rc;
+}
+
 int xd_calib_lm(xd_calibration *c, xd_error *err) {
+  if (c->o.starts) XD_TRY(multistart(c, err));
   int m = (int)c->m, n = (int)c->n, nfev = 0, njev = 0;
   int ipvt[XD_CALIB_MAX_PARAMS];
   double diag[XD_CALIB_MAX_PARAMS], qtf[XD_CALIB_MAX_PARAMS];
@@ -320,6 +437,23 @@ int xd_calib_lm(xd_calibration *c, xd_error *err) {
                   4 * c->max_iter + 10, diag, 1, 100.0, 0, &nfev, &njev,
                   ipvt, qtf, wa1, wa2, wa3, wa4);
   free(fjac), free(wa4);
+  static const char *const why[] = {
+      "lmder: improper input", "lmder: the sum of squares cannot fall by "
+      "more than its tolerance (1e-10)", "lmder: the step fell below its "
+      "tolerance (1e-6 of |u|)", "lmder: the sum of squares and the step "
+      "fell below their tolerances", "lmder: the residual is orthogonal to "
+      "the Jacobian's columns", "lmder: too many evaluations",
+      "lmder: the sum of squares cannot fall further", "lmder: the step "
+      "cannot fall further", "lmder: the residual cannot be more orthogonal"};
+  if (c->converged)
+    snprintf(c->stop, sizeof c->stop, "converged: the Gauss-Newton step "
+             "predicted at the solution is %.3g in u (calibrate.tolerance "
+             "%.3g)", c->gn_step, c->tol);
+  else if (c->info == -2)
+    snprintf(c->stop, sizeof c->stop, "calibrate.max_iter = %d Jacobians "
+             "reached", c->max_iter);
+  else if (c->info >= 0 && c->info <= 8)
+    snprintf(c->stop, sizeof c->stop, "%s", why[c->info]);
   if (c->rc != XD_OK && c->info != -2) {
     *err = c->err;
     return c->rc;

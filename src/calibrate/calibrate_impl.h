@@ -16,8 +16,16 @@ struct xd_calibration {
   double axle_load;
   char **fixed;
   size_t n_fixed;
-  double step;
+  double step, tol;
   int max_iter, iteration, n_sweeps, info, rc, has_jac;
+  int converged;               /* the predicted Gauss-Newton step <= tol */
+  double gn_step, gn_offset;   /* its largest scaled component, and in
+                                  standard errors (NaN: none) */
+  char stop[256];              /* why the fit stopped, in words */
+  /* the best point evaluated (the solution's run, not repeated) */
+  int has_best, reuse_best;
+  double best_u[XD_CALIB_NMAX], best_ssr;
+  double *best_f, *best_nose, *best_rms;
   size_t n_runs;
   xd_error err;
   double *f, *J;               /* m; m x n column-major, in u */
@@ -41,5 +49,22 @@ int xd_calib_evaluate(xd_calibration *c, const double *U, size_t npts,
 int xd_calib_jacobian(xd_calibration *c, const double *u, const double *f0,
                       double *J, size_t ldj, xd_error *err);
 int xd_calib_lm(xd_calibration *c, xd_error *err);
+/* The largest |u_j - v_j| over u's scale (the forward-difference step is
+ * calibrate.step times it). */
+double xd_calib_distance(const xd_calibration *c, const double *u,
+                         const double *v);
+/* The Gauss-Newton step p at u (residual f, the Jacobian J): s its
+ * largest component over u's scale, of the parameters not held at a
+ * bound; offset = |J p| / (sqrt(n) sigma), the relative offset of Bates
+ * and Watts (the step in standard errors; sigma^2 = calibrate.sigma^2 or
+ * SSR/(m - n); NaN when neither). -1 (both NaN) when J^T J is singular. */
+int xd_calib_predicted_step(const xd_calibration *c, const double *J,
+                            const double *u, const double *f, double *s,
+                            double *offset);
+/* A fit converges when s <= calibrate.tolerance, or at LM's own stop when
+ * the relative offset is at most this: a remaining step of a quarter of
+ * a standard error, what a forward-difference Jacobian (step 0.05) can
+ * resolve on noisy data (docs/calibration.md). */
+#define XD_CALIB_OFFSET_TOL 0.25
 
 #endif

@@ -32,6 +32,10 @@ static const char calibrate_usage[] =
     "  --set calibrate.model=sensor           the model side through sensor and\n"
     "        trajectory as the measurements (default simulated: --compare)\n"
     "  --set calibrate.step=H                 forward-difference step in u (0.05)\n"
+    "  --set calibrate.tolerance=T            converged when the predicted\n"
+    "        Gauss-Newton step is below T in every u (1e-4); else exit 3\n"
+    "  --set calibrate.starts=K               K quasi-random starting points\n"
+    "        within +-calibrate.start_spread (ln 2) in u, LM from the best\n"
     "  --set calibrate.sigma=\"2 um\"         the standard error of one campaign's\n"
     "        measured value (default: estimated from the residual)\n"
     "  --set section.key=value                any other: every run's case\n";
@@ -108,7 +112,21 @@ static int own_set(cal_args *a, const char *s, int *taken) {
     else if (strncmp(k, "residual=", 9) == 0 && strcmp(v, "window") == 0) a->o.residual = XD_CALIB_WINDOW;
     else if (strncmp(k, "model=", 6) == 0 && strcmp(v, "sensor") == 0) a->o.chain = chain;
     else if (strncmp(k, "model=", 6) == 0 && strcmp(v, "simulated") == 0) a->o.chain = NULL;
-    else if (strncmp(k, "step=", 5) == 0) return xd_cli_set_number(s, v, &a->o.step);
+    else if (strncmp(k, "starts=", 7) == 0) {
+      if (xd_cli_set_whole(s, v, 0.0, &x)) return XD_CLI_EXIT_USAGE;
+      a->o.starts = (size_t)fmin(x, 1e4);
+    }
+    else if (strncmp(k, "step=", 5) == 0 || strncmp(k, "tolerance=", 10) == 0 ||
+             strncmp(k, "start_spread=", 13) == 0) {
+      double *d = k[0] == 't' ? &a->o.tolerance
+                  : k[2] == 'e' ? &a->o.step : &a->o.start_spread;
+      if (xd_cli_set_number(s, v, d)) return XD_CLI_EXIT_USAGE;
+      if (!(*d > 0.0)) {
+        fprintf(stderr, "crossdyn: error: --set %s: must be a positive "
+                "number\n", s);
+        return XD_CLI_EXIT_USAGE;
+      }
+    }
     else if (strncmp(k, "window_start=", 13) == 0) return xd_cli_set_number(s, v, &a->o.window_start);
     else if (strncmp(k, "window_end=", 11) == 0) return xd_cli_set_number(s, v, &a->o.window_end);
     else if (strncmp(k, "sigma=", 6) == 0) {
@@ -126,7 +144,7 @@ static int own_set(cal_args *a, const char *s, int *taken) {
     } else {
       fprintf(stderr, "crossdyn: error: --set %s: [calibrate] knows residual "
               "(nose, window), window_start, window_end, max_iter, model (simulated, "
-              "sensor), step, sigma\n", s);
+              "sensor), step, tolerance, starts, start_spread, sigma\n", s);
       return XD_CLI_EXIT_USAGE;
     }
     return 0;
@@ -203,6 +221,8 @@ static int calibrate(cal_args *a, char *cmdline, int rank) {
     xd_cli_catch_signals();
     rc = xd_calibration_run(c, &err);
   }
+  if (rc == XD_ERR_SOLVER && c && rank == 0 && !a->quiet)
+    xd_calibration_print(c, stdout); /* where it stopped; not written */
   if (rc == XD_OK && rank == 0) {
     rc = xd_calibration_write(c, a->out, ini, cmdline, &err);
     if (!a->quiet) xd_calibration_print(c, stdout);
