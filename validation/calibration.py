@@ -66,8 +66,13 @@ NOISY = [5000, 50000, 100000, 150000, 200000, 250000, 300000, 350000,
          400000, 450000, 500000]
 # D: the first 3, 4 and 5 of these, with noise (seed 1) of PRED_NOISE m/s^2:
 # at B's 0.5 m/s^2 the crossing of a nose-settlement limit is not determined
-# (the bands were unbounded for 3, 4 and 5 campaigns, docs/calibration.md)
-PRED = [5000, 100000, 200000, 300000, 400000, 500000]
+# (the bands were unbounded for 3, 4 and 5 campaigns, docs/calibration.md).
+# The third campaign at 4e5 cycles, |c_P2| N = 2 at the truth, where the
+# growth has bent over ("What the data must hold"): with the first design
+# (5e3, 1e5, 2e5) two keys from three campaigns were not separable, and
+# the fit did not converge (docs/calibration.md, "When the fit does not
+# converge")
+PRED = [5000, 200000, 400000, 600000, 800000]
 PRED_NOISE = 0.05
 FILL = 9.969209968386869e36
 FAILED = []
