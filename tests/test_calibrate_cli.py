@@ -382,8 +382,11 @@ def main():
     os.rmdir(kept[1] + ".partial")
     after = [(open(k, "rb").read(), os.stat(k).st_mtime_ns) for k in kept]
     check("calibrate failing to write FIT.h5: exit 4, FIT.ini and FIT.h5 "
-          "untouched, no FIT.ini.partial", rc == 4 and after == before and
-          not os.path.exists(kept[0] + ".partial"), "exit %d, %s" % (rc, se_))
+          "untouched, no FIT.ini.partial, one message (no HDF5 error "
+          "stack)", rc == 4 and after == before and
+          not os.path.exists(kept[0] + ".partial") and
+          se_.count("crossdyn: error") == 1 and
+          "HDF5-DIAG" not in se_, "exit %d, %s" % (rc, se_))
     del pr
     if FAILED:
         print("%d check(s) failed" % len(FAILED))

@@ -40,6 +40,7 @@ OUTDIR/predict_*.png; prints one line per check; exits 1 if any failed.
 """
 import argparse
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -151,6 +152,12 @@ def fit(cx, work, camp, name, mpi=None, extra=()):
     out, wall = must([cx, "calibrate", "default", camp] + GEOM +
                      ["--fit", KEYS, "--set", "calibrate.model=sensor",
                       "-o", name] + list(extra), work, mpi)
+    r = fit_result(work, name)
+    r.update({"wall": wall, "out": out})
+    return r
+
+
+def fit_result(work, name):
     with h5py.File(os.path.join(work, name), "r") as f:
         g = f["/fit"]
         v = g["value"][()]
@@ -161,7 +168,7 @@ def fit(cx, work, camp, name, mpi=None, extra=()):
         words = words.decode() if isinstance(words, bytes) else str(words)
         nruns = len(os.listdir(os.path.join(work, name + ".work")))
     return {"value": v, "se": se, "corr": corr, "words": words,
-            "wall": wall, "out": out, "sweeps": nruns}
+            "sweeps": nruns}
 
 
 def part_a(cx, out):
@@ -239,10 +246,24 @@ def part_b(cx, out):
 def part_c(cx, out):
     work = os.path.join(out, "early")
     camp = measured(cx, work, EARLY)
-    r = fit(cx, work, camp, "fit_c.h5")
-    c = r["corr"][0][1]
+    # a fit along a valley it cannot resolve may stop short of a minimum:
+    # then calibrate exits 3, writes nothing and says why in its message
+    p = subprocess.run([cx, "calibrate", "default", camp] + GEOM +
+                       ["--fit", KEYS, "--set", "calibrate.model=sensor",
+                        "-o", "fit_c.h5"], cwd=work, capture_output=True,
+                       text=True)
+    if p.returncode == 0:
+        r = fit_result(work, "fit_c.h5")
+        c, words, how = r["corr"][0][1], r["words"], "exit 0, FIT.h5's verdict"
+    else:
+        m = re.search(r"\(correlation ([-+0-9.e]+)\)", p.stderr)
+        c = float(m.group(1)) if m and p.returncode == 3 else 0.0
+        words = p.stderr.strip().splitlines()[-1] if p.stderr.strip() else ""
+        how = "exit %d, the message" % p.returncode
+    r = {"words": words}
     REPORT.append("\n## C. Identifiability (campaigns at %s cycles)\n\n"
-                  "correlation %s, verdict: \"%s\"\n" % (EARLY, c, r["words"]))
+                  "correlation %s (%s), verdict: \"%s\"\n" % (EARLY, c, how,
+                                                            r["words"]))
     check("C: early campaigns: |correlation| %.4f > 0.98 and said in words"
           % abs(c), abs(c) > 0.98 and "cannot be told apart" in r["words"],
           r["words"])

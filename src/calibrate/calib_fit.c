@@ -263,16 +263,19 @@ int xd_calibration_run(xd_calibration *c, xd_error *err) {
     len += (size_t)snprintf(at + len, sizeof at - len, "%s%s=%.6g%s%s",
                             j ? ", " : "", c->o.fit[j], c->theta[j],
                             c->units[j][0] ? " " : "", c->units[j]);
+  /* keys the campaigns cannot tell apart: the reason, said first */
+  int flagged = !c->has_cov || strstr(c->verdict, "cannot be told apart");
   return xd_error_set(err, XD_ERR_SOLVER,
                       "calibrate: the fit did not converge (%s): at %s the "
                       "Gauss-Newton step is still %.3g in u (calibrate."
                       "tolerance %.3g) and %.3g standard errors (at most "
                       "%.3g), so this is not a minimum of the residual and "
-                      "its standard errors mean nothing; nothing written. "
+                      "its standard errors mean nothing%s%s; nothing written. "
                       "Start elsewhere (--set KEY=VALUE, calibrate.starts), "
                       "give more campaigns, or fix a key (docs/calibration.md,"
                       " \"When the fit does not converge\")", c->stop, at,
-                      c->gn_step, c->tol, c->gn_offset, XD_CALIB_OFFSET_TOL);
+                      c->gn_step, c->tol, c->gn_offset, XD_CALIB_OFFSET_TOL,
+                      flagged ? "; " : "", flagged ? c->verdict : "");
 }
 
 size_t xd_calibration_num_params(const xd_calibration *c) { return c->n; }
@@ -445,7 +448,10 @@ static int write_ini_file(const char *partial, const char *cmdline,
 /* FIT.h5 into partial, removed on failure as write_ini_file's. */
 static int write_h5_file(const xd_calibration *c, const char *partial,
                          const char *cmdline, const char *ini, xd_error *err) {
+  xd_h5_quiet q; /* the message below, not HDF5's error stack */
+  xd_h5_quiet_begin(&q);
   hid_t f = H5Fcreate(partial, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  xd_h5_quiet_end(&q);
   if (f < 0) return xd_error_set(err, XD_ERR_IO, "%s: cannot create", partial);
   H5LTset_attribute_string(f, "/", "command_line", cmdline ? cmdline : "");
   H5LTset_attribute_string(f, "/", "campaign_file", c->o.camp_path);

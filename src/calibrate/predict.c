@@ -19,6 +19,7 @@
 #include "crossdyn/case.h"
 #include "crossdyn/params.h"
 #include "io/h5util_impl.h"
+#include "io/h5util_impl.h"
 
 #define NMAX XD_CALIB_MAX_PARAMS
 #define SAMPLES_MAX 1000
@@ -547,7 +548,10 @@ int xd_prediction_write(const xd_prediction *p, const char *path,
                         path);
   char partial[XD_PATH_MAX + 16];
   snprintf(partial, sizeof partial, "%s.partial", path);
+  xd_h5_quiet q; /* the message below, not HDF5's error stack */
+  xd_h5_quiet_begin(&q);
   hid_t f = H5Fcreate(partial, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  xd_h5_quiet_end(&q);
   if (f < 0) return xd_error_set(err, XD_ERR_IO, "%s: cannot create", partial);
   int rc = XD_OK;
   H5LTset_attribute_string(f, "/", "Conventions", "CF-1.8");
