@@ -244,12 +244,17 @@ static void record(xd_calibration *c, const double *u, double ssr,
   c->hist_iter[c->n_hist++] = iteration;
 }
 
+/* u's scale: the forward-difference step is c->step times it. */
+static double u_scale(const xd_calibration *c, size_t j, const double *u) {
+  return c->map[j].log_scaled ? 1.0 : fmax(1.0, fabs(u[j]));
+}
+
 /* The Jacobian in u by forward differences: the n columns as one sweep. */
 int xd_calib_jacobian(xd_calibration *c, const double *u, const double *f0,
                     double *J, size_t ldj, xd_error *err) {
   double U[XD_CALIB_MAX_PARAMS * XD_CALIB_MAX_PARAMS], h[XD_CALIB_MAX_PARAMS];
   for (size_t j = 0; j < c->n; ++j) {
-    h[j] = c->step * (c->map[j].log_scaled ? 1.0 : fmax(1.0, fabs(u[j])));
+    h[j] = c->step * u_scale(c, j, u);
     for (size_t i = 0; i < c->n; ++i) U[j * c->n + i] = u[i] + (i == j ? h[j] : 0.0);
     double t = xd_calib_to_theta(&c->map[j], U[j * c->n + j]);
     if (t != xd_calib_to_theta(&c->map[j], U[j * c->n + j] - 2 * h[j]) &&
@@ -278,11 +283,6 @@ static void progress(xd_calibration *c, const double *u, const double *f) {
             c->units[j][0] ? " " : "", c->units[j]);
   fprintf(c->o.progress, "\n");
   fflush(c->o.progress);
-}
-
-/* u's scale: the forward-difference step is c->step times it. */
-static double u_scale(const xd_calibration *c, size_t j, const double *u) {
-  return c->map[j].log_scaled ? 1.0 : fmax(1.0, fabs(u[j]));
 }
 
 double xd_calib_distance(const xd_calibration *c, const double *a,
@@ -393,7 +393,7 @@ static int multistart(xd_calibration *c, xd_error *err) {
     for (size_t j = 0; j < n; ++j) {
       /* from the second Halton point: the first of base 2 is the centre */
       double h = i ? 2.0 * halton(i + 1, base[j % 8]) - 1.0 : 0.0;
-      double u = c->u[j] + h * spread * (c->map[j].log_scaled ? 1.0 : fmax(1.0, fabs(c->u[j])));
+      double u = c->u[j] + h * spread * u_scale(c, j, c->u);
       /* within the bounds: through theta and back */
       U[i * n + j] = xd_calib_to_u(&c->map[j], xd_calib_to_theta(&c->map[j], u));
     }
