@@ -280,13 +280,16 @@ def crossing(c, y, limit):
     return np.nan
 
 
-def part_d(cx, out, src):
+def part_d(cx, out, src, seed=1):
     work = os.path.join(out, "pred")
-    # the noise level of one campaign's value at PRED_NOISE, from seed 2
+    # the noise level of one campaign's value at PRED_NOISE, from the next
+    # seed
     clean = nose_values(work, measured(cx, work, PRED))
     sigma = float(np.sqrt(np.mean(np.square(nose_values(
-        work, measured(cx, work, PRED, noise=PRED_NOISE, seed=2)) - clean))))
-    camp = measured(cx, work, PRED, noise=PRED_NOISE, seed=1)
+        work, measured(cx, work, PRED, noise=PRED_NOISE, seed=seed + 1))
+        - clean))))
+    camp = measured(cx, work, PRED, noise=PRED_NOISE, seed=seed)
+    first = (nose_values(work, camp) - clean)[0]
     # the truth's nose settlement to 2e6 cycles, and a limit it reaches
     # after the last campaign
     pt, _ = must([cx, "predict", "default"] + GEOM + truth_sets() +
@@ -300,25 +303,30 @@ def part_d(cx, out, src):
     s_last = np.interp(np.log(PRED[-1]), np.log(cy), s)
     limit = s_last + 0.5 * (s[-1] - s_last)
     c_true = crossing(cy, s, limit)
-    REPORT.append("\n## D. Prediction\n\nCampaigns with sensor noise %g "
-                  "m/s^2 (seed 1) at %s cycles, the first 3, 4 and 5 of them; "
-                  "calibrate.sigma = %.3g um (the noise of one campaign's "
-                  "nose value at that level, seed 2 against noise-free). "
+    REPORT.append("\n## D. Prediction (seed %d)\n\nCampaigns with sensor "
+                  "noise %g m/s^2 (seed %d) at %s cycles, the first 3, 4 and 5 "
+                  "of them; calibrate.sigma = %.3g um (the noise of one "
+                  "campaign's nose value at that level, seed %d against "
+                  "noise-free); the first campaign's error on this seed "
+                  "%+.3g um (%+.2f sigma), in every residual. "
                   "limit nose_settlement = %.4f mm, "
                   "reached by the truth at %.4g cycles (%.4g Mt)\n\n| "
                   "campaigns | fitted plastic_constant, viscoplastic_constant "
                   "| predicted | 5-95 %% band [Mt] | width [Mt] | truth "
                   "inside |\n|---|---|---|---|---|---|" % (
-                      PRED_NOISE, PRED, sigma * 1e6, limit * 1e3, c_true, c_true * axle / 1e9))
+                      seed, PRED_NOISE, seed, PRED, sigma * 1e6, seed + 1,
+                      first * 1e6, first / sigma, limit * 1e3, c_true,
+                      c_true * axle / 1e9))
     widths = []
     # the first k campaigns: the first, then k - 1 more
     for k in (3, 4, 5):
-        sub = os.path.join(out, "d%d" % k)
+        sub = os.path.join(out, "d%d" % k if seed == 1 else
+                           "d%d_s%d" % (k, seed))
         os.makedirs(sub, exist_ok=True)
         cyc = PRED[:k]
         trajs = []
         for c in cyc:
-            t = "traj_n%g_s1_%07d.h5" % (PRED_NOISE, c)
+            t = "traj_n%g_s%d_%07d.h5" % (PRED_NOISE, seed, c)
             shutil.copy(os.path.join(work, t), os.path.join(sub, t))
             trajs.append(t)
         must([cx, "campaign"] + trajs + ["-o", "camp.h5", "-q"] + REF, sub)
@@ -357,6 +365,8 @@ def main():
     ap.add_argument("crossdyn")
     ap.add_argument("outdir")
     ap.add_argument("--parts", default="A,A1,B,C,D")
+    ap.add_argument("--seed-d", type=int, default=1,
+                    help="the noise seed of part D's campaigns (1)")
     a = ap.parse_args()
     cx = os.path.abspath(a.crossdyn)
     out = os.path.abspath(a.outdir)
@@ -377,7 +387,7 @@ def main():
     if "C" in parts:
         part_c(cx, out)
     if "D" in parts:
-        part_d(cx, out, src)
+        part_d(cx, out, src, a.seed_d)
     REPORT.append("\n## Checks\n\n" + "\n".join(CHECKS) + "\n")
     REPORT.append("\nTotal wall time %.0f s.\n" % (time.time() - t0))
     with open(os.path.join(out, "report.md"), "w") as fh:
