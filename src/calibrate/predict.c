@@ -19,11 +19,15 @@
 #include "crossdyn/case.h"
 #include "crossdyn/params.h"
 #include "io/h5util_impl.h"
-#include "io/h5util_impl.h"
 
 #define NMAX XD_CALIB_MAX_PARAMS
 #define SAMPLES_MAX 1000
-#define SNAPSHOTS 60
+/* log-spaced snapshots: 1.075 between two at 2e6 cycles. With 60 (1.28)
+ * the validation's truth crossed its limit in the interval where its
+ * settlement turns from flat to a wear-driven linear rise (1.56e6-2e6),
+ * and the interpolated crossing was 3 % early against snapshots every 5e4
+ * cycles: as wide as the band of four campaigns (docs/calibration.md) */
+#define SNAPSHOTS 200
 
 struct xd_prediction {
   xd_predict_options o;
