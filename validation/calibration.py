@@ -27,10 +27,10 @@ same chain (calibrate.model=sensor).
      the growth is c_P1 |c_P2| N / 3 to first order: the pair is reported
      as not separable (|correlation| > 0.98, the words "cannot be told
      apart");
-  D  prediction: fits to the first 3, 4 and 5 of campaigns with sensor
-     noise PRED_NOISE (seed 1) and calibrate.sigma = that noise's level in
-     one campaign's nose value (3 campaigns leave no degree of freedom
-     for s^2), then `predict` with 20 samples at a
+  D  prediction: fits to the first 3, 4 and 5 of campaigns (PRED) with
+     sensor noise PRED_NOISE (seed 1, or --seed-d) and calibrate.sigma =
+     that noise's level in one campaign's nose value (3 campaigns leave no
+     degree of freedom for s^2), then `predict` with 20 samples at a
      nose-settlement limit that the truth reaches after the last campaign:
      the truth's tonnage at the limit inside each band, and the band
      narrowing as campaigns are added.
