@@ -282,12 +282,13 @@ def crossing(c, y, limit):
 
 def part_d(cx, out, src, seed=1):
     work = os.path.join(out, "pred")
-    # the noise level of one campaign's value at PRED_NOISE, from the next
-    # seed
+    # the noise level of one campaign's value at PRED_NOISE: the rms over
+    # the five seeds after D's (25 values; from one seed's five it was
+    # 0.144 um on seed 2 and 0.216 um on seed 3)
     clean = nose_values(work, measured(cx, work, PRED))
-    sigma = float(np.sqrt(np.mean(np.square(nose_values(
-        work, measured(cx, work, PRED, noise=PRED_NOISE, seed=seed + 1))
-        - clean))))
+    sigma = float(np.sqrt(np.mean([np.square(nose_values(
+        work, measured(cx, work, PRED, noise=PRED_NOISE, seed=s)) - clean)
+        for s in range(seed + 1, seed + 6)])))
     camp = measured(cx, work, PRED, noise=PRED_NOISE, seed=seed)
     first = (nose_values(work, camp) - clean)[0]
     # the truth's nose settlement to 2e6 cycles, and a limit it reaches
@@ -306,7 +307,7 @@ def part_d(cx, out, src, seed=1):
     REPORT.append("\n## D. Prediction (seed %d)\n\nCampaigns with sensor "
                   "noise %g m/s^2 (seed %d) at %s cycles, the first 3, 4 and 5 "
                   "of them; calibrate.sigma = %.3g um (the noise of one "
-                  "campaign's nose value at that level, seed %d against "
+                  "campaign's nose value at that level, seeds %d-%d against "
                   "noise-free); the first campaign's error on this seed "
                   "%+.3g um (%+.2f sigma), in every residual. "
                   "limit nose_settlement = %.4f mm, "
@@ -315,6 +316,7 @@ def part_d(cx, out, src, seed=1):
                   "| predicted | 5-95 %% band [Mt] | width [Mt] | truth "
                   "inside |\n|---|---|---|---|---|---|" % (
                       seed, PRED_NOISE, seed, PRED, sigma * 1e6, seed + 1,
+                      seed + 5,
                       first * 1e6, first / sigma, limit * 1e3, c_true,
                       c_true * axle / 1e9))
     widths = []
