@@ -63,8 +63,9 @@ int xd_calib_predicted_step(const xd_calibration *c, const double *J,
                             double *offset);
 /* A fit converges when s <= calibrate.tolerance, or at LM's own stop when
  * the relative offset is at most this: a remaining step of a quarter of
- * a standard error, what a forward-difference Jacobian (step 0.05) can
- * resolve on noisy data (docs/calibration.md). */
+ * a standard error (on noisy data the forward-difference Jacobian leaves
+ * s above 1e-4 at a minimum; part B's fits stopped at offsets of at most
+ * 0.044, part C's stalled fit at 0.657: docs/calibration.md). */
 #define XD_CALIB_OFFSET_TOL 0.25
 
 #endif
