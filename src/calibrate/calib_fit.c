@@ -448,15 +448,20 @@ static int write_ini_file(const char *partial, const char *cmdline,
 /* FIT.h5 into partial, removed on failure as write_ini_file's. */
 static int write_h5_file(const xd_calibration *c, const char *partial,
                          const char *cmdline, const char *ini, xd_error *err) {
-  xd_h5_quiet q; /* the message below, not HDF5's error stack */
+  xd_h5_quiet q; /* crossdyn's message, not HDF5's error stack */
   xd_h5_quiet_begin(&q);
+  xd_h5_ctx hc = {partial, err};
   hid_t f = H5Fcreate(partial, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  xd_h5_quiet_end(&q);
-  if (f < 0) return xd_error_set(err, XD_ERR_IO, "%s: cannot create", partial);
+  if (f < 0) {
+    int rc = xd_h5_fail(&hc, XD_ERR_IO, "create the file", NULL, NULL);
+    xd_h5_quiet_end(&q);
+    return rc;
+  }
   H5LTset_attribute_string(f, "/", "command_line", cmdline ? cmdline : "");
   H5LTset_attribute_string(f, "/", "campaign_file", c->o.camp_path);
   int bad = write_fit(c, f, ini) < 0;
   bad |= H5Fclose(f) < 0;
+  xd_h5_quiet_end(&q);
   if (!bad) return XD_OK;
   remove(partial);
   return xd_error_set(err, XD_ERR_IO, "%s: write failed", partial);

@@ -552,11 +552,15 @@ int xd_prediction_write(const xd_prediction *p, const char *path,
                         path);
   char partial[XD_PATH_MAX + 16];
   snprintf(partial, sizeof partial, "%s.partial", path);
-  xd_h5_quiet q; /* the message below, not HDF5's error stack */
+  xd_h5_quiet q; /* crossdyn's message, not HDF5's error stack */
   xd_h5_quiet_begin(&q);
+  xd_h5_ctx hc = {partial, err};
   hid_t f = H5Fcreate(partial, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  xd_h5_quiet_end(&q);
-  if (f < 0) return xd_error_set(err, XD_ERR_IO, "%s: cannot create", partial);
+  if (f < 0) {
+    int rc = xd_h5_fail(&hc, XD_ERR_IO, "create the file", NULL, NULL);
+    xd_h5_quiet_end(&q);
+    return rc;
+  }
   int rc = XD_OK;
   H5LTset_attribute_string(f, "/", "Conventions", "CF-1.8");
   H5LTset_attribute_string(f, "/", "title", "crossdyn prediction: cycles at a maintenance limit");
@@ -565,6 +569,7 @@ int xd_prediction_write(const xd_prediction *p, const char *path,
   if (write_pred(p, f) < 0)
     rc = xd_error_set(err, XD_ERR_IO, "%s: write failed", partial);
   H5Fclose(f);
+  xd_h5_quiet_end(&q);
   if (rc == XD_OK && rename(partial, path) != 0)
     rc = xd_error_set(err, XD_ERR_IO, "%s: cannot rename to %s", partial, path);
   if (rc != XD_OK) remove(partial);
