@@ -230,8 +230,7 @@ static int statistics(xd_calibration *c, xd_error *err) {
     }
   }
   size_t dof = c->m > c->n ? c->m - c->n : 0;
-  double ssr = 0.0;
-  for (size_t i = 0; i < c->m; ++i) ssr += c->f[i] * c->f[i];
+  double ssr = xd_calib_sumsq(c->f, c->m);
   c->s2 = c->o.sigma > 0.0 ? c->o.sigma * c->o.sigma
                            : ssr / (double)(dof ? dof : c->m);
   for (size_t j = 0; j < c->n; ++j)
@@ -297,10 +296,9 @@ void xd_calibration_print(const xd_calibration *c, FILE *f) {
   for (size_t j = 0; j < c->n; ++j)
     fprintf(f, "  %-40s %.8g +- %.3g %s (start %.6g)\n", c->o.fit[j],
             c->theta[j], c->se[j], c->units[j], c->theta0[j]);
-  double ssr = 0.0;
-  for (size_t i = 0; i < c->m; ++i) ssr += c->f[i] * c->f[i];
   fprintf(f, "  residual rms %.4g mm (s = %.4g mm, %s)\n",
-          1e3 * sqrt(ssr / (double)c->m), 1e3 * sqrt(c->s2),
+          1e3 * sqrt(xd_calib_sumsq(c->f, c->m) / (double)c->m),
+          1e3 * sqrt(c->s2),
           c->o.sigma > 0.0 ? "calibrate.sigma" : "estimated");
   if (c->n > 1 && c->has_cov) {
     fprintf(f, "  correlation (condition number %.4g):\n", c->cond);

@@ -220,7 +220,7 @@ int xd_calib_evaluate(xd_calibration *c, const double *U, size_t npts,
   return rc;
 }
 
-static double sumsq(const double *f, size_t m) {
+double xd_calib_sumsq(const double *f, size_t m) {
   double s = 0.0;
   for (size_t i = 0; i < m; ++i) s += f[i] * f[i];
   return s;
@@ -276,7 +276,8 @@ static void progress(xd_calibration *c, const double *u, const double *f) {
   double t[XD_CALIB_MAX_PARAMS];
   theta_of(c, u, t);
   fprintf(c->o.progress, "calibrate: iteration %d: rms residual %.6g mm "
-          "(%zu runs)", c->iteration, 1e3 * sqrt(sumsq(f, c->m) / (double)c->m),
+          "(%zu runs)", c->iteration,
+          1e3 * sqrt(xd_calib_sumsq(f, c->m) / (double)c->m),
           c->n_runs);
   for (size_t j = 0; j < c->n; ++j)
     fprintf(c->o.progress, "  %s=%.6g%s%s", c->o.fit[j], t[j],
@@ -310,7 +311,7 @@ int xd_calib_predicted_step(const xd_calibration *c, const double *J,
   /* the relative offset: |J p| / (sqrt(n) s), s^2 = sigma^2 or SSR/dof */
   size_t dof = c->m > c->n ? c->m - c->n : 0;
   double s2 = c->o.sigma > 0.0 ? c->o.sigma * c->o.sigma
-              : dof ? sumsq(f, c->m) / (double)dof : NAN;
+              : dof ? xd_calib_sumsq(f, c->m) / (double)dof : NAN;
   double jp2 = 0.0;
   for (size_t k = 0; k < c->m; ++k) {
     double r = 0.0;
@@ -324,7 +325,7 @@ int xd_calib_predicted_step(const xd_calibration *c, const double *J,
 /* The best point so far: its residual, nose depths and RMS kept, so the
  * solution's run is not repeated (lmder's x is its best point). */
 static void keep_best(xd_calibration *c, const double *x, const double *f) {
-  double ssr = sumsq(f, c->m);
+  double ssr = xd_calib_sumsq(f, c->m);
   if (c->has_best && !(ssr < c->best_ssr)) return;
   c->has_best = 1, c->best_ssr = ssr;
   memcpy(c->best_u, x, c->n * sizeof *x);
@@ -350,7 +351,7 @@ static int lm_fcn(void *p, int m, int n, const double *x, double *fvec,
   }
   if (iflag == 1) {
     c->rc = xd_calib_evaluate(c, x, 1, "eval", fvec, &c->err);
-    if (c->rc == XD_OK) record(c, x, sumsq(fvec, c->m), c->iteration);
+    if (c->rc == XD_OK) record(c, x, xd_calib_sumsq(fvec, c->m), c->iteration);
     if (c->rc == XD_OK) keep_best(c, x, fvec);
   } else if (iflag == 2) {
     progress(c, x, fvec);
@@ -401,9 +402,11 @@ static int multistart(xd_calibration *c, xd_error *err) {
     fprintf(c->o.progress, "calibrate: %zu starting points\n", npts);
   if (rc == XD_OK) rc = xd_calib_evaluate(c, U, npts, "start", F, err);
   size_t best = 0;
+  double best_ssr = INFINITY;
   for (size_t i = 0; rc == XD_OK && i < npts; ++i) {
-    record(c, U + i * n, sumsq(F + i * c->m, c->m), 0);
-    if (sumsq(F + i * c->m, c->m) < sumsq(F + best * c->m, c->m)) best = i;
+    double ssr = xd_calib_sumsq(F + i * c->m, c->m);
+    record(c, U + i * n, ssr, 0);
+    if (ssr < best_ssr) best = i, best_ssr = ssr;
   }
   if (rc == XD_OK) { /* its nose depths and RMS: from its run again */
     char path[XD_PATH_MAX + 48];

@@ -49,6 +49,8 @@ int xd_calib_evaluate(xd_calibration *c, const double *U, size_t npts,
 int xd_calib_jacobian(xd_calibration *c, const double *u, const double *f0,
                       double *J, size_t ldj, xd_error *err);
 int xd_calib_lm(xd_calibration *c, xd_error *err);
+/* The sum of squares of f (m). */
+double xd_calib_sumsq(const double *f, size_t m);
 /* The largest |u_j - v_j| over u's scale (the forward-difference step is
  * calibrate.step times it). */
 double xd_calib_distance(const xd_calibration *c, const double *u,
