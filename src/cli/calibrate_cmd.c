@@ -100,6 +100,14 @@ static int split_fit(cal_args *a, const char *s) {
 }
 
 /* fit.KEY.min/max and calibrate.*: the command's own --set. */
+/* --set s (its value v) as a positive number into *d; else usage. */
+static int set_positive(const char *s, const char *v, double *d) {
+  if (xd_cli_set_number(s, v, d)) return XD_CLI_EXIT_USAGE;
+  if (*d > 0.0) return 0;
+  fprintf(stderr, "crossdyn: error: --set %s: must be a positive number\n", s);
+  return XD_CLI_EXIT_USAGE;
+}
+
 static int own_set(cal_args *a, const char *s, int *taken) {
   const char *eq = strchr(s, '=');
   *taken = 0;
@@ -116,17 +124,9 @@ static int own_set(cal_args *a, const char *s, int *taken) {
       if (xd_cli_set_whole(s, v, 0.0, &x)) return XD_CLI_EXIT_USAGE;
       a->o.starts = (size_t)fmin(x, 1e4);
     }
-    else if (strncmp(k, "step=", 5) == 0 || strncmp(k, "tolerance=", 10) == 0 ||
-             strncmp(k, "start_spread=", 13) == 0) {
-      double *d = k[0] == 't' ? &a->o.tolerance
-                  : k[2] == 'e' ? &a->o.step : &a->o.start_spread;
-      if (xd_cli_set_number(s, v, d)) return XD_CLI_EXIT_USAGE;
-      if (!(*d > 0.0)) {
-        fprintf(stderr, "crossdyn: error: --set %s: must be a positive "
-                "number\n", s);
-        return XD_CLI_EXIT_USAGE;
-      }
-    }
+    else if (strncmp(k, "step=", 5) == 0) return set_positive(s, v, &a->o.step);
+    else if (strncmp(k, "tolerance=", 10) == 0) return set_positive(s, v, &a->o.tolerance);
+    else if (strncmp(k, "start_spread=", 13) == 0) return set_positive(s, v, &a->o.start_spread);
     else if (strncmp(k, "window_start=", 13) == 0) return xd_cli_set_number(s, v, &a->o.window_start);
     else if (strncmp(k, "window_end=", 11) == 0) return xd_cli_set_number(s, v, &a->o.window_end);
     else if (strncmp(k, "sigma=", 6) == 0) {
