@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Draw a crossdyn prediction (PRED.h5 of `crossdyn predict`,
 docs/calibration.md); the figure is crossdyn.figures.plot_predict: the
-predicted settlement at the nose against tonnage (Mt) with the 5-95 % band
+predicted settlement at the nose against tonnage (Mt) with the band
 of the parameter samples, the limit and the tonnage at which it is reached
 (with its band), the campaigns' tonnages marked; below, the campaigns'
 measured in-band nose depth growth against the fitted one.

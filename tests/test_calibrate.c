@@ -5,6 +5,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdlib.h>
 #include <cmocka.h>
 
 #include "crossdyn/calibrate.h"
@@ -177,12 +178,64 @@ static void test_normal(void **state) {
   assert_true(fabs(q - 1.0) < 4.0 * sqrt(2.0 / n));
 }
 
+static int cmp(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
+
+/* The fraction of T trials in which a further draw lies inside the band
+ * [v_(lo), v_(hi)] of S draws; normal draws, or exponential (-log u) to
+ * show that the coverage does not depend on the distribution. */
+static double coverage(size_t S, size_t lo, size_t hi, int expo, int T) {
+  unsigned long long st = 7;
+  double v[64];
+  int in = 0;
+  for (int t = 0; t < T; ++t) {
+    for (size_t i = 0; i <= S; ++i) {
+      double z = xd_calib_normal(&st);
+      v[i] = expo ? -log(0.5 * erfc(z / sqrt(2.0))) : z; /* Phi(z) uniform */
+    }
+    double x = v[S];
+    qsort(v, S, sizeof *v, cmp);
+    in += v[lo - 1] <= x && x <= v[hi - 1];
+  }
+  return (double)in / T;
+}
+
+/* The band's ranks: the coverage (hi - lo) / (S + 1) is at least the level
+ * and the next narrower pair falls below it (S = 19..200 at 0.9); 20
+ * samples give their extremes (19/21), 10 fewer than the level asks (9/11).
+ * And the coverage itself, by Monte Carlo against the exact (hi - lo) /
+ * (S + 1) within 4 standard errors, for normal and exponential draws. */
+static void test_band_ranks(void **state) {
+  (void)state;
+  size_t lo, hi;
+  for (size_t S = 19; S <= 200; ++S) {
+    double c = xd_calib_band_ranks(S, 0.9, &lo, &hi);
+    assert_true(lo >= 1 && hi == S + 1 - lo && c >= 0.9 - 1e-12);
+    assert_true((double)(S - 1 - 2 * lo) / (double)(S + 1) < 0.9);
+  }
+  assert_true(fabs(xd_calib_band_ranks(20, 0.9, &lo, &hi) - 19.0 / 21) < 1e-15);
+  assert_true(lo == 1 && hi == 20);
+  assert_true(fabs(xd_calib_band_ranks(10, 0.9, &lo, &hi) - 9.0 / 11) < 1e-15);
+  assert_true(xd_calib_band_ranks(1, 0.9, &lo, &hi) == 0.0 && lo == 0);
+  const int T = 20000;
+  const size_t Ss[2] = {20, 40};
+  for (int k = 0; k < 2; ++k)
+    for (int expo = 0; expo < 2; ++expo) {
+      double c = xd_calib_band_ranks(Ss[k], 0.9, &lo, &hi);
+      double m = coverage(Ss[k], lo, hi, expo, T);
+      assert_true(fabs(m - c) < 4.0 * sqrt(c * (1.0 - c) / T));
+    }
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_map),       cmocka_unit_test(test_covariance),
       cmocka_unit_test(test_whiten),    cmocka_unit_test(test_gauss_newton),
       cmocka_unit_test(test_eigen),     cmocka_unit_test(test_cholesky),
       cmocka_unit_test(test_crossing),  cmocka_unit_test(test_normal),
+      cmocka_unit_test(test_band_ranks),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -23,8 +23,10 @@ mm^2/N, then
     four samples: the crossing of the limit at
     the fit equals the crossing of the nose settlement series of the run
     file (case-0000.h5, read here with h5py, linear in log cycles) to
-    1e-9; the band's 5 % and 95 % equal numpy's quantiles of the samples'
-    crossings read from their files; no NaN or inf in PRED.h5;
+    1e-9; the band's ends equal the smallest and largest of the four
+    samples' crossings read from their files (the ranks 1 and 4 of a
+    prediction interval of probability 3/5, attribute band_coverage); no
+    NaN or inf in PRED.h5;
     plot_predict.py writes a PNG and a PDF;
   - predict of a case with an unreachable limit: exit 0, "not reached",
     the _FillValue;
@@ -255,16 +257,18 @@ def main():
         b5, b95 = float(g.attrs["band_cycles_5"]), float(g.attrs["band_cycles_95"])
         yrs = float(g.attrs["years_at_limit"])
         axle = float(g.attrs["axle_load"])
+        cov = float(g.attrs["band_coverage"])
     check("predict: samples differ (%d distinct crossings)" % len(set(at)),
           len(set(at)) == 5)
     check("predict: cycles at the limit %.10g = the run file's crossing %.10g"
           % (c0, at[0]), np.isfinite(at[0]) and abs(c0 / at[0] - 1) < 1e-9)
     samp = np.array([a if np.isfinite(a) else np.inf for a in at[1:]])
-    q5, q95 = np.quantile(samp, 0.05), np.quantile(samp, 0.95)
+    q5, q95 = samp.min(), samp.max()
     okb = abs(b5 / q5 - 1) < 1e-9 and (abs(b95 / q95 - 1) < 1e-9 if
                                        np.isfinite(q95) else b95 >= 0.5 * FILL)
-    check("predict: band %.6g..%.6g = numpy's quantiles %.6g..%.6g"
-          % (b5, b95, q5, q95), okb)
+    check("predict: band %.6g..%.6g = the samples' extremes %.6g..%.6g, "
+          "coverage %.4g = 3/5" % (b5, b95, q5, q95, cov),
+          okb and abs(cov - 0.6) < 1e-12)
     check("predict: years = tonnage / (60000 t/day)",
           abs(yrs / (c0 * axle / (6e7 / 86400 * 365.25 * 86400)) - 1) < 1e-12)
     check("predict: no NaN or inf in PRED.h5",
@@ -308,6 +312,10 @@ def main():
               ["predict", "fit.h5", "--limit", "nose_settlement=20 mm",
                "--set", "predict.samples=many", "-o", P],
               ["predict.samples=many"], P)
+    bad_input(cx, work, "predict.samples=1 (a band needs two)",
+              ["predict", "fit.h5", "--limit", "nose_settlement=20 mm",
+               "--set", "predict.samples=1", "-o", P],
+              ["predict.samples=1", "2 to"], P)
     bad_input(cx, work, "unknown predict key",
               ["predict", "fit.h5", "--limit", "nose_settlement=20 mm",
                "--set", "predict.tolerance=1", "-o", P],

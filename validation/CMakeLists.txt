@@ -97,10 +97,11 @@ set_tests_properties(validation_settlement_laws PROPERTIES
 # Calibration and prediction (issue #13, validation/calibration.py,
 # docs/calibration.md): recovery of two settlement constants from synthetic
 # campaigns, with sensor noise, identifiability, the prediction's band
-# (label slow; tens of minutes on 2 cores).
+# (label slow; about two hours on 2 cores, part D on five seeds).
 add_test(NAME validation_calibration
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/calibration.py
                  $<TARGET_FILE:crossdyn_cli>
-                 ${CMAKE_BINARY_DIR}/validation/calibration)
+                 ${CMAKE_BINARY_DIR}/validation/calibration
+                 --seeds-d 1-5 --jobs 2)
 set_tests_properties(validation_calibration PROPERTIES
-                     LABELS "validation;slow" TIMEOUT 7200)
+                     LABELS "validation;slow" TIMEOUT 14400)

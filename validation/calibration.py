@@ -3,7 +3,7 @@
 docs/calibration.md; ctest validation_calibration, label slow).
 
 usage: /usr/bin/python3 validation/calibration.py CROSSDYN OUTDIR
-       [--parts A,B,C,D] [--mpiexec MPIEXEC]
+       [--parts A,A1,B,C,D] [--seeds-d 1-5] [--jobs N]
 
 A synthetic crossing: the 45 m beam of docs/calibration.md (nose at 25 m,
 wheel run 5-40 m, dx 40 mm, newmark-paper, settlement in the geometry,
@@ -28,12 +28,16 @@ same chain (calibrate.model=sensor).
      as not separable (|correlation| > 0.98, the words "cannot be told
      apart");
   D  prediction: fits to the first 3, 4 and 5 of campaigns (PRED) with
-     sensor noise PRED_NOISE (seed 1, or --seed-d) and calibrate.sigma =
-     that noise's level in one campaign's nose value (3 campaigns leave no
-     degree of freedom for s^2), then `predict` with 20 samples at a
-     nose-settlement limit that the truth reaches after the last campaign:
-     the truth's tonnage at the limit inside each band, and the band
-     narrowing as campaigns are added.
+     sensor noise PRED_NOISE on each of D's seeds (--seeds-d, default 1;
+     the study is 1-5) and calibrate.sigma = that noise's level in one
+     campaign's nose value, measured on 40 other seeds (3 campaigns leave
+     no degree of freedom for s^2); that noise has mean 0 at every
+     campaign (the chain is linear in it); then `predict` with 20 samples
+     at a nose-settlement limit that the truth reaches after the last
+     campaign: the truth's tonnage at the limit inside the band (a
+     prediction interval of probability 19/21) in at least 4 of 5 seeds at
+     each number of campaigns, and the median band narrowing as campaigns
+     are added. --jobs N runs the seeds side by side.
 
 Writes OUTDIR/report.md (every figure below comes from this run) and
 OUTDIR/predict_*.png; prints one line per check; exits 1 if any failed.
@@ -45,6 +49,7 @@ import shutil
 import subprocess
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor
 
 import h5py
 import numpy as np
@@ -280,54 +285,33 @@ def crossing(c, y, limit):
     return np.nan
 
 
-def part_d(cx, out, src, seed=1):
-    work = os.path.join(out, "pred")
-    # the noise level of one campaign's value at PRED_NOISE: the rms over
-    # the five seeds after D's (25 values; from one seed's five it was
-    # 0.144 um on seed 2 and 0.216 um on seed 3)
+# the noise level of one campaign's nose value is taken from seeds
+# disjoint from D's (SIGMA_SEEDS x 5 campaigns)
+SIGMA_SEEDS = range(101, 141)
+
+
+def d_noise(cx, work, pool):
+    """The chain's noise at the nose over SIGMA_SEEDS: the errors (noisy
+    minus noise-free levelled nose value), one row per seed."""
     clean = nose_values(work, measured(cx, work, PRED))
-    sigma = float(np.sqrt(np.mean([np.square(nose_values(
-        work, measured(cx, work, PRED, noise=PRED_NOISE, seed=s)) - clean)
-        for s in range(seed + 1, seed + 6)])))
+    camps = pool.map(lambda s: measured(cx, work, PRED, noise=PRED_NOISE,
+                                        seed=s), SIGMA_SEEDS)
+    return clean, np.array([nose_values(work, c) - clean for c in camps])
+
+
+def d_seed(cx, out, src, work, seed, sigma, clean, limit, c_true, axle):
+    """One seed of D: its campaigns, the fits to the first 3, 4 and 5 and
+    their predictions; a dict of the rows and the results."""
     camp = measured(cx, work, PRED, noise=PRED_NOISE, seed=seed)
     first = (nose_values(work, camp) - clean)[0]
-    # the truth's nose settlement to 2e6 cycles, and a limit it reaches
-    # after the last campaign
-    pt, _ = must([cx, "predict", "default"] + GEOM + truth_sets() +
-                 ["--limit", "nose_settlement=1 m",
-                  "--set", "predict.cycles=2000000", "-o", "pred_truth.h5",
-                  "-q"], work)
-    with h5py.File(os.path.join(work, "pred_truth.h5"), "r") as f:
-        cy = f["/predict/cycle"][()]
-        s = f["/predict/nose_settlement"][0]
-        axle = float(f["/predict"].attrs["axle_load"])
-    s_last = np.interp(np.log(PRED[-1]), np.log(cy), s)
-    limit = s_last + 0.5 * (s[-1] - s_last)
-    c_true = crossing(cy, s, limit)
-    REPORT.append("\n## D. Prediction (seed %d)\n\nCampaigns with sensor "
-                  "noise %g m/s^2 (seed %d) at %s cycles, the first 3, 4 and 5 "
-                  "of them; calibrate.sigma = %.3g um (the noise of one "
-                  "campaign's nose value at that level, seeds %d-%d against "
-                  "noise-free); the first campaign's error on this seed "
-                  "%+.3g um (%+.2f sigma), in every residual. "
-                  "limit nose_settlement = %.4f mm, "
-                  "reached by the truth at %.4g cycles (%.4g Mt)\n\n| "
-                  "campaigns | fitted plastic_constant, viscoplastic_constant "
-                  "| predicted | 5-95 %% band [Mt] | width [Mt] | truth "
-                  "inside |\n|---|---|---|---|---|---|" % (
-                      seed, PRED_NOISE, seed, PRED, sigma * 1e6, seed + 1,
-                      seed + 5,
-                      first * 1e6, first / sigma, limit * 1e3, c_true,
-                      c_true * axle / 1e9))
-    widths = []
-    # the first k campaigns: the first, then k - 1 more
+    res = {"seed": seed, "first": first, "rows": [], "inside": {},
+           "width": {}}
     for k in (3, 4, 5):
         sub = os.path.join(out, "d%d" % k if seed == 1 else
                            "d%d_s%d" % (k, seed))
         os.makedirs(sub, exist_ok=True)
-        cyc = PRED[:k]
         trajs = []
-        for c in cyc:
+        for c in PRED[:k]:
             t = "traj_n%g_s%d_%07d.h5" % (PRED_NOISE, seed, c)
             shutil.copy(os.path.join(work, t), os.path.join(sub, t))
             trajs.append(t)
@@ -342,24 +326,103 @@ def part_d(cx, out, src, seed=1):
             at = unfill(float(g.attrs["cycles_at_limit"]))
             lo = unfill(float(g.attrs["band_cycles_5"]), np.inf)
             hi_t = unfill(float(g.attrs["band_cycles_95"]), np.inf)
+            res["coverage"] = float(g.attrs["band_coverage"])
         inside = lo <= c_true <= hi_t
-        widths.append(hi_t - lo)
+        res["inside"][k], res["width"][k] = inside, hi_t - lo
+
         def mt(c):
             return "%.4g" % (c * axle / 1e9) if np.isfinite(c) else \
                 "not reached by 2e6 cycles"
-        REPORT.append("| %d | %.5g, %.4g | %s | %s - %s | %s | %s |" % (
-            k, r["value"][0] * 1e6, r["value"][1], mt(at), mt(lo), mt(hi_t),
-            mt(hi_t - lo) if np.isfinite(hi_t - lo) else "-",
-            "yes" if inside else "no"))
-        check("D: %d campaigns: the truth's %.4g cycles inside the band "
-              "%.4g..%.4g" % (k, c_true, lo, hi_t), inside)
-        png = os.path.join(out, "predict_%d.png" % k)
-        must(["/usr/bin/python3", os.path.join(src, "postprocess",
-                                                "plot_predict.py"),
-              os.path.join(sub, "pred.h5"), "-o", png], sub)
-    check("D: the band narrows as campaigns are added (%s cycles)" %
-          ", ".join("%.3g" % w for w in widths),
-          widths[0] > widths[1] > widths[2])
+        res["rows"].append("| %d | %d | %.5g, %.4g | %s | %s - %s | %s | %s |"
+                           % (seed, k, r["value"][0] * 1e6, r["value"][1],
+                              mt(at), mt(lo), mt(hi_t),
+                              mt(hi_t - lo) if np.isfinite(hi_t - lo)
+                              else "-", "yes" if inside else "no"))
+        print("  D seed %d: %s" % (seed, res["rows"][-1]))
+        sys.stdout.flush()
+        if seed == min(SEEDS_D):
+            png = os.path.join(out, "predict_%d.png" % k)
+            must(["/usr/bin/python3", os.path.join(src, "postprocess",
+                                                    "plot_predict.py"),
+                  os.path.join(sub, "pred.h5"), "-o", png], sub)
+    return res
+
+
+SEEDS_D = [1]
+
+
+def part_d(cx, out, src, seeds, jobs=1):
+    work = os.path.join(out, "pred")
+    pool = ThreadPoolExecutor(max_workers=jobs)
+    clean, errs = d_noise(cx, work, pool)
+    sigma = float(np.sqrt(np.mean(np.square(errs))))
+    mean = errs.mean(0)
+    sem = errs.std(0, ddof=1) / np.sqrt(len(errs))
+    # the chain is linear in the noise (detrend, filters, integration,
+    # spline, levelling, difference): its errors have mean 0
+    check("D: the chain's noise at the nose has mean 0 at every campaign "
+          "(|mean| / SE %s <= 4, %d seeds)" % (
+              ", ".join("%.2f" % v for v in np.abs(mean) / sem), len(errs)),
+          bool(np.all(np.abs(mean) <= 4 * sem)))
+    # the truth's nose settlement to 2e6 cycles, and a limit it reaches
+    # after the last campaign
+    must([cx, "predict", "default"] + GEOM + truth_sets() +
+         ["--limit", "nose_settlement=1 m",
+          "--set", "predict.cycles=2000000", "-o", "pred_truth.h5",
+          "-q"], work)
+    with h5py.File(os.path.join(work, "pred_truth.h5"), "r") as f:
+        cy = f["/predict/cycle"][()]
+        s = f["/predict/nose_settlement"][0]
+        axle = float(f["/predict"].attrs["axle_load"])
+    s_last = np.interp(np.log(PRED[-1]), np.log(cy), s)
+    limit = s_last + 0.5 * (s[-1] - s_last)
+    c_true = crossing(cy, s, limit)
+    SEEDS_D[:] = seeds
+    runs = list(pool.map(lambda sd: d_seed(cx, out, src, work, sd, sigma,
+                                           clean, limit, c_true, axle),
+                         seeds))
+    pool.shutdown()
+    cover = runs[0]["coverage"]
+    need = len(seeds) - len(seeds) // 5
+    REPORT.append(
+        "\n## D. Prediction (seeds %s)\n\nCampaigns with sensor noise %g "
+        "m/s^2 at %s cycles, the first 3, 4 and 5 of them. The chain's noise "
+        "at the nose (noisy minus noise-free levelled nose value, seeds "
+        "%d-%d, %d values): mean per campaign %s um (standard error %.3g "
+        "um), rms %.3g um = calibrate.sigma. The first campaign's error on "
+        "D's seeds: %s um, in every residual. Limit nose_settlement = %.4f "
+        "mm, reached by the truth at %.4g cycles (%.4g Mt). The band is a "
+        "prediction interval of probability %.3f (20 samples: their "
+        "smallest and largest); the truth inside it in at least %d of %d "
+        "seeds at each number of campaigns.\n\n| seed | campaigns | fitted "
+        "plastic_constant, viscoplastic_constant | predicted [Mt] | band "
+        "[Mt] | width [Mt] | truth inside |\n|---|---|---|---|---|---|---|"
+        % (",".join(str(x) for x in seeds), PRED_NOISE, PRED,
+           SIGMA_SEEDS[0], SIGMA_SEEDS[-1], errs.size,
+           ", ".join("%+.3f" % (1e6 * v) for v in mean), 1e6 * sem.max(),
+           1e6 * sigma, ", ".join("%+.3f" % (1e6 * r["first"]) for r in runs),
+           limit * 1e3, c_true, c_true * axle / 1e9, cover, need,
+           len(seeds)))
+    for r in runs:
+        REPORT.extend(r["rows"])
+    med = []
+    for k in (3, 4, 5):
+        n_in = sum(r["inside"][k] for r in runs)
+        check("D: %d campaigns: the truth's %.4g cycles inside the band in "
+              "%d of %d seeds (>= %d)" % (k, c_true, n_in, len(seeds), need),
+              n_in >= need)
+        med.append(float(np.median([r["width"][k] for r in runs])))
+    check("D: the band narrows as campaigns are added (median widths %s "
+          "cycles)" % ", ".join("%.3g" % w for w in med),
+          med[0] > med[1] > med[2])
+
+
+def seed_list(text):
+    seeds = []
+    for part in text.split(","):
+        a, _, b = part.partition("-")
+        seeds += list(range(int(a), int(b or a) + 1))
+    return seeds
 
 
 def main():
@@ -367,8 +430,11 @@ def main():
     ap.add_argument("crossdyn")
     ap.add_argument("outdir")
     ap.add_argument("--parts", default="A,A1,B,C,D")
-    ap.add_argument("--seed-d", type=int, default=1,
-                    help="the noise seed of part D's campaigns (1)")
+    ap.add_argument("--seeds-d", default="1",
+                    help="part D's noise seeds, e.g. 1-5 or 1,3 (1)")
+    ap.add_argument("--jobs", type=int, default=1,
+                    help="part D's seeds (and noise seeds) run side by "
+                    "side (1)")
     a = ap.parse_args()
     cx = os.path.abspath(a.crossdyn)
     out = os.path.abspath(a.outdir)
@@ -376,8 +442,8 @@ def main():
     os.makedirs(out, exist_ok=True)
     REPORT.append("# Validation: calibration and prediction\n\nCommand: "
                   "`/usr/bin/python3 validation/calibration.py CROSSDYN "
-                  "OUTDIR --parts %s`; machine and load as the run's.\n" %
-                  a.parts)
+                  "OUTDIR --parts %s --seeds-d %s`; machine and load as the "
+                  "run's.\n" % (a.parts, a.seeds_d))
     t0 = time.time()
     parts = a.parts.split(",")
     if "A" in parts:
@@ -389,7 +455,7 @@ def main():
     if "C" in parts:
         part_c(cx, out)
     if "D" in parts:
-        part_d(cx, out, src, a.seed_d)
+        part_d(cx, out, src, seed_list(a.seeds_d), a.jobs)
     REPORT.append("\n## Checks\n\n" + "\n".join(CHECKS) + "\n")
     REPORT.append("\nTotal wall time %.0f s.\n" % (time.time() - t0))
     with open(os.path.join(out, "report.md"), "w") as fh:

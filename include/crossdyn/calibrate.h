@@ -84,6 +84,16 @@ XD_API int xd_calib_cholesky(const double *a, size_t n, double *L, xd_error *err
 XD_API int xd_calib_crossing(const double *x, const double *y, size_t n,
                              double limit, double *x_at);
 
+/* The prediction band of S samples at the level (e.g. 0.9): the ranks
+ * lo < hi (1-based, hi = S + 1 - lo) of the order statistics that bracket
+ * a further draw of the same distribution with probability
+ * (hi - lo) / (S + 1), whatever the distribution; lo = floor(level' (S + 1))
+ * with level' = (1 - level) / 2, at least 1. Returns that coverage, below
+ * the level when S + 1 < 2 / (1 - level) (fewer than 19 samples at 0.9);
+ * 0 with lo = hi = 0 when S < 2. */
+XD_API double xd_calib_band_ranks(size_t S, double level, size_t *lo,
+                                  size_t *hi);
+
 /* Standard normal deviates (Box-Muller on a 64-bit LCG seeded by *state). */
 XD_API double xd_calib_normal(unsigned long long *state);
 
@@ -220,9 +230,10 @@ XD_API int xd_prediction_write(const xd_prediction *p, const char *path,
                                const char *cmdline, xd_error *err);
 /** Cycles at the limit for the fitted parameters (NAN: not reached). */
 XD_API double xd_prediction_cycles(const xd_prediction *p);
-/** The band of the cycles at the limit: the 5 % and 95 % quantiles over the
- * samples (hi = inf when more than 5 % of them do not reach it; both NAN
- * without samples). */
+/** The band of the cycles at the limit: the order statistics of the
+ * samples' crossings of xd_calib_band_ranks at 0.9 (with 20 samples their
+ * smallest and largest: probability 19/21); hi = inf when that sample does
+ * not reach the limit; both NAN without samples. */
 XD_API void xd_prediction_band(const xd_prediction *p, double *lo,
                                double *hi);
 

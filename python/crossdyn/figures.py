@@ -360,8 +360,8 @@ def _pred_attr(g, name):
 
 def predict_figure(path):
     """The Figure of a `crossdyn predict` file (PRED.h5): the predicted
-    settlement at the nose against tonnage with the 5-95 % band of the
-    samples, the limit and the tonnage at it (with its band), the campaigns'
+    settlement at the nose against tonnage with the band of the samples
+    (its attribute band_coverage: 19/21 for 20 samples), the limit and the tonnage at it (with its band), the campaigns'
     tonnages marked; below, with a fit, the campaigns' measured in-band
     nose depth growth against the fitted one."""
     with P.open_result(path) as f:
@@ -377,6 +377,8 @@ def predict_figure(path):
         at = _pred_attr(g, "cycles_at_limit") * axle / 1e9
         b5 = _pred_attr(g, "band_cycles_5") * axle / 1e9
         b95 = _pred_attr(g, "band_cycles_95") * axle / 1e9
+        cover = float(g.attrs["band_coverage"]) \
+            if "band_coverage" in g.attrs else 0.9
         camp = "campaign_tonnage" in g
         if camp:
             ct = _pred_values(f, "/predict/campaign_tonnage") / 1e9
@@ -388,7 +390,8 @@ def predict_figure(path):
     ax = axes[0][0]
     if lo is not None:
         ax.fill_between(mt, lo, hi, color="C0", alpha=0.25, lw=0,
-                        label="5-95 %% of %d samples" % (s.shape[0] - 1))
+                        label="%.0f %% band, %d samples" % (
+                            100 * cover, s.shape[0] - 1))
     ax.plot(mt, s[0], color="C0", label="fitted parameters")
     ax.axhline(limit, color="C3", ls="--", lw=1,
                label="limit %.4g mm" % limit)

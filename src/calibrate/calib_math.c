@@ -173,6 +173,21 @@ int xd_calib_crossing(const double *x, const double *y, size_t n,
   return -1;
 }
 
+/* A further draw X of a continuous distribution falls below the r-th of S
+ * order statistics with probability r / (S + 1) (the S + 1 are
+ * exchangeable), so [X_(lo), X_(S+1-lo)] holds it with probability
+ * (S + 1 - 2 lo) / (S + 1). The interpolated quantiles of the sample are
+ * narrower: at S = 20 the 5 % and 95 % quantiles hold 0.82 of further
+ * draws (measured, docs/calibration.md), the extremes 19/21. */
+double xd_calib_band_ranks(size_t S, double level, size_t *lo, size_t *hi) {
+  *lo = *hi = 0;
+  if (S < 2) return 0.0;
+  size_t r = (size_t)floor(0.5 * (1.0 - level) * (double)(S + 1) + 1e-9);
+  if (r < 1) r = 1;
+  *lo = r, *hi = S + 1 - r;
+  return (double)(*hi - *lo) / (double)(S + 1);
+}
+
 double xd_calib_normal(unsigned long long *state) {
   double u[2];
   for (int k = 0; k < 2; ++k) {

@@ -28,6 +28,8 @@
  * and the interpolated crossing was 3 % early against snapshots every 5e4
  * cycles: as wide as the band of four campaigns (docs/calibration.md) */
 #define SNAPSHOTS 200
+/* the band's nominal probability (the "5 %" and "95 %" ends) */
+#define BAND_LEVEL 0.9
 
 struct xd_prediction {
   xd_predict_options o;
@@ -265,10 +267,10 @@ static int create(xd_prediction *p, xd_error *err) {
     return xd_error_set(err, XD_ERR_INPUT,
                         "--set predict.cycles=%g: expected cycles >= 1",
                         o->max_cycles);
-  if (o->samples > SAMPLES_MAX)
+  if (o->samples > SAMPLES_MAX || o->samples == 1)
     return xd_error_set(err, XD_ERR_INPUT,
-                        "--set predict.samples=%zu: at most %d", o->samples,
-                        SAMPLES_MAX);
+                        "--set predict.samples=%zu: expected 0 (no band) or "
+                        "2 to %d", o->samples, SAMPLES_MAX);
   p->has_fit = o->fit_path != NULL;
   if (p->has_fit) XD_TRY(load_fit(p, err));
   p->samples = p->has_fit ? o->samples : 0;
@@ -321,13 +323,16 @@ static int cmp_double(const void *a, const void *b) {
   return (x > y) - (x < y);
 }
 
-/* The q-quantile of the sorted v[0..n) (linear between order statistics). */
-static double quantile(const double *v, size_t n, double q) {
-  if (!n) return NAN;
-  double h = q * (double)(n - 1);
-  size_t i = (size_t)floor(h);
-  if (i + 1 >= n) return v[n - 1];
-  return v[i] + (h - (double)i) * (v[i + 1] - v[i]);
+/* The band of v[0..S) (sorted in place): its order statistics of the
+ * ranks of xd_calib_band_ranks at BAND_LEVEL, a prediction interval that
+ * holds the truth with that probability when the fit's errors are those
+ * of the covariance (docs/calibration.md, "The band"). */
+static void order_band(double *v, size_t S, double *lo, double *hi) {
+  size_t r_lo, r_hi;
+  *lo = *hi = NAN;
+  if (xd_calib_band_ranks(S, BAND_LEVEL, &r_lo, &r_hi) <= 0.0) return;
+  qsort(v, S, sizeof *v, cmp_double);
+  *lo = v[r_lo - 1], *hi = v[r_hi - 1];
 }
 
 static void band(xd_prediction *p) {
@@ -337,9 +342,7 @@ static void band(xd_prediction *p) {
   if (!v) return;
   for (size_t s = 0; s < S; ++s) /* not reached: above every reached one */
     v[s] = isnan(p->at[1 + s]) ? INFINITY : p->at[1 + s];
-  qsort(v, S, sizeof *v, cmp_double);
-  p->band_lo = quantile(v, S, 0.05);
-  p->band_hi = quantile(v, S, 0.95);
+  order_band(v, S, &p->band_lo, &p->band_hi);
   free(v);
 }
 
@@ -448,13 +451,23 @@ static void print_at(const xd_prediction *p, FILE *f, const char *what,
   fprintf(f, "\n");
 }
 
+static const char *ordinal(size_t r) {
+  if (r % 100 >= 11 && r % 100 <= 13) return "th";
+  return r % 10 == 1 ? "st" : r % 10 == 2 ? "nd" : r % 10 == 3 ? "rd" : "th";
+}
+
 void xd_prediction_print(const xd_prediction *p, FILE *f) {
   fprintf(f, "predict: nose_settlement = %.6g mm, %zu lifecycle runs to %.4g "
           "cycles\n", 1e3 * p->o.limit, 1 + p->samples, p->max_cycles);
   print_at(p, f, p->has_fit ? "at the fit" : "the case", p->ran ? p->at[0] : NAN);
   if (p->samples) {
-    fprintf(f, "  band over %zu parameter samples (%zu reach the limit):\n",
-            p->samples, p->n_reached);
+    size_t lo, hi;
+    double cov = xd_calib_band_ranks(p->samples, BAND_LEVEL, &lo, &hi);
+    fprintf(f, "  band over %zu parameter samples (%zu reach the limit), "
+            "their %zu%s and %zu%s smallest, holding the truth with "
+            "probability %.3f%s:\n", p->samples, p->n_reached, lo,
+            ordinal(lo), hi, ordinal(hi), cov,
+            cov < BAND_LEVEL ? " (below 0.9: give predict.samples >= 19)" : "");
     print_at(p, f, "   5 %", p->band_lo);
     print_at(p, f, "  95 %", p->band_hi);
   }
@@ -490,9 +503,7 @@ static int write_pred(const xd_prediction *p, hid_t f) {
   double *col = malloc((p->samples ? p->samples : 1) * sizeof *col);
   for (size_t s = 0; col && s < ns; ++s) { /* the band of the curve */
     for (size_t i = 0; i < p->samples; ++i) col[i] = p->nose[(1 + i) * ns + s];
-    qsort(col, p->samples, sizeof *col, cmp_double);
-    qlo[s] = p->samples ? quantile(col, p->samples, 0.05) : NAN;
-    qhi[s] = p->samples ? quantile(col, p->samples, 0.95) : NAN;
+    order_band(col, p->samples, &qlo[s], &qhi[s]);
   }
   free(col);
   int bad = H5Gclose(H5Gcreate2(f, "/predict", H5P_DEFAULT, H5P_DEFAULT,
@@ -509,6 +520,17 @@ static int write_pred(const xd_prediction *p, hid_t f) {
   bad |= attr_fill(f, "cycles_at_limit", p->at[0]);
   bad |= attr_fill(f, "band_cycles_5", p->band_lo);
   bad |= attr_fill(f, "band_cycles_95", p->band_hi);
+  if (p->samples) {
+    size_t lo, hi;
+    double cov = xd_calib_band_ranks(p->samples, BAND_LEVEL, &lo, &hi);
+    char def[256];
+    snprintf(def, sizeof def, "the %zu%s and %zu%s smallest of the %zu "
+             "samples, a prediction interval of probability %zu/%zu",
+             lo, ordinal(lo), hi, ordinal(hi), p->samples, hi - lo,
+             p->samples + 1);
+    bad |= H5LTset_attribute_double(f, "/predict", "band_coverage", &cov, 1) < 0;
+    bad |= H5LTset_attribute_string(f, "/predict", "band_definition", def) < 0;
+  }
   bad |= attr_fill(f, "daily_tonnage", p->o.daily_tonnage > 0 ? p->o.daily_tonnage : NAN);
   bad |= attr_fill(f, "years_at_limit", years(p, p->at[0]));
   bad |= attr_fill(f, "band_years_5", years(p, p->band_lo));
@@ -518,8 +540,8 @@ static int write_pred(const xd_prediction *p, hid_t f) {
   bad |= xd_calib_h5_mat(f, "/predict/nose_settlement", p->nose, N, ns, "m",
                          "nose settlement; row 0 the fit, rows 1.. the samples");
   if (p->samples) {
-    bad |= xd_calib_h5_vec(f, "/predict/nose_settlement_5", qlo, ns, "m", "5 % quantile over the samples");
-    bad |= xd_calib_h5_vec(f, "/predict/nose_settlement_95", qhi, ns, "m", "95 % quantile over the samples");
+    bad |= xd_calib_h5_vec(f, "/predict/nose_settlement_5", qlo, ns, "m", "the band's lower end over the samples (band_definition)");
+    bad |= xd_calib_h5_vec(f, "/predict/nose_settlement_95", qhi, ns, "m", "the band's upper end over the samples (band_definition)");
   }
   bad |= vec_fill(f, "/predict/cycles_at_limit", p->at, N, "1",
                   "cycles at the limit (_FillValue: not reached); row 0 the fit");
