@@ -64,22 +64,29 @@ def check_file(kind, path):
                        text=True)
     check("%s: ncdump -h" % kind, p.returncode == 0 and
           "Conventions = \"CF-1.8\"" in p.stdout, p.stderr[-300:])
+    dims = {}
     for engine in ("netcdf4", "h5netcdf"):
         errs = []
         for g in groups:
             try:
-                # the sweep index has no dimension scales yet: h5netcdf
-                # needs phony dimensions there (netcdf4 makes its own)
-                kw = {"phony_dims": "sort"} if engine == "h5netcdf" and \
-                    kind == "sweep_index" else {}
+                # h5netcdf refuses a dataset without dimension scales
                 with xr.open_dataset(path, group=None if g == "/" else g,
-                                     engine=engine, **kw) as ds:
+                                     engine=engine) as ds:
                     ds.load()
+                    if kind == "sweep_index" and g != "/":
+                        dims[(engine, g)] = set(ds.sizes)
             except Exception as e:  # noqa: BLE001 (report any reader error)
                 errs.append((g, repr(e)[:200]))
         check("%s: xarray %s reads all %d groups" % (kind, engine,
                                                      len(groups)),
               not errs, errs[:3])
+    if kind == "sweep_index":  # one dimension over the cases, in every group
+        want = {"/cases": {"case"}, "/axes": {"case"},
+                "/metrics": {"case", "snapshot_cycle"}}
+        check("sweep_index: the dimensions case (and snapshot_cycle) in "
+              "/cases, /axes, /metrics with both engines",
+              all(dims.get((e, g)) == d for e in ("netcdf4", "h5netcdf")
+                  for g, d in want.items()), dims)
 
 
 def check_integers(files):

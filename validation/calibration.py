@@ -153,10 +153,16 @@ def nose_values(work, camp):
         return f["/campaign/z"][()][:, int(np.argmin(np.abs(xr)))]
 
 
+def fit_argv(cx, camp, name, extra=()):
+    """calibrate's command line: both keys from the defaults, the model
+    through the measured chain."""
+    return [cx, "calibrate", "default", camp] + GEOM + [
+        "--fit", KEYS, "--set", "calibrate.model=sensor", "-o", name] + \
+        list(extra)
+
+
 def fit(cx, work, camp, name, mpi=None, extra=()):
-    out, wall = must([cx, "calibrate", "default", camp] + GEOM +
-                     ["--fit", KEYS, "--set", "calibrate.model=sensor",
-                      "-o", name] + list(extra), work, mpi)
+    out, wall = must(fit_argv(cx, camp, name, extra), work, mpi)
     r = fit_result(work, name)
     r.update({"wall": wall, "out": out})
     return r
@@ -253,10 +259,8 @@ def part_c(cx, out):
     camp = measured(cx, work, EARLY)
     # a fit along a valley it cannot resolve may stop short of a minimum:
     # then calibrate exits 3, writes nothing and says why in its message
-    p = subprocess.run([cx, "calibrate", "default", camp] + GEOM +
-                       ["--fit", KEYS, "--set", "calibrate.model=sensor",
-                        "-o", "fit_c.h5"], cwd=work, capture_output=True,
-                       text=True)
+    p = subprocess.run(fit_argv(cx, camp, "fit_c.h5"), cwd=work,
+                       capture_output=True, text=True)
     if p.returncode == 0:
         r = fit_result(work, "fit_c.h5")
         c, words, how = r["corr"][0][1], r["words"], "exit 0, FIT.h5's verdict"

@@ -10,6 +10,7 @@
 #include <time.h>
 
 #include <hdf5.h>
+#include <hdf5_hl.h>
 
 #include "crossdyn/version.h"
 #include "sweep/sweep_impl.h"
@@ -192,7 +193,7 @@ static void attr_string(h5w *w, hid_t obj, const char *name, const char *v) {
 
 static hid_t dataset(h5w *w, hid_t loc, const char *name, hid_t type,
                      int rank, const hsize_t *dims) {
-  hid_t sp = H5Screate_simple(rank, dims, NULL);
+  hid_t sp = rank ? H5Screate_simple(rank, dims, NULL) : H5Screate(H5S_SCALAR);
   hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
   H5Pset_create_intermediate_group(lcpl, 1);
   hid_t ds = H5Dcreate2(loc, name, type, sp, lcpl, H5P_DEFAULT, H5P_DEFAULT);
@@ -283,7 +284,9 @@ static void write_case_columns(h5w *w, const xd_sweep *sw,
   size_t n = c->n;
   char buf[2048];
   for (size_t i = 0; i < n; ++i) c->l[i] = (long long)i;
-  put_longs(w, "/cases/index", c->l, n, "case index (file case-NNNN.h5)");
+  /* at the root, so that every group's datasets reach it as their
+   * dimension (netCDF looks for dimensions in the group and its parents) */
+  put_longs(w, "/case", c->l, n, "case index (file case-NNNN.h5)");
   for (size_t i = 0; i < n; ++i) c->s[i] = xd_sweep_status_name(res[i].status);
   put_strings(w, "/cases/status", c->s, n, "done, failed, interrupted, not run");
   for (size_t i = 0; i < n; ++i) c->s[i] = res[i].message;
@@ -362,6 +365,57 @@ static void write_snapshots(h5w *w, const xd_sweep_result *res, size_t n,
               "settlement at the nose at each snapshot cycle (NaN: none)");
 }
 
+/* Dimension scales, so that netCDF readers (xarray with netcdf4 or
+ * h5netcdf) see one dimension over the cases and one over the snapshot
+ * cycles: /case the scale of the first dimension of every
+ * dataset of /cases, /axes and /metrics over the cases,
+ * /metrics/snapshot_cycle of the second of /metrics/nose_settlement_at. */
+typedef struct {
+  h5w *w;
+  hid_t scale;
+  hsize_t n;
+} attach_ctx;
+
+static herr_t attach_case(hid_t g, const char *name, const H5L_info_t *info,
+                          void *op) {
+  attach_ctx *a = op;
+  (void)info;
+  hid_t ds = H5Dopen2(g, name, H5P_DEFAULT);
+  if (ds < 0) return 0;
+  hid_t sp = H5Dget_space(ds);
+  hsize_t dims[2] = {0, 0};
+  int rank = sp >= 0 ? H5Sget_simple_extent_dims(sp, dims, NULL) : -1;
+  if (rank >= 1 && dims[0] == a->n && H5DSis_scale(ds) <= 0 &&
+      H5DSattach_scale(ds, a->scale, 0) < 0)
+    a->w->failed = 1;
+  if (sp >= 0) H5Sclose(sp);
+  H5Dclose(ds);
+  return 0;
+}
+
+static void write_scales(h5w *w, size_t n) {
+  hid_t cs = H5Dopen2(w->file, "/case", H5P_DEFAULT);
+  hid_t ss = H5Dopen2(w->file, "/metrics/snapshot_cycle", H5P_DEFAULT);
+  hid_t at = H5Dopen2(w->file, "/metrics/nose_settlement_at", H5P_DEFAULT);
+  if (cs < 0 || ss < 0 || at < 0 || H5DSset_scale(cs, "case") < 0 ||
+      H5DSset_scale(ss, "snapshot_cycle") < 0 ||
+      H5DSattach_scale(at, ss, 1) < 0)
+    w->failed = 1;
+  attach_ctx a = {w, cs, (hsize_t)n};
+  const char *groups[] = {"/cases", "/axes", "/metrics"};
+  for (size_t k = 0; cs >= 0 && !w->failed && k < 3; ++k) {
+    if (H5Lexists(w->file, groups[k], H5P_DEFAULT) <= 0) continue;
+    hid_t g = H5Gopen2(w->file, groups[k], H5P_DEFAULT);
+    if (g < 0 || H5Literate(g, H5_INDEX_NAME, H5_ITER_NATIVE, NULL,
+                            attach_case, &a) < 0)
+      w->failed = 1;
+    if (g >= 0) H5Gclose(g);
+  }
+  if (at >= 0) H5Dclose(at);
+  if (ss >= 0) H5Dclose(ss);
+  if (cs >= 0) H5Dclose(cs);
+}
+
 static void write_root(h5w *w, const xd_sweep *sw) {
   char utc[32];
   time_t now = time(NULL);
@@ -384,8 +438,17 @@ static void write_root(h5w *w, const xd_sweep *sw) {
   snprintf(text, sizeof text, "%s: crossdyn sweep (index of %s)", utc,
            sw->name);
   attr_string(w, w->file, "history", text);
-  const char *t = sw->text;
-  put_strings(w, "/sweep_file", &t, 1, "the sweep file verbatim");
+  const char *t = sw->text; /* a scalar: no dimension */
+  hid_t st = H5Tcopy(H5T_C_S1);
+  H5Tset_size(st, H5T_VARIABLE);
+  H5Tset_cset(st, H5T_CSET_UTF8);
+  hid_t ds = dataset(w, w->file, "/sweep_file", st, 0, NULL);
+  if (ds >= 0) {
+    if (H5Dwrite(ds, st, H5S_ALL, H5S_ALL, H5P_DEFAULT, &t) < 0) w->failed = 1;
+    attr_string(w, ds, "long_name", "the sweep file verbatim");
+    H5Dclose(ds);
+  }
+  H5Tclose(st);
 }
 
 static int write_h5(const xd_sweep *sw, const char *tmp,
@@ -407,6 +470,7 @@ static int write_h5(const xd_sweep *sw, const char *tmp,
     write_axes(&w, sw, &c);
     write_metrics(&w, res, &c);
     write_snapshots(&w, res, sw->n_cases, u, n_u, grid);
+    write_scales(&w, sw->n_cases);
   }
   if (w.file >= 0 && H5Fclose(w.file) < 0) w.failed = 1;
   if (rc == XD_OK && w.failed)
