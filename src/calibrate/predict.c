@@ -468,8 +468,8 @@ void xd_prediction_print(const xd_prediction *p, FILE *f) {
             "probability %.3f%s:\n", p->samples, p->n_reached, lo,
             ordinal(lo), hi, ordinal(hi), cov,
             cov < BAND_LEVEL ? " (below 0.9: give predict.samples >= 19)" : "");
-    print_at(p, f, "   5 %", p->band_lo);
-    print_at(p, f, "  95 %", p->band_hi);
+    print_at(p, f, "  lower end", p->band_lo);
+    print_at(p, f, "  upper end", p->band_hi);
   }
 }
 
