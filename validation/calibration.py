@@ -3,7 +3,8 @@
 docs/calibration.md; ctest validation_calibration, label slow).
 
 usage: /usr/bin/python3 validation/calibration.py CROSSDYN OUTDIR
-       [--parts A,A1,B,C,D] [--seeds-d 1-5] [--jobs N]
+       [--parts A,A1,B,C,D,N] [--seeds-d 1-5] [--noise-seeds 1-200]
+       [--jobs N]
 
 A synthetic crossing: the 45 m beam of docs/calibration.md (nose at 25 m,
 wheel run 5-40 m, dx 40 mm, newmark-paper, settlement in the geometry,
@@ -38,6 +39,10 @@ same chain (calibrate.model=sensor).
      prediction interval of probability 19/21) in at least 4 of 5 seeds at
      each number of campaigns, and the median band narrowing as campaigns
      are added. --jobs N runs the seeds side by side.
+  N  the chain's noise at the nose on many seeds (--noise-seeds, 1-200;
+     about 3 minutes of one core): noisy minus noise-free levelled nose value at D's
+     campaigns, its mean 0 within 4 standard errors at each (every step
+     of the chain is linear in the noise).
 
 Writes OUTDIR/report.md (every figure below comes from this run) and
 OUTDIR/predict_*.png; prints one line per check; exits 1 if any failed.
@@ -294,12 +299,12 @@ def crossing(c, y, limit):
 SIGMA_SEEDS = range(101, 141)
 
 
-def d_noise(cx, work, pool):
-    """The chain's noise at the nose over SIGMA_SEEDS: the errors (noisy
-    minus noise-free levelled nose value), one row per seed."""
+def d_noise(cx, work, pool, seeds=SIGMA_SEEDS):
+    """The chain's noise at the nose over seeds: the errors (noisy minus
+    noise-free levelled nose value), one row per seed."""
     clean = nose_values(work, measured(cx, work, PRED))
     camps = pool.map(lambda s: measured(cx, work, PRED, noise=PRED_NOISE,
-                                        seed=s), SIGMA_SEEDS)
+                                        seed=s), seeds)
     return clean, np.array([nose_values(work, c) - clean for c in camps])
 
 
@@ -353,6 +358,30 @@ def d_seed(cx, out, src, work, seed, sigma, clean, limit, c_true, axle):
 
 
 SEEDS_D = [1]
+
+
+def part_n(cx, out, seeds, jobs=1):
+    """N: the chain's noise at the nose on many seeds (D's campaigns and
+    noise; the trajectories are removed after reading)."""
+    work = os.path.join(out, "noise")
+    with ThreadPoolExecutor(max_workers=jobs) as pool:
+        _, errs = d_noise(cx, work, pool, seeds)
+    mean = errs.mean(0)
+    sem = errs.std(0, ddof=1) / np.sqrt(len(errs))
+    REPORT.append("\n## N. The chain's noise at the nose (seeds %d-%d)\n\n"
+                  "Noisy minus noise-free levelled nose value at D's "
+                  "campaigns %s, sensor noise %g m/s^2:\n\n| campaign | "
+                  "mean [um] | standard error [um] | rms [um] |\n|---|---|"
+                  "---|---|\n" % (seeds[0], seeds[-1], PRED, PRED_NOISE) +
+                  "\n".join("| %d | %+.4f | %.4f | %.4f |" % (
+                      c, 1e6 * mean[i], 1e6 * sem[i],
+                      1e6 * np.sqrt(np.mean(np.square(errs[:, i]))))
+                      for i, c in enumerate(PRED)) + "\n")
+    check("N: the chain's noise at the nose has mean 0 at every campaign "
+          "(|mean| / SE %s <= 4, %d seeds)" % (
+              ", ".join("%.2f" % v for v in np.abs(mean) / sem), len(errs)),
+          bool(np.all(np.abs(mean) <= 4 * sem)))
+    shutil.rmtree(work, ignore_errors=True)
 
 
 def part_d(cx, out, src, seeds, jobs=1):
@@ -433,9 +462,11 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("crossdyn")
     ap.add_argument("outdir")
-    ap.add_argument("--parts", default="A,A1,B,C,D")
+    ap.add_argument("--parts", default="A,A1,B,C,D,N")
     ap.add_argument("--seeds-d", default="1",
                     help="part D's noise seeds, e.g. 1-5 or 1,3 (1)")
+    ap.add_argument("--noise-seeds", default="1-200",
+                    help="part N's seeds (1-200)")
     ap.add_argument("--jobs", type=int, default=1,
                     help="part D's seeds (and noise seeds) run side by "
                     "side (1)")
@@ -446,8 +477,9 @@ def main():
     os.makedirs(out, exist_ok=True)
     REPORT.append("# Validation: calibration and prediction\n\nCommand: "
                   "`/usr/bin/python3 validation/calibration.py CROSSDYN "
-                  "OUTDIR --parts %s --seeds-d %s`; machine and load as the "
-                  "run's.\n" % (a.parts, a.seeds_d))
+                  "OUTDIR --parts %s --seeds-d %s --noise-seeds %s`; machine "
+                  "and load as the run's.\n" % (a.parts, a.seeds_d,
+                                                 a.noise_seeds))
     t0 = time.time()
     parts = a.parts.split(",")
     if "A" in parts:
@@ -460,6 +492,8 @@ def main():
         part_c(cx, out)
     if "D" in parts:
         part_d(cx, out, src, seed_list(a.seeds_d), a.jobs)
+    if "N" in parts:
+        part_n(cx, out, seed_list(a.noise_seeds), a.jobs)
     REPORT.append("\n## Checks\n\n" + "\n".join(CHECKS) + "\n")
     REPORT.append("\nTotal wall time %.0f s.\n" % (time.time() - t0))
     with open(os.path.join(out, "report.md"), "w") as fh:
