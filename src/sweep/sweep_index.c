@@ -383,7 +383,7 @@ static herr_t attach_case(hid_t g, const char *name, const H5L_info_t *info,
   hid_t ds = H5Dopen2(g, name, H5P_DEFAULT);
   if (ds < 0) return 0;
   hid_t sp = H5Dget_space(ds);
-  hsize_t dims[2] = {0, 0};
+  hsize_t dims[H5S_MAX_RANK] = {0};
   int rank = sp >= 0 ? H5Sget_simple_extent_dims(sp, dims, NULL) : -1;
   if (rank >= 1 && dims[0] == a->n && H5DSis_scale(ds) <= 0 &&
       H5DSattach_scale(ds, a->scale, 0) < 0)
