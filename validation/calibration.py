@@ -308,9 +308,25 @@ def d_noise(cx, work, pool, seeds=SIGMA_SEEDS):
     return clean, np.array([nose_values(work, c) - clean for c in camps])
 
 
-def d_seed(cx, out, src, work, seed, sigma, clean, limit, c_true, axle):
+def noise_check(part, errs):
+    """The mean and standard error per campaign of the chain's errors, and
+    the check that the mean is 0 (the chain is linear in the noise:
+    detrend, filters, integration, spline, levelling, difference)."""
+    mean = errs.mean(0)
+    sem = errs.std(0, ddof=1) / np.sqrt(len(errs))
+    check("%s: the chain's noise at the nose has mean 0 at every campaign "
+          "(|mean| / SE %s <= 4, %d seeds)" % (
+              part, ", ".join("%.2f" % v for v in np.abs(mean) / sem),
+              len(errs)),
+          bool(np.all(np.abs(mean) <= 4 * sem)))
+    return mean, sem
+
+
+def d_seed(cx, out, src, work, seed, sigma, clean, limit, c_true, axle,
+           figures):
     """One seed of D: its campaigns, the fits to the first 3, 4 and 5 and
-    their predictions; a dict of the rows and the results."""
+    their predictions (and their figures); a dict of the rows and the
+    results."""
     camp = measured(cx, work, PRED, noise=PRED_NOISE, seed=seed)
     first = (nose_values(work, camp) - clean)[0]
     res = {"seed": seed, "first": first, "rows": [], "inside": {},
@@ -349,15 +365,12 @@ def d_seed(cx, out, src, work, seed, sigma, clean, limit, c_true, axle):
                               else "-", "yes" if inside else "no"))
         print("  D seed %d: %s" % (seed, res["rows"][-1]))
         sys.stdout.flush()
-        if seed == min(SEEDS_D):
+        if figures:
             png = os.path.join(out, "predict_%d.png" % k)
             must(["/usr/bin/python3", os.path.join(src, "postprocess",
                                                     "plot_predict.py"),
                   os.path.join(sub, "pred.h5"), "-o", png], sub)
     return res
-
-
-SEEDS_D = [1]
 
 
 def part_n(cx, out, seeds, jobs=1):
@@ -366,8 +379,7 @@ def part_n(cx, out, seeds, jobs=1):
     work = os.path.join(out, "noise")
     with ThreadPoolExecutor(max_workers=jobs) as pool:
         _, errs = d_noise(cx, work, pool, seeds)
-    mean = errs.mean(0)
-    sem = errs.std(0, ddof=1) / np.sqrt(len(errs))
+    mean, sem = noise_check("N", errs)
     REPORT.append("\n## N. The chain's noise at the nose (seeds %d-%d)\n\n"
                   "Noisy minus noise-free levelled nose value at D's "
                   "campaigns %s, sensor noise %g m/s^2:\n\n| campaign | "
@@ -377,26 +389,15 @@ def part_n(cx, out, seeds, jobs=1):
                       c, 1e6 * mean[i], 1e6 * sem[i],
                       1e6 * np.sqrt(np.mean(np.square(errs[:, i]))))
                       for i, c in enumerate(PRED)) + "\n")
-    check("N: the chain's noise at the nose has mean 0 at every campaign "
-          "(|mean| / SE %s <= 4, %d seeds)" % (
-              ", ".join("%.2f" % v for v in np.abs(mean) / sem), len(errs)),
-          bool(np.all(np.abs(mean) <= 4 * sem)))
     shutil.rmtree(work, ignore_errors=True)
 
 
 def part_d(cx, out, src, seeds, jobs=1):
     work = os.path.join(out, "pred")
-    pool = ThreadPoolExecutor(max_workers=jobs)
-    clean, errs = d_noise(cx, work, pool)
+    with ThreadPoolExecutor(max_workers=jobs) as pool:
+        clean, errs = d_noise(cx, work, pool)
     sigma = float(np.sqrt(np.mean(np.square(errs))))
-    mean = errs.mean(0)
-    sem = errs.std(0, ddof=1) / np.sqrt(len(errs))
-    # the chain is linear in the noise (detrend, filters, integration,
-    # spline, levelling, difference): its errors have mean 0
-    check("D: the chain's noise at the nose has mean 0 at every campaign "
-          "(|mean| / SE %s <= 4, %d seeds)" % (
-              ", ".join("%.2f" % v for v in np.abs(mean) / sem), len(errs)),
-          bool(np.all(np.abs(mean) <= 4 * sem)))
+    mean, sem = noise_check("D", errs)
     # the truth's nose settlement to 2e6 cycles, and a limit it reaches
     # after the last campaign
     must([cx, "predict", "default"] + GEOM + truth_sets() +
@@ -410,11 +411,10 @@ def part_d(cx, out, src, seeds, jobs=1):
     s_last = np.interp(np.log(PRED[-1]), np.log(cy), s)
     limit = s_last + 0.5 * (s[-1] - s_last)
     c_true = crossing(cy, s, limit)
-    SEEDS_D[:] = seeds
-    runs = list(pool.map(lambda sd: d_seed(cx, out, src, work, sd, sigma,
-                                           clean, limit, c_true, axle),
-                         seeds))
-    pool.shutdown()
+    with ThreadPoolExecutor(max_workers=jobs) as pool:
+        runs = list(pool.map(lambda sd: d_seed(
+            cx, out, src, work, sd, sigma, clean, limit, c_true, axle,
+            sd == seeds[0]), seeds))
     cover = runs[0]["coverage"]
     need = len(seeds) - len(seeds) // 5
     REPORT.append(
