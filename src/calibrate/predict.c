@@ -456,18 +456,28 @@ static const char *ordinal(size_t r) {
   return r % 10 == 1 ? "st" : r % 10 == 2 ? "nd" : r % 10 == 3 ? "rd" : "th";
 }
 
+/* What the band is, in words ("the 1st and 20th smallest of the 20
+ * samples, a prediction interval of probability 19/21"), for the summary
+ * and band_definition; returns that probability. */
+static double band_words(const xd_prediction *p, char *buf, size_t n) {
+  size_t lo, hi;
+  double cov = xd_calib_band_ranks(p->samples, BAND_LEVEL, &lo, &hi);
+  snprintf(buf, n, "the %zu%s and %zu%s smallest of the %zu samples, a "
+           "prediction interval of probability %zu/%zu", lo, ordinal(lo),
+           hi, ordinal(hi), p->samples, hi - lo, p->samples + 1);
+  return cov;
+}
+
 void xd_prediction_print(const xd_prediction *p, FILE *f) {
   fprintf(f, "predict: nose_settlement = %.6g mm, %zu lifecycle runs to %.4g "
           "cycles\n", 1e3 * p->o.limit, 1 + p->samples, p->max_cycles);
   print_at(p, f, p->has_fit ? "at the fit" : "the case", p->ran ? p->at[0] : NAN);
   if (p->samples) {
-    size_t lo, hi;
-    double cov = xd_calib_band_ranks(p->samples, BAND_LEVEL, &lo, &hi);
-    fprintf(f, "  band over %zu parameter samples (%zu reach the limit), "
-            "their %zu%s and %zu%s smallest, holding the truth with "
-            "probability %.3f%s:\n", p->samples, p->n_reached, lo,
-            ordinal(lo), hi, ordinal(hi), cov,
-            cov < BAND_LEVEL ? " (below 0.9: give predict.samples >= 19)" : "");
+    char words[256];
+    double cov = band_words(p, words, sizeof words);
+    fprintf(f, "  band over %zu parameter samples (%zu reach the limit): "
+            "%s (%.3f)%s:\n", p->samples, p->n_reached, words, cov,
+            cov < BAND_LEVEL ? ", below 0.9: give predict.samples >= 19" : "");
     print_at(p, f, "  lower end", p->band_lo);
     print_at(p, f, "  upper end", p->band_hi);
   }
@@ -521,13 +531,8 @@ static int write_pred(const xd_prediction *p, hid_t f) {
   bad |= attr_fill(f, "band_cycles_5", p->band_lo);
   bad |= attr_fill(f, "band_cycles_95", p->band_hi);
   if (p->samples) {
-    size_t lo, hi;
-    double cov = xd_calib_band_ranks(p->samples, BAND_LEVEL, &lo, &hi);
     char def[256];
-    snprintf(def, sizeof def, "the %zu%s and %zu%s smallest of the %zu "
-             "samples, a prediction interval of probability %zu/%zu",
-             lo, ordinal(lo), hi, ordinal(hi), p->samples, hi - lo,
-             p->samples + 1);
+    double cov = band_words(p, def, sizeof def);
     bad |= H5LTset_attribute_double(f, "/predict", "band_coverage", &cov, 1) < 0;
     bad |= H5LTset_attribute_string(f, "/predict", "band_definition", def) < 0;
   }
