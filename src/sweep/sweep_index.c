@@ -227,13 +227,14 @@ static void put_longs(h5w *w, const char *name, const long long *v, size_t n,
   H5Dclose(ds);
 }
 
-static void put_strings(h5w *w, const char *name, const char **v, size_t n,
-                        const char *long_name) {
+/* n strings over the cases, or one scalar string when rank is 0 */
+static void put_strings_rank(h5w *w, const char *name, const char **v,
+                             int rank, size_t n, const char *long_name) {
   hid_t t = H5Tcopy(H5T_C_S1);
   H5Tset_size(t, H5T_VARIABLE);
   H5Tset_cset(t, H5T_CSET_UTF8);
   hsize_t dims[1] = {n};
-  hid_t ds = dataset(w, w->file, name, t, 1, dims);
+  hid_t ds = dataset(w, w->file, name, t, rank, dims);
   if (ds >= 0) {
     if (n && H5Dwrite(ds, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0)
       w->failed = 1;
@@ -242,6 +243,11 @@ static void put_strings(h5w *w, const char *name, const char **v, size_t n,
     H5Dclose(ds);
   }
   H5Tclose(t);
+}
+
+static void put_strings(h5w *w, const char *name, const char **v, size_t n,
+                        const char *long_name) {
+  put_strings_rank(w, name, v, 1, n, long_name);
 }
 
 typedef struct {
@@ -439,16 +445,7 @@ static void write_root(h5w *w, const xd_sweep *sw) {
            sw->name);
   attr_string(w, w->file, "history", text);
   const char *t = sw->text; /* a scalar: no dimension */
-  hid_t st = H5Tcopy(H5T_C_S1);
-  H5Tset_size(st, H5T_VARIABLE);
-  H5Tset_cset(st, H5T_CSET_UTF8);
-  hid_t ds = dataset(w, w->file, "/sweep_file", st, 0, NULL);
-  if (ds >= 0) {
-    if (H5Dwrite(ds, st, H5S_ALL, H5S_ALL, H5P_DEFAULT, &t) < 0) w->failed = 1;
-    attr_string(w, ds, "long_name", "the sweep file verbatim");
-    H5Dclose(ds);
-  }
-  H5Tclose(st);
+  put_strings_rank(w, "/sweep_file", &t, 0, 1, "the sweep file verbatim");
 }
 
 static int write_h5(const xd_sweep *sw, const char *tmp,
