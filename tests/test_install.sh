@@ -76,9 +76,9 @@ comp=$pfx/share/bash-completion/completions/crossdyn
 got=$(PATH=$pfx/bin:$PATH bash -c '
   source "$1"
   COMP_WORDS=(crossdyn ru); COMP_CWORD=1; _crossdyn; echo "${COMPREPLY[*]}"
-  COMP_WORDS=(crossdyn run --set track.d); COMP_CWORD=3; _crossdyn; echo "${COMPREPLY[*]}"
+  COMP_WORDS=(crossdyn run --set track.bed_v); COMP_CWORD=3; _crossdyn; echo "${COMPREPLY[*]}"
   COMP_WORDS=(crossdyn run --set track.boundary=c); COMP_CWORD=3; _crossdyn; echo "${COMPREPLY[*]}"
   COMP_WORDS=(crossdyn run --ou); COMP_CWORD=2; _crossdyn; echo "${COMPREPLY[*]}"' _ "$comp")
-[ "$got" = "$(printf 'run\ntrack.dx=\ntrack.boundary=clamped\n--output')" ] \
+[ "$got" = "$(printf 'run\ntrack.bed_viscosity=\ntrack.boundary=clamped\n--output')" ] \
   || fail "bash completion gave: $got"
 echo "test_install: ok ($pfx)"

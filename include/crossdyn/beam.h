@@ -45,17 +45,69 @@ XD_API int xd_beam_create(size_t n_cells, double dx, xd_boundary bc,
  *         XD_ERR_NOMEM */
 XD_API int xd_beam_create_from_params(const xd_track_params *t, xd_beam **out,
                                       xd_error *err);
+/** A beam on given nodes (uniform or graded; model-notes M1-M5), all
+ * fields zero. The finest spacing is its dx.
+ * @param n_cells N
+ * @param x N + 1 increasing node positions (m; copied)
+ * @param bc end conditions
+ * @param out the new beam (xd_beam_destroy)
+ * @param err set on failure
+ * @return XD_OK, XD_ERR_INPUT (nodes not increasing) or XD_ERR_NOMEM */
+XD_API int xd_beam_create_mesh(size_t n_cells, const double *x, xd_boundary bc,
+                               xd_beam **out, xd_error *err);
+/** The nodes of [track]'s mesh (M1): x_p = p dx when the mesh is uniform
+ * (dx_max = dx, or a fine zone over the whole track), else the fine zone at
+ * dx and the spacing growing smoothly to dx_max outside it, no two
+ * neighbouring cells further apart in length than `grading` (M2).
+ * @param t the resolved [track] section
+ * @param x the N + 1 nodes (malloc'ed; free)
+ * @param n_cells N
+ * @param err set on failure
+ * @return XD_OK, XD_ERR_INPUT or XD_ERR_NOMEM */
+XD_API int xd_track_mesh(const xd_track_params *t, double **x, size_t *n_cells,
+                         xd_error *err);
+/** @param t the resolved [track] section @return N, the cells of its mesh
+ * (the uniform count when the mesh cannot be built) */
+XD_API size_t xd_track_mesh_cells(const xd_track_params *t);
+/** @param t the resolved [track] section @return 1 when its mesh is
+ * uniform */
+XD_API int xd_track_mesh_is_uniform(const xd_track_params *t);
+
 /** Free a beam and set *b to NULL (NULL and *b NULL allowed).
  * @param b the handle (*b is freed) */
 XD_API void xd_beam_destroy(xd_beam **b);
 
 /** @param b the beam @return N + 1, the number of nodes (ends included) */
 XD_API size_t xd_beam_num_nodes(const xd_beam *b);
-/** @param b the beam @return the grid spacing dx (m) */
+/** @param b the beam @return the grid spacing dx (m): the finest on a
+ * graded mesh */
 XD_API double xd_beam_dx(const xd_beam *b);
+/** @param b the beam @return the coarsest spacing (m; dx when uniform) */
+XD_API double xd_beam_dx_max(const xd_beam *b);
+/** @param b the beam @return 1 when x_p = p dx (today's grid) */
+XD_API int xd_beam_is_uniform(const xd_beam *b);
+/** @param b the beam @return the N + 1 node positions (m) */
+XD_API const double *xd_beam_nodes(const xd_beam *b);
+/** The row weights r_p = ell_p / dx of the rail's equations (M3): ell_p =
+ * (h_{p-1} + h_p) / 2 is the length node p stands for; 1 on a uniform grid.
+ * The mass, damping and bed rows of node p carry r_p; the bending rows are
+ * xd_beam_stiffness_diagonals'.
+ * @param b the beam @return N + 1 weights */
+XD_API const double *xd_beam_row_weights(const xd_beam *b);
+/** The cell [x_i, x_{i+1}] holding x, clamped to 0..N-1.
+ * @param b the beam @param x position (m) @return i */
+XD_API size_t xd_beam_cell(const xd_beam *b, double x);
+/** The mesh coordinate xi(x) (node p at xi = p) and its derivatives: x/dx on
+ * a uniform grid, the natural cubic spline through (x_p, p) on a graded one
+ * (C2; M5).
+ * @param b the beam @param x position (m)
+ * @param xi the coordinate @param dxi d xi/dx (1/m) @param d2xi (1/m^2) */
+XD_API void xd_beam_coordinate(const xd_beam *b, double x, double *xi,
+                               double *dxi, double *d2xi);
 /** @param b the beam @return the end conditions */
 XD_API xd_boundary xd_beam_boundary(const xd_beam *b);
-/** @param b the beam @param p node index (0..N) @return x_p = p dx (m) */
+/** @param b the beam @param p node index (0..N) @return x_p (m; p dx on a
+ * uniform grid) */
 XD_API double xd_beam_x(const xd_beam *b, size_t p);
 
 /** @name Per-node fields (N + 1 entries each), writable: the bed a pass sees
@@ -101,6 +153,9 @@ XD_API void xd_beam_apply_bending(const xd_beam *b, const double *z,
  * i = p - 1 = 0..N-2 as three diagonals of the symmetric pentadiagonal:
  * d0[i] = K(i,i), d1[i] = K(i,i+1), d2[i] = K(i,i+2) (N-1 entries each,
  * trailing ones zero). Units N/m^2 per m (line load per displacement).
+ * On a graded mesh the rows are scaled by r_p (M3): K = G^T diag(c) G +
+ * diag(r k), symmetric; the load of a row is then F w_p / dx for a point
+ * force F with weight w_p, as on a uniform grid.
  * @param b the beam
  * @param d0 N - 1 main diagonal entries
  * @param d1 N - 1 first super-diagonal entries

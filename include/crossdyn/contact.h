@@ -36,6 +36,16 @@ typedef struct {
 XD_API void xd_contact_weights_eval(double dx, double x_c,
                                     xd_contact_weights *w);
 
+/** Weights for the contact point x_c on the beam's mesh: those of
+ * xd_contact_weights_eval on a uniform grid; on a graded mesh the uniform
+ * B-spline in the mesh coordinate xi(x) (xd_beam_coordinate), with the
+ * chain rule for the x derivatives: C2 in x_c (model-notes M5).
+ * @param b the beam
+ * @param x_c contact point (m from the beam's start)
+ * @param w filled with the four nodes' weights and derivatives */
+XD_API void xd_contact_weights_on(const xd_beam *b, double x_c,
+                                  xd_contact_weights *w);
+
 /** Weights restricted to the beam's unknowns: nodes outside 1..N-1 carry
  * z = 0 and get weight 0 (for xd_beam_static).
  * @param b the beam

@@ -65,11 +65,12 @@ XD_API double xd_geometry_cycles(const xd_geometry *g);
  * natural cubic spline.
  * @param g the geometry
  * @param n nodal values (0 removes the line)
- * @param dx their spacing: values at x = p dx (m)
+ * @param x their positions, increasing (m; the beam's nodes,
+ *          xd_beam_nodes)
  * @param s the settlement (m, downward)
  * @param err set on failure
  * @return XD_OK or an XD_ERR_* code (err says why) */
-XD_API int xd_geometry_set_settlement(xd_geometry *g, size_t n, double dx,
+XD_API int xd_geometry_set_settlement(xd_geometry *g, size_t n, const double *x,
                                       const double *s, xd_error *err);
 
 /** z_E(x) = design dip (31, G1) + wear bump (32, G2) + table (G4)

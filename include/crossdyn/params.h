@@ -76,12 +76,21 @@ typedef enum {
 /** `[track]`: the rail as an Euler-Bernoulli beam on a viscoelastic bed. */
 typedef struct {
   double length;            /**< beam length L (m) */
-  double dx;                /**< grid spacing (m), eq. (4) */
+  double dx;                /**< grid spacing (m), eq. (4); on a graded
+                                 mesh the finest, held in the fine zone */
   double bending_stiffness; /**< EI_T (N m^2) */
   double mass_per_length;   /**< m_T (kg/m) */
   double bed_stiffness;     /**< k_T (N/m^2) */
   double bed_viscosity;     /**< eta_T (N s/m^2) */
   xd_boundary boundary;     /**< end conditions */
+  double dx_max;            /**< coarsest spacing of a graded mesh (m); dx
+                                 or 0: the uniform grid (M1) */
+  char fine_zone[XD_NAME_MAX]; /**< `X0, X1` as written ("" = the whole
+                                    track) */
+  double fine_start, fine_end; /**< the fine zone resolved (m); the whole
+                                    track when fine_zone is "" */
+  double grading;           /**< largest ratio of neighbouring spacings
+                                 (M2), in (1, 1.5] */
 } xd_track_params;
 
 /** `[vehicle]`: the wheel, its sprung mass and the pass. */

@@ -161,6 +161,17 @@ XD_API double xd_settlement_influence_length(const xd_settlement_params *sp,
 XD_API int xd_settlement_curvature_of(size_t n, double dx, const double *s,
                                       size_t i_a, size_t i_b, double ell,
                                       double *kappa, xd_error *err);
+/** xd_settlement_curvature_of on a graded mesh (model-notes M6): the nodes
+ * x and their weights r_j = ell_j / dx (xd_beam_row_weights) in the fit's
+ * sums, which stay quadratures of the continuous fit.
+ * @param n nodes @param x their positions (m) @param r their weights
+ * @param s settlement (m) @param i_a window start @param i_b window end
+ * @param ell curvature_length (m) @param kappa n curvatures (1/m)
+ * @param err set on failure @return XD_OK or XD_ERR_INPUT */
+XD_API int xd_settlement_curvature_on(size_t n, const double *x,
+                                      const double *r, const double *s,
+                                      size_t i_a, size_t i_b, double ell,
+                                      double *kappa, xd_error *err);
 
 /* ---- stability of the coupling loop (docs/longterm.md) ----------------- */
 
@@ -234,6 +245,19 @@ XD_API int xd_settlement_window(const xd_params *p, double *x_a, double *x_b,
 XD_API int xd_settlement_create(const xd_settlement_params *sp, size_t n_nodes,
                                 double dx, double x_a, double x_b,
                                 xd_settlement **out, xd_error *err);
+/** xd_settlement_create on a beam's mesh, uniform or graded (model-notes
+ * M6): the window snaps inward to its nodes; the curvature fit weights each
+ * node by its length.
+ * @param sp the [settlement] section
+ * @param beam the beam (its nodes are copied)
+ * @param x_a the window's start (m)
+ * @param x_b its end (m)
+ * @param out the new state (xd_settlement_destroy)
+ * @param err set on failure
+ * @return XD_OK, XD_ERR_INPUT or XD_ERR_NOMEM */
+XD_API int xd_settlement_create_on(const xd_settlement_params *sp,
+                                   const xd_beam *beam, double x_a, double x_b,
+                                   xd_settlement **out, xd_error *err);
 /** The same from a resolved case: grid from [track], window from
  * xd_settlement_window.
  * @param p the resolved case

@@ -126,8 +126,10 @@ enum {
   XD_SOLVER_ADAPTIVE = 1u << 2,   /**< error-controlled steps: rtol, atol */
   XD_SOLVER_DENSE = 1u << 3,      /**< dense output: exact envelopes */
   XD_SOLVER_FIXED_STEP = 1u << 4, /**< solver.dt is its step */
-  XD_SOLVER_WHEEL_MASS = 1u << 5  /**< needs unsprung_mass > 0 (an ODE with
+  XD_SOLVER_WHEEL_MASS = 1u << 5, /**< needs unsprung_mass > 0 (an ODE with
                                      the wheel's mass on the diagonal) */
+  XD_SOLVER_GRADED = 1u << 6      /**< runs on a graded mesh ([track]
+                                     dx_max > dx; model-notes M1-M5) */
 };
 
 /** A solver's run function: one pass of params on the beam and geometry,

@@ -4,13 +4,29 @@
 
 #include "beam/band_impl.h"
 #include "crossdyn/beam.h"
+#include "geometry/table_impl.h"
 
 struct xd_beam {
   size_t n_cells; /* N */
-  double dx;
+  double dx;      /* the finest spacing (every spacing when uniform) */
+  double dx_max;  /* the coarsest */
+  int uniform;    /* x_p = p dx exactly, r = 1 */
   xd_boundary bc;
   double *m, *k, *eta, *EI; /* N + 1 each */
+  double *x, *r;  /* N + 1 each: nodes, row weights ell_p / dx (M3) */
+  xd_table *map;  /* graded: the mesh coordinate xi(x), C2 (M5) */
 };
+
+/* The node arrays of a beam: x and the row weights r_p = ell_p / dx, ell_p
+ * = (h_{p-1} + h_p) / 2 the length a node stands for (M3); exactly 1 on a
+ * uniform grid, so that its rows are bit for bit today's. */
+static int alloc_nodes(xd_beam *b, xd_error *err) {
+  size_t n = b->n_cells + 1;
+  b->x = xd_calloc(2 * n, sizeof(double), err);
+  if (!b->x) return XD_ERR_NOMEM;
+  b->r = b->x + n;
+  return XD_OK;
+}
 
 int xd_beam_create(size_t n_cells, double dx, xd_boundary bc, xd_beam **out,
                    xd_error *err) {
@@ -34,21 +50,74 @@ int xd_beam_create(size_t n_cells, double dx, xd_boundary bc, xd_beam **out,
   b->k = b->m + n;
   b->eta = b->k + n;
   b->EI = b->eta + n;
+  b->dx_max = dx;
+  b->uniform = 1;
+  if (alloc_nodes(b, err) != XD_OK) {
+    xd_beam_destroy(&b);
+    return XD_ERR_NOMEM;
+  }
+  for (size_t p = 0; p < n; ++p) {
+    b->x[p] = (double)p * dx;
+    b->r[p] = 1.0;
+  }
   *out = b;
   return XD_OK;
+}
+
+int xd_beam_create_mesh(size_t n_cells, const double *x, xd_boundary bc,
+                        xd_beam **out, xd_error *err) {
+  *out = NULL;
+  if (n_cells < 4)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "the beam needs at least 4 cells, got %zu", n_cells);
+  double hmin = INFINITY, hmax = 0.0;
+  for (size_t p = 0; p < n_cells; ++p) {
+    double h = x[p + 1] - x[p];
+    if (!(h > 0.0) || !isfinite(h))
+      return xd_error_set(err, XD_ERR_INPUT,
+                          "the beam's nodes must increase: x[%zu] = %g m, "
+                          "x[%zu] = %g m",
+                          p, x[p], p + 1, x[p + 1]);
+    hmin = fmin(hmin, h);
+    hmax = fmax(hmax, h);
+  }
+  XD_TRY(xd_beam_create(n_cells, hmin, bc, out, err));
+  xd_beam *b = *out;
+  if (hmax - hmin <= 1e-12 * hmin) return XD_OK; /* uniform after all */
+  b->uniform = 0;
+  b->dx_max = hmax;
+  const size_t N = n_cells;
+  for (size_t p = 0; p <= N; ++p) {
+    double h0 = p > 0 ? x[p] - x[p - 1] : x[1] - x[0];
+    double h1 = p < N ? x[p + 1] - x[p] : x[N] - x[N - 1];
+    b->x[p] = x[p];
+    b->r[p] = 0.5 * (p > 0 ? h0 : 0.0) / hmin + 0.5 * (p < N ? h1 : 0.0) / hmin;
+  }
+  /* M5: the mesh coordinate xi(x), the natural cubic spline through
+   * (x_p, p): C2, and linear wherever the mesh is uniform */
+  double *xi = xd_calloc(N + 1, sizeof *xi, err);
+  if (!xi) {
+    xd_beam_destroy(out);
+    return XD_ERR_NOMEM;
+  }
+  for (size_t p = 0; p <= N; ++p) xi[p] = (double)p;
+  int rc = xd_table_create(N + 1, b->x, xi, &b->map, err);
+  free(xi);
+  if (rc != XD_OK) xd_beam_destroy(out);
+  return rc;
 }
 
 int xd_beam_create_from_params(const xd_track_params *t, xd_beam **out,
                                xd_error *err) {
   *out = NULL;
-  double cells = t->length / t->dx;
-  double n = floor(cells + 0.5);
-  if (!(t->dx > 0.0) || fabs(cells - n) > 1e-9 * cells)
-    return xd_error_set(err, XD_ERR_INPUT,
-                        "[track] dx = %g m does not divide length = %g m into "
-                        "whole cells (%.6f cells)",
-                        t->dx, t->length, cells);
-  XD_TRY(xd_beam_create((size_t)n, t->length / n, t->boundary, out, err));
+  double *x = NULL;
+  size_t n = 0;
+  XD_TRY(xd_track_mesh(t, &x, &n, err));
+  int rc = xd_track_mesh_is_uniform(t)
+               ? xd_beam_create(n, t->length / (double)n, t->boundary, out, err)
+               : xd_beam_create_mesh(n, x, t->boundary, out, err);
+  free(x);
+  if (rc != XD_OK) return rc;
   xd_beam_set_uniform(*out, t->mass_per_length, t->bed_stiffness,
                       t->bed_viscosity, t->bending_stiffness);
   return XD_OK;
@@ -57,6 +126,8 @@ int xd_beam_create_from_params(const xd_track_params *t, xd_beam **out,
 void xd_beam_destroy(xd_beam **b) {
   if (!b || !*b) return;
   free((*b)->m);
+  free((*b)->x);
+  xd_table_destroy(&(*b)->map);
   free(*b);
   *b = NULL;
 }
@@ -64,7 +135,20 @@ void xd_beam_destroy(xd_beam **b) {
 size_t xd_beam_num_nodes(const xd_beam *b) { return b->n_cells + 1; }
 double xd_beam_dx(const xd_beam *b) { return b->dx; }
 xd_boundary xd_beam_boundary(const xd_beam *b) { return b->bc; }
-double xd_beam_x(const xd_beam *b, size_t p) { return (double)p * b->dx; }
+double xd_beam_x(const xd_beam *b, size_t p) { return b->x[p]; }
+double xd_beam_dx_max(const xd_beam *b) { return b->dx_max; }
+int xd_beam_is_uniform(const xd_beam *b) { return b->uniform; }
+const double *xd_beam_nodes(const xd_beam *b) { return b->x; }
+const double *xd_beam_row_weights(const xd_beam *b) { return b->r; }
+
+void xd_beam_coordinate(const xd_beam *b, double x, double *xi, double *dxi,
+                        double *d2xi) {
+  if (b->uniform) {
+    *xi = x / b->dx, *dxi = 1.0 / b->dx, *d2xi = 0.0;
+    return;
+  }
+  xd_table_eval(b->map, x, xi, dxi, d2xi);
+}
 double *xd_beam_mass(xd_beam *b) { return b->m; }
 double *xd_beam_stiffness(xd_beam *b) { return b->k; }
 double *xd_beam_viscosity(xd_beam *b) { return b->eta; }
@@ -89,6 +173,81 @@ static double ghost_sign(const xd_beam *b) {
   return b->bc == XD_BOUNDARY_CLAMPED ? 1.0 : -1.0;
 }
 
+/* M3 on a graded mesh: curvature q's stencil kappa_q = G_q z / ell~_q,
+ * G_q z = (z_{q+1} - z_q)/h_q - (z_q - z_{q-1})/h_{q-1}, over the nodes
+ * p0..p0+2 (a[]), and its weight c_q = EI_q w_q / (ell~_q^2 dx) in the
+ * bending energy sum_q c_q (G_q z)^2 / 2 (times dx): interior w_q = ell~_q
+ * = (h_{q-1} + h_q)/2; at an end the ghost node mirrors the first cell,
+ * ell~ = h, w = h/2 (S2). With the rows scaled by r_p = ell_p/dx this is
+ * (K_b/dx) = G^T diag(c) G, symmetric, and on a uniform grid exactly the
+ * 5-point stencil (3). */
+static void graded_stencil(const xd_beam *b, size_t q, double a[3], long *p0,
+                           double *c) {
+  const size_t N = b->n_cells;
+  const double g = b->bc == XD_BOUNDARY_CLAMPED ? 1.0 : -1.0;
+  if (q == 0 || q == N) {
+    double h = q == 0 ? b->x[1] - b->x[0] : b->x[N] - b->x[N - 1];
+    a[0] = (1.0 + g) / h, a[1] = a[2] = 0.0;
+    *p0 = q == 0 ? 1 : (long)N - 1;
+    *c = b->EI[q] / (2.0 * h * b->dx);
+    return;
+  }
+  double h0 = b->x[q] - b->x[q - 1], h1 = b->x[q + 1] - b->x[q];
+  a[0] = 1.0 / h0, a[1] = -(1.0 / h0 + 1.0 / h1), a[2] = 1.0 / h1;
+  *p0 = (long)q - 1;
+  *c = b->EI[q] / (0.5 * (h0 + h1) * b->dx);
+}
+
+/* G_q z with the ghost node's value g z_1 (or g z_{N-1}) at an end. */
+static double graded_G(const xd_beam *b, size_t q, const double *z) {
+  double a[3], c;
+  long p0;
+  graded_stencil(b, q, a, &p0, &c);
+  const size_t N = b->n_cells;
+  if (q == 0) return a[0] * z[1] - 2.0 * z[0] / (b->x[1] - b->x[0]);
+  if (q == N) return a[0] * z[N - 1] - 2.0 * z[N] / (b->x[N] - b->x[N - 1]);
+  return a[0] * z[q - 1] + a[1] * z[q] + a[2] * z[q + 1];
+}
+
+static void graded_bending(const xd_beam *b, const double *z, double *out) {
+  const size_t N = b->n_cells;
+  for (size_t p = 0; p <= N; ++p) out[p] = 0.0;
+  for (size_t q = 0; q <= N; ++q) {
+    double a[3], c;
+    long p0;
+    graded_stencil(b, q, a, &p0, &c);
+    double M = c * graded_G(b, q, z);
+    for (int r = 0; r < 3; ++r) {
+      long p = p0 + r;
+      if (p >= 1 && p <= (long)N - 1) out[p] += a[r] * M;
+    }
+  }
+  for (size_t p = 1; p < N; ++p) out[p] /= b->r[p]; /* line load */
+}
+
+static void graded_diagonals(const xd_beam *b, double *d0, double *d1,
+                             double *d2) {
+  const size_t N = b->n_cells;
+  for (size_t q = 0; q <= N; ++q) {
+    double a[3], c;
+    long p0;
+    graded_stencil(b, q, a, &p0, &c);
+    for (int r = 0; r < 3; ++r) {
+      long pr = p0 + r;
+      if (pr < 1 || pr > (long)N - 1 || a[r] == 0.0) continue;
+      for (int k = r; k < 3; ++k) {
+        long pc = p0 + k;
+        if (pc < 1 || pc > (long)N - 1 || a[k] == 0.0) continue;
+        double v = c * a[r] * a[k];
+        size_t i = (size_t)(pr - 1);
+        if (k == r) d0[i] += v;
+        else if (k == r + 1) d1[i] += v;
+        else d2[i] += v;
+      }
+    }
+  }
+}
+
 /* The bending operator as moments at the nodes, S1 and eq. (3):
  * kappa_q = z_{q-1} - 2 z_q + z_{q+1} (ghosts at the ends), weight w_q = 1
  * inside and 1/2 at the two end nodes (trapezoidal bending energy), and
@@ -103,6 +262,10 @@ void xd_beam_apply_bending(const xd_beam *b, const double *z, double *out) {
   ((q) == 0    ? 0.5 * b->EI[0] * (g * z[1] - 2.0 * z[0] + z[1])             \
    : (q) == N  ? 0.5 * b->EI[N] * (z[N - 1] - 2.0 * z[N] + g * z[N - 1])     \
                : b->EI[q] * (z[(q)-1] - 2.0 * z[q] + z[(q) + 1]))
+  if (!b->uniform) {
+    graded_bending(b, z, out);
+    return;
+  }
   out[0] = out[N] = 0.0;
   for (size_t p = 1; p < N; ++p) {
     double left = p == 1 ? (1.0 + g) : 1.0; /* d kappa_{p-1} / d z_p */
@@ -119,6 +282,11 @@ int xd_beam_stiffness_diagonals(const xd_beam *b, double *d0, double *d1,
   const size_t N = b->n_cells, n = N - 1;
   const double g = ghost_sign(b), s = 1.0 / pow(b->dx, 4);
   for (size_t i = 0; i < n; ++i) d0[i] = d1[i] = d2[i] = 0.0;
+  if (!b->uniform) {
+    graded_diagonals(b, d0, d1, d2);
+    for (size_t i = 0; i < n; ++i) d0[i] += b->r[i + 1] * b->k[i + 1];
+    return XD_OK;
+  }
   /* add w_q EI_q a_q a_q^T for each curvature stencil a_q over the unknowns */
   for (size_t q = 0; q <= N; ++q) {
     double a[3];
@@ -149,7 +317,33 @@ int xd_beam_stiffness_diagonals(const xd_beam *b, double *d0, double *d1,
   return XD_OK;
 }
 
+/* The cell [x_i, x_{i+1}] that holds x (clamped to 0..N-1), by bisection
+ * on a graded mesh. */
+size_t xd_beam_cell(const xd_beam *b, double x) {
+  const size_t N = b->n_cells;
+  if (b->uniform) {
+    double c = floor(x / b->dx);
+    return c < 0.0 ? 0 : c > (double)(N - 1) ? N - 1 : (size_t)c;
+  }
+  if (!(x > b->x[0])) return 0;
+  if (x >= b->x[N]) return N - 1;
+  size_t lo = 0, hi = N;
+  while (hi - lo > 1) {
+    size_t mid = (lo + hi) / 2;
+    if (b->x[mid] <= x) lo = mid;
+    else hi = mid;
+  }
+  return lo;
+}
+
 size_t xd_beam_nearest_node(const xd_beam *b, double x) {
+  if (!b->uniform) {
+    size_t i = xd_beam_cell(b, x);
+    if (x - b->x[i] > b->x[i + 1] - x) ++i;
+    if (i < 1) i = 1;
+    if (i > b->n_cells - 1) i = b->n_cells - 1;
+    return i;
+  }
   double r = floor(x / b->dx + 0.5);
   if (r < 1.0) r = 1.0;
   if (r > (double)(b->n_cells - 1)) r = (double)(b->n_cells - 1);
@@ -196,12 +390,26 @@ int xd_beam_rest_line(const xd_beam *b, const double *s, double *w,
   xd_band *band = NULL;
   int rc = xd_beam_stiffness_diagonals(b, d, d + n, d + 2 * n, err);
   if (rc == XD_OK) rc = xd_band_create(n, d, d + n, d + 2 * n, &band, err);
-  if (rc == XD_OK) {
+  if (rc == XD_OK && !b->uniform) { /* M3: the same without ghost nodes */
+    for (size_t p = 0; p <= N; ++p) w[p] = 0.0;
+    for (size_t q = 1; q < N; ++q) {
+      double a[3], c;
+      long p0;
+      graded_stencil(b, q, a, &p0, &c);
+      M[q] = c * graded_G(b, q, s);
+      for (int k = 0; k < 3; ++k) {
+        long p = p0 + k;
+        if (p >= 1 && p <= (long)N - 1) w[p] -= a[k] * M[q];
+      }
+    }
+  } else if (rc == XD_OK) {
     M[0] = M[N] = 0.0;
     for (size_t q = 1; q < N; ++q)
       M[q] = b->EI[q] * (s[q - 1] - 2.0 * s[q] + s[q + 1]);
     for (size_t p = 1; p < N; ++p)
       w[p] = -r * (M[p - 1] - 2.0 * M[p] + M[p + 1]);
+  }
+  if (rc == XD_OK) {
     rc = xd_band_solve(band, w + 1, err);
     w[0] = s[0];
     w[N] = s[N];

@@ -347,8 +347,26 @@ static int run_static(cli_state *s, const xd_params *p, const char *path,
 
 static void print_derived(const xd_params *p) {
   printf("# derived\n");
-  printf("#   cells = %.0f, nodes = %.0f\n", p->track.length / p->track.dx,
-         p->track.length / p->track.dx + 1.0);
+  const size_t cells = xd_track_mesh_cells(&p->track);
+  printf("#   cells = %zu, nodes = %zu\n", cells, cells + 1);
+  if (xd_track_mesh_is_uniform(&p->track)) {
+    printf("#   spacing = %.6g m (uniform)\n", p->track.dx);
+  } else {
+    double *x = NULL, hmin = INFINITY, hmax = 0.0;
+    size_t n = 0;
+    xd_error e;
+    xd_error_clear(&e);
+    if (xd_track_mesh(&p->track, &x, &n, &e) == XD_OK)
+      for (size_t i = 0; i < n; ++i) {
+        hmin = fmin(hmin, x[i + 1] - x[i]);
+        hmax = fmax(hmax, x[i + 1] - x[i]);
+      }
+    free(x);
+    printf("#   spacing = %.6g m to %.6g m (graded; fine zone [%.6g m, "
+           "%.6g m], grading %.4g; the uniform grid would have %.0f cells)\n",
+           hmin, hmax, p->track.fine_start, p->track.fine_end,
+           p->track.grading, p->track.length / p->track.dx);
+  }
   printf("#   critical speed (4 k EI / m^2)^(1/4) = %.6g m/s\n",
          xd_critical_speed(&p->track));
   if (p->vehicle.suspension_frequency > 0.0)

@@ -149,7 +149,7 @@ static int from_snapshot(sensor_state *S, const char *path, double wanted,
   int rc = xd_settlement_path(&S->p.settlement, S->beam, i_a, i_b, S->s,
                               zp, err);
   if (rc == XD_OK)
-    rc = xd_geometry_set_settlement(S->geom, n, xd_beam_dx(S->beam), zp,
+    rc = xd_geometry_set_settlement(S->geom, n, xd_beam_nodes(S->beam), zp,
                                     err);
   free(zp);
   return rc;

@@ -70,16 +70,11 @@ void xd_geometry_destroy(xd_geometry **g) {
 
 void xd_geometry_set_cycles(xd_geometry *g, double n) { g->n = n; }
 
-int xd_geometry_set_settlement(xd_geometry *g, size_t n, double dx,
+int xd_geometry_set_settlement(xd_geometry *g, size_t n, const double *x,
                                const double *s, xd_error *err) {
   xd_table_destroy(&g->settle);
   if (n == 0) return XD_OK;
-  double *x = xd_calloc(n, sizeof *x, err);
-  if (!x) return XD_ERR_NOMEM;
-  for (size_t p = 0; p < n; ++p) x[p] = (double)p * dx;
-  int rc = xd_table_create(n, x, s, &g->settle, err);
-  free(x);
-  return rc;
+  return xd_table_create(n, x, s, &g->settle, err);
 }
 double xd_geometry_cycles(const xd_geometry *g) { return g->n; }
 

@@ -66,6 +66,21 @@ const xd_key xd_case_keys[] = {
       "eq. (1), Table 1"),
     E("track", "boundary", boundary_words, "simply-supported", track.boundary,
       "beam end condition (ghost nodes)", "model-notes S2"),
+    {"track", "dx_max", XD_KIND_QUANTITY, "m", "auto", 1, XD_RANGE_POSITIVE,
+     0.0, 0.0, OFF(track.dx_max), 0, NULL,
+     "coarsest spacing of a graded mesh, reached outside fine_zone (auto = "
+     "dx: the uniform grid)",
+     "docs/model.md, graded mesh (M1)"},
+    {"track", "fine_zone", XD_KIND_STRING, "", "", 0, XD_RANGE_ANY, 0.0, 0.0,
+     OFF(track.fine_zone), SZ(track.fine_zone), NULL,
+     "the interval X0, X1 held at dx on a graded mesh, e.g. 2 m, 32 m; it "
+     "must hold the crossing's nose (empty = the whole track)",
+     "docs/model.md, graded mesh (M1)"},
+    {"track", "grading", XD_KIND_REAL, "", "1.05", 0, XD_RANGE_CLOSED, 1.0,
+     1.5, OFF(track.grading), 0, NULL,
+     "largest ratio of neighbouring cell lengths where the mesh grades, "
+     "in (1, 1.5]",
+     "docs/model.md, graded mesh (M2)"},
     /* [vehicle] */
     Q("vehicle", "wheel_load", "N", NULL, XD_RANGE_POSITIVE, 0.0,
       vehicle.wheel_load, "static wheel force F_0", "Table 1; model-notes S3"),

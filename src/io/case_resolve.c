@@ -11,6 +11,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "crossdyn/beam.h"
 #include "crossdyn/solver.h"
 #include "io/case_impl.h"
 #include "io/units_impl.h"
@@ -213,6 +214,82 @@ static void origin_of(const xd_case *c, const char *section, const char *key,
     xd_case_origin(c, e, buf, n);
   else
     snprintf(buf, n, "%s", c->source);
+}
+
+/* [track] fine_zone = "X0, X1": two lengths within the track. */
+static int parse_fine_zone(const xd_case *c, xd_params *p, xd_error *err) {
+  xd_track_params *t = &p->track;
+  char o[XD_PATH_MAX + 32], why[256] = "";
+  t->fine_start = 0.0, t->fine_end = t->length;
+  const char *s = t->fine_zone + strspn(t->fine_zone, " \t");
+  if (!*s) return XD_OK;
+  char item[2][XD_NAME_MAX];
+  const char *comma = strchr(s, ',');
+  int ok = comma && !strchr(comma + 1, ',');
+  if (ok) {
+    snprintf(item[0], sizeof item[0], "%.*s", (int)(comma - s), s);
+    snprintf(item[1], sizeof item[1], "%s", comma + 1);
+  }
+  double v[2] = {NAN, NAN};
+  xd_units *u = NULL;
+  XD_TRY(xd_units_create(&u, err));
+  for (int k = 0; ok && k < 2; ++k) {
+    char *b = item[k] + strspn(item[k], " \t"), *e = b + strlen(b);
+    while (e > b && isspace((unsigned char)e[-1])) *--e = '\0';
+    ok = xd_units_parse_quantity(u, b, "m", &v[k], why, sizeof why) == XD_OK &&
+         !why[0];
+  }
+  xd_units_destroy(&u);
+  const double nose = p->geometry.nose_position;
+  if (ok && !(v[0] >= 0.0 && v[1] <= t->length && v[0] < v[1]))
+    snprintf(why, sizeof why, "is not an interval within the track [0, %.6g] m",
+             t->length);
+  else if (ok && !(nose >= v[0] && nose <= v[1]))
+    snprintf(why, sizeof why,
+             "does not hold the crossing's nose ([geometry] nose_position = "
+             "%.6g m)",
+             nose);
+  if (ok && !why[0]) {
+    t->fine_start = v[0], t->fine_end = v[1];
+    return XD_OK;
+  }
+  origin_of(c, "track", "fine_zone", o, sizeof o);
+  return xd_error_set(err, XD_ERR_INPUT,
+                      "%s: [track] fine_zone = '%s' %s; expected two lengths "
+                      "X0, X1 such as '2 m, 32 m' with 0 <= X0 < X1 <= length "
+                      "around the nose",
+                      o, t->fine_zone, why[0] ? why : "is not two lengths");
+}
+
+/* The graded mesh's keys (M1, M2): dx_max >= dx, a grading ratio in
+ * (1, 1.5], a fine zone in the track around the nose; the mesh builds. */
+static int check_mesh(const xd_case *c, xd_params *p, xd_error *err) {
+  xd_track_params *t = &p->track;
+  char o[XD_PATH_MAX + 32];
+  if (isnan(t->dx_max)) t->dx_max = t->dx;
+  if (!(t->dx_max >= t->dx) || t->dx_max > 0.25 * t->length) {
+    origin_of(c, "track", "dx_max", o, sizeof o);
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [track] dx_max = %.6g m; expected at least dx = "
+                        "%.6g m and at most length/4 = %.6g m",
+                        o, t->dx_max, t->dx, 0.25 * t->length);
+  }
+  if (!(t->grading > 1.0)) {
+    origin_of(c, "track", "grading", o, sizeof o);
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [track] grading = %.6g; expected a ratio of "
+                        "neighbouring cells in (1, 1.5]",
+                        o, t->grading);
+  }
+  XD_TRY(parse_fine_zone(c, p, err));
+  if (xd_track_mesh_is_uniform(t)) return XD_OK;
+  double *x = NULL;
+  size_t n = 0;
+  int rc = xd_track_mesh(t, &x, &n, err);
+  free(x);
+  if (rc == XD_OK) return XD_OK;
+  origin_of(c, "track", "dx_max", o, sizeof o);
+  return xd_error_context(err, "%s", o);
 }
 
 static int check_grid(const xd_case *c, const xd_params *p, xd_error *err) {
@@ -453,7 +530,7 @@ static int check_pass_outputs(const xd_case *c, const xd_params *p,
  * node (the beam, the solver's state, Jacobian and factors; the long-term
  * fields) and per retained time sample (six series). */
 double xd_params_memory_estimate(const xd_params *p) {
-  const double nodes = p->track.length / p->track.dx + 1.0;
+  const double nodes = (double)xd_track_mesh_cells(&p->track) + 1.0;
   const xd_solver_type *type = xd_solver_of(p);
   const int fixed = type && (type->caps & XD_SOLVER_FIXED_STEP);
   const double per_node = (fixed ? 256.0 : 2048.0) +
@@ -517,6 +594,7 @@ int xd_case_resolve(const xd_case *c, xd_params *out, FILE *warn,
   xd_units_destroy(&u);
   if (rc != XD_OK) return rc;
   XD_TRY(check_grid(c, &p, err));
+  XD_TRY(check_mesh(c, &p, err));
   XD_TRY(check_path(c, &p, err));
   XD_TRY(check_vehicle(c, &p, err));
   XD_TRY(check_solver(c, &p, err));

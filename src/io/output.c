@@ -121,24 +121,42 @@ static int write_input(xd_output *o, const xd_h5_ctx *c, const char *case_text,
 
 static int write_mesh(const xd_h5_ctx *c, hid_t file, const xd_beam *beam,
                       size_t n) {
-  double *x = xd_calloc(n, sizeof *x, c->err);
+  double *x = xd_calloc(2 * n, sizeof *x, c->err);
   if (!x)
     return XD_ERR_NOMEM;
+  double *ell = x + n; /* M3: the length each node stands for */
   for (size_t p = 0; p < n; ++p)
     x[p] = xd_beam_x(beam, p);
+  for (size_t p = 0; p < n; ++p)
+    ell[p] = 0.5 * ((p > 0 ? x[p] - x[p - 1] : 0.0) +
+                    (p + 1 < n ? x[p + 1] - x[p] : 0.0));
   int rc = XD_OK;
   hid_t g = xd_h5_group(c, file, "/mesh");
   if (g < 0) {
     rc = code_or(c, XD_ERR_IO);
   } else {
-    xd_h5_var v = {"x", x, "m", "node position x_p = p dx along the beam", 0};
+    xd_h5_var v = {"x", x, "m",
+                   xd_beam_is_uniform(beam)
+                       ? "node position x_p = p dx along the beam"
+                       : "node position x_p along the beam (graded mesh, "
+                         "model-notes M1)",
+                   0};
     hid_t d = xd_h5_dataset_1d(c, g, "/mesh", &v, n, 0);
     if (d < 0)
       rc = code_or(c, XD_ERR_IO);
-    else {
+    else
       rc = xd_h5_set_scale(c, d, XD_MESH_X, "x");
-      H5Dclose(d);
-    }
+    xd_h5_var vd = {"dx", ell, "m",
+                    "length node p stands for, (x_{p+1} - x_{p-1})/2 (half "
+                    "a cell at the ends; M3)",
+                    0};
+    hid_t e = rc == XD_OK ? xd_h5_dataset_1d(c, g, "/mesh", &vd, n, 0) : -1;
+    if (rc == XD_OK && e < 0)
+      rc = code_or(c, XD_ERR_IO);
+    else if (rc == XD_OK)
+      rc = xd_h5_attach(c, e, "/mesh/dx", d);
+    if (e >= 0) H5Dclose(e);
+    if (d >= 0) H5Dclose(d);
     H5Gclose(g);
   }
   free(x);

@@ -82,7 +82,7 @@ int xd_longterm_snapshot_cycles(const xd_longterm_params *lt, double **out,
 static int set_path(lt_loop *L, const double *s, xd_error *err) {
   XD_TRY(xd_settlement_path(&L->par->settlement, L->beam, L->i_a, L->i_b, s,
                             L->path, err));
-  return xd_geometry_set_settlement(L->geom, L->n, xd_beam_dx(L->beam),
+  return xd_geometry_set_settlement(L->geom, L->n, xd_beam_nodes(L->beam),
                                     L->path, err);
 }
 
@@ -112,10 +112,9 @@ static double pass_peak_force(const xd_pass *p) {
 /* The wheel trajectory z_U(x_c) on the mesh nodes (NaN outside the run). */
 static void trajectory(lt_loop *L) {
   const xd_pass *p = L->pass;
-  const double dx = xd_beam_dx(L->beam);
   size_t k = 0;
   for (size_t i = 0; i < L->n; ++i) {
-    double x = (double)i * dx;
+    double x = xd_beam_x(L->beam, i);
     L->traj[i] = NAN;
     if (p->n_t < 2 || x < p->x_contact[0] || x > p->x_contact[p->n_t - 1])
       continue;
@@ -142,9 +141,8 @@ static int accept(lt_loop *L, xd_settlement *st, double c, xd_error *err) {
 
 static int snapshot(lt_loop *L, xd_error *err) {
   const xd_settlement *st = L->st;
-  const double dx = xd_beam_dx(L->beam);
   for (size_t i = 0; i < L->n; ++i)
-    L->zE[i] = xd_geometry_eval(L->geom, (double)i * dx);
+    L->zE[i] = xd_geometry_eval(L->geom, xd_beam_x(L->beam, i));
   xd_longterm_snapshot s = {
       .n_nodes = L->n, .cycle = L->N,
       .tonnage = xd_settlement_tonnage(&L->par->settlement, L->N),
@@ -340,7 +338,7 @@ static int path_gain(lt_loop *L, FILE *warn, xd_error *err) {
       rise = fmax(rise, L->pass->support_load_max[j] - q0[j]);
     double ds_dq = (law->one_pass(&p->settlement, 1.01 * q) -
                     law->one_pass(&p->settlement, q)) / (0.01 * q);
-    if (ds_dq * rise / b > G) G = ds_dq * rise / b, x_G = (double)i * dx;
+    if (ds_dq * rise / b > G) G = ds_dq * rise / b, x_G = xd_beam_x(L->beam, i);
   }
   free(q0);
   if (rc == XD_OK && G > 1.0)

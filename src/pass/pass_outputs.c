@@ -126,6 +126,35 @@ static void lagrange4(double xi, double w[4]) {
   }
 }
 
+/* The same through the nodes xs[0..3] of a graded mesh at x. */
+static void lagrange4_at(const double *xs, double x, double w[4]) {
+  for (int k = 0; k < 4; ++k) {
+    double l = 1.0;
+    for (int m = 0; m < 4; ++m)
+      if (m != k) l *= (x - xs[m]) / (xs[k] - xs[m]);
+    w[k] = l;
+  }
+}
+
+/* Probe j's four nodes from j0 and its weights: a node's own value on it,
+ * else cubic Lagrange (on the graded mesh's own nodes, M1). */
+static long probe_weights(const xd_beam *beam, double x, double w[4]) {
+  const size_t N = xd_beam_num_nodes(beam) - 1;
+  const double *xs = xd_beam_nodes(beam);
+  size_t i = xd_beam_cell(beam, x);
+  long j0 = (long)i - 1;
+  if (j0 < 0) j0 = 0;
+  if (j0 > (long)N - 3) j0 = (long)N - 3;
+  size_t on = x - xs[i] <= xs[i + 1] - x ? i : i + 1;
+  w[0] = w[1] = w[2] = w[3] = 0.0;
+  if (fabs(x - xs[on]) <= 1e-9 * fmax(1.0, fabs(x)) && (long)on >= j0 &&
+      (long)on <= j0 + 3)
+    w[(long)on - j0] = 1.0;
+  else
+    lagrange4_at(xs + j0, x, w);
+  return j0;
+}
+
 int xd_pass_set_probes(xd_pass *p, const xd_beam *beam, const double *x,
                        size_t n, xd_error *err) {
   if (p->n_t)
@@ -136,7 +165,7 @@ int xd_pass_set_probes(xd_pass *p, const xd_beam *beam, const double *x,
   p->n_probes = 0;
   if (n == 0) return XD_OK;
   const size_t N = xd_beam_num_nodes(beam) - 1;
-  const double dx = xd_beam_dx(beam), L = (double)N * dx;
+  const double dx = xd_beam_dx(beam), L = xd_beam_x(beam, N);
   if (N < 3)
     return xd_error_set(err, XD_ERR_INPUT, "probes need at least 3 cells");
   double *buf = xd_calloc(6 * n, sizeof *buf, err);
@@ -154,12 +183,16 @@ int xd_pass_set_probes(xd_pass *p, const xd_beam *beam, const double *x,
                           "probe at x = %.6g m: outside the beam [0, %.6g] m",
                           x[j], L);
     }
+    buf[j] = x[j];
+    double *w = buf + n + 4 * j;
+    if (!xd_beam_is_uniform(beam)) {
+      node[j] = probe_weights(beam, x[j], w);
+      continue;
+    }
     double r = x[j] / dx, nr = round(r);
     long j0 = (long)floor(r) - 1;
     if (j0 < 0) j0 = 0;
     if (j0 > (long)N - 3) j0 = (long)N - 3;
-    buf[j] = x[j];
-    double *w = buf + n + 4 * j;
     if (fabs(r - nr) <= 1e-9 * fmax(1.0, r)) { /* on a node: its value */
       w[0] = w[1] = w[2] = w[3] = 0.0;
       w[(long)nr - j0] = 1.0;

@@ -20,7 +20,8 @@ struct xd_settlement {
   xd_settlement_params sp;
   const xd_settlement_law *law; /* the row of sp.law */
   size_t n;        /* nodes */
-  double dx;       /* m */
+  double dx;       /* m: the finest spacing */
+  double *x, *r;   /* graded mesh (M6): nodes and weights; NULL: x = p dx */
   size_t i_a, i_b; /* evaluated window, K8 */
   double c;        /* load cycles of the last update */
   double *buf;     /* (XD_SETTLEMENT_FIELDS + law->n_fields) * n */
@@ -148,9 +149,28 @@ int xd_settlement_window(const xd_params *p, double *x_a, double *x_b,
 
 /* ---- the state -------------------------------------------------------- */
 
-int xd_settlement_create(const xd_settlement_params *sp, size_t n_nodes,
-                         double dx, double x_a, double x_b, xd_settlement **out,
-                         xd_error *err) {
+static double node_x(const xd_settlement *st, size_t p) {
+  return st->x ? st->x[p] : (double)p * st->dx;
+}
+
+/* The window [x_a, x_b] snapped inward to nodes: *fa, *fb (node indices as
+ * doubles). */
+static void snap_window(const double *x, size_t n, double dx, double x_a,
+                        double x_b, double *fa, double *fb) {
+  if (!x) {
+    *fa = ceil(x_a / dx - 1e-9), *fb = floor(x_b / dx + 1e-9);
+    return;
+  }
+  size_t a = 0, b = n - 1;
+  while (a < n - 1 && x[a] < x_a - 1e-9 * dx) ++a;
+  while (b > 0 && x[b] > x_b + 1e-9 * dx) --b;
+  *fa = (double)a, *fb = (double)b;
+}
+
+static int create_on(const xd_settlement_params *sp, size_t n_nodes,
+                     double dx, const double *xs, const double *rs,
+                     double x_a, double x_b, xd_settlement **out,
+                     xd_error *err) {
   if (!out) return xd_error_set(err, XD_ERR_INPUT, "settlement: no output");
   *out = NULL;
   XD_TRY(check_params(sp, err));
@@ -159,23 +179,29 @@ int xd_settlement_create(const xd_settlement_params *sp, size_t n_nodes,
                         "settlement: grid of %zu nodes, dx = %.6g m; expected "
                         "at least 3 nodes and dx > 0",
                         n_nodes, dx);
-  double last = (double)(n_nodes - 1);
-  double fa = ceil(x_a / dx - 1e-9), fb = floor(x_b / dx + 1e-9);
+  double last = (double)(n_nodes - 1), fa, fb;
+  snap_window(xs, n_nodes, dx, x_a, x_b, &fa, &fb);
   if (!(fa >= 0.0)) fa = 0.0; /* also NaN */
   if (!(fb <= last)) fb = last;
   double ell = sp->curvature_length;
-  if (!(fb > fa) || (fb - fa) * dx < 2.0 * ell * (1.0 - 1e-12))
+  const double len = xs ? (fb > fa ? xs[(size_t)fb] - xs[(size_t)fa] : 0.0)
+                       : (fb - fa) * dx;
+  const double end = xs ? xs[n_nodes - 1] : last * dx;
+  double dx_max = dx;
+  for (size_t p = 0; xs && p + 1 < n_nodes; ++p)
+    dx_max = fmax(dx_max, xs[p + 1] - xs[p]);
+  if (!(fb > fa) || len < 2.0 * ell * (1.0 - 1e-12))
     return xd_error_set(err, XD_ERR_INPUT,
                         "settlement: the evaluated window [%.6g m, %.6g m] "
                         "on the beam [0, %.6g m] is shorter than 2 "
                         "curvature_length = %.6g m",
-                        x_a, x_b, last * dx, 2.0 * ell);
-  if (ell < 2.0 * dx * (1.0 - 1e-12))
+                        x_a, x_b, end, 2.0 * ell);
+  if (ell < 2.0 * dx_max * (1.0 - 1e-12))
     return xd_error_set(err, XD_ERR_INPUT,
                         "settlement: [settlement] curvature_length = %.6g m "
                         "is shorter than 2 dx = %.6g m; expected a fit over "
                         "at least 4 cells",
-                        ell, 2.0 * dx);
+                        ell, 2.0 * dx_max);
   xd_settlement *st = xd_calloc(1, sizeof *st, err);
   if (!st) return XD_ERR_NOMEM;
   st->sp = *sp;
@@ -187,6 +213,16 @@ int xd_settlement_create(const xd_settlement_params *sp, size_t n_nodes,
     return XD_ERR_NOMEM;
   }
   st->dx = dx;
+  if (xs) {
+    st->x = xd_calloc(2 * n_nodes, sizeof(double), err);
+    if (!st->x) {
+      xd_settlement_destroy(&st);
+      return XD_ERR_NOMEM;
+    }
+    st->r = st->x + n_nodes;
+    memcpy(st->x, xs, n_nodes * sizeof(double));
+    memcpy(st->r, rs, n_nodes * sizeof(double));
+  }
   st->i_a = (size_t)fa;
   st->i_b = (size_t)fb;
   point(st);
@@ -197,11 +233,34 @@ int xd_settlement_create(const xd_settlement_params *sp, size_t n_nodes,
   return XD_OK;
 }
 
+int xd_settlement_create(const xd_settlement_params *sp, size_t n_nodes,
+                         double dx, double x_a, double x_b, xd_settlement **out,
+                         xd_error *err) {
+  return create_on(sp, n_nodes, dx, NULL, NULL, x_a, x_b, out, err);
+}
+
+int xd_settlement_create_on(const xd_settlement_params *sp, const xd_beam *beam,
+                            double x_a, double x_b, xd_settlement **out,
+                            xd_error *err) {
+  const size_t n = xd_beam_num_nodes(beam);
+  if (xd_beam_is_uniform(beam))
+    return create_on(sp, n, xd_beam_dx(beam), NULL, NULL, x_a, x_b, out, err);
+  return create_on(sp, n, xd_beam_dx(beam), xd_beam_nodes(beam),
+                   xd_beam_row_weights(beam), x_a, x_b, out, err);
+}
+
 int xd_settlement_create_from_params(const xd_params *p, xd_settlement **out,
                                      xd_error *err) {
   if (!p) return xd_error_set(err, XD_ERR_INPUT, "settlement: no case");
   double x_a, x_b, dx = p->track.dx;
   XD_TRY(xd_settlement_window(p, &x_a, &x_b, err));
+  if (!xd_track_mesh_is_uniform(&p->track)) {
+    xd_beam *b = NULL;
+    XD_TRY(xd_beam_create_from_params(&p->track, &b, err));
+    int rc = xd_settlement_create_on(&p->settlement, b, x_a, x_b, out, err);
+    xd_beam_destroy(&b);
+    return rc;
+  }
   double cells = round(p->track.length / dx);
   if (!(cells >= 2.0))
     return xd_error_set(err, XD_ERR_INPUT,
@@ -215,6 +274,7 @@ int xd_settlement_create_from_params(const xd_params *p, xd_settlement **out,
 void xd_settlement_destroy(xd_settlement **st) {
   if (!st || !*st) return;
   free((*st)->buf);
+  free((*st)->x);
   free(*st);
   *st = NULL;
 }
@@ -224,10 +284,11 @@ int xd_settlement_copy(xd_settlement *dst, const xd_settlement *src,
   if (!dst || !src || dst->n != src->n || dst->law != src->law)
     return xd_error_set(err, XD_ERR_INPUT,
                         "settlement copy: states of different sizes or laws");
-  double *buf = dst->buf;
+  double *buf = dst->buf, *x = dst->x, *r = dst->r;
   memcpy(buf, src->buf, buf_len(src) * sizeof(double));
   *dst = *src;
   dst->buf = buf;
+  dst->x = x, dst->r = r; /* the same mesh (n and law checked above) */
   point(dst);
   return XD_OK;
 }
@@ -260,7 +321,11 @@ static void hold(size_t n, size_t i_a, size_t i_b, const double *s,
 static int finish(xd_settlement *st, xd_error *err) {
   size_t n = st->n;
   hold(n, st->i_a, st->i_b, st->s, st->line);
-  XD_TRY(xd_settlement_curvature_of(n, st->dx, st->s, st->i_a, st->i_b,
+  if (st->x)
+    XD_TRY(xd_settlement_curvature_on(n, st->x, st->r, st->s, st->i_a, st->i_b,
+                                      st->sp.curvature_length, st->kappa,
+                                      err));
+  else XD_TRY(xd_settlement_curvature_of(n, st->dx, st->s, st->i_a, st->i_b,
                                     st->sp.curvature_length, st->kappa, err));
   for (size_t p = 0; p < n; ++p)
     st->k_T[p] = xd_settlement_stiffness_of(&st->sp, st->line[p], st->kappa[p]);
@@ -285,7 +350,7 @@ int xd_settlement_update(xd_settlement *st, const double *q_0, size_t n,
       return xd_error_set(err, XD_ERR_INPUT,
                           "settlement update: support load q_0 at node %zu "
                           "(x = %.6g m) is %g; expected a finite value",
-                          p, (double)p * st->dx, q_0[p]);
+                          p, node_x(st, p), q_0[p]);
   settle(st, q_0, c);
   st->c = c;
   return finish(st, err);

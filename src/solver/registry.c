@@ -12,19 +12,20 @@
       "the paper's trapezoidal Newmark scheme, wheel snapped to the nearest "  \
       "node (S5-S7)")                                                          \
   ROW("ida",                                                                   \
-      XD_SOLVER_RIGID | XD_SOLVER_HERTZ | XD_SOLVER_ADAPTIVE | XD_SOLVER_DENSE, \
+      XD_SOLVER_RIGID | XD_SOLVER_HERTZ | XD_SOLVER_ADAPTIVE | XD_SOLVER_DENSE | \
+          XD_SOLVER_GRADED,                                                    \
       xd_ida_run,                                                              \
       "the reference: IDA (BDF) with KLU, moving contact between nodes, "      \
       "rigid or Hertz contact")                                                \
   ROW("cvode",                                                                 \
       XD_SOLVER_HERTZ | XD_SOLVER_ADAPTIVE | XD_SOLVER_DENSE |                 \
-          XD_SOLVER_WHEEL_MASS,                                                \
+          XD_SOLVER_WHEEL_MASS | XD_SOLVER_GRADED,                             \
       xd_cvode_run,                                                            \
       "the cross-check: CVODE (BDF) on the same system as an ODE, Hertz "     \
       "contact")                                                               \
   ROW("arkode",                                                                \
       XD_SOLVER_HERTZ | XD_SOLVER_ADAPTIVE | XD_SOLVER_DENSE |                 \
-          XD_SOLVER_WHEEL_MASS,                                                \
+          XD_SOLVER_WHEEL_MASS | XD_SOLVER_GRADED,                             \
       xd_arkode_run,                                                           \
       "ARKODE's ARKStep, an L-stable ESDIRK (solver.arkode_method) on the "   \
       "same ODE, Hertz contact")
@@ -94,5 +95,15 @@ int xd_solver_check(const xd_solver_type *type, const xd_params *p,
                         "unsprung_mass > 0 (an ODE with the wheel's mass on "
                         "its diagonal); use 'ida' for a massless wheel",
                         type->name);
+  if (!(type->caps & XD_SOLVER_GRADED) && !xd_track_mesh_is_uniform(&p->track)) {
+    names_with(XD_SOLVER_GRADED, others, sizeof others);
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "[solver] method = '%s' runs on a uniform grid only "
+                        "(its wheel is snapped to the nodes at dt = dx/v); "
+                        "[track] dx_max = %.6g m > dx = %.6g m grades the "
+                        "mesh: expected dx_max = dx, or a method with graded "
+                        "meshes (%s)",
+                        type->name, p->track.dx_max, p->track.dx, others);
+  }
   return XD_OK;
 }

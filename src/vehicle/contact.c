@@ -21,10 +21,28 @@ void xd_contact_weights_eval(double dx, double x_c, xd_contact_weights *w) {
   }
 }
 
+/* M5: on a graded mesh the uniform B-spline in the mesh coordinate xi(x),
+ * C2 in x because xi is; the chain rule gives the x derivatives. */
+void xd_contact_weights_on(const xd_beam *b, double x_c,
+                           xd_contact_weights *w) {
+  if (xd_beam_is_uniform(b)) {
+    xd_contact_weights_eval(xd_beam_dx(b), x_c, w);
+    return;
+  }
+  double xi, d1, d2;
+  xd_beam_coordinate(b, x_c, &xi, &d1, &d2);
+  xd_contact_weights_eval(1.0, xi, w);
+  for (int k = 0; k < 4; ++k) {
+    double db = w->dB[k];
+    w->dB[k] = db * d1;
+    w->d2B[k] = w->d2B[k] * d1 * d1 + db * d2;
+  }
+}
+
 size_t xd_contact_load_nodes(const xd_beam *b, double x_c, size_t nodes[4],
                              double w[4]) {
   xd_contact_weights cw;
-  xd_contact_weights_eval(xd_beam_dx(b), x_c, &cw);
+  xd_contact_weights_on(b, x_c, &cw);
   const long N = (long)xd_beam_num_nodes(b) - 1;
   size_t n = 0;
   for (int k = 0; k < 4; ++k) {

@@ -24,9 +24,21 @@ int xd_bsys_init(xd_bsys *s, const xd_params *par, const xd_beam *beam,
   s->dx = xd_beam_dx(beam);
   s->v = par->vehicle.speed;
   s->x0 = par->vehicle.x_start;
-  s->m = xd_beam_mass_c(beam);
-  s->eta = xd_beam_viscosity_c(beam);
+  s->beam = beam;
   s->k = xd_beam_stiffness_c(beam);
+  /* M3: the rows of node p carry r_p (1 on a uniform grid: m, eta as
+   * they are) */
+  const size_t np = s->N + 1;
+  const double *m = xd_beam_mass_c(beam), *eta = xd_beam_viscosity_c(beam),
+               *r = xd_beam_row_weights(beam);
+  s->rows = xd_calloc(2 * np, sizeof(double), err);
+  if (!s->rows) return XD_ERR_NOMEM;
+  for (size_t p = 0; p < np; ++p) {
+    s->rows[p] = r[p] * m[p];
+    s->rows[np + p] = r[p] * eta[p];
+  }
+  s->m = s->rows;
+  s->eta = s->rows + np;
   s->geom = geom;
   s->hertz = par->solver.contact == XD_CONTACT_HERTZ;
   s->C_H = xd_vehicle_hertz_constant(&par->vehicle);
@@ -42,6 +54,8 @@ int xd_bsys_init(xd_bsys *s, const xd_params *par, const xd_beam *beam,
 void xd_bsys_free(xd_bsys *s) {
   free(s->K0);
   s->K0 = NULL;
+  free(s->rows);
+  s->rows = NULL;
 }
 
 void xd_bsys_contact(const xd_bsys *s, double t, const double *y,
@@ -49,7 +63,7 @@ void xd_bsys_contact(const xd_bsys *s, double t, const double *y,
   const double *z = y, *u = y + s->n;
   xd_contact_weights cw;
   c->x_c = s->x0 + s->v * t;
-  xd_contact_weights_eval(s->dx, c->x_c, &cw);
+  xd_contact_weights_on(s->beam, c->x_c, &cw);
   c->w = c->wd = 0.0;
   for (int k = 0; k < 4; ++k) {
     long p = cw.i0 + k; /* node; unknown index p - 1 */

@@ -24,7 +24,10 @@ typedef struct {
   size_t N, n;           /* cells, interior nodes */
   sunindextype nv;       /* 2n + 4 */
   double dx, v, x0;
-  const double *m, *eta, *k; /* per node (N + 1) */
+  const double *m, *eta, *k; /* per node (N + 1): m, eta the rows' r_p m_p,
+                                r_p eta_p (M3); k the bed's */
+  double *rows;          /* owns m and eta */
+  const xd_beam *beam;   /* its mesh (contact weights) */
   double *K0, *K1, *K2;  /* stiffness diagonals over the unknowns */
   xd_vehicle veh;
   const xd_geometry *geom;

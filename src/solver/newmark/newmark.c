@@ -174,6 +174,11 @@ static int nm_fold(nm_state *s, xd_sink *sink, double t, double x_c,
 
 int xd_newmark_run(const xd_params *par, const xd_beam *beam,
                    const xd_geometry *geom, xd_sink *sink, xd_error *err) {
+  if (!xd_beam_is_uniform(beam))
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "newmark-paper: the wheel is snapped to the nodes at "
+                        "dt = dx/v, which needs a uniform grid ([track] "
+                        "dx_max = dx)");
   double t0 = xd_wall_seconds();
   nm_state s;
   memset(&s, 0, sizeof s);
