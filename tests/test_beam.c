@@ -251,6 +251,127 @@ static void test_band_solve(void **state) {
   xd_band_destroy(&A);
 }
 
+/* A graded track of Table 1 (fine zone f0..f1 at dx, up to dx_max). */
+static xd_track_params graded(double L, double dx, double dx_max, double f0,
+                              double f1, double grading) {
+  xd_track_params t = {.length = L, .dx = dx, .bending_stiffness = XD_T1_EI,
+                       .mass_per_length = XD_T1_M, .bed_stiffness = XD_T1_K,
+                       .bed_viscosity = XD_T1_ETA,
+                       .boundary = XD_BOUNDARY_SIMPLY_SUPPORTED,
+                       .dx_max = dx_max, .fine_start = f0, .fine_end = f1,
+                       .grading = grading};
+  return t;
+}
+
+/* M1, M2: the nodes run from 0 to L exactly, the fine zone holds the
+ * uniform grid's nodes p dx, no cell exceeds dx_max, and neighbours differ
+ * by at most `grading`, for gradings across the allowed range; halving dx,
+ * dx_max and grading - 1 (the mapped refinement) about doubles the cells. */
+static void test_graded_mesh_nodes(void **state) {
+  (void)state;
+  const double gr[4] = {1.01, 1.05, 1.2, 1.5};
+  for (int g = 0; g < 4; ++g) {
+    xd_track_params t = graded(150.0, 0.01, 0.1, 60.0, 90.0, gr[g]);
+    double *x = NULL;
+    size_t N = 0;
+    xd_error err;
+    xd_error_clear(&err);
+    assert_int_equal(xd_track_mesh(&t, &x, &N, &err), XD_OK);
+    assert_true(x[0] == 0.0 && x[N] == 150.0);
+    double worst = 1.0, hmax = 0.0;
+    size_t in_fine = 0;
+    for (size_t p = 0; p < N; ++p) {
+      double h = x[p + 1] - x[p];
+      assert_true(h > 0.0);
+      hmax = fmax(hmax, h);
+      if (p + 1 < N) {
+        double h1 = x[p + 2] - x[p + 1];
+        worst = fmax(worst, fmax(h1 / h, h / h1));
+      }
+      if (x[p] >= 60.0 - 1e-12 && x[p] <= 90.0 + 1e-12) {
+        ++in_fine;
+        XD_ASSERT_REL(x[p], 0.01 * round(x[p] / 0.01), 1e-13);
+        assert_true(fabs(h - 0.01) < 1e-9 || x[p] >= 90.0 - 1e-12);
+      }
+    }
+    assert_int_equal(in_fine, 3001);
+    if (!(worst <= gr[g] * (1.0 + 1e-9)))
+      fail_msg("grading %g: neighbours differ by %.6f", gr[g], worst);
+    assert_true(hmax <= 0.1 * (1.0 + 1e-12));
+    if (g == 1) { /* the mapped refinement of M4 */
+      xd_track_params h = graded(150.0, 0.005, 0.05, 60.0, 90.0, 1.025);
+      double *y = NULL;
+      size_t M = 0;
+      assert_int_equal(xd_track_mesh(&h, &y, &M, &err), XD_OK);
+      XD_ASSERT_REL((double)M, 2.0 * (double)N, 2e-3);
+      free(y);
+    }
+    free(x);
+  }
+}
+
+/* M3 against the continuum: for z = sin(n pi x / L) on a simply supported
+ * graded beam, the discrete energies dx z^T K_b z and dx sum r_p m z_p^2
+ * equal EI int z''^2 = EI (n pi/L)^4 L/2 and m L/2 to second order; a
+ * uniform line load gives the closed-form deflection of the beam. */
+static void test_graded_operator(void **state) {
+  (void)state;
+  xd_track_params t = graded(30.0, 0.01, 0.1, 10.0, 20.0, 1.05);
+  t.bed_stiffness = 0.0;
+  xd_beam *b = NULL;
+  xd_error err;
+  xd_error_clear(&err);
+  assert_int_equal(xd_beam_create_from_params(&t, &b, &err), XD_OK);
+  assert_false(xd_beam_is_uniform(b));
+  const size_t nn = xd_beam_num_nodes(b), n = nn - 2;
+  const double *x = xd_beam_nodes(b), *r = xd_beam_row_weights(b);
+  double *z = calloc(nn, sizeof *z), *out = calloc(nn, sizeof *out);
+  double *d = calloc(3 * n, sizeof *d);
+  assert_non_null(z);
+  assert_non_null(out);
+  assert_non_null(d);
+  const double L = 30.0, kw = 6.0 * 3.14159265358979323846 / L;
+  for (size_t p = 0; p < nn; ++p) z[p] = sin(kw * x[p]);
+  assert_int_equal(xd_beam_stiffness_diagonals(b, d, d + n, d + 2 * n, &err),
+                   XD_OK);
+  double Eb = 0.0, Em = 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    double Kz = d[i] * z[i + 1];
+    if (i >= 1) Kz += d[n + i - 1] * z[i];
+    if (i >= 2) Kz += d[2 * n + i - 2] * z[i - 1];
+    if (i + 1 < n) Kz += d[n + i] * z[i + 2];
+    if (i + 2 < n) Kz += d[2 * n + i] * z[i + 3];
+    Eb += z[i + 1] * Kz * 0.01;
+    Em += r[i + 1] * XD_T1_M * z[i + 1] * z[i + 1] * 0.01;
+  }
+  XD_ASSERT_REL(Eb, XD_T1_EI * pow(kw, 4) * L / 2.0, 1e-3);
+  XD_ASSERT_REL(Em, XD_T1_M * L / 2.0, 1e-4);
+  /* a uniform line load q on the bed-less simply supported beam: the force
+   * q ell_p on node p (row load q r_p, M3) against the closed form
+   * w = q x (L^3 - 2 L x^2 + x^3) / (24 EI) */
+  size_t *nodes = calloc(n, sizeof *nodes);
+  double *w = calloc(n, sizeof *w), wmax = 0.0, worst = 0.0;
+  assert_non_null(nodes);
+  assert_non_null(w);
+  const double q = 1e4;
+  for (size_t i = 0; i < n; ++i) nodes[i] = i + 1, w[i] = q * r[i + 1] * 0.01;
+  assert_int_equal(xd_beam_static(b, n, nodes, w, 1.0, z, &err), XD_OK);
+  for (size_t p = 0; p < nn; ++p) {
+    double X = x[p], wc = q * X * (pow(L, 3) - 2 * L * X * X + pow(X, 3)) /
+                          (24.0 * XD_T1_EI);
+    wmax = fmax(wmax, wc);
+    worst = fmax(worst, fabs(z[p] - wc));
+  }
+  if (!(worst <= 1e-4 * wmax))
+    fail_msg("uniform load: max error %.3e of %.3e", worst, wmax);
+  free(nodes);
+  free(w);
+  free(z);
+  free(out);
+  free(d);
+  xd_beam_destroy(&b);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_bending_polynomials),
@@ -260,6 +381,8 @@ int main(void) {
       cmocka_unit_test(test_boundary_far_field),
       cmocka_unit_test(test_rest_line),
       cmocka_unit_test(test_grid_must_fit),
+      cmocka_unit_test(test_graded_mesh_nodes),
+      cmocka_unit_test(test_graded_operator),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -138,8 +138,11 @@ static void test_file_name_and_table_path(void **state) {
 /* Closed form v_cr = (4 k EI / m^2)^(1/4), and the warning at or above it. */
 static void test_critical_speed_warning(void **state) {
   (void)state;
-  xd_track_params t = {30.0, 0.01, XD_T1_EI, XD_T1_M, XD_T1_K, XD_T1_ETA,
-                       XD_BOUNDARY_SIMPLY_SUPPORTED};
+  xd_track_params t = {.length = 30.0, .dx = 0.01,
+                       .bending_stiffness = XD_T1_EI,
+                       .mass_per_length = XD_T1_M, .bed_stiffness = XD_T1_K,
+                       .bed_viscosity = XD_T1_ETA,
+                       .boundary = XD_BOUNDARY_SIMPLY_SUPPORTED};
   XD_ASSERT_REL(xd_critical_speed(&t),
                 xd_critical_speed_cf(XD_T1_K, XD_T1_EI, XD_T1_M), 1e-14);
   xd_case *c = load_text(VALID);

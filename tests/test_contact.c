@@ -100,11 +100,72 @@ static void test_static_between_nodes(void **state) {
   }
 }
 
+/* M5: on a graded mesh the weights sum to one, their x derivatives match
+ * central differences of the weights, and B, dB and d2B are continuous where
+ * the contact point crosses a node (C2), through the grading ramp. */
+static void test_graded_weights_c2(void **state) {
+  (void)state;
+  xd_track_params t = {.length = 30.0, .dx = 0.01, .bending_stiffness = 1.0,
+                       .mass_per_length = 1.0, .bed_stiffness = 1.0,
+                       .boundary = XD_BOUNDARY_SIMPLY_SUPPORTED,
+                       .dx_max = 0.1, .fine_start = 10.0, .fine_end = 20.0,
+                       .grading = 1.05};
+  xd_beam *b = NULL;
+  xd_error err;
+  xd_error_clear(&err);
+  assert_int_equal(xd_beam_create_from_params(&t, &b, &err), XD_OK);
+  const double *x = xd_beam_nodes(b);
+  const size_t N = xd_beam_num_nodes(b) - 1;
+  double worst_sum = 0.0, worst_d1 = 0.0, worst_d2 = 0.0, worst_jump = 0.0;
+  for (size_t p = 1; p + 2 < N; ++p) {
+    if (x[p] < 6.0 || x[p] > 10.0) continue; /* the left ramp */
+    double h = x[p + 1] - x[p];
+    for (int k = 1; k < 8; ++k) {
+      double xc = x[p] + h * k / 8.0, e = 1e-4 * h;
+      xd_contact_weights w, a, c;
+      xd_contact_weights_on(b, xc, &w);
+      xd_contact_weights_on(b, xc - e, &a);
+      xd_contact_weights_on(b, xc + e, &c);
+      double sum = 0.0;
+      for (int q = 0; q < 4; ++q) {
+        sum += w.B[q];
+        if (a.i0 != w.i0 || c.i0 != w.i0) continue;
+        worst_d1 = fmax(worst_d1, fabs((c.B[q] - a.B[q]) / (2 * e) - w.dB[q]) * h);
+        worst_d2 = fmax(worst_d2,
+                        fabs((c.dB[q] - a.dB[q]) / (2 * e) - w.d2B[q]) * h * h);
+      }
+      worst_sum = fmax(worst_sum, fabs(sum - 1.0));
+    }
+    /* across the node x[p]: the weights of each node, left and right */
+    const double e = 1e-7 * h;
+    xd_contact_weights l, r;
+    xd_contact_weights_on(b, x[p] - e, &l);
+    xd_contact_weights_on(b, x[p] + e, &r);
+    for (long node = (long)p - 2; node <= (long)p + 2; ++node) {
+      double vl[3] = {0, 0, 0}, vr[3] = {0, 0, 0};
+      for (int q = 0; q < 4; ++q) {
+        if (l.i0 + q == node) vl[0] = l.B[q], vl[1] = l.dB[q], vl[2] = l.d2B[q];
+        if (r.i0 + q == node) vr[0] = r.B[q], vr[1] = r.dB[q], vr[2] = r.d2B[q];
+      }
+      worst_jump = fmax(worst_jump, fabs(vl[0] - vr[0]));
+      worst_jump = fmax(worst_jump, fabs(vl[1] - vr[1]) * h);
+      worst_jump = fmax(worst_jump, fabs(vl[2] - vr[2]) * h * h);
+    }
+  }
+  if (!(worst_sum <= 1e-12 && worst_d1 <= 1e-6 && worst_d2 <= 1e-5 &&
+        worst_jump <= 1e-5))
+    fail_msg("graded weights: sum %.2e, dB %.2e, d2B %.2e, jump at a node "
+             "%.2e",
+             worst_sum, worst_d1, worst_d2, worst_jump);
+  xd_beam_destroy(&b);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_weights_polynomials),
       cmocka_unit_test(test_weights_continuity),
       cmocka_unit_test(test_static_between_nodes),
+      cmocka_unit_test(test_graded_weights_c2),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -616,12 +616,63 @@ static void test_loop_stability(void **state) {
                    XD_ERR_INPUT);
 }
 
+/* M6, K7: on a graded mesh the curvature fit is exact for a parabola and,
+ * for a Gaussian trough reaching into the ramp and the coarse zone, equals
+ * the fit on a uniform fine grid (interpolated to the graded nodes) within
+ * 1 % of the peak curvature: the fit does not depend on the grid. */
+static void test_curvature_graded(void **state) {
+  (void)state;
+  xd_track_params t = {.length = 30.0, .dx = 0.01, .bending_stiffness = 1.0,
+                       .mass_per_length = 1.0, .bed_stiffness = 1.0,
+                       .boundary = XD_BOUNDARY_SIMPLY_SUPPORTED,
+                       .dx_max = 0.1, .fine_start = 14.0, .fine_end = 16.0,
+                       .grading = 1.05};
+  xd_beam *b = NULL;
+  xd_error err;
+  xd_error_clear(&err);
+  assert_int_equal(xd_beam_create_from_params(&t, &b, &err), XD_OK);
+  const size_t n = xd_beam_num_nodes(b);
+  const double *x = xd_beam_nodes(b), *r = xd_beam_row_weights(b);
+  double *s = calloc(n, sizeof *s), *k = calloc(n, sizeof *k);
+  assert_non_null(s);
+  assert_non_null(k);
+  const double ell = 1.0, A = 0.01, x0 = 15.0, sg = 3.0;
+  for (size_t p = 0; p < n; ++p) s[p] = 2e-4 * (x[p] - 9.0) * (x[p] - 9.0);
+  assert_int_equal(
+      xd_settlement_curvature_on(n, x, r, s, 0, n - 1, ell, k, &err), XD_OK);
+  for (size_t p = 0; p < n; ++p) XD_ASSERT_REL(k[p], -4e-4, 1e-8);
+  for (size_t p = 0; p < n; ++p)
+    s[p] = A * exp(-0.5 * pow((x[p] - x0) / sg, 2));
+  assert_int_equal(
+      xd_settlement_curvature_on(n, x, r, s, 0, n - 1, ell, k, &err), XD_OK);
+  const size_t nu = 3001;
+  double *su = gaussian(nu, 0.01, A, x0, sg), *ku = calloc(nu, sizeof *ku);
+  assert_non_null(ku);
+  assert_int_equal(
+      xd_settlement_curvature_of(nu, 0.01, su, 0, nu - 1, ell, ku, &err), XD_OK);
+  double worst = 0.0, peak = A / (sg * sg);
+  for (size_t p = 0; p < n; ++p) {
+    double q = x[p] / 0.01, f = floor(q);
+    size_t i = f >= (double)(nu - 1) ? nu - 2 : (size_t)f;
+    double w = q - (double)i, kv = (1.0 - w) * ku[i] + w * ku[i + 1];
+    worst = fmax(worst, fabs(k[p] - kv));
+  }
+  if (!(worst <= 0.01 * peak))
+    fail_msg("graded vs uniform curvature: %.3e > 1%% of %.3e", worst, peak);
+  free(s);
+  free(k);
+  free(su);
+  free(ku);
+  xd_beam_destroy(&b);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_ratchet),
       cmocka_unit_test(test_viscoplastic),
       cmocka_unit_test(test_stiffness),
       cmocka_unit_test(test_curvature_gaussian),
+      cmocka_unit_test(test_curvature_graded),
       cmocka_unit_test(test_curvature_parabola_edges),
       cmocka_unit_test(test_curvature_grid_independence),
       cmocka_unit_test(test_straight_track_window),

@@ -19,7 +19,8 @@ set(XD_VALIDATION_STUDIES
   "longterm_jumps\;validation slow\;1800"
   "longterm_grid\;validation slow\;3600"
   "longterm_straight\;validation\;300"
-  "measure_roundtrip\;validation\;600")
+  "measure_roundtrip\;validation\;600"
+  "graded_mesh\;validation\;900")
 foreach(entry ${XD_VALIDATION_STUDIES})
   list(GET entry 0 name)
   list(GET entry 1 labels)

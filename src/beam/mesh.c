@@ -6,9 +6,10 @@
  * distance d from the fine zone (M1),
  *   sigma(d) = dx + (h - dx) S(d / D),  S(t) = 3 t^2 - 2 t^3 (t <= 1),
  *   sigma(d) = h beyond D,
- * whose slope is at most 1.5 (h - dx) / D = 0.95 (grading - 1): the ratio of
- * neighbouring cells, 1 + sigma' to second order, stays below `grading`
- * (M2). The nodes are d_j = phi^{-1}(j), phi(d) = int_0^d ds / sigma(s) the
+ * whose slope is at most 1.5 (h - dx) / D = 0.8 (grading - 1): the ratio of
+ * neighbouring cells, about exp(sigma'), stays below `grading` for every
+ * grading in (1, 1.5] (0.8 <= ln(r)/(r - 1) there; M2), and the slope is
+ * proportional to grading - 1. The nodes are d_j = phi^{-1}(j), phi(d) = int_0^d ds / sigma(s) the
  * mesh coordinate, with h <= dx_max chosen so that phi of the side's length
  * is a whole number: no cell is cut short at the track's end. Scaling dx,
  * dx_max and grading - 1 together by one factor scales sigma: that is the
@@ -49,7 +50,7 @@ static double gl5(const ramp *r, double a, double b) {
 static void ramp_init(ramp *r, double dx, double h, double grading) {
   r->dx = dx;
   r->h = h;
-  r->slope = 0.95 * (grading - 1.0);
+  r->slope = 0.8 * (grading - 1.0);
   r->D = 1.5 * (h - dx) / r->slope;
   r->cum[0] = 0.0;
   for (int k = 0; k < PANELS; ++k)

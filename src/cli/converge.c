@@ -52,6 +52,9 @@ typedef struct {
   double h, dx, dt, rtol, x0, x1;
   size_t n_nodes;
   double *q, *w; /* support_load_max, deflection_max */
+  double *x;     /* the nodes (a graded mesh's are not k dx) */
+  int graded;    /* M4: norms over the fine zone's shared nodes */
+  double f0, f1; /* the fine zone */
   double peak_F, peak_F_x, peak_F_t, q_max, q_max_x, w_max, J, wall, cpu;
   xd_solver_stats st;
   xd_cv_norms dq, dw, sq, sw; /* vs the finest; vs the next finer run */
@@ -116,6 +119,20 @@ static void item_assignment(int kind, const char *item, char *buf,
     snprintf(buf, n, "%s=%s", cv_key[kind], item);
 }
 
+/* M4: on a graded mesh a dx refinement is the mapped one: dx_max and
+ * grading - 1 scale with dx, so that the spacing function keeps its shape. */
+static int set_mapped(xd_case *c, const xd_params *base, xd_params *p,
+                      xd_error *err) {
+  const double s = p->track.dx / base->track.dx;
+  char buf[128];
+  snprintf(buf, sizeof buf, "track.dx_max=%.17g m", base->track.dx_max * s);
+  XD_TRY(xd_case_set(c, buf, err));
+  snprintf(buf, sizeof buf, "track.grading=%.17g",
+           1.0 + (base->track.grading - 1.0) * s);
+  XD_TRY(xd_case_set(c, buf, err));
+  return xd_case_resolve(c, p, NULL, err);
+}
+
 /* load -> --set -> the item's set (and scaled atol for rtol) -> resolve */
 static int load_item(const cv_args *a, const char *item, const xd_params *base,
                      xd_case **c, xd_params *p, xd_error *err) {
@@ -140,7 +157,10 @@ static int load_item(const cv_args *a, const char *item, const xd_params *base,
              base->solver.atol_velocity * s);
     XD_TRY(xd_case_set(*c, buf, err));
   }
-  return xd_case_resolve(*c, p, item ? NULL : stderr, err);
+  XD_TRY(xd_case_resolve(*c, p, item ? NULL : stderr, err));
+  if (item && a->kind == CV_DX && base && !xd_track_mesh_is_uniform(&base->track))
+    XD_TRY(set_mapped(*c, base, p, err));
+  return XD_OK;
 }
 
 static double swept_value(int kind, const xd_params *p) {
@@ -202,7 +222,7 @@ static void summarise(cv_run *r, const xd_pass *ps, const xd_params *p) {
       r->peak_F_x = ps->x_contact[i], r->peak_F_t = ps->t[i];
     }
   for (size_t k = 0; k < ps->n_nodes; ++k) {
-    double x = (double)k * r->dx;
+    double x = r->x[k];
     r->q[k] = ps->support_load_max[k], r->w[k] = ps->deflection_max[k];
     if (x < r->x0 - 1e-9 * r->dx || x > r->x1 + 1e-9 * r->dx) continue;
     if (r->q[k] > r->q_max) r->q_max = r->q[k], r->q_max_x = x;
@@ -228,9 +248,14 @@ static int run_one(const cv_args *a, const char *item, const xd_params *base,
   if (rc == XD_OK) {
     xd_geometry_set_cycles(geom, p.geometry.wear_cycles);
     r->n_nodes = xd_beam_num_nodes(beam);
-    r->q = xd_calloc(2 * r->n_nodes, sizeof *r->q, err);
+    r->q = xd_calloc(3 * r->n_nodes, sizeof *r->q, err);
     rc = r->q ? XD_OK : XD_ERR_NOMEM;
     r->w = r->q ? r->q + r->n_nodes : NULL;
+    r->x = r->q ? r->q + 2 * r->n_nodes : NULL;
+    if (r->x)
+      memcpy(r->x, xd_beam_nodes(beam), r->n_nodes * sizeof *r->x);
+    r->graded = !xd_beam_is_uniform(beam);
+    r->f0 = p.track.fine_start, r->f1 = p.track.fine_end;
   }
   if (rc == XD_OK) rc = xd_pass_create(r->n_nodes, &ps, err);
   if (rc == XD_OK)
@@ -253,8 +278,44 @@ static int run_one(const cv_args *a, const char *item, const xd_params *base,
   return rc;
 }
 
+/* The norms of a - b on a graded mesh: at a's nodes in [x0, x1] and in the
+ * fine zone, whose nodes b shares (multiples of dx, M1). */
+static void graded_diff(const cv_run *a, const double *va, const cv_run *b,
+                        const double *vb, xd_cv_norms *out) {
+  memset(out, 0, sizeof *out);
+  const double lo = fmax(a->x0, a->f0), hi = fmin(a->x1, a->f1);
+  const double eps = 1e-9 * a->dx;
+  double sum = 0.0;
+  size_t j = 0;
+  for (size_t p = 0; p < a->n_nodes; ++p) {
+    double x = a->x[p];
+    if (x < lo - eps || x > hi + eps) continue;
+    while (j + 1 < b->n_nodes && b->x[j] < x - eps) ++j;
+    if (fabs(b->x[j] - x) > eps || !isfinite(va[p]) || !isfinite(vb[j])) {
+      out->skipped++;
+      continue;
+    }
+    double d = va[p] - vb[j];
+    sum += d * d;
+    out->linf = fmax(out->linf, fabs(d));
+    out->ref = fmax(out->ref, fabs(vb[j]));
+    out->n_used++;
+  }
+  out->l2 = sqrt(a->dx * sum);
+}
+
 static int compare(cv_run *r, size_t n, xd_error *err) {
   const cv_run *f = &r[n - 1];
+  if (f->graded) {
+    for (size_t i = 0; i < n; ++i) {
+      graded_diff(&r[i], r[i].q, f, f->q, &r[i].dq);
+      graded_diff(&r[i], r[i].w, f, f->w, &r[i].dw);
+      if (i + 1 == n) break;
+      graded_diff(&r[i], r[i].q, &r[i + 1], r[i + 1].q, &r[i].sq);
+      graded_diff(&r[i], r[i].w, &r[i + 1], r[i + 1].w, &r[i].sw);
+    }
+    return XD_OK;
+  }
   for (size_t i = 0; i < n; ++i) {
     XD_TRY(xd_cv_grid_diff(r[i].q, r[i].n_nodes, r[i].dx, f->q, f->n_nodes,
                            f->dx, r[i].x0, r[i].x1, &r[i].dq, err));

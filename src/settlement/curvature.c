@@ -93,7 +93,8 @@ static int fit_parabola(const grid *g, const double *s, size_t j_lo,
     R[1] += wu * y;
     R[2] += wu2 * y;
   }
-  /* normal equations [M0 M1 M2; M1 M2 M3; M2 M3 M4] (a b c) = R, Cramer */
+  /* normal equations [M[0] M[1] M[2]; M[1] M[2] M[3]; M[2] M[3] M[4]]
+   * (a b c) = R, Cramer */
   double m00 = M[0], m01 = M[1], m02 = M[2], m11 = M[2], m12 = M[3], m22 = M[4];
   double det = m00 * (m11 * m22 - m12 * m12) - m01 * (m01 * m22 - m12 * m02) +
                m02 * (m01 * m12 - m11 * m02);
