@@ -272,6 +272,24 @@ static const bad_row bad_rows[] = {
      {"[longterm] snapshot_cycles", "whole decimal", 0}},
     {"comment in a --set value", VALID, NULL, "output.file=a.h5 ;b",
      {"--set", "[output]", "comment"}},
+    /* the graded mesh (issue #22) */
+    {"dx_max < dx", VALID, NULL, "track.dx_max=5 mm",
+     {"[track] dx_max", "at least dx", 0}},
+    {"grading 1", VALID, NULL, "track.grading=1",
+     {"[track] grading", "(1, 1.5]", 0}},
+    {"grading 1.6", VALID, NULL, "track.grading=1.6",
+     {"[track] grading", "1.5", 0}},
+    {"fine zone outside the track", TRACK "fine_zone = 4 m, 40 m\n" VEHICLE
+     GEOMETRY, NULL, NULL,
+     {"[track] fine_zone", "within the track [0, 30] m", "t:8:"}},
+    {"fine zone without the nose", TRACK "fine_zone = 12 m, 20 m\n" VEHICLE
+     GEOMETRY, NULL, NULL,
+     {"[track] fine_zone", "does not hold the crossing's nose", 0}},
+    {"fine zone not two lengths", VALID, NULL, "track.fine_zone=4 m",
+     {"[track] fine_zone", "is not two lengths", 0}},
+    {"graded mesh with newmark-paper", TRACK
+     "dx_max = 50 mm\nfine_zone = 4 m, 20 m\n" VEHICLE GEOMETRY, NULL, NULL,
+     {"[track] dx_max", "newmark-paper", "uniform grid"}},
 };
 
 static void test_bad_input_table(void **state) {

@@ -106,3 +106,12 @@ add_test(NAME validation_calibration
                  --seeds-d 1-5 --jobs 2)
 set_tests_properties(validation_calibration PROPERTIES
                      LABELS "validation;slow" TIMEOUT 14400)
+
+# the graded mesh's lifecycle comparison (issue #22, part G): slow
+if(TARGET validate_graded_mesh)
+  add_test(NAME validation_graded_lifecycle
+           COMMAND validate_graded_mesh ${CMAKE_BINARY_DIR}/validation/graded_mesh
+                   --lifecycle)
+  set_tests_properties(validation_graded_lifecycle PROPERTIES
+                       LABELS "validation;slow" TIMEOUT 1800)
+endif()

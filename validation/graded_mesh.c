@@ -26,8 +26,14 @@
  *    the average-acceleration Newmark rule (energy-conserving) with
  *    LAPACK's banded Cholesky, here in the study, not in the library.
  *
- * Usage: validate_graded_mesh [output-dir]   (exit 1 when a tolerance is
- * missed) */
+ * F. The crossing pass (IDA, Hertz): the graded 150 m track against the
+ *    uniform 40 m one, peak contact force within 0.2 %, support-load
+ *    envelope near the nose within 1e-3 of its maximum.
+ * G. (--lifecycle, label slow) the same two tracks to 2e6 cycles: nose
+ *    settlement within 1 %.
+ *
+ * Usage: validate_graded_mesh [output-dir [--lifecycle]]   (exit 1 when a
+ * tolerance is missed) */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -225,9 +231,157 @@ static double wave_energy(const wave_sys *s, const double *z, const double *u,
   return E;
 }
 
+/* ---- F, G: the crossing, graded 150 m against uniform 40 m ------------- */
+
+typedef struct {
+  size_t n;
+  double *x, *q, *s; /* nodes relative to the nose, support-load envelope,
+                        settlement of the last snapshot */
+  double peak, wall;
+  long passes;
+} cross_run;
+
+static int on_snap(void *ctx, const xd_longterm_snapshot *sn, xd_error *err) {
+  (void)err;
+  cross_run *r = ctx;
+  memcpy(r->s, sn->settlement, r->n * sizeof *r->s);
+  r->passes = sn->passes;
+  return XD_OK;
+}
+
+/* The default case with IDA and Hertz contact and the given overrides; a
+ * pass, or the lifecycle to 2e6 cycles. */
+static int cross_case(const char *const *sets, size_t n_sets, double nose,
+                      int lifecycle, cross_run *r) {
+  xd_error err;
+  xd_error_clear(&err);
+  xd_case *c = NULL;
+  xd_params p;
+  xd_beam *b = NULL;
+  xd_geometry *g = NULL;
+  xd_pass *ps = NULL;
+  const double t0 = xdv_now();
+  int rc = xd_case_load_default(&c, &err);
+  const char *ida[] = {"solver.method=ida", "solver.contact=hertz",
+                       lifecycle ? "longterm.cycles=2e6" : "longterm.cycles=0"};
+  for (size_t i = 0; rc == XD_OK && i < 3; ++i) rc = xd_case_set(c, ida[i], &err);
+  for (size_t i = 0; rc == XD_OK && i < n_sets; ++i)
+    rc = xd_case_set(c, sets[i], &err);
+  if (rc == XD_OK) rc = xd_case_resolve(c, &p, NULL, &err);
+  if (rc == XD_OK) rc = xd_beam_create_from_params(&p.track, &b, &err);
+  if (rc == XD_OK) rc = xd_geometry_create(&p.geometry, "validation", &g, &err);
+  if (rc == XD_OK) rc = xd_pass_create(xd_beam_num_nodes(b), &ps, &err);
+  if (rc == XD_OK) {
+    r->n = xd_beam_num_nodes(b);
+    r->x = calloc(3 * r->n, sizeof *r->x);
+    if (!r->x) rc = XD_ERR_NOMEM;
+  }
+  if (rc == XD_OK) {
+    r->q = r->x + r->n, r->s = r->q + r->n;
+    for (size_t i = 0; i < r->n; ++i) r->x[i] = xd_beam_x(b, i) - nose;
+    xd_geometry_set_cycles(g, p.geometry.wear_cycles);
+    xd_longterm_sink sink = {on_snap, NULL, r, NULL, NULL};
+    rc = lifecycle ? xd_longterm_run(&p, b, g, ps, NULL, &sink, NULL, &err)
+                   : xd_pass_run(&p, b, g, ps, &err);
+  }
+  if (rc == XD_OK && !lifecycle) {
+    memcpy(r->q, ps->support_load_max, r->n * sizeof *r->q);
+    r->peak = 0.0;
+    for (size_t k = 0; k < ps->n_t; ++k) r->peak = fmax(r->peak, ps->contact_force[k]);
+  }
+  if (rc != XD_OK) fprintf(stderr, "crossing run: %s\n", err.msg);
+  r->wall = xdv_now() - t0;
+  xd_pass_destroy(&ps);
+  xd_geometry_destroy(&g);
+  xd_beam_destroy(&b);
+  xd_case_destroy(&c);
+  return rc;
+}
+
+/* max over a's nodes in [lo, hi] of |a - b(x)| (b linearly interpolated),
+ * and max |a| there. */
+static double window_diff(const cross_run *a, const double *va,
+                          const cross_run *b, const double *vb, double lo,
+                          double hi, double *amax) {
+  double d = 0.0;
+  size_t j = 0;
+  *amax = 0.0;
+  for (size_t i = 0; i < a->n; ++i) {
+    double x = a->x[i];
+    if (x < lo || x > hi) continue;
+    while (j + 2 < b->n && b->x[j + 1] < x) ++j;
+    double w = (x - b->x[j]) / (b->x[j + 1] - b->x[j]);
+    d = fmax(d, fabs(va[i] - ((1.0 - w) * vb[j] + w * vb[j + 1])));
+    *amax = fmax(*amax, fabs(va[i]));
+  }
+  return d;
+}
+
+static const char *const graded150[] = {
+    "track.length=150 m", "geometry.nose_position=75 m",
+    "vehicle.x_start=10 m", "vehicle.x_end=140 m", "track.dx_max=100 mm",
+    "track.fine_zone=60 m, 90 m"};
+
+/* F (a pass) or G (a lifecycle): returns 0 when it meets its tolerance. */
+static int crossing_part(FILE *rep, int lifecycle) {
+  cross_run u = {0}, g = {0};
+  if (cross_case(NULL, 0, 17.0, lifecycle, &u) != XD_OK ||
+      cross_case(graded150, 6, 75.0, lifecycle, &g) != XD_OK)
+    return -1;
+  int ok;
+  if (!lifecycle) {
+    double qmax, dq = window_diff(&u, u.q, &g, g.q, -11.0, 17.0, &qmax);
+    double dF = fabs(g.peak - u.peak) / u.peak;
+    ok = dF <= 2e-3 && dq <= 1e-3 * qmax;
+    fprintf(rep,
+            "## F. The crossing pass: graded 150 m against uniform 40 m\n\n"
+            "The default case with IDA and Hertz contact: the 40 m track at dx "
+            "10 mm (nose 17 m, wheel 5-35 m, %zu cells) and the 150 m track "
+            "graded to 100 mm outside a fine zone 15 m either side of the "
+            "nose (nose 75 m, wheel 10-140 m, %zu cells). Peak contact force "
+            "%.3f kN against %.3f kN: %.2e (tolerance 2e-3). Support-load "
+            "envelope from 11 m before to 17 m after the nose: largest "
+            "difference %.2e of its maximum (tolerance 1e-3). %.1f s and "
+            "%.1f s: %s\n\n",
+            u.n - 1, g.n - 1, 1e-3 * g.peak, 1e-3 * u.peak, dF, dq / qmax,
+            u.wall, g.wall, ok ? "**pass**" : "**FAIL**");
+    printf("F: crossing pass, peak force %.2e, envelope %.2e %s\n", dF,
+           dq / qmax, ok ? "ok" : "FAIL");
+  } else {
+    size_t iu = 0, ig = 0;
+    for (size_t i = 0; i < u.n; ++i) if (fabs(u.x[i]) < fabs(u.x[iu])) iu = i;
+    for (size_t i = 0; i < g.n; ++i) if (fabs(g.x[i]) < fabs(g.x[ig])) ig = i;
+    double ds = fabs(g.s[ig] - u.s[iu]) / u.s[iu];
+    ok = ds <= 1e-2;
+    fprintf(rep,
+            "## G. The lifecycle to 2e6 cycles: graded 150 m against uniform "
+            "40 m\n\nThe two tracks of F, `longterm.cycles = 2e6`. Nose "
+            "settlement %.4f mm (graded, %ld passes) against %.4f mm "
+            "(uniform, %ld passes): %.2e (tolerance 1e-2). %.0f s and %.0f s: "
+            "%s\n\n",
+            1e3 * g.s[ig], g.passes, 1e3 * u.s[iu], u.passes, ds, u.wall,
+            g.wall, ok ? "**pass**" : "**FAIL**");
+    printf("G: lifecycle, nose settlement %.2e %s\n", ds, ok ? "ok" : "FAIL");
+  }
+  free(u.x);
+  free(g.x);
+  return ok ? 0 : 1;
+}
+
 int main(int argc, char **argv) {
   const char *dir = argc > 1 ? argv[1] : XD_VALIDATION_DIR;
+  const int lifecycle = argc > 2 && strcmp(argv[2], "--lifecycle") == 0;
   if (xdv_mkdir_p(dir) != 0) return 2;
+  if (lifecycle) { /* G alone (label slow): its own report */
+    FILE *rep = xdv_open(dir, "report_lifecycle.md");
+    if (!rep) return 2;
+    fprintf(rep, "# Validation: the graded mesh over a lifecycle\n\n"
+                 "Produced by `build/validation/validate_graded_mesh DIR "
+                 "--lifecycle` (ctest -R validation_graded_lifecycle).\n\n");
+    int r = crossing_part(rep, 1);
+    fclose(rep);
+    return r < 0 ? 2 : r;
+  }
   FILE *rep = xdv_open(dir, "report.md");
   if (!rep) return 2;
   int fail = 0;
@@ -415,6 +569,11 @@ int main(int argc, char **argv) {
     free(su.K0);
     xd_beam_destroy(&bg);
     xd_beam_destroy(&bu);
+  }
+  {
+    int r = crossing_part(rep, 0);
+    if (r < 0) return 2;
+    fail |= r;
   }
   fprintf(rep, "Total wall time %.0f s. Result: %s\n", xdv_now() - t0,
           fail ? "**FAIL**" : "**pass**");
