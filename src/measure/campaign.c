@@ -373,6 +373,47 @@ static void finite_run(const double *row, size_t n, size_t *a, size_t *b) {
   }
 }
 
+/* The row's finite run [a, b] on a uniform grid: itself where the mesh is
+ * uniform; on a graded mesh (model-notes M1) linearly interpolated at the
+ * finest spacing, after checking that the coarsest cell of the run resolves
+ * the band (lambda_min >= 2.5 h, as the band-pass asks of its samples).
+ * *u (malloc'ed, or NULL: use row + a), *n_u, *x0, *h. */
+static int uniform_run(const xd_campaign_life *L, const double *row, size_t a,
+                       size_t b, const xd_trajectory_params *band,
+                       const char *path, double T, double **u, size_t *n_u,
+                       double *x0, double *h, xd_error *err) {
+  double hmin = INFINITY, hmax = 0.0;
+  for (size_t j = a; j < b; ++j) {
+    hmin = fmin(hmin, L->x[j + 1] - L->x[j]);
+    hmax = fmax(hmax, L->x[j + 1] - L->x[j]);
+  }
+  *u = NULL, *x0 = L->x[a], *n_u = b - a + 1, *h = L->x[a + 1] - L->x[a];
+  if (hmax - hmin <= 1e-9 * hmax) return XD_OK;
+  if (band->lambda_min < 2.5 * hmax * (1.0 - 1e-9))
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: /longterm/wheel_trajectory at %.6g Mt: the "
+                        "lifecycle's graded mesh has cells of up to %.6g m "
+                        "in the wheel's run, which cannot hold [trajectory] "
+                        "lambda_min = %.6g m (it needs cells <= lambda_min / "
+                        "2.5); compare in a band of longer waves "
+                        "(trajectory.band) or run the lifecycle with a "
+                        "smaller track.dx_max",
+                        path, T / MT, hmax, band->lambda_min);
+  const size_t n = (size_t)floor((L->x[b] - L->x[a]) / hmin + 1e-9) + 1;
+  double *v = xd_calloc(n, sizeof *v, err);
+  if (!v) return XD_ERR_NOMEM;
+  size_t j = a;
+  for (size_t i = 0; i < n; ++i) {
+    double x = L->x[a] + (double)i * hmin;
+    while (j + 1 < b && L->x[j + 1] < x) ++j;
+    double w = (x - L->x[j]) / (L->x[j + 1] - L->x[j]);
+    w = fmin(1.0, fmax(0.0, w));
+    v[i] = (1.0 - w) * row[j] + w * row[j + 1];
+  }
+  *u = v, *n_u = n, *h = hmin;
+  return XD_OK;
+}
+
 /* Campaign k's simulated z on the campaign's grid: the row band-passed over
  * the wheel's run, 2 lambda_max dropped at each end, resampled. */
 static int sim_row(xd_campaign *c, const xd_campaign_life *L,
@@ -380,21 +421,29 @@ static int sim_row(xd_campaign *c, const xd_campaign_life *L,
   XD_TRY(row_at(L, path, c->tonnage[k], row, err));
   size_t a, b;
   finite_run(row, L->n_nodes, &a, &b);
-  const double h = L->x[1] - L->x[0];
   const xd_trajectory_params *band = &c->in[0].band;
+  if (b <= a + 2)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: /longterm/wheel_trajectory at %.6g Mt: no run of "
+                        "the wheel", path, c->tonnage[k] / MT);
+  double *u = NULL, x0, h;
+  size_t nu;
+  XD_TRY(uniform_run(L, row, a, b, band, path, c->tonnage[k], &u, &nu, &x0, &h,
+                     err));
+  double *y = u ? u : row + a;
   xd_error e2;
   xd_error_clear(&e2);
-  if (b <= a + 2 ||
-      xd_trajectory_bandpass_x(row + a, b - a + 1, h, band, L->speed, row + a,
-                               &e2) != XD_OK)
+  if (xd_trajectory_bandpass_x(y, nu, h, band, L->speed, y, &e2) != XD_OK) {
+    free(u);
     return xd_error_set(err, XD_ERR_INPUT,
                         "%s: /longterm/wheel_trajectory at %.6g Mt: %s", path,
-                        c->tonnage[k] / MT,
-                        e2.msg[0] ? e2.msg : "no run of the wheel");
+                        c->tonnage[k] / MT, e2.msg);
+  }
   const double lo = L->x[a] + 2.0 * band->lambda_max - L->nose_position;
   const double hi = L->x[b] - 2.0 * band->lambda_max - L->nose_position;
   const double eps = 1e-6 * c->dx;
-  if (c->x_rel[0] < lo - eps || c->x_rel[c->n_x - 1] > hi + eps)
+  if (c->x_rel[0] < lo - eps || c->x_rel[c->n_x - 1] > hi + eps) {
+    free(u);
     return xd_error_set(err, XD_ERR_INPUT,
                         "%s: /longterm/wheel_trajectory band-passed is valid "
                         "%.6g..%.6g m from the nose (the wheel's run less 2 "
@@ -402,11 +451,13 @@ static int sim_row(xd_campaign *c, const xd_campaign_life *L,
                         "spans %.6g..%.6g m",
                         path, lo, hi, 2.0 * band->lambda_max, c->x_rel[0],
                         c->x_rel[c->n_x - 1]);
+  }
   double *zk = c->sim->z + k * c->n_x;
   for (size_t j = 0; j < c->n_x; ++j)
-    zk[j] = xd_campaign_interp_uniform(L->x[a], h, row + a, b - a + 1,
+    zk[j] = xd_campaign_interp_uniform(x0, h, y, nu,
                                        L->nose_position + c->x_rel[j]);
   c->sim->cycle[k] = c->tonnage[k] / L->axle_load;
+  free(u);
   return XD_OK;
 }
 
