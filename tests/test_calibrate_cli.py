@@ -218,19 +218,57 @@ def main():
           not any(d.startswith("solution") for d in
                   os.listdir(os.path.join(work, "fit_ms.h5.work"))))
 
-    # a fit stopped by max_iter before it converged: exit 3, nothing written
+    # a fit stopped by max_iter before it converged: exit 3; FIT.h5 keeps
+    # the verdict (status "refused"), no FIT.ini; predict refuses it
     rc, so, se_ = run([cx, "calibrate", "default", "camp.h5"] + GEOM +
                       ["--fit", "settlement.plastic_constant",
                        "--set", "settlement.plastic_constant=0.2 mm^2/N",
                        "--set", "calibrate.max_iter=1",
                        "--set", "calibrate.model=sensor", "-o", "fit_nc.h5"],
                       work)
+    status = ""
+    if os.path.exists(os.path.join(work, "fit_nc.h5")):
+        with h5py.File(os.path.join(work, "fit_nc.h5"), "r") as f:
+            status = f["/fit"].attrs.get("status", b"")
+            status = status.decode() if isinstance(status, bytes) else status
     check("calibrate: a fit stopped by max_iter = 1 from 0.2 mm^2/N exits 3 "
-          "with 'did not converge', FIT.h5 and FIT.ini not written",
+          "with 'did not converge', FIT.h5 with status 'refused', no FIT.ini",
           rc == 3 and "did not converge" in se_ and
-          se_.count("crossdyn: error") == 1
-          and not os.path.exists(os.path.join(work, "fit_nc.h5")) and
+          se_.count("crossdyn: error") == 1 and status == "refused" and
           not os.path.exists(os.path.join(work, "fit_nc.ini")), se_)
+    rc, so, se_ = run([cx, "predict", "fit_nc.h5", "--limit",
+                       "nose_settlement=12 mm", "-o", "pred_nc.h5"], work)
+    check("predict: a refused FIT.h5 is bad input naming the file and the "
+          "status, nothing written",
+          rc == 2 and "fit_nc.h5" in se_ and "status" in se_ and
+          not os.path.exists(os.path.join(work, "pred_nc.h5")), se_)
+
+    # a fit that runs into a bound (the truth 0.12 mm^2/N above the
+    # given maximum 0.08 mm^2/N): exit 3 naming the bound, no FIT.ini
+    rc, so, se_ = run([cx, "calibrate", "default", "camp.h5"] + GEOM +
+                      ["--fit", "settlement.plastic_constant",
+                       "--set", "settlement.plastic_constant=0.07 mm^2/N",
+                       "--set", "fit.settlement.plastic_constant."
+                       "max=0.08e-6",
+                       "--set", "calibrate.model=sensor", "-o", "fit_bd.h5"],
+                      work)
+    check("calibrate: a fit ending at fit.KEY.max gives exit 3 "
+          "'at its upper bound', no FIT.ini",
+          rc == 3 and "at its upper bound" in se_ and
+          not os.path.exists(os.path.join(work, "fit_bd.ini")), se_)
+
+    # a key without effect on the settlement (the wear's cycle count, which
+    # the lifecycle sets itself, G3): J^T J is singular, exit 3, no FIT.ini
+    rc, so, se_ = run([cx, "calibrate", "default", "camp.h5"] + GEOM +
+                      ["--fit", "settlement.plastic_constant,"
+                       "geometry.wear_cycles",
+                       "--set", "geometry.wear_cycles=10",
+                       "--set", "calibrate.model=sensor", "-o", "fit_sg.h5"],
+                      work)
+    check("calibrate: a key with no effect (geometry.wear_cycles) gives exit "
+          "3 naming J^T J singular, no FIT.ini",
+          rc == 3 and "singular" in se_ and
+          not os.path.exists(os.path.join(work, "fit_sg.ini")), se_)
 
     # predict from FIT.h5, at a limit past the fitted run's end
     must([cx, "run", "fit.ini", "-o", "fitrun.h5", "-q"], work)

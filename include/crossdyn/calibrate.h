@@ -149,6 +149,14 @@ typedef struct {
                                      (campaign --compare); else the model
                                      side through the measured chain */
   void *chain_ctx;
+  int chain_auto;                 /* calibrate.model=auto: the chain only
+                                     for a fixed-step solver (newmark-
+                                     paper, whose wheel acceleration lacks
+                                     the convective terms: its chain reads
+                                     the nose growth 17.6 % low); the
+                                     simulated growth for ida, cvode and
+                                     arkode (round trip -1.0 %,
+                                     validation/campaign_roundtrip.py) */
   FILE *progress;                 /* a line per iteration, or NULL */
   const volatile sig_atomic_t *stop;
 } xd_calib_options;
@@ -162,8 +170,17 @@ XD_API int xd_calibration_create(const xd_calib_options *o, xd_calibration **out
                                  xd_error *err);
 XD_API void xd_calibration_destroy(xd_calibration **c);
 /* The fit: LM to convergence, then the Jacobian at the solution and the
- * statistics. */
+ * statistics. XD_ERR_SOLVER (exit 3) with the verdict in words when the
+ * result is no fit: LM stopped short of a minimum, J^T J singular or
+ * near-singular (condition number of the correlation above
+ * XD_CALIB_COND_MAX), or a key at a bound of its range. */
 XD_API int xd_calibration_run(xd_calibration *c, xd_error *err);
+/* 1 when xd_calibration_run's result is no fit (its record may still be
+ * written as FIT.h5, /fit attribute status = "refused", without FIT.ini). */
+XD_API int xd_calibration_refused(const xd_calibration *c);
+/* The largest condition number of the correlation matrix of a fit
+ * (|correlation| about 0.99998 for two keys). */
+#define XD_CALIB_COND_MAX 1e5
 /* The summary (values, standard errors, correlation, identifiability). */
 XD_API void xd_calibration_print(const xd_calibration *c, FILE *f);
 /* FIT.h5 and the fitted case as INI (ini_path, or NULL), each written as

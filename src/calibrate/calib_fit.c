@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 
 #include "calibrate/calibrate_impl.h"
+#include "crossdyn/solver.h"
 #include "crossdyn/case.h"
 #include "io/h5util_impl.h"
 
@@ -123,6 +124,10 @@ static int create(xd_calibration *c, xd_error *err) {
   int rc = base_params(&c->o, p, err);
   if (rc == XD_OK) rc = init_params(c, p, err);
   c->axle_load = p->settlement.axle_load;
+  if (rc == XD_OK && c->o.chain_auto) { /* the comparison unbiased for it */
+    const xd_solver_type *type = xd_solver_of(p);
+    if (!(type && (type->caps & XD_SOLVER_FIXED_STEP))) c->o.chain = NULL;
+  }
   free(p);
   XD_TRY(rc);
   XD_TRY(xd_calib_campaign_read(c->o.camp_path, &c->camp, err));
@@ -251,10 +256,62 @@ static int statistics(xd_calibration *c, xd_error *err) {
   return XD_OK;
 }
 
+/* A result that is no fit: J^T J singular or near-singular (the correlation
+ * matrix's condition number above XD_CALIB_COND_MAX), a key at a bound of
+ * its range (a linear key clamped to it; a log-scaled one six decades or
+ * more from its start, where no campaign sees it), or a standard error that
+ * is not finite. Fills c->refusal in words ("" when it is a fit). */
+static void refusal(xd_calibration *c) {
+  size_t len = 0, n = c->n;
+  c->refusal[0] = 0;
+  /* J^T J scaled to a unit diagonal: its condition number is the
+   * correlation's, whatever s^2 (a fit with zero residual included) */
+  double A[XD_CALIB_NMAX * XD_CALIB_NMAX], d[XD_CALIB_NMAX];
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = 0; j < n; ++j) {
+      double v = 0.0;
+      for (size_t k = 0; k < c->m; ++k) v += c->J[i * c->m + k] * c->J[j * c->m + k];
+      A[i * n + j] = v;
+    }
+  int zero = 0;
+  for (size_t i = 0; i < n; ++i) zero |= !((d[i] = sqrt(A[i * n + i])) > 0.0);
+  double cond = INFINITY;
+  if (!zero) {
+    for (size_t i = 0; i < n; ++i)
+      for (size_t j = 0; j < n; ++j) A[i * n + j] /= d[i] * d[j];
+    cond = xd_calib_condition(A, n);
+  }
+  if (!c->has_cov || !(cond <= XD_CALIB_COND_MAX))
+    len += (size_t)snprintf(
+        c->refusal, sizeof c->refusal,
+        "J^T J is %s (condition number of the scaled J^T J %.3g, at most "
+        "%.0e): the campaigns do not determine these keys together",
+        c->has_cov && !zero ? "near-singular" : "singular", cond,
+        XD_CALIB_COND_MAX);
+  for (size_t j = 0; j < c->n && len < sizeof c->refusal - 300; ++j) {
+    const xd_calib_map *m = &c->map[j];
+    double t = c->theta[j], r = fabs(t / c->theta0[j]);
+    const char *why = NULL;
+    if (t >= m->hi)
+      why = "at its upper bound";
+    else if (t <= m->lo) /* a log-scaled key's natural bound 0: below */
+      why = "at its lower bound";
+    else if (m->log_scaled && !(r > 1e-6 && r < 1e6))
+      why = r <= 1e-6 ? "at its bound 0 (six decades below its start)"
+                      : "six decades above its start";
+    else if (!isfinite(c->se[j]))
+      why = "without a finite standard error";
+    if (why)
+      len += (size_t)snprintf(c->refusal + len, sizeof c->refusal - len,
+                              "%s%s = %.6g %s ended %s", len ? "; " : "",
+                              c->o.fit[j], t, c->units[j], why);
+  }
+}
+
 int xd_calibration_run(xd_calibration *c, xd_error *err) {
   XD_TRY(xd_calib_lm(c, err));
   XD_TRY(statistics(c, err));
-  if (c->converged) return XD_OK;
+  refusal(c);
   char at[512];
   size_t len = 0;
   at[0] = 0;
@@ -264,17 +321,37 @@ int xd_calibration_run(xd_calibration *c, xd_error *err) {
                             c->units[j][0] ? " " : "", c->units[j]);
   /* keys the campaigns cannot tell apart: the reason, said first */
   int flagged = !c->has_cov || strstr(c->verdict, "cannot be told apart");
+  if (c->converged && c->refusal[0])
+    return xd_error_set(err, XD_ERR_SOLVER,
+                        "calibrate: no fit: %s%s%s. At %s the residual is "
+                        "flat or the fit left the keys' range, so these "
+                        "values and their standard errors mean nothing; "
+                        "FIT.h5 keeps this verdict, no FIT.ini is written. "
+                        "Fix a key (--set KEY=VALUE and fewer --fit keys), "
+                        "give campaigns over the whole life, or bound the "
+                        "keys (fit.KEY.min/max; docs/calibration.md,"
+                        " \"When the fit does not converge\")",
+                        c->refusal, flagged ? "; " : "",
+                        flagged ? c->verdict : "", at);
+  if (c->converged) return XD_OK;
+  if (!c->refusal[0])
+    snprintf(c->refusal, sizeof c->refusal, "not converged (%s)", c->stop);
   return xd_error_set(err, XD_ERR_SOLVER,
                       "calibrate: the fit did not converge (%s): at %s the "
                       "Gauss-Newton step is still %.3g in u (calibrate."
                       "tolerance %.3g) and %.3g standard errors (at most "
                       "%.3g), so this is not a minimum of the residual and "
-                      "its standard errors mean nothing%s%s; nothing written. "
+                      "its standard errors mean nothing%s%s; FIT.h5 keeps "
+                      "this verdict, no FIT.ini is written. "
                       "Start elsewhere (--set KEY=VALUE, calibrate.starts), "
                       "give more campaigns, or fix a key (docs/calibration.md,"
                       " \"When the fit does not converge\")", c->stop, at,
                       c->gn_step, c->tol, c->gn_offset, XD_CALIB_OFFSET_TOL,
                       flagged ? "; " : "", flagged ? c->verdict : "");
+}
+
+int xd_calibration_refused(const xd_calibration *c) {
+  return c && c->refusal[0];
 }
 
 size_t xd_calibration_num_params(const xd_calibration *c) { return c->n; }
@@ -366,6 +443,9 @@ static int write_fit(const xd_calibration *c, hid_t f, const char *ini) {
   bad |= H5LTset_attribute_string(f, "/fit", "keys", keys) < 0;
   bad |= H5LTset_attribute_string(f, "/fit", "units", units) < 0;
   bad |= H5LTset_attribute_string(f, "/fit", "identifiability", c->verdict) < 0;
+  bad |= H5LTset_attribute_string(f, "/fit", "status",
+                                  c->refusal[0] ? "refused" : "fit") < 0;
+  bad |= H5LTset_attribute_string(f, "/fit", "refusal", c->refusal) < 0;
   bad |= H5LTset_attribute_string(f, "/fit", "residual",
                                   c->o.residual == XD_CALIB_NOSE
                                       ? "nose_depth" : "window") < 0;

@@ -35,6 +35,7 @@ struct xd_calibration {
   double cond, s2;
   int has_cov;
   char verdict[1024];
+  char refusal[1024];          /* why the result is no fit ("" = a fit) */
   double *rms;                 /* n_camp: per campaign, fitted */
   double *nose_last, *rms_last; /* n_camp: of the last run evaluated */
   double *nose_fit, *nose_init;

@@ -132,6 +132,18 @@ static int read_fit(xd_prediction *p, hid_t f, xd_error *err) {
   if (H5Lexists(f, "/fit", H5P_DEFAULT) <= 0)
     return fit_error(file, "no group /fit: not a FIT.h5 of crossdyn calibrate",
                      err);
+  char *status = H5Aexists_by_name(f, "/fit", "status", H5P_DEFAULT) > 0
+                     ? read_string(f, "/fit", 1, "status") : NULL;
+  if (status && strcmp(status, "fit") != 0) {
+    char *why = read_string(f, "/fit", 1, "refusal");
+    int rc = xd_error_set(err, XD_ERR_INPUT,
+                          "%s: attribute status of /fit is '%s': calibrate "
+                          "found no fit (%s); expected a FIT.h5 of a fit",
+                          file, status, why ? why : "no reason recorded");
+    free(why), free(status);
+    return rc;
+  }
+  free(status);
   char *keys = read_string(f, "/fit", 1, "keys");
   char *units = read_string(f, "/fit", 1, "units");
   size_t nk = keys ? split_list(keys, &p->keys[0][0], sizeof p->keys[0]) : 0;

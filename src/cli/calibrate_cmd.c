@@ -29,8 +29,10 @@ static const char calibrate_usage[] =
     "  --set calibrate.residual=nose|window   nose depth series (default) or\n"
     "        the in-band growth over calibrate.window_start..window_end (m)\n"
     "  --set calibrate.max_iter=N             Jacobians (default 20)\n"
-    "  --set calibrate.model=sensor           the model side through sensor and\n"
-    "        trajectory as the measurements (default simulated: --compare)\n"
+    "  --set calibrate.model=auto|sensor|simulated   the model side through\n"
+    "        sensor and trajectory as the measurements, or the simulated\n"
+    "        growth (--compare); auto (default): sensor for newmark-paper,\n"
+    "        simulated for ida, cvode and arkode\n"
     "  --set calibrate.step=H                 forward-difference step in u (0.05)\n"
     "  --set calibrate.tolerance=T            converged when the predicted\n"
     "        Gauss-Newton step is below T in every u (1e-4); else exit 3\n"
@@ -118,8 +120,9 @@ static int own_set(cal_args *a, const char *s, int *taken) {
     const char *k = s + 10, *v = eq + 1;
     if (strncmp(k, "residual=", 9) == 0 && strcmp(v, "nose") == 0) a->o.residual = XD_CALIB_NOSE;
     else if (strncmp(k, "residual=", 9) == 0 && strcmp(v, "window") == 0) a->o.residual = XD_CALIB_WINDOW;
-    else if (strncmp(k, "model=", 6) == 0 && strcmp(v, "sensor") == 0) a->o.chain = chain;
-    else if (strncmp(k, "model=", 6) == 0 && strcmp(v, "simulated") == 0) a->o.chain = NULL;
+    else if (strncmp(k, "model=", 6) == 0 && strcmp(v, "sensor") == 0) a->o.chain = chain, a->o.chain_auto = 0;
+    else if (strncmp(k, "model=", 6) == 0 && strcmp(v, "simulated") == 0) a->o.chain = NULL, a->o.chain_auto = 0;
+    else if (strncmp(k, "model=", 6) == 0 && strcmp(v, "auto") == 0) a->o.chain = chain, a->o.chain_auto = 1;
     else if (strncmp(k, "starts=", 7) == 0) {
       if (xd_cli_set_whole(s, v, 0.0, &x)) return XD_CLI_EXIT_USAGE;
       a->o.starts = (size_t)fmin(x, 1e4);
@@ -143,8 +146,8 @@ static int own_set(cal_args *a, const char *s, int *taken) {
       a->o.max_iter = (int)fmin(x, 1e6);
     } else {
       fprintf(stderr, "crossdyn: error: --set %s: [calibrate] knows residual "
-              "(nose, window), window_start, window_end, max_iter, model (simulated, "
-              "sensor), step, tolerance, starts, start_spread, sigma\n", s);
+              "(nose, window), window_start, window_end, max_iter, model (auto, "
+              "simulated, sensor), step, tolerance, starts, start_spread, sigma\n", s);
       return XD_CLI_EXIT_USAGE;
     }
     return 0;
@@ -221,8 +224,20 @@ static int calibrate(cal_args *a, char *cmdline, int rank) {
     xd_cli_catch_signals();
     rc = xd_calibration_run(c, &err);
   }
-  if (rc == XD_ERR_SOLVER && c && rank == 0 && !a->quiet)
-    xd_calibration_print(c, stdout); /* where it stopped; not written */
+  if (rc == XD_ERR_SOLVER && c && rank == 0 && xd_calibration_refused(c)) {
+    /* where it stopped: FIT.h5 keeps the verdict (status "refused"), no
+     * FIT.ini that `run` would take as a fit */
+    if (!a->quiet) xd_calibration_print(c, stdout);
+    xd_error e2;
+    xd_error_clear(&e2);
+    if (xd_calibration_write(c, a->out, NULL, cmdline, &e2) == XD_OK) {
+      if (!a->quiet)
+        printf("  wrote %s (the verdict, status 'refused'; no fit, no %s)\n",
+               a->out, ini);
+    } else {
+      xd_error_context(&err, "%s", e2.msg);
+    }
+  }
   if (rc == XD_OK && rank == 0) {
     rc = xd_calibration_write(c, a->out, ini, cmdline, &err);
     if (!a->quiet) xd_calibration_print(c, stdout);
@@ -235,6 +250,7 @@ static int calibrate(cal_args *a, char *cmdline, int rank) {
 int xd_cli_calibrate(int argc, char **argv) {
   cal_args a;
   memset(&a, 0, sizeof a);
+  a.o.chain = chain, a.o.chain_auto = 1; /* calibrate.model=auto */
   a.sets = calloc((size_t)argc, sizeof *a.sets);
   if (!a.sets) return 1;
   int code = parse(argc, argv, &a);

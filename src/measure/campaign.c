@@ -395,9 +395,9 @@ static int uniform_run(const xd_campaign_life *L, const double *row, size_t a,
                         "lifecycle's graded mesh has cells of up to %.6g m "
                         "in the wheel's run, which cannot hold [trajectory] "
                         "lambda_min = %.6g m (it needs cells <= lambda_min / "
-                        "2.5); compare in a band of longer waves "
-                        "(trajectory.band) or run the lifecycle with a "
-                        "smaller track.dx_max",
+                        "2.5); compare in a band of longer waves (a larger "
+                        "[trajectory] lambda_min) or run the lifecycle with "
+                        "a smaller [track] dx_max",
                         path, T / MT, hmax, band->lambda_min);
   const size_t n = (size_t)floor((L->x[b] - L->x[a]) / hmin + 1e-9) + 1;
   double *v = xd_calloc(n, sizeof *v, err);
