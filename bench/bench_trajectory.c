@@ -48,7 +48,7 @@ int main(int argc, char **argv) {
     fprintf(stderr, "bench_trajectory: %s\n", err.msg);
     return 1;
   }
-  const xd_trajectory_params p = {0.2, 10.0, 4, 0.05, 0.01};
+  const xd_trajectory_params p = {0.2, 10.0, 4, 0.05, 0.01, ""};
   double best = 1e300, best_cpu = 1e300, pre = 1e300;
   xd_trajectory *t = NULL;
   for (int i = 0; i < repeats; ++i) {

@@ -287,10 +287,35 @@ static const bad_row bad_rows[] = {
      {"[track] fine_zone", "does not hold the crossing's nose", 0}},
     {"fine zone not two lengths", VALID, NULL, "track.fine_zone=4 m",
      {"[track] fine_zone", "is not two lengths", 0}},
+    {"band and lambda_max", VALID "[trajectory]\nband = D1\nlambda_max = 30 m\n",
+     NULL, NULL, {"[trajectory] band = 'D1'", "lambda_max", "both given"}},
+    {"unknown band", VALID, NULL, "trajectory.band=D3",
+     {"[trajectory] band = 'D3'", "'short', 'D1' or 'D2'", 0}},
     {"graded mesh with newmark-paper", TRACK
      "dx_max = 50 mm\nfine_zone = 4 m, 20 m\n" VEHICLE GEOMETRY, NULL, NULL,
      {"[track] dx_max", "newmark-paper", "uniform grid"}},
 };
+
+/* [trajectory] band: the named bands set the two wavelengths (EN 13848-1's
+ * D1 3-25 m and D2 25-70 m, written here by hand). */
+static void test_named_bands(void **state) {
+  (void)state;
+  const char *names[3] = {"short", "D1", "D2"};
+  const double lo[3] = {0.2, 3.0, 25.0}, hi[3] = {3.0, 25.0, 70.0};
+  for (int b = 0; b < 3; ++b) {
+    xd_case *c = load_text(VALID);
+    char set[64];
+    snprintf(set, sizeof set, "trajectory.band=%s", names[b]);
+    xd_error err;
+    xd_error_clear(&err);
+    assert_int_equal(xd_case_set(c, set, &err), XD_OK);
+    xd_params p;
+    resolve_ok(c, &p);
+    XD_ASSERT_REL(p.trajectory.lambda_min, lo[b], 1e-15);
+    XD_ASSERT_REL(p.trajectory.lambda_max, hi[b], 1e-15);
+    xd_case_destroy(&c);
+  }
+}
 
 static void test_bad_input_table(void **state) {
   (void)state;
@@ -425,6 +450,7 @@ int main(void) {
       cmocka_unit_test(test_file_name_and_table_path),
       cmocka_unit_test(test_critical_speed_warning),
       cmocka_unit_test(test_bad_input_table),
+      cmocka_unit_test(test_named_bands),
       cmocka_unit_test(test_resolved_text_round_trip),
       cmocka_unit_test(test_docs_cover_every_key),
       cmocka_unit_test(test_visit_every_key),

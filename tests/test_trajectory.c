@@ -29,7 +29,7 @@ typedef struct {
   double A, lambda, phi;
 } wave;
 
-static const xd_trajectory_params P = {0.2, 10.0, 4, 0.05, 0.01};
+static const xd_trajectory_params P = {0.2, 10.0, 4, 0.05, 0.01, ""};
 
 /* A record of the given waves at speed V over length (m); with_x: a
  * position channel, else one speed value. */

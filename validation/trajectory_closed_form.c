@@ -31,7 +31,7 @@ typedef struct {
   double A, lambda, phi;
 } wave;
 
-static const xd_trajectory_params P = {0.2, 10.0, 4, 0.05, 0.01};
+static const xd_trajectory_params P = {0.2, 10.0, 4, 0.05, 0.01, ""};
 
 static unsigned long long rng_state;
 static double gauss(void) { /* Box-Muller on a 64-bit LCG */

@@ -274,6 +274,8 @@ typedef struct {
   long order;        /**< Butterworth order of each band-pass stage */
   double taper;      /**< Tukey taper: fraction of the record at each end */
   double dx;         /**< output grid spacing along x (m) */
+  char band[XD_NAME_MAX]; /**< `short`, `D1` or `D2` (sets lambda_min and
+                               lambda_max), or "" (those keys) */
 } xd_trajectory_params;
 
 /** `[record]`: attributes of a record given on the command line (CSV

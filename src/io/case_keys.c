@@ -437,6 +437,12 @@ const xd_key xd_case_keys[] = {
       trajectory.lambda_max,
       "longest wavelength of the band: f_lo = v / lambda_max",
       "docs/measurements.md"),
+    {"trajectory", "band", XD_KIND_STRING, "", "", 0, XD_RANGE_ANY, 0.0, 0.0,
+     OFF(trajectory.band), SZ(trajectory.band), NULL,
+     "a named band instead of lambda_min and lambda_max: short (0.2-3 m, "
+     "the crossing's dip and wear), D1 (3-25 m) or D2 (25-70 m) of EN "
+     "13848-1, where the settlement wave lies (empty = the two keys)",
+     "docs/measurements.md"},
     {"trajectory", "order", XD_KIND_INT, "", "4", 0, XD_RANGE_CLOSED, 1.0,
      8.0, OFF(trajectory.order), 0, NULL,
      "Butterworth order of each band-pass stage (applied forward and "

@@ -261,6 +261,38 @@ static int parse_fine_zone(const xd_case *c, xd_params *p, xd_error *err) {
                       o, t->fine_zone, why[0] ? why : "is not two lengths");
 }
 
+/* [trajectory] band: a named band sets lambda_min and lambda_max, which
+ * must then not be given as well. */
+static int check_band(const xd_case *c, xd_params *p, xd_error *err) {
+  static const struct {
+    const char *name;
+    double lo, hi;
+  } bands[] = {{"short", 0.2, 3.0}, {"D1", 3.0, 25.0}, {"D2", 25.0, 70.0}};
+  xd_trajectory_params *t = &p->trajectory;
+  const char *b = t->band + strspn(t->band, " \t");
+  if (!*b) return XD_OK;
+  char o[XD_PATH_MAX + 32];
+  origin_of(c, "trajectory", "band", o, sizeof o);
+  for (size_t i = 0; i < sizeof bands / sizeof bands[0]; ++i) {
+    if (strcmp(b, bands[i].name) != 0) continue;
+    const char *both = find_entry_c(c, "trajectory", "lambda_min") ? "lambda_min"
+                       : find_entry_c(c, "trajectory", "lambda_max") ? "lambda_max"
+                                                                    : NULL;
+    if (both)
+      return xd_error_set(err, XD_ERR_INPUT,
+                          "%s: [trajectory] band = '%s' and [trajectory] %s "
+                          "are both given; expected one of them (the band "
+                          "sets lambda_min = %g m and lambda_max = %g m)",
+                          o, b, both, bands[i].lo, bands[i].hi);
+    t->lambda_min = bands[i].lo, t->lambda_max = bands[i].hi;
+    return XD_OK;
+  }
+  return xd_error_set(err, XD_ERR_INPUT,
+                      "%s: [trajectory] band = '%s'; expected 'short', 'D1' "
+                      "or 'D2' (or no band and lambda_min, lambda_max)",
+                      o, b);
+}
+
 /* The graded mesh's keys (M1, M2): dx_max >= dx, a grading ratio in
  * (1, 1.5], a fine zone in the track around the nose; the mesh builds. */
 static int check_mesh(const xd_case *c, xd_params *p, xd_error *err) {
@@ -595,6 +627,7 @@ int xd_case_resolve(const xd_case *c, xd_params *out, FILE *warn,
   if (rc != XD_OK) return rc;
   XD_TRY(check_grid(c, &p, err));
   XD_TRY(check_mesh(c, &p, err));
+  XD_TRY(check_band(c, &p, err));
   XD_TRY(check_path(c, &p, err));
   XD_TRY(check_vehicle(c, &p, err));
   XD_TRY(check_solver(c, &p, err));
