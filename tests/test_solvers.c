@@ -8,6 +8,10 @@
  *      ends of the run;
  *   3. a slow pass deflects the rail by Hetényi's static w(0) = P beta/(2k);
  *   4. every series, envelope and event is finite;
+ *   5. a solver that declares graded meshes (XD_SOLVER_GRADED) deflects the
+ *      rail by Hetényi's w(0) in a slow pass that runs from the coarse part
+ *      of a graded mesh through its ramp into the fine zone; one that does
+ *      not refuses the mesh as bad input naming [track] dx_max;
  * and the capability rules hold through the API (xd_pass_run). */
 #include <stdio.h>
 
@@ -177,10 +181,72 @@ static void outputs_finite(const xd_solver_type *type, const char *contact) {
   xd_free_run(&f.r);
 }
 
+/* 5. The 20 m beam graded from dx 50 mm in 8-12 m to 200 mm outside
+ * (model-notes M1), the slow pass of 3 from 2.5 m: deflection_max in the fine
+ * zone within 3's 5e-3 of w0, and at every node from 3 m on (the coarse
+ * part, the ramp and the fine zone) within 2 (beta dx_max)^2. */
+static void graded_quasi_static(const xd_solver_type *type,
+                                const char *contact) {
+  const char *const extra[] = {"vehicle.unsprung_mass=0 kg",
+                               "vehicle.speed=2 m/s",
+                               "track.bed_viscosity=0 kN*s/mm^2",
+                               "vehicle.x_start=2.5 m",
+                               "track.dx_max=200 mm",
+                               "track.grading=1.2",
+                               "track.fine_zone=8 m, 12 m", NULL};
+  if (!(type->caps & XD_SOLVER_GRADED)) {
+    xd_error err;
+    xd_error_clear(&err);
+    xd_case *c = NULL;
+    assert_int_equal(xd_case_load_default(&c, &err), XD_OK);
+    for (const char *const *s = straight; *s; ++s)
+      assert_int_equal(xd_case_set(c, *s, &err), XD_OK);
+    char buf[128];
+    snprintf(buf, sizeof buf, "solver.method=%s", type->name);
+    assert_int_equal(xd_case_set(c, buf, &err), XD_OK);
+    snprintf(buf, sizeof buf, "solver.contact=%s", contact);
+    assert_int_equal(xd_case_set(c, buf, &err), XD_OK);
+    for (const char *const *s = extra; *s; ++s)
+      assert_int_equal(xd_case_set(c, *s, &err), XD_OK);
+    xd_params p;
+    assert_int_equal(xd_case_resolve(c, &p, NULL, &err), XD_ERR_INPUT);
+    assert_non_null(strstr(err.msg, "[track] dx_max"));
+    xd_case_destroy(&c);
+    print_message("%-14s %-5s graded mesh refused\n", type->name, contact);
+    return;
+  }
+  fixture f;
+  run_case(type, contact, extra, &f);
+  const xd_pass *p = f.r.pass;
+  assert_false(xd_beam_is_uniform(f.r.beam));
+  const double k = f.p.track.bed_stiffness, EI = f.p.track.bending_stiffness;
+  const double w0 = xd_hetenyi_w(f.p.vehicle.wheel_load, k, EI, 0.0);
+  double worst = 0.0, fine = 0.0;
+  for (size_t i = 0; i < p->n_nodes; ++i) {
+    double x = xd_beam_x(f.r.beam, i);
+    if (x < 3.0 || x > 13.0) continue;
+    double e = fabs(p->deflection_max[i] - w0) / w0;
+    worst = fmax(worst, e);
+    if (x >= 8.5 && x <= 11.5) fine = fmax(fine, e);
+  }
+  /* the error scale (beta h)^2 of the FD and the B-spline's spread of the
+   * load (variance h^2/3), at the coarsest cell */
+  const double bh = pow(k / (4.0 * EI), 0.25) * f.p.track.dx_max;
+  print_message("%-14s %-5s graded Hetenyi: fine zone %.3g, all %.3g "
+                "(tolerance %.3g)\n", type->name, contact, fine, worst,
+                2.0 * bh * bh);
+  if (!(fine <= 5e-3 && worst <= 2.0 * bh * bh))
+    fail_msg("%s/%s: graded mesh: deflection differs from Hetenyi by %.3g "
+             "in the fine zone, %.3g over the run", type->name, contact, fine,
+             worst);
+  xd_free_run(&f.r);
+}
+
 static void test_massless(void **s) { (void)s, for_every_solver(massless_constant_load); }
 static void test_uniform(void **s) { (void)s, for_every_solver(uniform_envelopes); }
 static void test_hetenyi(void **s) { (void)s, for_every_solver(hetenyi_quasi_static); }
 static void test_finite(void **s) { (void)s, for_every_solver(outputs_finite); }
+static void test_graded(void **s) { (void)s, for_every_solver(graded_quasi_static); }
 
 /* The registry itself: unique names, found by name, the case key's words in
  * the same order. */
@@ -250,6 +316,7 @@ int main(void) {
       cmocka_unit_test(test_uniform),
       cmocka_unit_test(test_hetenyi),
       cmocka_unit_test(test_finite),
+      cmocka_unit_test(test_graded),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
