@@ -165,6 +165,10 @@ static int test_runner(void *ctx, const xd_case *c, xd_params *p,
   XD_TRY(xd_case_resolved_text(c, p, &text, err));
   int rc = xd_beam_create_from_params(&p->track, &beam, err);
   if (rc == XD_OK) rc = xd_output_create(path, text, p, beam, cmdline, &out, err);
+  /* a single pass's file holds its /pass (the sweep adopts no file without) */
+  if (rc == XD_OK)
+    rc = xd_output_write_scalar(out, "/pass", "speed", p->vehicle.speed, "m/s",
+                                err);
   if (rc == XD_OK) rc = xd_output_close(&out, err);
   free(text);
   xd_beam_destroy(&beam);

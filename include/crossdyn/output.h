@@ -122,6 +122,21 @@ XD_API int xd_output_longterm_reserve(xd_output *o, size_t n_jumps,
 XD_API int xd_output_open_restart(const char *path, xd_output **out,
                                   xd_longterm_restart *r, xd_error *err);
 
+/** Check a crossdyn output before its content is trusted (a --restart
+ * copies it, a sweep adopts it): every dataset reads back (no damaged
+ * chunk), every number is finite (or the _FillValue), and /longterm, where
+ * present, is whole: each dataset of the layout present with the rows of
+ * /longterm/cycle (the first of them checked: a .partial may hold more) and
+ * the columns of /mesh/x, cycles from 0 to XD_MAX_CYCLES, counts >= 0.
+ * Nothing is written.
+ * @param path the file
+ * @param label how the file is named in messages (NULL: path)
+ * @param need "/pass", "/longterm" (at least one snapshot) or NULL
+ * @param err set on failure
+ * @return XD_OK, or XD_ERR_INPUT naming label and the dataset */
+XD_API int xd_output_check_file(const char *path, const char *label,
+                                const char *need, xd_error *err);
+
 /** What a file records of its run (io/input_io.c). */
 typedef struct {
   char *case_text;  /**< /input/case: the resolved case (INI) */

@@ -152,6 +152,12 @@ static int prepare_restart(const xd_cli_run *r, restart_kind *kind,
     return xd_error_set(err, XD_ERR_INPUT,
                         "--restart %s: no such file (nor %s.partial)",
                         r->restart_path, r->restart_path);
+  /* the content is checked before any of it is copied; a complete file
+   * must be a lifecycle (a .partial may stop before its first snapshot) */
+  char label[XD_PATH_MAX + 32];
+  snprintf(label, sizeof label, "--restart %s", src);
+  XD_TRY(xd_output_check_file(src, label, from_partial ? NULL : "/longterm",
+                              err));
   xd_input_record rec;
   XD_TRY(xd_input_read(src, &rec, err));
   int rc = check_case(r, src, &rec, err);

@@ -128,4 +128,17 @@ int xd_h5_set_scale(const xd_h5_ctx *c, hid_t ds, const char *ds_path,
 int xd_h5_attach(const xd_h5_ctx *c, hid_t ds, const char *ds_path,
                  hid_t scale);
 
+/* Checks before a file is trusted (h5check.c); XD_ERR_INPUT naming c->file
+ * and the dataset. xd_h5_check_numbers: loc/dpath exists, is numeric, of
+ * rank `rank` (-1: any), with at least `rows` rows (0: any, and all are
+ * checked; else the first `rows` are) and, for rank 2, ncols columns (0:
+ * any); every value checked is finite (or XD_FILL_VALUE where the dataset's
+ * _FillValue says so) and within [lo, hi]. xd_h5_check_tree: every dataset
+ * of the file outside the group `skip` (a name without the leading '/', or
+ * NULL) reads back, numbers finite as above, strings decodable. */
+int xd_h5_check_numbers(const xd_h5_ctx *c, hid_t loc, const char *dpath,
+                        int rank, hsize_t rows, hsize_t ncols, double lo,
+                        double hi);
+int xd_h5_check_tree(const xd_h5_ctx *c, hid_t file, const char *skip);
+
 #endif

@@ -19,7 +19,7 @@ static int file_exists(const char *path) {
 /* The file's case against case i: 0 the same, 1 different (first
  * difference in why), -1 unreadable (why). */
 static int compare_case(const xd_sweep *sw, size_t i, const char *path,
-                        char *why, size_t n) {
+                        char *why, size_t n, double *cycles) {
   xd_error e;
   xd_error_clear(&e);
   xd_input_record rec;
@@ -34,6 +34,7 @@ static int compare_case(const xd_sweep *sw, size_t i, const char *path,
     rc = xd_case_load_string("file", rec.case_text, ".", &fc, &e);
   if (rc == XD_OK) rc = xd_case_resolve(fc, &fp[0], NULL, &e);
   if (rc == XD_OK) rc = xd_sweep_case(sw, i, &c, &fp[1], NULL, &e);
+  if (rc == XD_OK) *cycles = fp[1].longterm.cycles;
   int out = -1;
   if (rc == XD_OK) {
     static const char *const skip[] = {"output.file", NULL};
@@ -78,32 +79,61 @@ static void note_index(char *list, size_t n, size_t *count, size_t i) {
   (*count)++;
 }
 
-/* A complete case file of the sweep's case: its record. */
-static int adopt(const xd_sweep *sw, const char *dir, size_t i,
-                 const char *path, xd_sweep_result *r, xd_error *err) {
-  XD_TRY(xd_sweep_read_status(sw, dir, i, r, err));
-  if (r->status == XD_SWEEP_DONE) return XD_OK;
+/* A record that cannot be trusted (a damaged case or status file): the
+ * case is not run, the reason in its message, and runs again. */
+static void rerun(xd_sweep_result *r, const char *why) {
   xd_sweep_result_reset(r);
-  XD_TRY(xd_sweep_read_metrics(path, r, err));
-  r->status = XD_SWEEP_DONE; /* made by a run that left no status */
-  return XD_OK;
+  snprintf(r->message, sizeof r->message, "%.400s; the case runs again", why);
 }
 
-/* Case i against its file in dir: 0 checked (res filled), 1 the file is
- * another case's (why). */
+/* A complete case file of the sweep's case: its record. */
+static void adopt(const xd_sweep *sw, const char *dir, size_t i,
+                  const char *path, xd_sweep_result *r) {
+  xd_error e;
+  xd_error_clear(&e);
+  if (xd_sweep_read_status(sw, dir, i, r, &e) != XD_OK) {
+    rerun(r, e.msg);
+    return;
+  }
+  if (r->status == XD_SWEEP_DONE) return;
+  xd_sweep_result_reset(r);
+  if (xd_sweep_read_metrics(path, r, &e) != XD_OK) {
+    rerun(r, e.msg);
+    return;
+  }
+  r->status = XD_SWEEP_DONE; /* made by a run that left no status */
+}
+
+/* Case i against its file in dir: 0 checked (res filled; a case whose file
+ * or status is damaged is left to run again), 1 the file is another
+ * case's (why). */
 static int check_one(const xd_sweep *sw, const char *dir, size_t i,
                      xd_sweep_result *res, char *why, size_t n,
                      xd_error *err, int *rc) {
+  (void)err;
   char path[XD_PATH_MAX + 32];
   xd_sweep_case_path(dir, i, ".h5", path, sizeof path);
   *rc = XD_OK;
+  xd_error e;
+  xd_error_clear(&e);
   if (!file_exists(path)) {
-    *rc = xd_sweep_read_status(sw, dir, i, res, err);
+    if (xd_sweep_read_status(sw, dir, i, res, &e) != XD_OK) rerun(res, e.msg);
     if (res->status == XD_SWEEP_DONE) xd_sweep_result_reset(res);
     return 0;
   }
-  if (compare_case(sw, i, path, why, n) != 0) return 1;
-  *rc = adopt(sw, dir, i, path, res, err);
+  double cycles = 0.0;
+  int cmp = compare_case(sw, i, path, why, n, &cycles);
+  if (cmp > 0) return 1;
+  if (cmp < 0) {
+    rerun(res, why);
+    return 0;
+  }
+  if (xd_output_check_file(path, path, cycles > 0.0 ? "/longterm" : "/pass",
+                           &e) != XD_OK) {
+    rerun(res, e.msg);
+    return 0;
+  }
+  adopt(sw, dir, i, path, res);
   return 0;
 }
 
@@ -227,6 +257,8 @@ static void progress(const xd_sweep_options *o, size_t i,
 int xd_sweep_run_case(const xd_sweep *sw, size_t i, const xd_sweep_options *o,
                       int rank, xd_sweep_result *res, xd_error *err) {
   XD_TRY(xd_sweep_make_dir(o->dir, err));
+  if (o->progress && res->status == XD_SWEEP_NOT_RUN && res->message[0])
+    fprintf(o->progress, "sweep: case %zu: %s\n", i, res->message);
   xd_sweep_result_reset(res);
   res->rank = rank;
   if (gethostname(res->host, sizeof res->host) != 0 || !res->host[0])

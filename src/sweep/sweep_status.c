@@ -245,12 +245,25 @@ int xd_sweep_write_status(const char *dir, size_t i,
   return XD_OK;
 }
 
+/* A number as xd_sweep_write_status writes it (%.17g, or "nan" for a
+ * metric the file lacks): 0, or -1 when it does not parse whole. */
+static int parse_number(const char *num, double *v) {
+  if (strcmp(num, "nan") == 0 || strcmp(num, "-nan") == 0) {
+    *v = NAN;
+    return 0;
+  }
+  char *end = NULL;
+  if (strpbrk(num, "xXpP") || !num[0]) return -1;
+  errno = 0;
+  *v = strtod(num, &end);
+  return end && *end == '\0' && errno != ERANGE && isfinite(*v) ? 0 : -1;
+}
+
 static int get_double(FILE *f, const char *key, double *v) {
   char k[64];
   char num[64];
   if (fscanf(f, "%63s %63s", k, num) != 2 || strcmp(k, key) != 0) return -1;
-  *v = strtod(num, NULL); /* "nan" reads as NaN */
-  return 0;
+  return parse_number(num, v);
 }
 
 static int read_snapshots(FILE *f, xd_sweep_result *r) {
@@ -262,9 +275,10 @@ static int read_snapshots(FILE *f, xd_sweep_result *r) {
   if (!r->snapshot_cycle || !r->snapshot_nose_settlement) return -1;
   for (size_t s = 0; s < n; ++s) {
     char a[64], b[64];
-    if (fscanf(f, "%63s %63s", a, b) != 2) return -1;
-    r->snapshot_cycle[s] = strtod(a, NULL);
-    r->snapshot_nose_settlement[s] = strtod(b, NULL);
+    if (fscanf(f, "%63s %63s", a, b) != 2 ||
+        parse_number(a, &r->snapshot_cycle[s]) ||
+        parse_number(b, &r->snapshot_nose_settlement[s]))
+      return -1;
   }
   r->n_snapshots = n;
   return 0;

@@ -175,6 +175,34 @@ def restart_setup(extra_sets=()):
     return f
 
 
+def damaged_restart(ds, value, row=2, partial=False):
+    """life.h5 (200 cycles) with /longterm/<ds>[row] set to value, or (value
+    None) bytes of its chunk `row` overwritten so that it does not decode;
+    partial: renamed life.h5.partial (a stopped run's file)."""
+    def f(d, binary):
+        restart_setup()(d, binary)
+        import h5py
+        path = os.path.join(d, "life.h5")
+        with h5py.File(path, "r+") as h:
+            x = h["longterm/" + ds]
+            if value is None:
+                off = x.id.get_chunk_info(row).byte_offset
+            else:
+                a = x[...]
+                if a.ndim == 2:
+                    a[row, a.shape[1] // 2] = value
+                else:
+                    a[row] = value
+                x[...] = a
+        if value is None:
+            with open(path, "r+b") as fh:
+                fh.seek(off + 16)
+                fh.write(b"\xde\xad\xbe\xef" * 4)
+        if partial:
+            os.rename(path, path + ".partial")
+    return f
+
+
 ROWS = [
     # sections and keys
     F("unknown section (file)", append("[trak]\ndx = 50 mm\n"), ["trak"]),
@@ -548,6 +576,40 @@ ROWS = [
               "longterm.cycles=100", "--restart", "life.h5"],
         expect=["life.h5", "cycles", "100", "200"],
         setup=restart_setup()),
+
+    # --restart of a damaged file (issue #24, item 3): refused naming the
+    # file and the dataset, nothing copied
+    Row("--restart of a single-pass file",
+        args=["run", "case.ini", "-o", "pass.h5", "--set",
+              "longterm.cycles=200", "--restart", "pass.h5"],
+        expect=["pass.h5", "/longterm", "single pass"],
+        setup=lambda d, b: common.run(
+            [b, "run", "case.ini", "-o", "pass.h5", "--quiet", "--set",
+             "longterm.cycles=0"], d, TIMEOUT)),
+] + [
+    Row("--restart of a file with %s in %s" % (what, ds),
+        args=["run", "case.ini", "-o", "life.h5", "--set",
+              "longterm.cycles=400", "--restart", "life.h5"],
+        expect=["life.h5", "/longterm/" + ds], setup=damaged_restart(ds, v))
+    for ds in ("settlement", "stiffness", "cycle", "load_history_max",
+               "wheel_trajectory")
+    for what, v in (("NaN", float("nan")), ("inf", float("inf")))
+] + [
+    Row("--restart of a file with cycle 1e300",
+        args=["run", "case.ini", "-o", "life.h5", "--set",
+              "longterm.cycles=400", "--restart", "life.h5"],
+        expect=["life.h5", "/longterm/cycle", "1e+300"],
+        setup=damaged_restart("cycle", 1e300, row=-1)),
+    Row("--restart of a file with an undecodable chunk",
+        args=["run", "case.ini", "-o", "life.h5", "--set",
+              "longterm.cycles=400", "--restart", "life.h5"],
+        expect=["life.h5", "/longterm/settlement", "decode"],
+        setup=damaged_restart("settlement", None)),
+    Row("--restart of a .partial with NaN in its settlement",
+        args=["run", "case.ini", "-o", "life.h5", "--set",
+              "longterm.cycles=400", "--restart", "life.h5"],
+        expect=["life.h5.partial", "/longterm/settlement"],
+        setup=damaged_restart("settlement", float("nan"), partial=True)),
 
     # case, rerun, converge
     Row("case: missing file", args=["case", "nothere.h5"],
