@@ -418,6 +418,10 @@ static int do_command(const cli_args *a, int argc, char **argv) {
   xd_error_clear(&err);
   xd_params p;
   int rc = load_case(a, &s, &p, &err);
+  /* check builds what run builds (the grid, the geometry and its table),
+   * so that it refuses what run refuses */
+  if (rc == XD_OK && strcmp(a->command, "check") == 0)
+    rc = build_run(s.c, s.rec.table_text, s.rec.table_len, &p, &s.o, &err);
   if (rc == XD_OK && strcmp(a->command, "check") == 0) {
     printf("# source %s\n", xd_case_source(s.c));
     xd_params_print(stdout, &p);
