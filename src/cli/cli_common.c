@@ -14,6 +14,7 @@
 #include "cli/cli_impl.h"
 #include "core/clock_impl.h"
 #include "io/units_impl.h"
+#include "core/number_impl.h"
 
 int xd_cli_exit_code(int code) {
   switch (code) {
@@ -92,11 +93,9 @@ void xd_cli_mpi_end(int mpi) { (void)mpi; }
 
 /* ---- the numbers of the commands' own --set ---- */
 
-/* v as a whole finite number: strtod's rules, nothing after it */
+/* v as a whole finite decimal number, nothing after it */
 static int finite_number(const char *v, double *x) {
-  char *end = NULL;
-  *x = strtod(v, &end);
-  return end != v && !*end && isfinite(*x);
+  return xd_number_parse(v, x) == 0;
 }
 
 int xd_cli_set_number(const char *set, const char *v, double *x) {

@@ -18,6 +18,7 @@
 #include "cli/compare_cmd.h"
 #include "crossdyn/compare.h"
 #include "io/units_impl.h"
+#include "core/number_impl.h"
 
 static const char compare_usage[] =
     "usage: crossdyn compare REF.h5 OTHER [-o CMP.h5] [--tolerance "
@@ -96,9 +97,7 @@ static int parse_window(const char *text, xd_compare_options *o,
   if (comma) *comma = '\0';
   const char *part[2] = {buf, comma ? comma + 1 : ""};
   for (int k = 0; rc == XD_OK && k < 2; ++k) {
-    char *end = NULL;
-    *v[k] = strtod(part[k], &end);
-    if ((end == part[k] || end[strspn(end, " ")]) &&
+    if (xd_number_parse(part[k], v[k]) != 0 &&
         xd_units_parse_quantity(u, part[k], "m", v[k], why, sizeof why) !=
             XD_OK)
       rc = xd_error_set(err, XD_ERR_INPUT, "--window %s: %s", text, why);

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "cli/converge.h"
+#include "core/number_impl.h"
 
 static void trim_copy(char *dst, const char *b, const char *e) {
   while (b < e && isspace((unsigned char)*b)) ++b;
@@ -46,11 +47,8 @@ int xd_cv_split(const char *text, xd_cv_list *out, xd_error *err) {
 }
 
 int xd_cv_is_bare_number(const char *item, double *value) {
-  char *end = NULL;
-  double v = strtod(item, &end);
-  if (end == item) return 0;
-  while (*end && isspace((unsigned char)*end)) ++end;
-  if (*end) return 0;
+  double v = 0.0;
+  if (xd_number_parse(item, &v) != 0) return 0;
   if (value) *value = v;
   return 1;
 }

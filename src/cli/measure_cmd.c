@@ -14,6 +14,7 @@
 
 #include "cli/cli_impl.h"
 #include "cli/measure_cmd.h"
+#include "core/number_impl.h"
 
 static const char sensor_usage[] =
     "usage: crossdyn sensor SIM.h5 -o REC.h5 [--cycle N] [--set KEY=VALUE]...\n"
@@ -58,10 +59,8 @@ int xd_cli_measure_parse(int argc, char **argv, const char *usage,
       if (last) return xd_cli_usage("--compare needs a long-term file", NULL, usage);
       a->compare = argv[++i];
     } else if (strcmp(s, "--cycle") == 0) {
-      char *end = NULL;
       if (last) return xd_cli_usage("--cycle needs a number", NULL, usage);
-      a->cycle = strtod(argv[++i], &end);
-      if (end == argv[i] || *end || !(a->cycle >= 0.0) || !isfinite(a->cycle))
+      if (xd_number_parse(argv[++i], &a->cycle) != 0 || !(a->cycle >= 0.0))
         return xd_cli_usage("--cycle: expected a cycle count >= 0", argv[i],
                             usage);
     } else if (strcmp(s, "--quiet") == 0 || strcmp(s, "-q") == 0) {

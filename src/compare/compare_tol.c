@@ -7,6 +7,7 @@
 
 #include "compare/compare_impl.h"
 #include "io/units_impl.h"
+#include "core/number_impl.h"
 
 const char *const xd_cmp_norm_names[XD_CMP_N_NORMS] = {
     "l2", "l2_rel", "max", "max_rel", "peak", "peak_rel", "peak_pos", "lag"};
@@ -40,10 +41,9 @@ static int matches(const xd_compare_row *r, const char *q) {
 /* The tolerance's value: a number (SI) or a quantity in the norm's unit. */
 static int tol_value(const xd_compare_row *r, size_t k, const char *text,
                      const char *key, double *v, xd_error *err) {
-  char *end = NULL, why[512];
-  *v = strtod(text, &end);
+  char why[512];
   int rc = XD_OK;
-  if (end == text || *end) {
+  if (xd_number_parse(text, v) != 0) {
     xd_units *u = NULL;
     XD_TRY(xd_units_create(&u, err));
     if (xd_units_parse_quantity(u, text, xd_cmp_norm_unit(r, k), v, why,
@@ -111,7 +111,9 @@ int xd_compare_add_tolerance(xd_compare *c, const char *key_value,
   for (size_t i = 0; i < c->n_rows; ++i) {
     if (!matches(&c->rows[i], key)) continue;
     double v;
-    XD_TRY(tol_value(&c->rows[i], k, eq + 1, key, &v, err));
+    char full[160]; /* QUANTITY.NORM, as given */
+    snprintf(full, sizeof full, "%.*s", (int)(eq - key_value), key_value);
+    XD_TRY(tol_value(&c->rows[i], k, eq + 1, full, &v, err));
     XD_TRY(add_one(c, i, k, v, err));
     found++;
   }

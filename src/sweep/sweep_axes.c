@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "sweep/sweep_axes_impl.h"
+#include "core/number_impl.h"
 
 char *xd_sweep_trim(char *s) {
   while (*s == ' ' || *s == '\t') ++s;
@@ -26,10 +27,9 @@ int xd_sweep_axis_is_lhs(const axis *a) {
 /* ---- values: "80 km/h" -> 80, "km/h" ---- */
 
 static int split_quantity(const char *s, double *v, char *unit, size_t n) {
-  char *end = NULL;
-  errno = 0;
-  *v = strtod(s, &end);
-  if (end == s || errno == ERANGE || !isfinite(*v)) return -1;
+  const char *end = NULL;
+  s += strspn(s, " \t");
+  if (xd_number_prefix(s, v, &end) != 0) return -1;
   while (*end == ' ' || *end == '\t') ++end;
   if (strlen(end) + 1 > n) return -1;
   snprintf(unit, n, "%s", end);

@@ -29,6 +29,7 @@ typedef struct {
   const char *path;
   char base[XD_PATH_MAX];
   int has_base, zip;
+  unsigned given; /* the [sweep] keys seen, one bit each (given once) */
   long samples;
   uint64_t seed;
   char **fixed, **fixed_origin;
@@ -71,6 +72,15 @@ static int make_lhs(sweep_spec *sp, xd_error *err) {
 
 static int sweep_key(sweep_spec *sp, const char *origin, const char *key,
                      char *value, xd_error *err) {
+  static const char *const keys[] = {"base", "combine", "samples", "seed"};
+  for (unsigned k = 0; k < sizeof keys / sizeof keys[0]; ++k)
+    if (strcmp(key, keys[k]) == 0) {
+      if (sp->given & (1u << k))
+        return xd_error_set(err, XD_ERR_INPUT,
+                            "%s = '%s': the key is given twice in [sweep]",
+                            origin, value);
+      sp->given |= 1u << k;
+    }
   char *end = NULL;
   if (strcmp(key, "base") == 0) {
     sp->has_base = 1;

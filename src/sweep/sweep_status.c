@@ -13,6 +13,7 @@
 #include <hdf5.h>
 
 #include "sweep/sweep_impl.h"
+#include "core/number_impl.h"
 
 #define STATUS_MAGIC "crossdyn-sweep-status 1"
 
@@ -252,11 +253,7 @@ static int parse_number(const char *num, double *v) {
     *v = NAN;
     return 0;
   }
-  char *end = NULL;
-  if (strpbrk(num, "xXpP") || !num[0]) return -1;
-  errno = 0;
-  *v = strtod(num, &end);
-  return end && *end == '\0' && errno != ERANGE && isfinite(*v) ? 0 : -1;
+  return xd_number_parse(num, v);
 }
 
 static int get_double(FILE *f, const char *key, double *v) {
