@@ -335,7 +335,7 @@ def main():
                "settlement.nokey", "-o", F], ["settlement.nokey"], F)
     bad_input(cx, work, "calibrate: a key that is not a number",
               ["calibrate", "default", "camp.h5", "--fit",
-               "solver.method", "-o", F], ["solver.method", "not a real"], F)
+               "track.boundary", "-o", F], ["track.boundary", "not a real"], F)
     bad_input(cx, work, "calibrate: bounds that exclude the start",
               ["calibrate", "default", "camp.h5", "--fit",
                "settlement.plastic_constant", "--set",

@@ -180,6 +180,10 @@ XD_API double xd_calibration_correlation(const xd_calibration *c, size_t i,
 
 /* ---- the prediction (src/calibrate/predict.c, `crossdyn predict`) ---- */
 
+/** The largest nose-settlement limit (m): deeper than any ballast layer
+ * under a crossing (docs/calibration.md, "Prediction"). */
+#define XD_PREDICT_LIMIT_MAX 1.0
+
 /** What a maintenance limit is set on. */
 typedef enum {
   XD_PREDICT_NOSE_SETTLEMENT = 0 /**< settlement at the node nearest the

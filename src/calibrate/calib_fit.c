@@ -1,4 +1,5 @@
 /* crossdyn calibrate: the calibration object, its statistics and FIT.h5. */
+#include <errno.h>
 #include <hdf5.h>
 #include <hdf5_hl.h>
 #include <math.h>
@@ -132,7 +133,9 @@ static int create(xd_calibration *c, xd_error *err) {
   XD_TRY(xd_sweep_create(c->o.case_path, (const char *const *)c->fixed,
                          c->n_fixed, &sw, err));
   xd_sweep_destroy(&sw);
-  mkdir(c->o.work_dir, 0777);
+  if (mkdir(c->o.work_dir, 0777) != 0 && errno != EEXIST)
+    return xd_error_set(err, XD_ERR_IO, "cannot create directory '%s': %s",
+                        c->o.work_dir, strerror(errno));
   return XD_OK;
 }
 

@@ -20,6 +20,16 @@ int xd_calib_key(const char *name, const xd_params *p, double *value,
     return xd_error_set(err, XD_ERR_INPUT,
                         "--fit %s: expected section.key", name);
   snprintf(sec, sizeof sec, "%.*s", (int)(dot - name), name);
+  /* the numerics and the lifecycle's schedule (which calibrate sets itself)
+   * are no model parameters */
+  if (strcmp(sec, "longterm") == 0 || strcmp(sec, "solver") == 0 ||
+      strcmp(sec, "output") == 0)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "--fit %s: [%s] keys are the numerics or the "
+                        "lifecycle's schedule, not model parameters; fit "
+                        "keys of [track], [vehicle], [geometry] or "
+                        "[settlement]",
+                        name, sec);
   const xd_key *k = xd_case_find_key(sec, dot + 1);
   if (!k)
     return xd_error_set(err, XD_ERR_INPUT, "--fit %s: [%s] has no key '%s'",

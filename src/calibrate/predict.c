@@ -7,6 +7,7 @@
  * coordinates u, z standard normal), each a lifecycle to max_cycles with
  * log-spaced snapshots. The crossing of the limit is interpolated linearly
  * in log(cycles) between snapshots (xd_calib_crossing). */
+#include <errno.h>
 #include <hdf5.h>
 #include <hdf5_hl.h>
 #include <math.h>
@@ -14,6 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "calibrate/calib_impl.h"
 #include "crossdyn/case.h"
@@ -39,6 +41,7 @@ struct xd_prediction {
   double value[NMAX], cov[NMAX * NMAX], lo[NMAX], hi[NMAX];
   char *case_text;                   /* the fitted case (FIT.h5) */
   char case_file[XD_PATH_MAX + 16];  /* its copy in work_dir */
+  int made_work;                     /* work_dir made by this prediction */
   double axle_load, max_cycles;
   size_t n_camp;                     /* campaigns of the fit (figure) */
   double *camp_tonnage, *camp_measured, *camp_fitted;
@@ -207,9 +210,11 @@ static int write_case_copy(xd_prediction *p, xd_error *err) {
   snprintf(p->case_file, sizeof p->case_file, "%s/fit.ini", p->o.work_dir);
   FILE *fp = fopen(p->case_file, "w");
   int bad = !fp || fputs(p->case_text, fp) < 0;
-  if (fp) bad |= fclose(fp) != 0;
+  int e = errno;
+  if (fp && fclose(fp) != 0 && !bad) bad = 1, e = errno;
   if (bad)
-    return xd_error_set(err, XD_ERR_IO, "%s: cannot write", p->case_file);
+    return xd_error_set(err, XD_ERR_IO, "%s: cannot write: %s", p->case_file,
+                        strerror(e));
   return XD_OK;
 }
 
@@ -259,14 +264,16 @@ static int create(xd_prediction *p, xd_error *err) {
   const xd_predict_options *o = &p->o;
   if (o->quantity != XD_PREDICT_NOSE_SETTLEMENT)
     return xd_error_set(err, XD_ERR_INPUT, "--limit: unknown quantity");
-  if (!(o->limit > 0.0) || !isfinite(o->limit))
+  if (!(o->limit > 0.0 && o->limit <= XD_PREDICT_LIMIT_MAX))
     return xd_error_set(err, XD_ERR_INPUT,
-                        "--limit nose_settlement=%g m: expected a length > 0",
-                        o->limit);
-  if (o->max_cycles < 0.0 || !isfinite(o->max_cycles))
+                        "--limit nose_settlement=%g m: expected a length > 0 "
+                        "and at most %g m (deeper than any ballast layer)",
+                        o->limit, XD_PREDICT_LIMIT_MAX);
+  if (!(o->max_cycles >= 0.0 && o->max_cycles <= XD_MAX_CYCLES))
     return xd_error_set(err, XD_ERR_INPUT,
-                        "--set predict.cycles=%g: expected cycles >= 1",
-                        o->max_cycles);
+                        "--set predict.cycles=%g: expected cycles >= 1 and "
+                        "at most %g",
+                        o->max_cycles, XD_MAX_CYCLES);
   if (o->samples > SAMPLES_MAX || o->samples == 1)
     return xd_error_set(err, XD_ERR_INPUT,
                         "--set predict.samples=%zu: expected 0 (no band) or "
@@ -274,7 +281,10 @@ static int create(xd_prediction *p, xd_error *err) {
   p->has_fit = o->fit_path != NULL;
   if (p->has_fit) XD_TRY(load_fit(p, err));
   p->samples = p->has_fit ? o->samples : 0;
-  mkdir(o->work_dir, 0777);
+  if (mkdir(o->work_dir, 0777) == 0) p->made_work = 1;
+  else if (errno != EEXIST)
+    return xd_error_set(err, XD_ERR_IO, "cannot create directory '%s': %s",
+                        o->work_dir, strerror(errno));
   if (p->has_fit) XD_TRY(write_case_copy(p, err));
   XD_TRY(base(p, err));
   for (size_t i = 0; i < o->n_sets; ++i) XD_TRY(add_fixed(p, o->sets[i], err));
@@ -301,6 +311,10 @@ int xd_prediction_create(const xd_predict_options *o, xd_prediction **out,
   p->o = *o;
   p->band_lo = p->band_hi = NAN;
   int rc = create(p, err);
+  if (rc != XD_OK && p->made_work) { /* bad input leaves nothing behind */
+    if (p->case_file[0]) remove(p->case_file);
+    rmdir(p->o.work_dir);
+  }
   if (rc != XD_OK) xd_prediction_destroy(&p);
   *out = p;
   return rc;

@@ -87,14 +87,23 @@ static int chain(void *ctx, const char *life, double cycle, const char *traj,
 }
 
 static int split_fit(cal_args *a, const char *s) {
+  if (strlen(s) >= sizeof a->fit_buf)
+    return xd_cli_usage("--fit: the key list is too long", NULL,
+                        calibrate_usage);
   snprintf(a->fit_buf, sizeof a->fit_buf, "%s", s);
-  char *save = NULL;
-  for (char *t = strtok_r(a->fit_buf, ",", &save); t;
-       t = strtok_r(NULL, ",", &save)) {
+  for (char *t = a->fit_buf; t;) {
+    char *comma = strchr(t, ',');
+    if (comma) *comma = '\0';
+    if (!*t) { /* "a,", ",a", "a,,b" */
+      fprintf(stderr, "crossdyn: error: --fit %s: an empty key (a comma at "
+              "an end or two in a row); expected KEY[,KEY...]\n", s);
+      return XD_CLI_EXIT_USAGE;
+    }
     if (a->o.n_fit == XD_CALIB_MAX_PARAMS)
       return xd_cli_usage("--fit: too many keys", s, calibrate_usage);
     a->o.lo[a->o.n_fit] = NAN, a->o.hi[a->o.n_fit] = NAN;
     a->o.fit[a->o.n_fit++] = t;
+    t = comma ? comma + 1 : NULL;
   }
   return 0;
 }
@@ -210,12 +219,13 @@ static int calibrate(cal_args *a, char *cmdline, int rank) {
   xd_calibration *c = NULL;
   char ini[XD_PATH_MAX + 8];
   ini_name(a->out, ini, sizeof ini);
-  int rc = xd_cli_check_output_path(a->out, "-o", a->o.case_path,
-                                    a->o.camp_path, &err);
+  const xd_cli_input in[] = {{a->o.case_path, "is the case file itself"},
+                             {a->o.camp_path, "is the campaign file"}};
+  int rc = xd_cli_check_output_against(a->out, "-o", in, 2, &err);
   /* the fitted case beside it must not overwrite the case it starts from */
   if (rc == XD_OK)
-    rc = xd_cli_check_output_path(ini, "-o, its fitted case (.ini)",
-                                  a->o.case_path, a->o.camp_path, &err);
+    rc = xd_cli_check_output_against(ini, "-o, its fitted case (.ini)", in,
+                                     2, &err);
   if (rc == XD_OK) rc = xd_calibration_create(&a->o, &c, &err);
   if (rc == XD_OK) {
     xd_cli_catch_signals();

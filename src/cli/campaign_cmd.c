@@ -75,10 +75,11 @@ static void summary(const xd_campaign *c, const char *out) {
 static int run_campaign(const xd_cli_measure_args *a, xd_error *err) {
   xd_campaign_params p;
   XD_TRY(campaign_params(a, &p, err));
-  for (int i = 0; i < a->n_inputs; ++i)
-    XD_TRY(xd_cli_check_output_path(a->out, "-o", a->inputs[i], NULL, err));
-  if (a->compare)
-    XD_TRY(xd_cli_check_output_path(a->out, "-o", a->compare, NULL, err));
+  for (int i = 0; i < a->n_inputs; ++i) {
+    const xd_cli_input in[] = {{a->inputs[i], "is an input trajectory file"},
+                               {a->compare, "is the --compare file"}};
+    XD_TRY(xd_cli_check_output_against(a->out, "-o", in, 2, err));
+  }
   xd_campaign *c = NULL;
   int rc = xd_campaign_build(a->inputs, (size_t)a->n_inputs, &p, &c, err);
   if (rc == XD_OK && a->compare) rc = xd_campaign_compare(c, a->compare, err);

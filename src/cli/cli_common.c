@@ -160,29 +160,39 @@ static int same_file(const char *path, const char *other) {
          a.st_dev == b.st_dev && a.st_ino == b.st_ino;
 }
 
-int xd_cli_check_output_path(const char *path, const char *label,
-                             const char *case_path, const char *table_path,
-                             xd_error *err) {
+int xd_cli_check_output_against(const char *path, const char *label,
+                                const xd_cli_input *in, size_t n_in,
+                                xd_error *err) {
   struct stat st;
   if (!path || !path[0])
     return xd_error_set(err, XD_ERR_INPUT, "%s: no output file name given",
                         label);
+  /* the message names the path, also when the label does not */
+  const char *sep = strstr(label, path) ? "" : " ";
+  const char *shown = *sep ? path : "";
   if (strlen(path) + sizeof ".partial" > XD_PATH_MAX)
-    return xd_error_set(err, XD_ERR_INPUT, "%s: file name too long", label);
+    return xd_error_set(err, XD_ERR_INPUT, "%s%s%.200s: file name too long",
+                        label, sep, shown);
   size_t n = strlen(path);
   const char *why = NULL;
   if (path[n - 1] == '/' || (stat(path, &st) == 0 && S_ISDIR(st.st_mode)))
     why = "is a directory";
-  else if (same_file(path, case_path))
-    why = "is the case file itself";
-  else if (same_file(path, table_path))
-    why = "is the [geometry] table file";
-  else if (stat(path, &st) == 0 && !S_ISREG(st.st_mode))
+  for (size_t i = 0; !why && i < n_in; ++i)
+    if (same_file(path, in[i].path)) why = in[i].what;
+  if (!why && stat(path, &st) == 0 && !S_ISREG(st.st_mode))
     why = "exists and is not a regular file";
   if (!why) return XD_OK;
   return xd_error_set(err, XD_ERR_INPUT,
-                      "%s: %s; expected another name for the output",
-                      label, why);
+                      "%s%s%s: %s; expected another name for the output",
+                      label, sep, shown, why);
+}
+
+int xd_cli_check_output_path(const char *path, const char *label,
+                             const char *case_path, const char *table_path,
+                             xd_error *err) {
+  const xd_cli_input in[] = {{case_path, "is the case file itself"},
+                             {table_path, "is the [geometry] table file"}};
+  return xd_cli_check_output_against(path, label, in, 2, err);
 }
 
 char *xd_cli_join_args(int argc, char **argv) {

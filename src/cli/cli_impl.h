@@ -99,6 +99,15 @@ int xd_cli_create_output(const char *path, const xd_case *c,
 int xd_cli_check_output_path(const char *path, const char *label,
                              const char *case_path, const char *table_path,
                              xd_error *err);
+/* The same against the command's inputs, each with what the message says
+ * of it ("is the campaign file"); a NULL path is skipped. The message
+ * names the path. */
+typedef struct {
+  const char *path, *what;
+} xd_cli_input;
+int xd_cli_check_output_against(const char *path, const char *label,
+                                const xd_cli_input *in, size_t n_in,
+                                xd_error *err);
 
 /* The command line as one string (malloc'ed; NULL when out of memory). */
 char *xd_cli_join_args(int argc, char **argv);

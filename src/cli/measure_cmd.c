@@ -163,7 +163,8 @@ static int run_sensor(const xd_cli_measure_args *a, sensor_state *S,
   const char *sections[] = {"sensor", "record", NULL};
   XD_TRY(xd_cli_apply_sets(S->c, a, sections, err));
   XD_TRY(xd_case_resolve(S->c, &S->p, NULL, err));
-  XD_TRY(xd_cli_check_output_path(a->out, "-o", sim, NULL, err));
+  const xd_cli_input in[] = {{sim, "is the simulation file"}};
+  XD_TRY(xd_cli_check_output_against(a->out, "-o", in, 1, err));
   xd_params *p = &S->p;
   /* the adaptive solvers sample at the sensor's rate (dense output) */
   const xd_solver_type *type = xd_solver_of(p);

@@ -155,7 +155,8 @@ static int predict(pred_args *a, const char *cmdline, int rank) {
   xd_error err;
   xd_error_clear(&err);
   xd_prediction *p = NULL;
-  int rc = a->out ? xd_cli_check_output_path(a->out, "-o", a->in, NULL, &err)
+  const xd_cli_input in[] = {{a->in, "is the input file (FIT.h5 or CASE)"}};
+  int rc = a->out ? xd_cli_check_output_against(a->out, "-o", in, 1, &err)
                   : XD_OK;
   if (rc == XD_OK) rc = xd_prediction_create(&a->o, &p, &err);
   if (rc == XD_OK) {

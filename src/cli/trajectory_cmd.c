@@ -40,7 +40,9 @@ static int run(const xd_cli_measure_args *a, traj_state *S, xd_error *err) {
   const char *sections[] = {"trajectory", "record", NULL};
   XD_TRY(xd_cli_apply_sets(S->c, a, sections, err));
   XD_TRY(xd_case_resolve(S->c, &S->p, NULL, err));
-  XD_TRY(xd_cli_check_output_path(a->out, "-o", in, a->case_path, err));
+  const xd_cli_input inputs[] = {{in, "is the record file"},
+                                 {a->case_path, "is the case file itself"}};
+  XD_TRY(xd_cli_check_output_against(a->out, "-o", inputs, 2, err));
   XD_TRY(xd_record_read(in, &S->p.record, &S->r, err));
   XD_TRY(xd_trajectory_compute(S->r, &S->p.trajectory, &S->t, err));
   xd_trajectory_meta m;

@@ -783,6 +783,59 @@ ROWS = [
 ]
 
 
+# --- the measurement chain, made once: a lifecycle, its records at three
+# campaigns, their trajectories and the campaign (about 5 s) ---
+
+GEOM = ["--set", "track.length=40m", "--set", "vehicle.x_start=2m",
+        "--set", "vehicle.x_end=38m", "--set", "geometry.nose_position=20m",
+        "--set", "track.dx=50mm",
+        "--set", "settlement.settlement_in_geometry=rail"]
+_CHAIN = {}
+
+
+def _chain_dir(binary):
+    if "dir" in _CHAIN:
+        return _CHAIN["dir"]
+    d = tempfile.mkdtemp(prefix="xd-bad-chain-")
+    steps = [["run"] + GEOM + ["--set", "longterm.cycles=30000",
+                               "--set", "longterm.snapshots=1",
+                               "--set", "longterm.cycle_jump=geometric",
+                               "--set",
+                               "longterm.snapshot_cycles=5000,15000,30000",
+                               "-o", "life.h5", "-q"]]
+    for c in (5000, 15000, 30000):
+        steps += [["sensor", "life.h5", "--cycle", str(c), "-o",
+                   "rec%d.h5" % c, "-q"],
+                  ["trajectory", "rec%d.h5" % c, "-o", "traj%d.h5" % c, "-q"]]
+    steps.append(["campaign", "traj5000.h5", "traj15000.h5", "traj30000.h5",
+                  "-o", "camp.h5", "-q", "--set",
+                  "campaign.reference_start=-9m", "--set",
+                  "campaign.reference_end=-6m"])
+    for a in steps:
+        rc, out, err, to = common.run([binary] + a, d, TIMEOUT)
+        if rc != 0:
+            raise RuntimeError("chain setup %s failed (rc %s): %s"
+                               % (a[0], rc, common.tail(err)))
+    for n in os.listdir(d):
+        if n.endswith(".xmf"):
+            os.remove(os.path.join(d, n))
+    _CHAIN["dir"] = d
+    return d
+
+
+def chain_files(*names):
+    """Copy the chain's files (life.h5, rec5000.h5, traj5000.h5, camp.h5
+    with its trajectories, ...) into the row's directory."""
+    def f(d, binary):
+        src = _chain_dir(binary)
+        for n in names:
+            shutil.copy2(os.path.join(src, n), os.path.join(d, n))
+    return f
+
+
+CAMP = ("camp.h5", "traj5000.h5", "traj15000.h5", "traj30000.h5")
+
+
 def _ref_run(d, binary):
     """A single pass ref.h5 for the compare rows."""
     rc, out, err, to = common.run([binary, "run", "case.ini", "-o", "ref.h5",
@@ -992,6 +1045,67 @@ ROWS += [
 ]
 
 
+ROWS += [
+    # calibrate, predict and the measurement commands (issue #24, item 6)
+    Row("predict: --limit beyond the documented range (1e31 m)",
+        args=["predict", "case.ini", "--limit", "nose_settlement=1e31 m",
+              "-o", "PRED.h5"],
+        expect=["--limit", "nose_settlement", "1 m"]),
+    Row("predict: bad input leaves no PRED.h5.work",
+        args=["predict", "case.ini", "--limit", "nose_settlement=1 mm",
+              "-o", "PRED.h5", "--set", "predict.cycles=1e300"],
+        expect=["predict.cycles"]),
+    Row("predict: -o a directory names it",
+        args=["predict", "case.ini", "--limit", "nose_settlement=1 mm",
+              "-o", "sub"], expect=["-o sub", "directory"],
+        setup=lambda d, b: os.mkdir(os.path.join(d, "sub"))),
+    Row("calibrate: --fit with a trailing comma",
+        args=["calibrate", "default", "camp.h5"] + GEOM +
+             ["--fit", "settlement.plastic_constant,", "-o", "fit.h5"],
+        setup=chain_files(*CAMP), expect=["--fit", "settlement.plastic_constant,",
+                                    "empty"]),
+    Row("calibrate: --fit with two commas in a row",
+        args=["calibrate", "default", "camp.h5"] + GEOM +
+             ["--fit", "settlement.plastic_constant,,track.bed_stiffness",
+              "-o", "fit.h5"],
+        setup=chain_files(*CAMP), expect=["--fit", "empty"]),
+    Row("calibrate: --fit longterm.cycles",
+        args=["calibrate", "default", "camp.h5"] + GEOM +
+             ["--fit", "longterm.cycles", "-o", "fit.h5"],
+        setup=chain_files(*CAMP), expect=["--fit", "longterm.cycles", "[longterm]"]),
+    Row("calibrate: -o the campaign file",
+        args=["calibrate", "default", "camp.h5"] + GEOM +
+             ["--fit", "settlement.plastic_constant", "-o", "camp.h5"],
+        setup=chain_files(*CAMP), expect=["-o camp.h5", "campaign file"]),
+    Row("calibrate: -o a directory names it",
+        args=["calibrate", "default", "camp.h5"] + GEOM +
+             ["--fit", "settlement.plastic_constant", "-o", "sub"],
+        setup=lambda d, b: (chain_files(*CAMP)(d, b),
+                            os.mkdir(os.path.join(d, "sub"))),
+        expect=["-o sub", "directory"]),
+    Row("sensor: -o a directory names it",
+        args=["sensor", "life.h5", "-o", "sub"],
+        setup=lambda d, b: (chain_files("life.h5")(d, b),
+                            os.mkdir(os.path.join(d, "sub"))),
+        expect=["-o sub", "directory"]),
+    Row("trajectory: -o a directory names it",
+        args=["trajectory", "rec5000.h5", "-o", "sub"],
+        setup=lambda d, b: (chain_files("rec5000.h5")(d, b),
+                            os.mkdir(os.path.join(d, "sub"))),
+        expect=["-o sub", "directory"]),
+    Row("campaign: -o a directory names it",
+        args=["campaign", "traj5000.h5", "traj15000.h5", "-o", "sub"],
+        setup=lambda d, b: (chain_files("traj5000.h5", "traj15000.h5")(d, b),
+                            os.mkdir(os.path.join(d, "sub"))),
+        expect=["-o sub", "directory"]),
+    Row("campaign: -o an input trajectory",
+        args=["campaign", "traj5000.h5", "traj15000.h5", "-o",
+              "traj15000.h5"],
+        setup=chain_files("traj5000.h5", "traj15000.h5"),
+        expect=["-o traj15000.h5", "input trajectory"]),
+]
+
+
 def main():
     args = [a for a in sys.argv[1:] if not a.startswith("--")]
     if "--list" in sys.argv:
@@ -1051,6 +1165,8 @@ def main():
         return 1 if failed else 0
     finally:
         shutil.rmtree(work, ignore_errors=True)
+        if "dir" in _CHAIN:
+            shutil.rmtree(_CHAIN["dir"], ignore_errors=True)
 
 
 if __name__ == "__main__":
