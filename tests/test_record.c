@@ -25,7 +25,8 @@ static xd_record *make(size_t n, int with_x, size_t n_v) {
   }
   for (size_t k = 0; k < n_v; ++k) r->v[k] = 27.5;
   r->tonnage = 12.4e9;
-  r->nose_position = 17.0;
+  /* the nose on the record (x from 11.875 m; 0 m by the speed alone) */
+  r->nose_position = with_x ? 12.0 : 0.5;
   snprintf(r->crossing, sizeof r->crossing, "W12");
   snprintf(r->date, sizeof r->date, "2016-05-04");
   snprintf(r->source, sizeof r->source, "test");
@@ -48,7 +49,7 @@ static void test_roundtrip(void **state) {
   }
   assert_null(b->v);
   XD_ASSERT_REL(b->tonnage, 12.4e9, 1e-12);
-  XD_ASSERT_REL(b->nose_position, 17.0, 1e-15);
+  XD_ASSERT_REL(b->nose_position, 12.0, 1e-15);
   assert_string_equal(b->crossing, "W12");
   assert_string_equal(b->date, "2016-05-04");
   XD_ASSERT_REL(b->fs, 2e4, 1e-9);

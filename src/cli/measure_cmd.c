@@ -15,6 +15,7 @@
 #include "cli/cli_impl.h"
 #include "cli/measure_cmd.h"
 #include "core/number_impl.h"
+#include "core/sysmem_impl.h"
 
 static const char sensor_usage[] =
     "usage: crossdyn sensor SIM.h5 -o REC.h5 [--cycle N] [--set KEY=VALUE]...\n"
@@ -154,6 +155,24 @@ static int from_snapshot(sensor_state *S, const char *path, double wanted,
   return rc;
 }
 
+/* The pass at the sensor's rate and the record (t, acceleration,
+ * position and the resampler's work: about 8 doubles a sample) against 3/4
+ * of the machine's memory, before anything is allocated. */
+static int check_sensor_memory(const char *sim, const xd_params *p,
+                               xd_error *err) {
+  const double T = (p->vehicle.x_end - p->vehicle.x_start) / p->vehicle.speed;
+  const double need = xd_params_memory_estimate(p) +
+                      (T * p->sensor.sample_rate + 1.0) * 8.0 * sizeof(double);
+  const double avail = xd_memory_budget();
+  if (need <= avail) return XD_OK;
+  return xd_error_set(err, XD_ERR_INPUT,
+                      "%s: [sensor] sample_rate = %g Hz over the pass's %g s "
+                      "needs about %.3g GiB, more than 3/4 of this machine's "
+                      "%.3g GiB; expected a lower rate",
+                      sim, p->sensor.sample_rate, T, need / 1073741824.0,
+                      avail / 0.75 / 1073741824.0);
+}
+
 static int run_sensor(const xd_cli_measure_args *a, sensor_state *S,
                       xd_error *err) {
   const char *sim = a->inputs[0];
@@ -170,6 +189,7 @@ static int run_sensor(const xd_cli_measure_args *a, sensor_state *S,
   const xd_solver_type *type = xd_solver_of(p);
   const int fixed = type && (type->caps & XD_SOLVER_FIXED_STEP);
   if (!fixed) p->solver.output_interval = 1.0 / p->sensor.sample_rate;
+  XD_TRY(check_sensor_memory(sim, p, err));
   XD_TRY(xd_beam_create_from_params(&p->track, &S->beam, err));
   XD_TRY(xd_geometry_create_text(&p->geometry, sim, S->rec.table_text,
                                  S->rec.table_len, &S->geom, err));

@@ -155,10 +155,22 @@ static int window(xd_compare *c, xd_error *err) {
                         "%s: no /input/parameters/vehicle/x_start and x_end "
                         "for the envelopes' window: give --window X0,X1",
                         c->ref.path);
+  const int given = !isnan(c->opt.window_lo) || !isnan(c->opt.window_hi);
   if (needs && !(c->win_hi > c->win_lo))
     return xd_error_set(err, XD_ERR_INPUT,
-                        "the window [%.9g m, %.9g m] is empty", c->win_lo,
-                        c->win_hi);
+                        "%sthe window [%.9g m, %.9g m] is empty",
+                        given ? "--window: " : "", c->win_lo, c->win_hi);
+  size_t inside = 0; /* REF's nodes in a window given */
+  for (size_t i = 0; given && needs && i < c->ref.n_x; ++i)
+    inside += c->ref.x[i] >= c->win_lo && c->ref.x[i] <= c->win_hi;
+  if (given && needs && inside < 2)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "--window %.9g m,%.9g m: outside the data (%zu of "
+                        "%s's nodes in it, x in [%.9g m, %.9g m]); expected "
+                        "a window holding at least two",
+                        c->win_lo, c->win_hi, inside, c->ref.path,
+                        c->ref.n_x ? c->ref.x[0] : NAN,
+                        c->ref.n_x ? c->ref.x[c->ref.n_x - 1] : NAN);
   return XD_OK;
 }
 

@@ -14,6 +14,7 @@
 #include "crossdyn/solver.h"
 #include "io/case_impl.h"
 #include "io/units_impl.h"
+#include "core/sysmem_impl.h"
 
 static const xd_case_entry *find_entry_c(const xd_case *c, const char *section,
                                          const char *key) {
@@ -238,6 +239,18 @@ static int check_grid(const xd_case *c, const xd_params *p, xd_error *err) {
   return XD_OK;
 }
 
+/* Of two keys of a section that conflict, the one given later is to blame:
+ * a --set (line 0) after the file, else the later line; 1 when key a is. */
+static int given_later(const xd_case *c, const char *section, const char *a,
+                       const char *b) {
+  const xd_case_entry *ea = find_entry_c(c, section, a);
+  const xd_case_entry *eb = find_entry_c(c, section, b);
+  if (!ea) return 0;
+  if (!eb) return 1;
+  if ((ea->line == 0) != (eb->line == 0)) return ea->line == 0;
+  return ea->line == 0 ? ea > eb : ea->line > eb->line;
+}
+
 static int check_path(const xd_case *c, const xd_params *p, xd_error *err) {
   char o[XD_PATH_MAX + 32];
   const xd_vehicle_params *v = &p->vehicle;
@@ -255,6 +268,14 @@ static int check_path(const xd_case *c, const xd_params *p, xd_error *err) {
                         "%s: [vehicle] x_end = %.6g m lies outside the beam; "
                         "expected a value in [0, length = %.6g m]",
                         o, v->x_end, L);
+  }
+  if (v->x_end <= v->x_start && given_later(c, "vehicle", "x_start", "x_end")) {
+    origin_of(c, "vehicle", "x_start", o, sizeof o);
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [vehicle] x_start = %.6g m is not before x_end = "
+                        "%.6g m; expected x_start < x_end (the wheel runs in "
+                        "+x)",
+                        o, v->x_start, v->x_end);
   }
   if (v->x_end <= v->x_start) {
     origin_of(c, "vehicle", "x_end", o, sizeof o);
@@ -475,9 +496,7 @@ double xd_params_memory_estimate(const xd_params *p) {
 }
 
 static int check_memory(const xd_case *c, const xd_params *p, xd_error *err) {
-  long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
-  double avail = pages > 0 && page > 0 ? 0.75 * (double)pages * (double)page
-                                       : 8.0 * 1024 * 1024 * 1024;
+  double avail = xd_memory_budget();
   double need = xd_params_memory_estimate(p);
   if (need <= avail) return XD_OK;
   char o[XD_PATH_MAX + 32];

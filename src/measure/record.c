@@ -68,6 +68,24 @@ static int check_time(const xd_record *r, xd_error *err) {
   return XD_OK;
 }
 
+/* The nose (root attribute nose_position, or [record] nose_position) lies
+ * on the record: within its positions (from 0 by the speed without them). */
+static int check_nose(const xd_record *r, xd_error *err) {
+  if (isnan(r->nose_position)) return XD_OK; /* not given */
+  double x0 = r->x ? r->x[0] : 0.0, x1 = r->x ? r->x[r->n - 1] : 0.0;
+  for (size_t k = 1; !r->x && k < r->n; ++k)
+    x1 += 0.5 * (xd_record_speed(r, k) + xd_record_speed(r, k - 1)) *
+          (r->t[k] - r->t[k - 1]);
+  if (isfinite(r->nose_position) && r->nose_position >= x0 &&
+      r->nose_position <= x1)
+    return XD_OK;
+  return xd_error_set(err, XD_ERR_INPUT,
+                      "%s: nose_position = %g m ([record] nose_position or "
+                      "the root attribute) is outside the record's positions "
+                      "[%g m, %g m]",
+                      r->source, r->nose_position, x0, x1);
+}
+
 int xd_record_check(const xd_record *r, xd_error *err) {
   XD_TRY(check_time(r, err));
   for (size_t k = 0; k < r->n; ++k)
@@ -93,10 +111,7 @@ int xd_record_check(const xd_record *r, xd_error *err) {
     if (!isfinite(r->v[k]) || !(r->v[k] > 0.0))
       return bad_row(r, "/record/speed", k, "expected a finite speed > 0",
                      r->v[k], err);
-  if (!isfinite(r->nose_position) && !isnan(r->nose_position))
-    return xd_error_set(err, XD_ERR_INPUT, "%s: nose_position is not finite",
-                        r->source);
-  return XD_OK;
+  return check_nose(r, err);
 }
 
 double xd_record_speed(const xd_record *r, size_t k) {

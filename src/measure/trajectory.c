@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/sysmem_impl.h"
 #include "crossdyn/trajectory.h"
 #include "measure/filter_impl.h"
 
@@ -95,6 +96,32 @@ static int check_params(const xd_record *r, const xd_trajectory_params *p,
     return xd_error_set(err, XD_ERR_INPUT,
                         "%s: [trajectory] dx = %g m must be positive", src(r),
                         p->dx);
+  return XD_OK;
+}
+
+/* The output grid against the band and the memory, before anything is
+ * allocated: dx resolves lambda_min (the band-pass in x needs dx <=
+ * lambda_min / 2.5), and the grid over the record's distance, with the
+ * record's own series and the filters' work (about 8 doubles a sample),
+ * fits in 3/4 of the machine's memory. */
+static int check_grid(const xd_record *r, const xd_trajectory_params *p,
+                      xd_error *err) {
+  if (!(p->dx <= p->lambda_min / 2.5))
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [trajectory] dx = %g m: the band-pass in x "
+                        "needs dx <= lambda_min / 2.5 = %g m ([trajectory] "
+                        "lambda_min = %g m); expected a finer dx",
+                        src(r), p->dx, p->lambda_min / 2.5, p->lambda_min);
+  const double L = distance(r);
+  const double need = (L / p->dx + 1.0 + (double)r->n) * 8.0 * sizeof(double);
+  const double avail = xd_memory_budget();
+  if (!(need <= avail))
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [trajectory] dx = %g m over the record's %g m "
+                        "needs about %.3g GiB, more than 3/4 of this "
+                        "machine's %.3g GiB; expected a coarser dx",
+                        src(r), p->dx, L, need / 1073741824.0,
+                        avail / 0.75 / 1073741824.0);
   return XD_OK;
 }
 
@@ -408,6 +435,7 @@ int xd_trajectory_compute(const xd_record *r, const xd_trajectory_params *p,
   *out = NULL;
   XD_TRY(check_params(r, p, err));
   XD_TRY(xd_record_check(r, err));
+  XD_TRY(check_grid(r, p, err));
   xd_trajectory *t = NULL;
   XD_TRY(alloc_traj(p, &t, err));
   int rc = plan(r, p, t, err);
