@@ -72,6 +72,18 @@ add_test(NAME faults
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/faults/faults.py
                  $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR})
 set_tests_properties(faults PROPERTIES LABELS validation TIMEOUT 900 RUN_SERIAL TRUE)
+# The HDF5 readers against mutated inputs (tests/faults/mutate.py: truncation,
+# byte flips, h5py edits of dtype, rank, size, NaN, missing objects): 48
+# mutants in the unit run (about 10 s), 320 in the slow one.
+add_test(NAME faults_mutate
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/faults/mutate.py
+                 $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR} --count 48)
+set_tests_properties(faults_mutate PROPERTIES LABELS unit TIMEOUT 300)
+add_test(NAME faults_mutate_slow
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/faults/mutate.py
+                 $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR} --count 320
+                 --seed 99)
+set_tests_properties(faults_mutate_slow PROPERTIES LABELS slow TIMEOUT 1800)
 
 # crossdyn sweep from the command line: serial and `mpirun -n 2` runs of a
 # tiny sweep compared file by file, restart, --case, --index, SIGINT and a

@@ -15,12 +15,17 @@ static int damaged(const xd_h5_ctx *c, const char *dpath, const char *why) {
                       c->file, dpath[0] == '/' ? "" : "/", dpath, why);
 }
 
+/* The _FillValue attribute: a scalar double, XD_FILL_VALUE. */
 static int has_fill(hid_t ds) {
   if (H5Aexists(ds, "_FillValue") <= 0) return 0;
   hid_t a = H5Aopen(ds, "_FillValue", H5P_DEFAULT);
+  hid_t t = a >= 0 ? H5Aget_type(a) : -1, sp = a >= 0 ? H5Aget_space(a) : -1;
   double v = 0.0;
-  int ok = a >= 0 && H5Aread(a, H5T_NATIVE_DOUBLE, &v) >= 0 &&
-           v == XD_FILL_VALUE;
+  int ok = t >= 0 && H5Tget_class(t) == H5T_FLOAT && sp >= 0 &&
+           H5Sget_simple_extent_npoints(sp) == 1 &&
+           H5Aread(a, H5T_NATIVE_DOUBLE, &v) >= 0 && v == XD_FILL_VALUE;
+  if (t >= 0) H5Tclose(t);
+  if (sp >= 0) H5Sclose(sp);
   if (a >= 0) H5Aclose(a);
   return ok;
 }
@@ -100,6 +105,9 @@ int xd_h5_check_numbers(const xd_h5_ctx *c, hid_t loc, const char *dpath,
     snprintf(why, sizeof why, "has %llu columns, not the %llu of /mesh/x",
              (unsigned long long)dims[1], (unsigned long long)ncols);
     rc = damaged(c, dpath, why);
+  } else if (H5Aexists(ds, "_FillValue") > 0 && !has_fill(ds)) {
+    rc = damaged(c, dpath, "has a _FillValue attribute other than the one "
+                 "this program writes (9.9692099683868690e+36)");
   } else {
     hsize_t nrows = r == 0 ? 1 : (rows ? rows : dims[0]);
     if (r == 0) dims[0] = 1;
@@ -147,9 +155,64 @@ typedef struct {
   int rc;
 } tree_ctx;
 
+typedef struct {
+  const xd_h5_ctx *c;
+  const char *obj; /* the object's path, for messages */
+  int rc;
+} attr_ctx;
+
+/* A numeric attribute: every value finite (a _FillValue is checked with
+ * its dataset). */
+static herr_t visit_attr(hid_t loc, const char *name, const H5A_info_t *info,
+                         void *data) {
+  (void)info;
+  attr_ctx *A = data;
+  if (strcmp(name, "_FillValue") == 0) return 0;
+  hid_t a = H5Aopen(loc, name, H5P_DEFAULT);
+  hid_t t = a >= 0 ? H5Aget_type(a) : -1, sp = a >= 0 ? H5Aget_space(a) : -1;
+  H5T_class_t cl = t >= 0 ? H5Tget_class(t) : H5T_NO_CLASS;
+  hssize_t n = sp >= 0 ? H5Sget_simple_extent_npoints(sp) : -1;
+  if (a < 0 || n < 0) {
+    A->rc = xd_error_set(A->c->err, XD_ERR_INPUT, "%s: attribute %s of %s "
+                         "cannot be opened: the file is damaged",
+                         A->c->file, name, A->obj);
+  } else if ((cl == H5T_FLOAT || cl == H5T_INTEGER) && n > 0 && n <= 65536) {
+    double *v = malloc((size_t)n * sizeof *v);
+    if (!v)
+      A->rc = xd_error_set(A->c->err, XD_ERR_NOMEM, "out of memory");
+    else if (H5Aread(a, H5T_NATIVE_DOUBLE, v) < 0)
+      A->rc = xd_error_set(A->c->err, XD_ERR_INPUT, "%s: attribute %s of %s "
+                           "cannot be read: the file is damaged",
+                           A->c->file, name, A->obj);
+    for (hssize_t k = 0; v && A->rc == XD_OK && k < n; ++k)
+      if (!isfinite(v[k]))
+        A->rc = xd_error_set(A->c->err, XD_ERR_INPUT,
+                             "%s: attribute %s of %s holds %g: the file is "
+                             "damaged or not one this program wrote",
+                             A->c->file, name, A->obj, v[k]);
+    free(v);
+  }
+  if (t >= 0) H5Tclose(t);
+  if (sp >= 0) H5Sclose(sp);
+  if (a >= 0) H5Aclose(a);
+  return A->rc == XD_OK ? 0 : 1;
+}
+
 static herr_t visit(hid_t obj, const char *name, const H5O_info_t *info,
                     void *data) {
   tree_ctx *T = data;
+  char opath[1024];
+  snprintf(opath, sizeof opath, "%s%s", name[0] == '.' ? "" : "/",
+           name[0] == '.' ? "/" : name);
+  attr_ctx A = {T->c, opath, XD_OK};
+  hsize_t idx = 0;
+  if (H5Aiterate_by_name(obj, name, H5_INDEX_NAME, H5_ITER_NATIVE, &idx,
+                         visit_attr, &A, H5P_DEFAULT) < 0 &&
+      A.rc == XD_OK)
+    A.rc = xd_error_set(T->c->err, XD_ERR_INPUT, "%s: the attributes of %s "
+                        "cannot be listed: the file is damaged",
+                        T->c->file, opath);
+  if ((T->rc = A.rc) != XD_OK) return 1;
   if (info->type != H5O_TYPE_DATASET) return 0;
   size_t ns = T->skip ? strlen(T->skip) : 0;
   if (ns && strncmp(name, T->skip, ns) == 0 &&

@@ -335,11 +335,14 @@ int xd_output_longterm_jump(xd_output *o, const xd_longterm_jump *j,
   return rc;
 }
 
-/* Read row `row` of a dataset (rank 1: one value). */
+/* Read row `row` of a dataset (rank 1: one value); a file that does not
+ * give it is bad input naming the file and the dataset. */
 static int read_row(xd_output *o, hid_t g, const char *name, hsize_t row,
                     double *buf, size_t ncols, xd_error *err) {
   hid_t ds = H5Dopen2(g, name, H5P_DEFAULT);
-  if (ds < 0) return fail(o, err, "open dataset", name);
+  if (ds < 0)
+    return xd_error_set(err, XD_ERR_INPUT, "%s: dataset %s/%s cannot be "
+                        "opened: the file is damaged", o->path, LT, name);
   hid_t fs = H5Dget_space(ds);
   hsize_t start[2] = {row, 0}, count[2] = {1, ncols};
   hsize_t mcount = ncols ? ncols : 1;
@@ -347,7 +350,10 @@ static int read_row(xd_output *o, hid_t g, const char *name, hsize_t row,
   int rc = XD_OK;
   if (H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) < 0 ||
       H5Dread(ds, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, buf) < 0)
-    rc = fail(o, err, "read dataset", name);
+    rc = xd_error_set(err, XD_ERR_INPUT, "%s: dataset %s/%s cannot be read "
+                      "(row %llu of %zu values): the file is damaged",
+                      o->path, LT, name, (unsigned long long)row,
+                      ncols ? ncols : 1);
   H5Sclose(ms);
   H5Sclose(fs);
   H5Dclose(ds);
@@ -481,6 +487,8 @@ int xd_output_open_restart(const char *path, xd_output **out,
 int xd_output_read_snapshot(const char *path, double wanted, size_t n_nodes,
                             double *cycle, double *stiffness,
                             double *settlement, xd_error *err) {
+  /* the whole file first: a damaged one is bad input naming the dataset */
+  XD_TRY(xd_output_check_file(path, NULL, LT, err));
   xd_output o;
   memset(&o, 0, sizeof o);
   snprintf(o.path, sizeof o.path, "%s", path);
@@ -530,6 +538,25 @@ int xd_output_read_snapshot(const char *path, double wanted, size_t n_nodes,
 
 /* ---- checking a file before it is trusted (xd_output_check_file) ---- */
 
+/* A /longterm dataset that a restart appends to: extendible in its rows
+ * (the layout create_ext makes), checked after xd_h5_check_numbers. */
+static int check_extendible(const xd_h5_ctx *c, hid_t f, const char *p) {
+  hid_t ds = H5Dopen2(f, p, H5P_DEFAULT);
+  hid_t sp = ds >= 0 ? H5Dget_space(ds) : -1;
+  hsize_t dims[2] = {0, 0}, maxd[2] = {0, 0};
+  int ok = sp >= 0 && H5Sget_simple_extent_ndims(sp) >= 1 &&
+           H5Sget_simple_extent_ndims(sp) <= 2 &&
+           H5Sget_simple_extent_dims(sp, dims, maxd) >= 0 &&
+           maxd[0] == H5S_UNLIMITED;
+  if (sp >= 0) H5Sclose(sp);
+  if (ds >= 0) H5Dclose(ds);
+  if (ok) return XD_OK;
+  return xd_error_set(c->err, XD_ERR_INPUT,
+                      "%s: dataset %s is not extendible in its rows: the "
+                      "file is damaged or not one this program wrote",
+                      c->file, p);
+}
+
 /* The /longterm datasets of the layout, rows [0, n) of each, and the jump
  * rows the last snapshot logged. */
 static int check_longterm(const xd_h5_ctx *c, hid_t f, hsize_t nn,
@@ -551,16 +578,20 @@ static int check_longterm(const xd_h5_ctx *c, hid_t f, hsize_t nn,
     if (i == N_SCALARS - 1) hi = XD_MAX_CYCLES;
     XD_TRY(xd_h5_check_numbers(c, f, p, 1, n, 0, i == 4 ? -HUGE_VAL : 0.0,
                                hi));
+    XD_TRY(check_extendible(c, f, p));
   }
   for (size_t i = 0; i < N_FIELDS; ++i) {
     snprintf(p, sizeof p, "%s/%s", LT, fields[i].name);
     XD_TRY(xd_h5_check_numbers(c, f, p, 2, n, nn, -HUGE_VAL, HUGE_VAL));
+    XD_TRY(check_extendible(c, f, p));
   }
   for (size_t l = 0; xd_settlement_laws[l]; ++l)
     for (size_t k = 0; k < xd_settlement_laws[l]->n_fields; ++k) {
       snprintf(p, sizeof p, "%s/%s", LT, xd_settlement_laws[l]->fields[k].name);
-      if (H5Lexists(f, p, H5P_DEFAULT) > 0)
+      if (H5Lexists(f, p, H5P_DEFAULT) > 0) {
         XD_TRY(xd_h5_check_numbers(c, f, p, 2, n, nn, -HUGE_VAL, HUGE_VAL));
+        XD_TRY(check_extendible(c, f, p));
+      }
     }
   double jumps = 0.0;
   xd_output o;
@@ -572,10 +603,12 @@ static int check_longterm(const xd_h5_ctx *c, hid_t f, hsize_t nn,
                  : read_row(&o, g, "jumps_logged", n - 1, &jumps, 0, err);
   if (g >= 0) H5Gclose(g);
   XD_TRY(rc);
-  for (size_t i = 0; jumps > 0.0 && i < N_JUMPVARS; ++i) {
+  for (size_t i = 0; i < N_JUMPVARS; ++i) {
     snprintf(p, sizeof p, "%s/%s", LTJ, jumpvars[i].name);
-    XD_TRY(xd_h5_check_numbers(c, f, p, 1, (hsize_t)jumps, 0, -HUGE_VAL,
-                               HUGE_VAL));
+    if (jumps > 0.0) /* rows beyond the last snapshot's are not trusted */
+      XD_TRY(xd_h5_check_numbers(c, f, p, 1, (hsize_t)jumps, 0, -HUGE_VAL,
+                                 HUGE_VAL));
+    XD_TRY(check_extendible(c, f, p));
   }
   return XD_OK;
 }
