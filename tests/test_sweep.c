@@ -225,6 +225,36 @@ static void test_engine(void **state) {
   for (int ch; (ch = fgetc(f)) != EOF;) lines += ch == '\n';
   fclose(f);
   assert_int_equal(lines, 4);
+  /* a status file whose number does not parse, and one that is not a
+   * status file at all: those cases run again (docs/sweeps.md), the
+   * others are adopted */
+  char st[1200];
+  snprintf(st, sizeof st, "%s/case-0000.status", dir);
+  f = fopen(st, "r");
+  assert_non_null(f);
+  char text[4096];
+  size_t len = fread(text, 1, sizeof text - 1, f);
+  fclose(f);
+  text[len] = '\0';
+  char *num = strstr(text, "nose_settlement ");
+  assert_non_null(num);
+  num += strlen("nose_settlement ");
+  char *eol = strchr(num, '\n');
+  assert_non_null(eol);
+  f = fopen(st, "w"); /* the line's number replaced by "1.2.3" */
+  assert_non_null(f);
+  fprintf(f, "%.*s1.2.3%s", (int)(num - text), text, eol);
+  fclose(f);
+  snprintf(st, sizeof st, "%s/case-0002.status", dir);
+  f = fopen(st, "w");
+  assert_non_null(f);
+  fputs("garbage\n", f);
+  fclose(f);
+  res = xd_sweep_results_create(3, &err);
+  assert_int_equal(xd_sweep_run(sw, &o, res, &err), XD_OK);
+  assert_int_equal(rs.calls, 6);
+  for (size_t i = 0; i < 3; ++i) assert_int_equal(res[i].status, XD_SWEEP_DONE);
+  xd_sweep_results_free(&res, 3);
   xd_sweep_destroy(&sw);
   /* a sweep whose case 2 differs is refused, naming it */
   const char *sp2[] = {"vehicle.speed=80 km/h", "vehicle.speed=90 km/h",
