@@ -350,8 +350,12 @@ def test_readonly(ctx):
             rep.skip(name, "mount not permitted: " + why)
         else:
             try:
+                predict = ["predict", ctx.case, "--quiet", "--limit",
+                           "nose_settlement=1 mm", "--set",
+                           "predict.cycles=1000"]
                 for label, args in (("single pass", pass_short_args(ctx)),
-                                    ("long-term", jumped_args(ctx))):
+                                    ("long-term", jumped_args(ctx)),
+                                    ("predict", predict)):
                     rc, so, err, to = ctx.run(args + ["-o", "ro/out.h5"], base)
                     problems = check_io_failure(
                         ctx, name, rc, err, to, "ro/out.h5",
