@@ -15,6 +15,7 @@
 #include "crossdyn/settlement.h"
 #include <hdf5_hl.h>
 
+#include "io/longterm_impl.h"
 #include "io/output_impl.h"
 
 #define LT "/longterm"
@@ -536,126 +537,9 @@ int xd_output_read_snapshot(const char *path, double wanted, size_t n_nodes,
   return rc;
 }
 
-/* ---- checking a file before it is trusted (xd_output_check_file) ---- */
-
-/* A /longterm dataset that a restart appends to: extendible in its rows
- * (the layout create_ext makes), checked after xd_h5_check_numbers. */
-static int check_extendible(const xd_h5_ctx *c, hid_t f, const char *p) {
-  hid_t ds = H5Dopen2(f, p, H5P_DEFAULT);
-  hid_t sp = ds >= 0 ? H5Dget_space(ds) : -1;
-  hsize_t dims[2] = {0, 0}, maxd[2] = {0, 0};
-  int ok = sp >= 0 && H5Sget_simple_extent_ndims(sp) >= 1 &&
-           H5Sget_simple_extent_ndims(sp) <= 2 &&
-           H5Sget_simple_extent_dims(sp, dims, maxd) >= 0 &&
-           maxd[0] == H5S_UNLIMITED;
-  if (sp >= 0) H5Sclose(sp);
-  if (ds >= 0) H5Dclose(ds);
-  if (ok) return XD_OK;
-  return xd_error_set(c->err, XD_ERR_INPUT,
-                      "%s: dataset %s is not extendible in its rows: the "
-                      "file is damaged or not one this program wrote",
-                      c->file, p);
-}
-
-/* The /longterm datasets of the layout, rows [0, n) of each, and the jump
- * rows the last snapshot logged. */
-static int check_longterm(const xd_h5_ctx *c, hid_t f, hsize_t nn,
-                          xd_error *err) {
-  hid_t ds = H5Dopen2(f, LT "/cycle", H5P_DEFAULT);
-  hsize_t n = 0;
-  int bad = ds < 0 || xd_h5_dims(ds, 1, &n) != 0;
-  if (ds >= 0) H5Dclose(ds);
-  if (bad || n == 0)
-    return xd_error_set(err, XD_ERR_INPUT,
-                        "%s: dataset %s/cycle %s: the file is damaged or not "
-                        "one this program wrote",
-                        c->file, LT, bad ? "is missing or not 1-D"
-                                         : "holds no complete snapshot");
-  char p[256];
-  for (size_t i = 0; i < N_SCALARS; ++i) {
-    snprintf(p, sizeof p, "%s/%s", LT, scalars[i].name);
-    double hi = i == 0 || i == 4 ? HUGE_VAL : XD_MAX_CYCLES * 16.0;
-    if (i == N_SCALARS - 1) hi = XD_MAX_CYCLES;
-    XD_TRY(xd_h5_check_numbers(c, f, p, 1, n, 0, i == 4 ? -HUGE_VAL : 0.0,
-                               hi));
-    XD_TRY(check_extendible(c, f, p));
-  }
-  for (size_t i = 0; i < N_FIELDS; ++i) {
-    snprintf(p, sizeof p, "%s/%s", LT, fields[i].name);
-    XD_TRY(xd_h5_check_numbers(c, f, p, 2, n, nn, -HUGE_VAL, HUGE_VAL));
-    XD_TRY(check_extendible(c, f, p));
-  }
-  for (size_t l = 0; xd_settlement_laws[l]; ++l)
-    for (size_t k = 0; k < xd_settlement_laws[l]->n_fields; ++k) {
-      snprintf(p, sizeof p, "%s/%s", LT, xd_settlement_laws[l]->fields[k].name);
-      if (H5Lexists(f, p, H5P_DEFAULT) > 0) {
-        XD_TRY(xd_h5_check_numbers(c, f, p, 2, n, nn, -HUGE_VAL, HUGE_VAL));
-        XD_TRY(check_extendible(c, f, p));
-      }
-    }
-  double jumps = 0.0;
-  xd_output o;
-  memset(&o, 0, sizeof o);
-  snprintf(o.path, sizeof o.path, "%s", c->file);
-  o.file = f;
-  hid_t g = H5Gopen2(f, LT, H5P_DEFAULT);
-  int rc = g < 0 ? XD_ERR_INPUT
-                 : read_row(&o, g, "jumps_logged", n - 1, &jumps, 0, err);
-  if (g >= 0) H5Gclose(g);
-  XD_TRY(rc);
-  for (size_t i = 0; i < N_JUMPVARS; ++i) {
-    snprintf(p, sizeof p, "%s/%s", LTJ, jumpvars[i].name);
-    if (jumps > 0.0) /* rows beyond the last snapshot's are not trusted */
-      XD_TRY(xd_h5_check_numbers(c, f, p, 1, (hsize_t)jumps, 0, -HUGE_VAL,
-                                 HUGE_VAL));
-    XD_TRY(check_extendible(c, f, p));
-  }
-  return XD_OK;
-}
-
-static int check_open(hid_t f, const char *label, const char *need,
-                      xd_error *err) {
-  xd_h5_ctx c = {label, err};
-  hid_t x = H5Lexists(f, "/mesh", H5P_DEFAULT) > 0 &&
-                    H5Lexists(f, "/mesh/x", H5P_DEFAULT) > 0
-                ? H5Dopen2(f, "/mesh/x", H5P_DEFAULT)
-                : -1;
-  hsize_t nn = 0;
-  if (x >= 0 && xd_h5_dims(x, 1, &nn) != 0) nn = 0;
-  if (x >= 0) H5Dclose(x);
-  if (nn < 2)
-    return xd_error_set(err, XD_ERR_INPUT,
-                        "%s: dataset /mesh/x is missing or not a 1-D grid: "
-                        "the file is damaged or not one this program wrote",
-                        label);
-  XD_TRY(xd_h5_check_numbers(&c, f, "/mesh/x", 1, 0, 0, -HUGE_VAL, HUGE_VAL));
-  XD_TRY(xd_h5_check_tree(&c, f, "longterm"));
-  int lt = H5Lexists(f, "longterm", H5P_DEFAULT) > 0;
-  if (need && strcmp(need, LT) == 0 && !lt)
-    return xd_error_set(err, XD_ERR_INPUT,
-                        "%s: no /longterm: a single pass, not a lifecycle "
-                        "file to continue",
-                        label);
-  if (need && strcmp(need, "/pass") == 0 &&
-      H5Lexists(f, "pass", H5P_DEFAULT) <= 0)
-    return xd_error_set(err, XD_ERR_INPUT,
-                        "%s: group /pass is missing: the file is damaged or "
-                        "not one this program wrote",
-                        label);
-  return lt ? check_longterm(&c, f, nn, err) : XD_OK;
-}
-
-int xd_output_check_file(const char *path, const char *label,
-                         const char *need, xd_error *err) {
-  if (!label) label = path;
-  xd_h5_quiet q;
-  xd_h5_quiet_begin(&q);
-  hid_t f = H5Fis_hdf5(path) > 0 ? H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT)
-                                 : -1;
-  int rc = f < 0 ? xd_error_set(err, XD_ERR_INPUT,
-                                "%s: cannot open as an HDF5 file", label)
-                 : check_open(f, label, need, err);
-  if (f >= 0) H5Fclose(f);
-  xd_h5_quiet_end(&q);
-  return rc;
+size_t xd_lt_names(int kind, const char **names, size_t max) {
+  const lt_var *t = kind == 0 ? fields : kind == 1 ? scalars : jumpvars;
+  size_t n = kind == 0 ? N_FIELDS : kind == 1 ? N_SCALARS : N_JUMPVARS;
+  for (size_t i = 0; i < n && i < max; ++i) names[i] = t[i].name;
+  return n;
 }
