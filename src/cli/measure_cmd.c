@@ -14,6 +14,8 @@
 
 #include "cli/cli_impl.h"
 #include "cli/measure_cmd.h"
+#include "core/number_impl.h"
+#include "core/sysmem_impl.h"
 
 static const char sensor_usage[] =
     "usage: crossdyn sensor SIM.h5 -o REC.h5 [--cycle N] [--set KEY=VALUE]...\n"
@@ -58,10 +60,8 @@ int xd_cli_measure_parse(int argc, char **argv, const char *usage,
       if (last) return xd_cli_usage("--compare needs a long-term file", NULL, usage);
       a->compare = argv[++i];
     } else if (strcmp(s, "--cycle") == 0) {
-      char *end = NULL;
       if (last) return xd_cli_usage("--cycle needs a number", NULL, usage);
-      a->cycle = strtod(argv[++i], &end);
-      if (end == argv[i] || *end || !(a->cycle >= 0.0) || !isfinite(a->cycle))
+      if (xd_number_parse(argv[++i], &a->cycle) != 0 || !(a->cycle >= 0.0))
         return xd_cli_usage("--cycle: expected a cycle count >= 0", argv[i],
                             usage);
     } else if (strcmp(s, "--quiet") == 0 || strcmp(s, "-q") == 0) {
@@ -155,6 +155,24 @@ static int from_snapshot(sensor_state *S, const char *path, double wanted,
   return rc;
 }
 
+/* The pass at the sensor's rate and the record (t, acceleration,
+ * position and the resampler's work: about 8 doubles a sample) against 3/4
+ * of the machine's memory, before anything is allocated. */
+static int check_sensor_memory(const char *sim, const xd_params *p,
+                               xd_error *err) {
+  const double T = (p->vehicle.x_end - p->vehicle.x_start) / p->vehicle.speed;
+  const double need = xd_params_memory_estimate(p) +
+                      (T * p->sensor.sample_rate + 1.0) * 8.0 * sizeof(double);
+  const double avail = xd_memory_budget();
+  if (need <= avail) return XD_OK;
+  return xd_error_set(err, XD_ERR_INPUT,
+                      "%s: [sensor] sample_rate = %g Hz over the pass's %g s "
+                      "needs about %.3g GiB, more than 3/4 of this machine's "
+                      "%.3g GiB; expected a lower rate",
+                      sim, p->sensor.sample_rate, T, need / 1073741824.0,
+                      avail / 0.75 / 1073741824.0);
+}
+
 static int run_sensor(const xd_cli_measure_args *a, sensor_state *S,
                       xd_error *err) {
   const char *sim = a->inputs[0];
@@ -164,12 +182,14 @@ static int run_sensor(const xd_cli_measure_args *a, sensor_state *S,
   const char *sections[] = {"sensor", "record", NULL};
   XD_TRY(xd_cli_apply_sets(S->c, a, sections, err));
   XD_TRY(xd_case_resolve(S->c, &S->p, NULL, err));
-  XD_TRY(xd_cli_check_output_path(a->out, "-o", sim, NULL, err));
+  const xd_cli_input in[] = {{sim, "is the simulation file"}};
+  XD_TRY(xd_cli_check_output_against(a->out, "-o", in, 1, err));
   xd_params *p = &S->p;
   /* the adaptive solvers sample at the sensor's rate (dense output) */
   const xd_solver_type *type = xd_solver_of(p);
   const int fixed = type && (type->caps & XD_SOLVER_FIXED_STEP);
   if (!fixed) p->solver.output_interval = 1.0 / p->sensor.sample_rate;
+  XD_TRY(check_sensor_memory(sim, p, err));
   XD_TRY(xd_beam_create_from_params(&p->track, &S->beam, err));
   XD_TRY(xd_geometry_create_text(&p->geometry, sim, S->rec.table_text,
                                  S->rec.table_len, &S->geom, err));

@@ -15,6 +15,7 @@
 #include "crossdyn/settlement.h"
 #include <hdf5_hl.h>
 
+#include "io/longterm_impl.h"
 #include "io/output_impl.h"
 
 #define LT "/longterm"
@@ -335,11 +336,14 @@ int xd_output_longterm_jump(xd_output *o, const xd_longterm_jump *j,
   return rc;
 }
 
-/* Read row `row` of a dataset (rank 1: one value). */
+/* Read row `row` of a dataset (rank 1: one value); a file that does not
+ * give it is bad input naming the file and the dataset. */
 static int read_row(xd_output *o, hid_t g, const char *name, hsize_t row,
                     double *buf, size_t ncols, xd_error *err) {
   hid_t ds = H5Dopen2(g, name, H5P_DEFAULT);
-  if (ds < 0) return fail(o, err, "open dataset", name);
+  if (ds < 0)
+    return xd_error_set(err, XD_ERR_INPUT, "%s: dataset %s/%s cannot be "
+                        "opened: the file is damaged", o->path, LT, name);
   hid_t fs = H5Dget_space(ds);
   hsize_t start[2] = {row, 0}, count[2] = {1, ncols};
   hsize_t mcount = ncols ? ncols : 1;
@@ -347,7 +351,10 @@ static int read_row(xd_output *o, hid_t g, const char *name, hsize_t row,
   int rc = XD_OK;
   if (H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) < 0 ||
       H5Dread(ds, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, buf) < 0)
-    rc = fail(o, err, "read dataset", name);
+    rc = xd_error_set(err, XD_ERR_INPUT, "%s: dataset %s/%s cannot be read "
+                      "(row %llu of %zu values): the file is damaged",
+                      o->path, LT, name, (unsigned long long)row,
+                      ncols ? ncols : 1);
   H5Sclose(ms);
   H5Sclose(fs);
   H5Dclose(ds);
@@ -481,6 +488,8 @@ int xd_output_open_restart(const char *path, xd_output **out,
 int xd_output_read_snapshot(const char *path, double wanted, size_t n_nodes,
                             double *cycle, double *stiffness,
                             double *settlement, xd_error *err) {
+  /* the whole file first: a damaged one is bad input naming the dataset */
+  XD_TRY(xd_output_check_file(path, NULL, LT, err));
   xd_output o;
   memset(&o, 0, sizeof o);
   snprintf(o.path, sizeof o.path, "%s", path);
@@ -526,4 +535,11 @@ int xd_output_read_snapshot(const char *path, double wanted, size_t n_nodes,
   if (o.file >= 0) H5Fclose(o.file);
   xd_h5_quiet_end(&q);
   return rc;
+}
+
+size_t xd_lt_names(int kind, const char **names, size_t max) {
+  const lt_var *t = kind == 0 ? fields : kind == 1 ? scalars : jumpvars;
+  size_t n = kind == 0 ? N_FIELDS : kind == 1 ? N_SCALARS : N_JUMPVARS;
+  for (size_t i = 0; i < n && i < max; ++i) names[i] = t[i].name;
+  return n;
 }

@@ -175,6 +175,34 @@ def restart_setup(extra_sets=()):
     return f
 
 
+def damaged_restart(ds, value, row=2, partial=False):
+    """life.h5 (200 cycles) with /longterm/<ds>[row] set to value, or (value
+    None) bytes of its chunk `row` overwritten so that it does not decode;
+    partial: renamed life.h5.partial (a stopped run's file)."""
+    def f(d, binary):
+        restart_setup()(d, binary)
+        import h5py
+        path = os.path.join(d, "life.h5")
+        with h5py.File(path, "r+") as h:
+            x = h["longterm/" + ds]
+            if value is None:
+                off = x.id.get_chunk_info(row).byte_offset
+            else:
+                a = x[...]
+                if a.ndim == 2:
+                    a[row, a.shape[1] // 2] = value
+                else:
+                    a[row] = value
+                x[...] = a
+        if value is None:
+            with open(path, "r+b") as fh:
+                fh.seek(off + 16)
+                fh.write(b"\xde\xad\xbe\xef" * 4)
+        if partial:
+            os.rename(path, path + ".partial")
+    return f
+
+
 ROWS = [
     # sections and keys
     F("unknown section (file)", append("[trak]\ndx = 50 mm\n"), ["trak"]),
@@ -549,6 +577,40 @@ ROWS = [
         expect=["life.h5", "cycles", "100", "200"],
         setup=restart_setup()),
 
+    # --restart of a damaged file (issue #24, item 3): refused naming the
+    # file and the dataset, nothing copied
+    Row("--restart of a single-pass file",
+        args=["run", "case.ini", "-o", "pass.h5", "--set",
+              "longterm.cycles=200", "--restart", "pass.h5"],
+        expect=["pass.h5", "/longterm", "single pass"],
+        setup=lambda d, b: common.run(
+            [b, "run", "case.ini", "-o", "pass.h5", "--quiet", "--set",
+             "longterm.cycles=0"], d, TIMEOUT)),
+] + [
+    Row("--restart of a file with %s in %s" % (what, ds),
+        args=["run", "case.ini", "-o", "life.h5", "--set",
+              "longterm.cycles=400", "--restart", "life.h5"],
+        expect=["life.h5", "/longterm/" + ds], setup=damaged_restart(ds, v))
+    for ds in ("settlement", "stiffness", "cycle", "load_history_max",
+               "wheel_trajectory")
+    for what, v in (("NaN", float("nan")), ("inf", float("inf")))
+] + [
+    Row("--restart of a file with cycle 1e300",
+        args=["run", "case.ini", "-o", "life.h5", "--set",
+              "longterm.cycles=400", "--restart", "life.h5"],
+        expect=["life.h5", "/longterm/cycle", "1e+300"],
+        setup=damaged_restart("cycle", 1e300, row=-1)),
+    Row("--restart of a file with an undecodable chunk",
+        args=["run", "case.ini", "-o", "life.h5", "--set",
+              "longterm.cycles=400", "--restart", "life.h5"],
+        expect=["life.h5", "/longterm/settlement", "decode"],
+        setup=damaged_restart("settlement", None)),
+    Row("--restart of a .partial with NaN in its settlement",
+        args=["run", "case.ini", "-o", "life.h5", "--set",
+              "longterm.cycles=400", "--restart", "life.h5"],
+        expect=["life.h5.partial", "/longterm/settlement"],
+        setup=damaged_restart("settlement", float("nan"), partial=True)),
+
     # case, rerun, converge
     Row("case: missing file", args=["case", "nothere.h5"],
         expect=["nothere.h5"]),
@@ -591,6 +653,15 @@ ROWS = [
     Row("check: dx not dividing length",
         args=["check", "case.ini", "--set", "track.dx=7 mm"],
         expect=["--set", "[track]", "dx"]),
+    F("check: geometry table missing", WITH_TABLE,
+      ["[geometry]", "table", "table.txt"], args=["check", "case.ini"]),
+    F("check: geometry table with nan", WITH_TABLE,
+      ["[geometry]", "table", "table.txt"], args=["check", "case.ini"],
+      files={"table.txt": table(GOOD_TABLE[:5] + ["4.5 nan"] +
+                                GOOD_TABLE[5:])}),
+    F("check: geometry table not increasing", WITH_TABLE,
+      ["[geometry]", "table", "table.txt"], args=["check", "case.ini"],
+      files={"table.txt": table(GOOD_TABLE[:5] + ["3 0"] + GOOD_TABLE[5:])}),
     Row("static: dx not dividing length (older out.h5)",
         args=["static", "case.ini", "-o", "out.h5", "--set", "track.dx=7 mm"],
         expect=["--set", "[track]", "dx"], old_out=True),
@@ -685,6 +756,24 @@ ROWS = [
         args=["compare", "other.h5", "other.h5", "-o", "out.h5"],
         setup=lambda d, b: _plain_h5(os.path.join(d, "other.h5")),
         expect=["other.h5", "/pass"]),
+    Row("compare: hexadecimal tolerance",
+        args=["compare", "ref.h5", "ref.h5", "-o", "out.h5",
+              "--tolerance", "contact_force.max=0x1"],
+        setup=lambda d, b: _ref_run(d, b),
+        expect=["--tolerance", "contact_force.max", "0x1"]),
+    Row("compare: tolerance inf names its norm (.lag)",
+        args=["compare", "ref.h5", "ref.h5", "-o", "out.h5",
+              "--tolerance", "contact_force.lag=inf"],
+        setup=lambda d, b: _ref_run(d, b),
+        expect=["--tolerance", "contact_force.lag", "inf"]),
+    Row("compare: tolerance nan names its norm (.l2_rel)",
+        args=["compare", "ref.h5", "ref.h5", "-o", "out.h5",
+              "--tolerance", "contact_force.l2_rel=nan"],
+        setup=lambda d, b: _ref_run(d, b),
+        expect=["--tolerance", "contact_force.l2_rel", "nan"]),
+    Row("sensor: hexadecimal --cycle",
+        args=["sensor", "life.h5", "-o", "out.h5", "--cycle", "0x10"],
+        setup=restart_setup(), expect=["--cycle", "0x10"]),
     Row("compare: unknown tolerance key",
         args=["compare", "ref.h5", "ref.h5", "-o", "out.h5",
               "--tolerance", "contact_force.rms=1"],
@@ -692,6 +781,59 @@ ROWS = [
         expect=["--tolerance", "rms"]),
 
 ]
+
+
+# --- the measurement chain, made once: a lifecycle, its records at three
+# campaigns, their trajectories and the campaign (about 5 s) ---
+
+GEOM = ["--set", "track.length=40m", "--set", "vehicle.x_start=2m",
+        "--set", "vehicle.x_end=38m", "--set", "geometry.nose_position=20m",
+        "--set", "track.dx=50mm",
+        "--set", "settlement.settlement_in_geometry=rail"]
+_CHAIN = {}
+
+
+def _chain_dir(binary):
+    if "dir" in _CHAIN:
+        return _CHAIN["dir"]
+    d = tempfile.mkdtemp(prefix="xd-bad-chain-")
+    steps = [["run"] + GEOM + ["--set", "longterm.cycles=30000",
+                               "--set", "longterm.snapshots=1",
+                               "--set", "longterm.cycle_jump=geometric",
+                               "--set",
+                               "longterm.snapshot_cycles=5000,15000,30000",
+                               "-o", "life.h5", "-q"]]
+    for c in (5000, 15000, 30000):
+        steps += [["sensor", "life.h5", "--cycle", str(c), "-o",
+                   "rec%d.h5" % c, "-q"],
+                  ["trajectory", "rec%d.h5" % c, "-o", "traj%d.h5" % c, "-q"]]
+    steps.append(["campaign", "traj5000.h5", "traj15000.h5", "traj30000.h5",
+                  "-o", "camp.h5", "-q", "--set",
+                  "campaign.reference_start=-9m", "--set",
+                  "campaign.reference_end=-6m"])
+    for a in steps:
+        rc, out, err, to = common.run([binary] + a, d, TIMEOUT)
+        if rc != 0:
+            raise RuntimeError("chain setup %s failed (rc %s): %s"
+                               % (a[0], rc, common.tail(err)))
+    for n in os.listdir(d):
+        if n.endswith(".xmf"):
+            os.remove(os.path.join(d, n))
+    _CHAIN["dir"] = d
+    return d
+
+
+def chain_files(*names):
+    """Copy the chain's files (life.h5, rec5000.h5, traj5000.h5, camp.h5
+    with its trajectories, ...) into the row's directory."""
+    def f(d, binary):
+        src = _chain_dir(binary)
+        for n in names:
+            shutil.copy2(os.path.join(src, n), os.path.join(d, n))
+    return f
+
+
+CAMP = ("camp.h5", "traj5000.h5", "traj15000.h5", "traj30000.h5")
 
 
 def _ref_run(d, binary):
@@ -874,6 +1016,21 @@ ROWS += [
     SW("sweep: --list of an invalid combination",
        "[axes]\ntrack.dx = 50 mm, 70 mm\n", ["case 1", "[track]", "dx"],
        args=["sweep", "s.ini", "--list"]),
+    SW("sweep: hexadecimal axis value",
+       "[axes]\nvehicle.speed = 0x50 km/h, 100 km/h\n",
+       ["vehicle.speed", "hexadecimal"], args=["sweep", "s.ini", "--list"]),
+    SW("sweep: hexadecimal range end",
+       "[axes]\nvehicle.speed = linear(0x50 km/h, 100 km/h, 3)\n",
+       ["[axes]", "vehicle.speed"], args=["sweep", "s.ini", "--list"]),
+    SW("sweep: hexadecimal range count",
+       "[axes]\nvehicle.speed = linear(80 km/h, 100 km/h, 0x3)\n",
+       ["[axes]", "vehicle.speed", "count"]),
+    SW("sweep: duplicate [sweep] key (combine)",
+       "combine = zip\ncombine = product\n[axes]\nvehicle.speed = 80 km/h\n",
+       ["[sweep]", "combine", "twice"]),
+    SW("sweep: duplicate [sweep] key in a repeated section (base)",
+       "[axes]\nvehicle.speed = 80 km/h\n[sweep]\nbase = case.ini\n",
+       ["[sweep]", "base", "twice"]),
     Row("sweep: missing sweep file", args=["sweep", "nothere.ini", "-o", "out"],
         expect=["nothere.ini"]),
     Row("sweep: -o is a file", args=["sweep", "s.ini", "-o", "junk"],
@@ -885,6 +1042,91 @@ ROWS += [
     SW("sweep: a directory of another sweep",
        "[set]\nlongterm.cycles = 0\n[axes]\nvehicle.speed = 120 km/h\n",
        ["case 0", "[vehicle] speed", "out"], setup=_sweep_run),
+]
+
+
+ROWS += [
+    # calibrate, predict and the measurement commands (issue #24, item 6)
+    Row("predict: --limit beyond the documented range (1e31 m)",
+        args=["predict", "case.ini", "--limit", "nose_settlement=1e31 m",
+              "-o", "PRED.h5"],
+        expect=["--limit", "nose_settlement", "1 m"]),
+    Row("predict: bad input leaves no PRED.h5.work",
+        args=["predict", "case.ini", "--limit", "nose_settlement=1 mm",
+              "-o", "PRED.h5", "--set", "predict.cycles=1e300"],
+        expect=["predict.cycles"]),
+    Row("predict: -o a directory names it",
+        args=["predict", "case.ini", "--limit", "nose_settlement=1 mm",
+              "-o", "sub"], expect=["-o sub", "directory"],
+        setup=lambda d, b: os.mkdir(os.path.join(d, "sub"))),
+    Row("calibrate: --fit with a trailing comma",
+        args=["calibrate", "default", "camp.h5"] + GEOM +
+             ["--fit", "settlement.plastic_constant,", "-o", "fit.h5"],
+        setup=chain_files(*CAMP), expect=["--fit", "settlement.plastic_constant,",
+                                    "empty"]),
+    Row("calibrate: --fit with two commas in a row",
+        args=["calibrate", "default", "camp.h5"] + GEOM +
+             ["--fit", "settlement.plastic_constant,,track.bed_stiffness",
+              "-o", "fit.h5"],
+        setup=chain_files(*CAMP), expect=["--fit", "empty"]),
+    Row("calibrate: --fit longterm.cycles",
+        args=["calibrate", "default", "camp.h5"] + GEOM +
+             ["--fit", "longterm.cycles", "-o", "fit.h5"],
+        setup=chain_files(*CAMP), expect=["--fit", "longterm.cycles", "[longterm]"]),
+    Row("calibrate: -o the campaign file",
+        args=["calibrate", "default", "camp.h5"] + GEOM +
+             ["--fit", "settlement.plastic_constant", "-o", "camp.h5"],
+        setup=chain_files(*CAMP), expect=["-o camp.h5", "campaign file"]),
+    Row("calibrate: -o a directory names it",
+        args=["calibrate", "default", "camp.h5"] + GEOM +
+             ["--fit", "settlement.plastic_constant", "-o", "sub"],
+        setup=lambda d, b: (chain_files(*CAMP)(d, b),
+                            os.mkdir(os.path.join(d, "sub"))),
+        expect=["-o sub", "directory"]),
+    Row("sensor: -o a directory names it",
+        args=["sensor", "life.h5", "-o", "sub"],
+        setup=lambda d, b: (chain_files("life.h5")(d, b),
+                            os.mkdir(os.path.join(d, "sub"))),
+        expect=["-o sub", "directory"]),
+    Row("trajectory: -o a directory names it",
+        args=["trajectory", "rec5000.h5", "-o", "sub"],
+        setup=lambda d, b: (chain_files("rec5000.h5")(d, b),
+                            os.mkdir(os.path.join(d, "sub"))),
+        expect=["-o sub", "directory"]),
+    Row("campaign: -o a directory names it",
+        args=["campaign", "traj5000.h5", "traj15000.h5", "-o", "sub"],
+        setup=lambda d, b: (chain_files("traj5000.h5", "traj15000.h5")(d, b),
+                            os.mkdir(os.path.join(d, "sub"))),
+        expect=["-o sub", "directory"]),
+    Row("trajectory: record.nose_position outside the record",
+        args=["trajectory", "rec5000.h5", "-o", "out.h5", "--set",
+              "record.nose_position=1e3 m"],
+        setup=chain_files("rec5000.h5"),
+        expect=["rec5000.h5", "nose_position", "outside"]),
+    Row("trajectory: dx 100 m blames dx",
+        args=["trajectory", "rec5000.h5", "-o", "out.h5", "--set",
+              "trajectory.dx=100 m"],
+        setup=chain_files("rec5000.h5"), expect=["[trajectory] dx"]),
+    Row("trajectory: dx 1e-9 m beyond memory",
+        args=["trajectory", "rec5000.h5", "-o", "out.h5", "--set",
+              "trajectory.dx=1e-9 m"],
+        setup=chain_files("rec5000.h5"), expect=["[trajectory] dx", "GiB"]),
+    Row("sensor: sample_rate 1e12 Hz beyond memory",
+        args=["sensor", "life.h5", "-o", "out.h5", "--set",
+              "sensor.sample_rate=1e12 Hz"],
+        setup=chain_files("life.h5"), expect=["[sensor] sample_rate", "GiB"]),
+    Row("compare: --window outside the data",
+        args=["compare", "ref.h5", "ref.h5", "-o", "out.h5",
+              "--window", "100,200"],
+        setup=lambda d, b: _ref_run(d, b), expect=["--window", "outside"]),
+    Row("x_start set beyond x_end blames x_start",
+        args=["check", "case.ini", "--set", "vehicle.x_start=23 m"],
+        expect=["--set", "[vehicle] x_start"]),
+    Row("campaign: -o an input trajectory",
+        args=["campaign", "traj5000.h5", "traj15000.h5", "-o",
+              "traj15000.h5"],
+        setup=chain_files("traj5000.h5", "traj15000.h5"),
+        expect=["-o traj15000.h5", "input trajectory"]),
 ]
 
 
@@ -947,6 +1189,8 @@ def main():
         return 1 if failed else 0
     finally:
         shutil.rmtree(work, ignore_errors=True)
+        if "dir" in _CHAIN:
+            shutil.rmtree(_CHAIN["dir"], ignore_errors=True)
 
 
 if __name__ == "__main__":
