@@ -242,28 +242,76 @@ static void test_sensor(void **state) {
   xd_pass_destroy(&p);
 }
 
-/* Band-limited resampling: a 50 Hz sine sampled at 2.5 kHz, resampled to
- * 20 kHz, matches the sine at the new times to 2e-3 of its amplitude. */
-static void test_sensor_resampling(void **state) {
-  (void)state;
+/* Band-limited resampling against the analytic sine at the record's times:
+ * a sine of frequency f sampled at fin for T seconds, resampled to fout.
+ * Returns the largest error over the record (the first and last 10 % left
+ * out: the ends see the constant extension); checks the record's times lie
+ * on the output grid inside the pass and that it has the pass's length at
+ * the new rate (to 3 samples: the cascade's stages may each drop one). */
+static double resampled_sine_error(double fin, double fout, double f, double T) {
   xd_pass *p = NULL;
   assert_int_equal(xd_pass_create(4, &p, NULL), XD_OK);
-  const double h = 4e-4, w = 2.0 * 3.14159265358979 * 50.0;
-  for (size_t k = 0; k < 2500; ++k)
+  const double h = 1.0 / fin, w = 2.0 * 3.14159265358979 * f;
+  const size_t n = (size_t)(T * fin) + 1;
+  for (size_t k = 0; k < n; ++k)
     assert_int_equal(xd_pass_append(p, h * (double)k, 5.0 + 0.011 * (double)k, 0, 0,
                                     0, 0, sin(w * h * (double)k), NULL),
                      XD_OK);
-  xd_sensor_params sp = {2e4, 0.0, 0.0, 0.0, 0.0, 0.0, 1};
+  xd_sensor_params sp = {fout, 0.0, 0.0, 0.0, 0.0, 0.0, 1};
   xd_sensor_frame fr = {h, 5.0, 27.5, 17.0, 0.0, "x"};
   xd_record *r = NULL;
-  assert_int_equal(xd_sensor_record(p, &sp, &fr, &r, NULL), XD_OK);
-  assert_true(r->n > 19000);
+  xd_error err;
+  xd_error_clear(&err);
+  assert_int_equal(xd_sensor_record(p, &sp, &fr, &r, &err), XD_OK);
+  const double span = (double)(n - 1) * h;
+  assert_true(fabs((double)r->n - (span * fout + 1.0)) <= 3.0);
+  assert_true(r->t[0] >= 0.0 && r->t[r->n - 1] <= span + 1e-9);
+  XD_ASSERT_REL(r->t[r->n - 1] - r->t[0], (double)(r->n - 1) / fout, 1e-9);
   double e = 0.0;
-  for (size_t k = 200; k + 200 < r->n; ++k)
-    e = fmax(e, fabs(r->a[k] - sin(w * r->t[k])));
-  print_message("resampled 2.5 -> 20 kHz: max error %.3g\n", e);
-  assert_true(e < 2e-3);
+  for (size_t k = 0; k < r->n; ++k)
+    if (r->t[k] > 0.1 * span && r->t[k] < 0.9 * span)
+      e = fmax(e, fabs(r->a[k] - sin(w * r->t[k])));
+  print_message("resampled %g -> %g Hz (ratio %g), %g Hz sine: max error %.3g\n",
+                fin, fout, fout / fin, f, e);
   xd_record_destroy(&r);
+  xd_pass_destroy(&p);
+  return e;
+}
+
+/* Every ratio, in one stage and cascaded, matches the sine it samples
+ * (liquid-dsp's resampler takes ratios in [0.004, 250] and writes up to
+ * ceil(r) + 1 samples per input; issue #24 item 1): interpolation by 8
+ * (one stage), by 400 and 1e4 (cascaded), decimation by 2 (one stage), by
+ * 10 and 1e4 (cascaded). The sine sits at a fiftieth of the lower rate or
+ * less: there liquid-dsp 1.5's nearest of 256 filter phases (a timing error
+ * of up to 1/512 of an input sample) stays below 2e-3 of the amplitude. */
+static void test_sensor_resampling(void **state) {
+  (void)state;
+  assert_true(resampled_sine_error(2.5e3, 2e4, 50.0, 1.0) < 2e-3);
+  assert_true(resampled_sine_error(50.0, 2e4, 1.0, 4.0) < 2e-3);
+  assert_true(resampled_sine_error(10.0, 1e5, 0.2, 10.0) < 2e-3);
+  assert_true(resampled_sine_error(2e4, 1e4, 100.0, 0.2) < 2e-3);
+  assert_true(resampled_sine_error(2e4, 2e3, 20.0, 0.5) < 2e-3);
+  assert_true(resampled_sine_error(2e4, 2.0, 0.02, 100.0) < 2e-3);
+}
+
+/* A rate that leaves fewer than 4 samples of the pass is bad input that
+ * names the key. */
+static void test_sensor_rate_too_low(void **state) {
+  (void)state;
+  xd_pass *p = NULL;
+  assert_int_equal(xd_pass_create(4, &p, NULL), XD_OK);
+  for (size_t k = 0; k < 1000; ++k)
+    assert_int_equal(xd_pass_append(p, 1e-3 * (double)k, 5.0, 0, 0, 0, 0, 1.0, NULL),
+                     XD_OK);
+  xd_sensor_params sp = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1};
+  xd_sensor_frame fr = {1e-3, 5.0, 27.5, 17.0, 0.0, "x"};
+  xd_record *r = NULL;
+  xd_error err;
+  xd_error_clear(&err);
+  assert_int_equal(xd_sensor_record(p, &sp, &fr, &r, &err), XD_ERR_INPUT);
+  assert_null(r);
+  assert_non_null(strstr(err.msg, "[sensor] sample_rate"));
   xd_pass_destroy(&p);
 }
 
@@ -274,6 +322,7 @@ int main(void) {
       cmocka_unit_test(test_bad_records),
       cmocka_unit_test(test_sensor),
       cmocka_unit_test(test_sensor_resampling),
+      cmocka_unit_test(test_sensor_rate_too_low),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -56,41 +56,91 @@ static size_t regular_samples(const xd_pass *p, double h, size_t *keep) {
   return n;
 }
 
-/* Band-limited resampling of a[0..n) at rate fin to rate fout with
- * liquid-dsp's polyphase arbitrary resampler (semi-length m input samples,
- * Kaiser prototype with 80 dB stop band). Output j lies at t0 + j/fout -
- * m/fin; the first ones, before t0, and those past the input are dropped.
- * *t_first: the time of the first kept output relative to t0. */
-static int resample(const double *a, size_t n, double fin, double fout,
-                    double **out, size_t *n_out, double *t_first,
-                    xd_error *err) {
-  const unsigned m = 16;
-  const double r = fout / fin;
+/* One stage of band-limited resampling of a[0..n) at rate fin by the ratio
+ * r = fout/fin with liquid-dsp's polyphase arbitrary resampler (Kaiser
+ * prototype, 80 dB stop band, 256 phases; semi-length 16 input samples, and
+ * 16/r when decimating, so that the transition band keeps its width at the
+ * output rate). The input is extended by its first and last samples so that
+ * the filter sees no step at either end. Output j lies at j/fout - (m + P)/fin
+ * (P = m priming samples, m the resampler's delay); those before the first
+ * input or after t_end are dropped. *t_first: the time of the first kept
+ * output after the first input. liquid-dsp writes at most ceil(r) + 1 samples
+ * per input, the size of buf. */
+static int resample_stage(const double *a, size_t n, double fin, double r,
+                          double t_end, double **out, size_t *n_out,
+                          double *t_first, xd_error *err) {
+  const unsigned m = r < 1.0 ? (unsigned)ceil(16.0 / r) : 16u;
+  const double fout = r * fin;
   resamp_rrrf q = resamp_rrrf_create((float)r, m, r < 1.0 ? 0.45f * (float)r : 0.45f,
                                      80.0f, 256);
   if (!q) return xd_error_set(err, XD_ERR_LIB, "liquid-dsp: resamp_rrrf_create failed");
-  size_t cap = (size_t)ceil((double)(n + 2 * m) * r) + 16;
+  const size_t n_fed = (size_t)m + n + 2u * m, n_buf = (size_t)ceil(r) + 2u;
+  size_t cap = (size_t)ceil(t_end * fout) + 2u;
   double *y = xd_calloc(cap, sizeof *y, err);
-  if (!y) {
+  float *buf = y ? xd_calloc(n_buf, sizeof *buf, err) : NULL;
+  if (!buf) {
+    free(y);
     resamp_rrrf_destroy(q);
     return XD_ERR_NOMEM;
   }
   size_t j = 0, kept = 0;
-  const double t_last = (double)(n - 1) / fin;
-  float buf[64];
-  for (size_t k = 0; k < n + 2 * m; ++k) {
-    double x = a[k < n ? k : n - 1];
+  const double eps = 1e-9 / fout;
+  for (size_t k = 0; k < n_fed; ++k) {
+    double x = a[k < m ? 0 : k - m < n ? k - m : n - 1];
     unsigned nw = 0;
     resamp_rrrf_execute(q, (float)x, buf, &nw);
-    for (unsigned i = 0; i < nw; ++i, ++j) {
-      double t = (double)j / fout - (double)m / fin;
-      if (t < 0.0 || t > t_last || kept == cap) continue;
-      if (kept == 0) *t_first = t;
+    for (unsigned i = 0; i < nw && i < n_buf; ++i, ++j) {
+      double t = (double)j / fout - (double)(2u * m) / fin;
+      if (t < -eps || t > t_end + eps || kept == cap) continue;
+      if (kept == 0) *t_first = fmax(t, 0.0);
       y[kept++] = buf[i];
     }
   }
+  free(buf);
   resamp_rrrf_destroy(q);
   *out = y, *n_out = kept;
+  return XD_OK;
+}
+
+/* The ratios one stage takes: liquid-dsp 1.5 refuses rates outside
+ * [0.004, 250], and a decimation by more than 4 in one stage would need a
+ * long filter of many phases; beyond them the stages are cascaded. */
+#define XD_RESAMP_STAGE_MIN 0.25
+#define XD_RESAMP_STAGE_MAX 200.0
+
+/* The next stage's ratio on the way to the remaining ratio r. */
+static double stage_ratio(double r) {
+  if (r < XD_RESAMP_STAGE_MIN) return 0.5;
+  if (r > XD_RESAMP_STAGE_MAX) return 10.0;
+  return r;
+}
+
+/* Band-limited resampling of a[0..n) at rate fin to rate fout, in as many
+ * stages as the ratio needs (decimation by halves, interpolation by tens,
+ * then the rest). *out at fout, its first sample *t_first after a[0]. */
+static int resample(const double *a, size_t n, double fin, double fout,
+                    double **out, size_t *n_out, double *t_first,
+                    xd_error *err) {
+  double *x = NULL, t0 = 0.0, f = fin, r = fout / fin;
+  const double t_last = (double)(n - 1) / fin;
+  const double *in = a;
+  size_t nx = n;
+  int rc = XD_OK;
+  for (;;) {
+    const double rs = stage_ratio(r);
+    const int last = rs == r;
+    double *y = NULL, ts = 0.0;
+    size_t ny = 0;
+    /* a stage before the last keeps two of its samples past the end, so
+     * that the last one still has the input's last instant to sample */
+    const double t_end = t_last - t0 + (last ? 0.0 : 2.0 / (f * rs));
+    rc = resample_stage(in, nx, f, rs, t_end, &y, &ny, &ts, err);
+    free(x);
+    if (rc != XD_OK) return rc;
+    x = y, in = y, nx = ny, t0 += ts, f *= rs, r /= rs;
+    if (last || nx < 2) break;
+  }
+  *out = x, *n_out = nx, *t_first = t0;
   return XD_OK;
 }
 
@@ -154,6 +204,11 @@ int xd_sensor_record(const xd_pass *p, const xd_sensor_params *sp,
     rc = resample(a, n, 1.0 / h, fs, &y, &ny, &t_first, err);
   }
   free(a);
+  if (rc == XD_OK && ny < 4)
+    rc = xd_error_set(err, XD_ERR_INPUT,
+                      "[sensor] sample_rate = %g Hz: the pass lasts %g s, "
+                      "which gives %zu samples at this rate (at least 4 "
+                      "needed)", fs, (double)(n - 1) * h, ny);
   if (rc == XD_OK && sp->anti_alias > 0.0)
     rc = anti_alias(y, ny, sp->anti_alias, fs, err);
   if (rc == XD_OK) rc = xd_record_create(ny, 1, 0, out, err);
