@@ -36,6 +36,14 @@ if(TARGET test_output)
                        FIXTURES_REQUIRED xd_output_file)
 endif()
 
+# Reliability on valid input and under concurrent writers: the sensor at
+# extreme resampling ratios, two writers of one file, two sweeps on one DIR
+# (tests/test_reliability.py, h5py; issue #24).
+add_test(NAME reliability
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_reliability.py
+                 $<TARGET_FILE:crossdyn_cli>)
+set_tests_properties(reliability PROPERTIES LABELS unit TIMEOUT 300)
+
 # A run rebuilt from its file alone (crossdyn case, crossdyn rerun) and a
 # --restart that checks the case (tests/test_reproduce.py, h5py).
 add_test(NAME reproduce

@@ -9,6 +9,7 @@
 
 #include "calibrate/calibrate_impl.h"
 #include "crossdyn/case.h"
+#include "core/partial_impl.h"
 #include "io/h5util_impl.h"
 
 static int has_set(const xd_calib_options *o, const char *key) {
@@ -429,9 +430,8 @@ static int write_ini(FILE *fp, const char *cmdline, const char *ini) {
   return bad ? -1 : 0;
 }
 
-/* FIT.ini into partial; a write error the stream buffered shows at fclose.
- * A partial it made is removed on failure (never a file it did not make,
- * such as a directory of that name). */
+/* FIT.ini into partial (claimed); a write error the stream buffered shows
+ * at fclose. */
 static int write_ini_file(const char *partial, const char *cmdline,
                           const char *ini, xd_error *err) {
   FILE *fp = fopen(partial, "w");
@@ -439,21 +439,19 @@ static int write_ini_file(const char *partial, const char *cmdline,
   int bad = write_ini(fp, cmdline, ini) < 0;
   bad |= fclose(fp) != 0;
   if (!bad) return XD_OK;
-  remove(partial);
   return xd_error_set(err, XD_ERR_IO, "%s: cannot write", partial);
 }
 
-/* FIT.h5 into partial, removed on failure as write_ini_file's. */
+/* FIT.h5 into partial (claimed). */
 static int write_h5_file(const xd_calibration *c, const char *partial,
                          const char *cmdline, const char *ini, xd_error *err) {
   xd_h5_quiet q; /* crossdyn's message, not HDF5's error stack */
   xd_h5_quiet_begin(&q);
   xd_h5_ctx hc = {partial, err};
-  hid_t f = H5Fcreate(partial, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  hid_t f = xd_h5_create_partial(&hc, partial, H5P_DEFAULT, H5P_DEFAULT);
   if (f < 0) {
-    int rc = xd_h5_fail(&hc, XD_ERR_IO, "create the file", NULL, NULL);
     xd_h5_quiet_end(&q);
-    return rc;
+    return XD_ERR_IO;
   }
   H5LTset_attribute_string(f, "/", "command_line", cmdline ? cmdline : "");
   H5LTset_attribute_string(f, "/", "campaign_file", c->o.camp_path);
@@ -461,7 +459,6 @@ static int write_h5_file(const xd_calibration *c, const char *partial,
   bad |= H5Fclose(f) < 0;
   xd_h5_quiet_end(&q);
   if (!bad) return XD_OK;
-  remove(partial);
   return xd_error_set(err, XD_ERR_IO, "%s: write failed", partial);
 }
 
@@ -470,30 +467,23 @@ int xd_calibration_write(const xd_calibration *c, const char *path,
                          xd_error *err) {
   char *ini = NULL;
   XD_TRY(fitted_ini(c, &ini, err));
-  char h5_partial[XD_PATH_MAX + 16], ini_partial[XD_PATH_MAX + 16] = "";
-  snprintf(h5_partial, sizeof h5_partial, "%s.partial", path);
-  int rc = XD_OK;
-  if (ini_path) {
-    snprintf(ini_partial, sizeof ini_partial, "%s.partial", ini_path);
-    rc = write_ini_file(ini_partial, cmdline ? cmdline : "calibrate", ini,
-                        err);
+  xd_partial h5, in;
+  in.fd = -1;
+  int rc = xd_partial_begin(&h5, path, 0, err);
+  if (rc != XD_OK) {
+    free(ini);
+    return rc;
   }
+  if (ini_path) rc = xd_partial_begin(&in, ini_path, 0, err);
+  if (rc == XD_OK && ini_path)
+    rc = write_ini_file(in.path, cmdline ? cmdline : "calibrate", ini, err);
   /* nothing renamed before both are written, so a failed run leaves the
    * FIT.h5 and FIT.ini there were; FIT.h5 first, the fit's record (only
    * a failing rename of FIT.ini, an I/O error, leaves a new FIT.h5 beside
    * an old FIT.ini) */
-  if (rc == XD_OK) {
-    rc = write_h5_file(c, h5_partial, cmdline, ini, err);
-    if (rc == XD_OK && rename(h5_partial, path) != 0) {
-      rc = xd_error_set(err, XD_ERR_IO, "%s: cannot rename to %s",
-                        h5_partial, path);
-      remove(h5_partial);
-    }
-    if (rc == XD_OK && ini_path && rename(ini_partial, ini_path) != 0)
-      rc = xd_error_set(err, XD_ERR_IO, "%s: cannot rename to %s",
-                        ini_partial, ini_path);
-    if (rc != XD_OK && ini_path) remove(ini_partial);
-  }
+  if (rc == XD_OK) rc = write_h5_file(c, h5.path, cmdline, ini, err);
+  rc = xd_partial_end(&h5, rc, err);
+  rc = xd_partial_end(&in, rc, err);
   free(ini);
   return rc;
 }

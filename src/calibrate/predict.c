@@ -18,6 +18,7 @@
 #include "calibrate/calib_impl.h"
 #include "crossdyn/case.h"
 #include "crossdyn/params.h"
+#include "core/partial_impl.h"
 #include "io/h5util_impl.h"
 
 #define NMAX XD_CALIB_MAX_PARAMS
@@ -577,16 +578,15 @@ int xd_prediction_write(const xd_prediction *p, const char *path,
   if (!p->ran)
     return xd_error_set(err, XD_ERR_INPUT, "%s: the prediction has not run",
                         path);
-  char partial[XD_PATH_MAX + 16];
-  snprintf(partial, sizeof partial, "%s.partial", path);
+  xd_partial w;
+  XD_TRY(xd_partial_begin(&w, path, 0, err));
   xd_h5_quiet q; /* crossdyn's message, not HDF5's error stack */
   xd_h5_quiet_begin(&q);
-  xd_h5_ctx hc = {partial, err};
-  hid_t f = H5Fcreate(partial, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  xd_h5_ctx hc = {w.path, err};
+  hid_t f = xd_h5_create_partial(&hc, w.path, H5P_DEFAULT, H5P_DEFAULT);
   if (f < 0) {
-    int rc = xd_h5_fail(&hc, XD_ERR_IO, "create the file", NULL, NULL);
     xd_h5_quiet_end(&q);
-    return rc;
+    return xd_partial_end(&w, XD_ERR_IO, err);
   }
   int rc = XD_OK;
   H5LTset_attribute_string(f, "/", "Conventions", "CF-1.8");
@@ -594,11 +594,8 @@ int xd_prediction_write(const xd_prediction *p, const char *path,
   H5LTset_attribute_string(f, "/", "command_line", cmdline ? cmdline : "");
   if (p->o.fit_path) H5LTset_attribute_string(f, "/", "fit_file", p->o.fit_path);
   if (write_pred(p, f) < 0)
-    rc = xd_error_set(err, XD_ERR_IO, "%s: write failed", partial);
+    rc = xd_error_set(err, XD_ERR_IO, "%s: write failed", w.path);
   H5Fclose(f);
   xd_h5_quiet_end(&q);
-  if (rc == XD_OK && rename(partial, path) != 0)
-    rc = xd_error_set(err, XD_ERR_IO, "%s: cannot rename to %s", partial, path);
-  if (rc != XD_OK) remove(partial);
-  return rc;
+  return xd_partial_end(&w, rc, err);
 }

@@ -51,14 +51,10 @@ typedef struct {
 } cal_args;
 
 /* The runs of calibrate and predict: `crossdyn run` of the case afresh (a
- * stale PATH.partial removed). */
+ * stale PATH.partial is claimed and truncated by the output). */
 int xd_cli_fresh_runner(void *ctx, const xd_case *c, xd_params *p,
                         const char *path, const char *cmdline, xd_error *err) {
   (void)ctx;
-  char partial[XD_PATH_MAX + 16];
-  struct stat st;
-  snprintf(partial, sizeof partial, "%s.partial", path);
-  if (stat(partial, &st) == 0) remove(partial);
   xd_cli_case_run r = {c, NULL, NULL, 0, path, cmdline, NULL, NULL, 1};
   return xd_cli_run_case(&r, p, err);
 }

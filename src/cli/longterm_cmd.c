@@ -18,6 +18,7 @@
 #include <unistd.h>
 
 #include "cli/cli_impl.h"
+#include "core/partial_impl.h"
 
 /* Jumps are kept in memory and written with the next snapshot, so that the
  * file is only touched (and then flushed) at snapshots: a run killed in
@@ -172,6 +173,7 @@ static int prepare_restart(const xd_cli_run *r, restart_kind *kind,
             src, N, C);
     return XD_OK;
   }
+  XD_TRY(xd_partial_check(r->path, err)); /* before copying over it */
   if (strcmp(src, partial) != 0) XD_TRY(copy_file(src, partial, err));
   *kind = N < 0.0 ? FRESH : CONTINUE;
   return XD_OK;

@@ -17,6 +17,7 @@
 #include <sys/stat.h>
 
 #include "cli/cli_impl.h"
+#include "core/partial_impl.h"
 #include "crossdyn/sweep.h"
 
 #define XD_CLI_EXIT_SOME_FAILED 5
@@ -94,9 +95,11 @@ static int runner(void *ctx, const xd_case *c, xd_params *p, const char *path,
                        resume ? path : NULL, NULL, 1};
   int rc = xd_cli_run_case(&r, p, err);
   /* a .partial it cannot continue (no snapshot yet, or torn by a killed
-   * rank: an HDF5 read error) is run afresh */
-  if (resume && (rc == XD_ERR_INPUT || rc == XD_ERR_IO)) {
-    remove(partial);
+   * rank: an HDF5 read error) is run afresh (the output truncates it),
+   * unless another process is writing it */
+  long pid = 0;
+  if (resume && (rc == XD_ERR_INPUT || rc == XD_ERR_IO) &&
+      !xd_partial_busy(path, &pid)) {
     xd_error_clear(err);
     r.restart_path = NULL;
     rc = xd_cli_run_case(&r, p, err);

@@ -10,24 +10,9 @@
 #include <hdf5.h>
 
 #include "compare/compare_impl.h"
+#include "core/partial_impl.h"
 #include "crossdyn/version.h"
 #include "io/h5util_impl.h"
-
-static int commit(const char *partial, const char *path, int rc,
-                  xd_error *err) {
-  if (rc == XD_OK && rename(partial, path) != 0)
-    rc = xd_error_set(err, XD_ERR_IO, "cannot rename '%s' to '%s': %s",
-                      partial, path, strerror(errno));
-  if (rc != XD_OK) remove(partial);
-  return rc;
-}
-
-static int partial_name(const char *path, char *buf, size_t n,
-                        xd_error *err) {
-  if (snprintf(buf, n, "%s.partial", path) >= (int)n)
-    return xd_error_set(err, XD_ERR_INPUT, "%s: name too long", path);
-  return XD_OK;
-}
 
 /* ---- Markdown ------------------------------------------------------------- */
 
@@ -52,12 +37,13 @@ static void md_rows(const xd_compare *c, FILE *f) {
 
 int xd_compare_write_markdown(const xd_compare *c, const char *path,
                               const char *command_line, xd_error *err) {
-  char partial[XD_PATH_MAX + 16];
-  XD_TRY(partial_name(path, partial, sizeof partial, err));
-  FILE *f = fopen(partial, "w");
+  xd_partial w;
+  XD_TRY(xd_partial_begin(&w, path, 0, err));
+  FILE *f = fopen(w.path, "w");
   if (!f)
-    return xd_error_set(err, XD_ERR_IO, "cannot write '%s': %s", partial,
-                        strerror(errno));
+    return xd_partial_end(&w, xd_error_set(err, XD_ERR_IO,
+                                           "cannot write '%s': %s", w.path,
+                                           strerror(errno)), err);
   fprintf(f, "# crossdyn compare\n\n`%s`\n\n- REF: `%s`%s%s%s\n- OTHER: `%s`\n",
           command_line ? command_line : "", c->ref.path,
           c->ref.case_name[0] ? " (case " : "", c->ref.case_name,
@@ -83,8 +69,8 @@ int xd_compare_write_markdown(const xd_compare *c, const char *path,
   int rc = ferror(f) ? XD_ERR_IO : XD_OK;
   if (fclose(f) != 0) rc = XD_ERR_IO;
   if (rc != XD_OK)
-    xd_error_set(err, rc, "write error on '%s': %s", partial, strerror(errno));
-  return commit(partial, path, rc, err);
+    xd_error_set(err, rc, "write error on '%s': %s", w.path, strerror(errno));
+  return xd_partial_end(&w, rc, err);
 }
 
 /* ---- HDF5 ----------------------------------------------------------------- */
@@ -222,16 +208,19 @@ static int put_attrs(const xd_h5_ctx *c, hid_t f, const xd_compare *cmp,
 
 int xd_compare_write_h5(const xd_compare *cmp, const char *path,
                         const char *command_line, xd_error *err) {
-  char partial[XD_PATH_MAX + 16];
-  XD_TRY(partial_name(path, partial, sizeof partial, err));
   char *list = xd_calloc(64 * (cmp->n_rows + 1), 1, err);
   if (!list) return XD_ERR_NOMEM;
+  xd_partial w;
+  int rc = xd_partial_begin(&w, path, 0, err);
+  if (rc != XD_OK) {
+    free(list);
+    return rc;
+  }
   xd_h5_quiet q;
   xd_h5_quiet_begin(&q);
-  xd_h5_ctx c = {partial, err};
-  int rc = XD_OK;
-  hid_t f = H5Fcreate(partial, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (f < 0) rc = xd_h5_fail(&c, XD_ERR_IO, "create the file", NULL, NULL);
+  xd_h5_ctx c = {w.path, err};
+  hid_t f = xd_h5_create_partial(&c, w.path, H5P_DEFAULT, H5P_DEFAULT);
+  if (f < 0) rc = XD_ERR_IO;
   if (rc == XD_OK)
     rc = put_attrs(&c, f, cmp, command_line, list, 64 * (cmp->n_rows + 1));
   for (size_t i = 0; rc == XD_OK && i < cmp->n_rows; ++i)
@@ -247,5 +236,5 @@ int xd_compare_write_h5(const xd_compare *cmp, const char *path,
     rc = xd_h5_fail(&c, XD_ERR_IO, "close", NULL, NULL);
   xd_h5_quiet_end(&q);
   free(list);
-  return commit(partial, path, rc, err);
+  return xd_partial_end(&w, rc, err);
 }

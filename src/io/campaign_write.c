@@ -13,6 +13,7 @@
 
 #include "crossdyn/campaign.h"
 #include "crossdyn/version.h"
+#include "core/partial_impl.h"
 #include "io/h5util_impl.h"
 #include "io/xdmf_impl.h"
 
@@ -306,16 +307,14 @@ static int root_attrs(wr *w, const xd_campaign *c, const char *cmdline) {
 
 int xd_campaign_write(const char *path, const xd_campaign *c,
                       const char *command_line, xd_error *err) {
-  char partial[XD_PATH_MAX + 16];
-  if (snprintf(partial, sizeof partial, "%s.partial", path) >=
-      (int)sizeof partial)
-    return xd_error_set(err, XD_ERR_INPUT, "%s: name too long", path);
+  xd_partial part;
+  XD_TRY(xd_partial_begin(&part, path, 0, err));
   xd_h5_quiet q;
   xd_h5_quiet_begin(&q);
-  wr w = {{partial, err}, -1, -1, -1};
+  wr w = {{part.path, err}, -1, -1, -1};
   int rc = XD_OK;
-  w.f = H5Fcreate(partial, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (w.f < 0) rc = xd_h5_fail(&w.c, XD_ERR_IO, "create the file", NULL, NULL);
+  w.f = xd_h5_create_partial(&w.c, part.path, H5P_DEFAULT, H5P_DEFAULT);
+  if (w.f < 0) rc = XD_ERR_IO;
   if (rc == XD_OK) rc = campaign_group(&w, c, err);
   if (rc == XD_OK && c->sim) rc = compare_group(&w, c);
   if (rc == XD_OK) rc = root_attrs(&w, c, command_line);
@@ -324,10 +323,7 @@ int xd_campaign_write(const char *path, const xd_campaign *c,
   if (w.f >= 0 && H5Fclose(w.f) < 0 && rc == XD_OK)
     rc = xd_h5_fail(&w.c, XD_ERR_IO, "close", NULL, NULL);
   xd_h5_quiet_end(&q);
-  if (rc == XD_OK && rename(partial, path) != 0)
-    rc = xd_error_set(err, XD_ERR_IO, "cannot rename '%s' to '%s': %s",
-                      partial, path, strerror(errno));
-  if (rc != XD_OK) remove(partial);
+  rc = xd_partial_end(&part, rc, err);
   if (rc == XD_OK) rc = xd_xdmf_sidecar(path, err); /* after the commit */
   return rc;
 }

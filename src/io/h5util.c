@@ -75,6 +75,17 @@ int xd_h5_fail(const xd_h5_ctx *c, int code, const char *what, const char *loc,
                       what, obj, c->file, reason);
 }
 
+hid_t xd_h5_create_partial(const xd_h5_ctx *c, const char *partial,
+                           hid_t fcpl, hid_t fapl) {
+  hid_t a = fapl == H5P_DEFAULT ? H5Pcreate(H5P_FILE_ACCESS) : H5Pcopy(fapl);
+  hid_t f = -1;
+  if (a >= 0 && H5Pset_file_locking(a, 0, 1) >= 0)
+    f = H5Fcreate(partial, H5F_ACC_TRUNC, fcpl, a);
+  if (f < 0) xd_h5_fail(c, XD_ERR_IO, "create the file", NULL, NULL);
+  if (a >= 0) H5Pclose(a);
+  return f;
+}
+
 /* Variable-length UTF-8 string type (caller closes); negative on failure. */
 static hid_t vlen_utf8(void) {
   hid_t t = H5Tcopy(H5T_C_S1);

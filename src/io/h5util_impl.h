@@ -37,6 +37,14 @@ void xd_h5_quiet_end(const xd_h5_quiet *q);
 int xd_h5_fail(const xd_h5_ctx *c, int code, const char *what, const char *loc,
                const char *name);
 
+/* H5Fcreate of a claimed PATH.partial (core/partial_impl.h), truncated,
+ * with HDF5's own file locking off on a copy of fapl (H5P_DEFAULT: the
+ * default list): the claim's flock is the file's lock, and HDF5's on a
+ * second descriptor would exclude it. Negative on failure ("cannot create
+ * the file"). */
+hid_t xd_h5_create_partial(const xd_h5_ctx *c, const char *partial,
+                           hid_t fcpl, hid_t fapl);
+
 /* "<loc>/<name>" into buf (loc "/" or "" gives "/<name>"). */
 void xd_h5_join(char *buf, size_t n, const char *loc, const char *name);
 

@@ -441,11 +441,15 @@ int xd_output_open_restart(const char *path, xd_output **out,
   memset(r, 0, sizeof *r);
   xd_output *o = xd_calloc(1, sizeof *o, err);
   if (!o) return XD_ERR_NOMEM;
+  int rc = xd_partial_begin(&o->part, path, 0, err);
+  if (rc != XD_OK) {
+    free(o);
+    return rc;
+  }
   snprintf(o->final, sizeof o->final, "%s", path);
-  snprintf(o->path, sizeof o->path, "%s.partial", path);
+  snprintf(o->path, sizeof o->path, "%s", o->part.path);
   xd_h5_quiet q;
   xd_h5_quiet_begin(&q);
-  int rc = XD_OK;
   hid_t fapl = xd_output_fapl();
   o->file = H5Fopen(o->path, H5F_ACC_RDWR, fapl);
   if (fapl >= 0) H5Pclose(fapl);
@@ -468,6 +472,7 @@ int xd_output_open_restart(const char *path, xd_output **out,
   xd_h5_quiet_end(&q);
   if (rc != XD_OK) {
     if (o->file >= 0) H5Fclose(o->file);
+    xd_partial_keep(&o->part); /* the file it could not continue, as it was */
     free(o);
     xd_longterm_restart_free(r);
     return rc;

@@ -161,6 +161,7 @@ hid_t xd_output_fapl(void) {
     cfg.decr_mode = H5C_decr__off;
     H5Pset_mdc_config(fapl, &cfg);
   }
+  H5Pset_file_locking(fapl, 0, 1);
   return fapl;
 }
 
@@ -190,9 +191,7 @@ static hid_t create_file(const xd_h5_ctx *c, const char *path) {
                NULL);
     return -1;
   }
-  hid_t f = H5Fcreate(path, H5F_ACC_TRUNC, fcpl, fapl);
-  if (f < 0)
-    xd_h5_fail(c, XD_ERR_IO, "create the file", NULL, NULL);
+  hid_t f = xd_h5_create_partial(c, path, fcpl, fapl);
   H5Pclose(fcpl);
   H5Pclose(fapl);
   return f;
@@ -220,15 +219,20 @@ int xd_output_create(const char *path, const char *case_text,
   /* The file is made as PATH.partial and renamed to PATH by
    * xd_output_close once everything is written: a run that fails or is
    * killed leaves PATH (an older result) untouched. */
+  int rc = xd_partial_begin(&o->part, path, 0, err);
+  if (rc != XD_OK) {
+    free(o);
+    return rc;
+  }
   snprintf(o->final, sizeof o->final, "%s", path);
-  snprintf(o->path, sizeof o->path, "%s.partial", path);
+  snprintf(o->path, sizeof o->path, "%s", o->part.path);
   xd_h5_quiet q;
   xd_h5_quiet_begin(&q);
   xd_h5_ctx c = ctx_of(o, err);
-  int rc = XD_OK;
   o->file = create_file(&c, o->path);
   if (o->file < 0) {
     rc = XD_ERR_IO;
+    xd_partial_end(&o->part, rc, err);
   } else if ((rc = xd_output_reserve(
                   o, 16.0 * (double)o->n_nodes +
                          (double)strlen(case_text ? case_text : "") + 65536.0,
@@ -678,9 +682,7 @@ int xd_output_close(xd_output **o, xd_error *err) {
                        : XD_OK;
   int rc2 = xd_output_close_file(out, err);
   if (rc == XD_OK) rc = rc2;
-  if (rc == XD_OK && out->final[0] && rename(out->path, out->final) != 0)
-    rc = xd_error_set(err, XD_ERR_IO, "HDF5 output: cannot rename '%s' to "
-                      "'%s': %s", out->path, out->final, strerror(errno));
+  rc = xd_partial_end(&out->part, rc, err);
   /* the sidecar follows the commit; its failure leaves PATH as it is */
   if (rc == XD_OK && out->final[0]) rc = xd_xdmf_sidecar(out->final, err);
   free(out);
@@ -694,7 +696,10 @@ int xd_output_abort(xd_output **o, int keep_partial) {
   xd_error ignore;
   xd_error_clear(&ignore);
   xd_output_close_file(out, &ignore);
-  if (!keep_partial) remove(out->path);
+  if (keep_partial)
+    xd_partial_keep(&out->part);
+  else
+    xd_partial_end(&out->part, XD_ERR_IO, &ignore); /* removed */
   free(out);
   return XD_OK;
 }

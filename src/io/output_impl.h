@@ -5,6 +5,7 @@
 
 #include <hdf5.h>
 
+#include "core/partial_impl.h"
 #include "crossdyn/output.h"
 #include "io/h5util_impl.h"
 
@@ -13,6 +14,7 @@ struct xd_output {
   size_t n_nodes; /* length of /mesh/x */
   char path[XD_PATH_MAX + 16]; /* the file written: FINAL.partial */
   char final[XD_PATH_MAX];     /* where it goes on success */
+  xd_partial part;             /* the claim on path (core/partial_impl.h) */
   int failed;                  /* a write or flush failed: no commit */
 };
 
@@ -31,7 +33,8 @@ int xd_output_write_params(xd_output *o, const xd_params *params,
                            xd_error *err);
 /* XD_ERR_IO (ENOSPC) unless the file system has room for bytes more. */
 int xd_output_reserve(xd_output *o, double bytes, xd_error *err);
-/* The file access property list of every crossdyn output file. */
+/* The file access property list of every crossdyn output file (HDF5's
+ * file locking off: the claim on the partial is the lock). */
 hid_t xd_output_fapl(void);
 
 #endif

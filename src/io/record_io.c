@@ -14,6 +14,7 @@
 
 #include "crossdyn/measure.h"
 #include "crossdyn/version.h"
+#include "core/partial_impl.h"
 #include "io/h5util_impl.h"
 #include "io/units_impl.h"
 
@@ -484,15 +485,14 @@ static int write_root(const xd_h5_ctx *c, hid_t f, const xd_record *r,
 int xd_record_write(const char *path, const xd_record *r,
                     const char *command_line, xd_error *err) {
   XD_TRY(xd_record_check(r, err));
-  char partial[XD_PATH_MAX + 16];
-  if (snprintf(partial, sizeof partial, "%s.partial", path) >= (int)sizeof partial)
-    return xd_error_set(err, XD_ERR_INPUT, "%s: name too long", path);
+  xd_partial w;
+  XD_TRY(xd_partial_begin(&w, path, 0, err));
   xd_h5_quiet q;
   xd_h5_quiet_begin(&q);
-  xd_h5_ctx c = {partial, err};
+  xd_h5_ctx c = {w.path, err};
   int rc = XD_OK;
-  hid_t f = H5Fcreate(partial, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (f < 0) rc = xd_h5_fail(&c, XD_ERR_IO, "create the file", NULL, NULL);
+  hid_t f = xd_h5_create_partial(&c, w.path, H5P_DEFAULT, H5P_DEFAULT);
+  if (f < 0) rc = XD_ERR_IO;
   hid_t g = rc == XD_OK ? xd_h5_group(&c, f, "/record") : -1;
   if (rc == XD_OK && g < 0) rc = XD_ERR_IO;
   hid_t ts = -1;
@@ -515,9 +515,5 @@ int xd_record_write(const char *path, const xd_record *r,
   if (f >= 0 && H5Fclose(f) < 0 && rc == XD_OK)
     rc = xd_h5_fail(&c, XD_ERR_IO, "close", NULL, NULL);
   xd_h5_quiet_end(&q);
-  if (rc == XD_OK && rename(partial, path) != 0)
-    rc = xd_error_set(err, XD_ERR_IO, "cannot rename '%s' to '%s': %s",
-                      partial, path, strerror(errno));
-  if (rc != XD_OK) remove(partial);
-  return rc;
+  return xd_partial_end(&w, rc, err);
 }

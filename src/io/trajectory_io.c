@@ -13,6 +13,7 @@
 #include "core/hash_impl.h"
 #include "crossdyn/trajectory_io.h"
 #include "crossdyn/version.h"
+#include "core/partial_impl.h"
 #include "io/h5util_impl.h"
 #include "io/xdmf_impl.h"
 
@@ -88,19 +89,20 @@ static int root_attrs(const xd_h5_ctx *c, hid_t f, const xd_record *r,
 int xd_trajectory_write(const char *path, const xd_trajectory *t,
                         const xd_record *r, const xd_trajectory_meta *m,
                         xd_error *err) {
-  char partial[XD_PATH_MAX + 16];
-  if (snprintf(partial, sizeof partial, "%s.partial", path) >=
-      (int)sizeof partial)
-    return xd_error_set(err, XD_ERR_INPUT, "%s: name too long", path);
   double *x = xd_calloc(t->n, sizeof *x, err);
   if (!x) return XD_ERR_NOMEM;
+  xd_partial w;
+  int rc = xd_partial_begin(&w, path, 0, err);
+  if (rc != XD_OK) {
+    free(x);
+    return rc;
+  }
   for (size_t k = 0; k < t->n; ++k) x[k] = t->x[k] + m->shift;
   xd_h5_quiet q;
   xd_h5_quiet_begin(&q);
-  xd_h5_ctx c = {partial, err};
-  int rc = XD_OK;
-  hid_t f = H5Fcreate(partial, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (f < 0) rc = xd_h5_fail(&c, XD_ERR_IO, "create the file", NULL, NULL);
+  xd_h5_ctx c = {w.path, err};
+  hid_t f = xd_h5_create_partial(&c, w.path, H5P_DEFAULT, H5P_DEFAULT);
+  if (f < 0) rc = XD_ERR_IO;
   hid_t g = rc == XD_OK ? xd_h5_group(&c, f, "/trajectory") : -1;
   if (rc == XD_OK && g < 0) rc = XD_ERR_IO;
   xd_h5_var vx = {"x", x, "m", "position along the crossing's x", 0};
@@ -123,10 +125,7 @@ int xd_trajectory_write(const char *path, const xd_trajectory *t,
     rc = xd_h5_fail(&c, XD_ERR_IO, "close", NULL, NULL);
   xd_h5_quiet_end(&q);
   free(x);
-  if (rc == XD_OK && rename(partial, path) != 0)
-    rc = xd_error_set(err, XD_ERR_IO, "cannot rename '%s' to '%s': %s",
-                      partial, path, strerror(errno));
-  if (rc != XD_OK) remove(partial);
+  rc = xd_partial_end(&w, rc, err);
   if (rc == XD_OK) rc = xd_xdmf_sidecar(path, err); /* after the commit */
   return rc;
 }

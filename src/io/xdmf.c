@@ -15,6 +15,7 @@
 
 #include <hdf5.h>
 
+#include "core/partial_impl.h"
 #include "crossdyn/params.h"
 #include "io/h5util_impl.h"
 #include "io/xdmf_impl.h"
@@ -297,10 +298,11 @@ static int write_partial(xg_writer *w, const char *partial, size_t *n_grids) {
 }
 
 int xd_xdmf_sidecar(const char *h5path, xd_error *err) {
-  char xmf[XD_PATH_MAX + 8], partial[XD_PATH_MAX + 16];
+  char xmf[XD_PATH_MAX + 8];
   if (!h5path || snprintf(xmf, sizeof xmf, "%s.xmf", h5path) >= (int)sizeof xmf)
     return xd_error_set(err, XD_ERR_INPUT, "XDMF sidecar: bad file name");
-  snprintf(partial, sizeof partial, "%s.partial", xmf);
+  xd_partial part;
+  XD_TRY(xd_partial_begin(&part, xmf, 0, err));
   xg_writer w = {-1, NULL, "", xmf, err};
   escape_base(w.href, sizeof w.href, h5path);
   xd_h5_quiet q;
@@ -312,18 +314,14 @@ int xd_xdmf_sidecar(const char *h5path, xd_error *err) {
     xd_h5_ctx c = {h5path, err};
     rc = xd_h5_fail(&c, XD_ERR_IO, "open (for its XDMF sidecar)", NULL, NULL);
   } else {
-    rc = write_partial(&w, partial, &n_grids);
+    rc = write_partial(&w, part.path, &n_grids);
     H5Fclose(w.file);
   }
   xd_h5_quiet_end(&q);
   if (rc == XD_OK && n_grids == 0) {
-    remove(partial);
+    xd_partial_end(&part, XD_ERR_IO, err); /* removed, err untouched */
     remove(xmf); /* a sidecar of an older file of that name */
     return XD_OK;
   }
-  if (rc == XD_OK && rename(partial, xmf) != 0)
-    rc = xd_error_set(err, XD_ERR_IO, "XDMF sidecar: cannot rename '%s' to "
-                      "'%s': %s", partial, xmf, strerror(errno));
-  if (rc != XD_OK) remove(partial);
-  return rc;
+  return xd_partial_end(&part, rc, err);
 }

@@ -4,6 +4,7 @@
 
 #include <stddef.h>
 
+#include "core/partial_impl.h"
 #include "crossdyn/sweep.h"
 
 #define XD_SWEEP_MAX_CASES 1000000
@@ -47,9 +48,10 @@ void xd_sweep_case_path(const char *dir, size_t i, const char *suffix,
 /* The headline metrics of a complete case file into r. */
 int xd_sweep_read_metrics(const char *path, xd_sweep_result *r,
                           xd_error *err);
-/* Write the status file of case i (tmp + rename). */
-int xd_sweep_write_status(const char *dir, size_t i,
-                          const xd_sweep_result *r, xd_error *err);
+/* Write r into the claimed status file of a case (DIR/case-NNNN.status,
+ * claimed by xd_sweep_run_case for the whole run) and commit it. */
+int xd_sweep_write_status(xd_partial *claim, const xd_sweep_result *r,
+                          xd_error *err);
 /* Reset r to not run (frees its snapshots). */
 void xd_sweep_result_reset(xd_sweep_result *r);
 /* mkdir -p of one level: DIR (its parent must exist). */

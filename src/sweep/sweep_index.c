@@ -13,6 +13,8 @@
 #include <hdf5_hl.h>
 
 #include "crossdyn/version.h"
+#include "core/partial_impl.h"
+#include "io/h5util_impl.h"
 #include "sweep/sweep_impl.h"
 
 #define XD_CSV_SNAPSHOTS_MAX 200
@@ -141,35 +143,40 @@ static void csv_row(FILE *f, const xd_sweep *sw, size_t i,
   fputc('\n', f);
 }
 
-static int commit(const char *tmp, const char *path, FILE *f, xd_error *err) {
-  int bad = f ? ferror(f) : 0;
-  if (f && fclose(f) != 0) bad = 1;
-  if (!bad && rename(tmp, path) == 0) return XD_OK;
-  int e = errno;
-  remove(tmp);
-  return xd_error_set(err, XD_ERR_IO, "cannot write '%s': %s", path,
-                      strerror(e));
+/* Close f and commit w (two sweeps on one DIR write the index in turn:
+ * XD_PARTIAL_WAIT). */
+static int commit(xd_partial *w, FILE *f, xd_error *err) {
+  int bad = ferror(f);
+  if (fclose(f) != 0) bad = 1;
+  int rc = bad ? xd_error_set(err, XD_ERR_IO, "cannot write '%s': %s",
+                              w->path, strerror(errno))
+               : XD_OK;
+  return xd_partial_end(w, rc, err);
 }
 
 int xd_sweep_write_index_csv(const xd_sweep *sw, const char *dir,
                              const xd_sweep_result *res, xd_error *err) {
-  char path[XD_PATH_MAX + 32], tmp[XD_PATH_MAX + 48];
+  char path[XD_PATH_MAX + 32];
   snprintf(path, sizeof path, "%s/index.csv", dir);
-  snprintf(tmp, sizeof tmp, "%s.partial", path);
   size_t n_u = 0;
   double *u = snapshot_union(res, sw->n_cases, &n_u);
   if (!u) return xd_error_set(err, XD_ERR_NOMEM, "out of memory (index)");
   if (n_u > XD_CSV_SNAPSHOTS_MAX) n_u = 0; /* in index.h5 only */
-  FILE *f = fopen(tmp, "w");
+  xd_partial w;
+  int rc = xd_partial_begin(&w, path, XD_PARTIAL_WAIT, err);
+  FILE *f = rc == XD_OK ? fopen(w.path, "w") : NULL;
   if (!f) {
     free(u);
-    return xd_error_set(err, XD_ERR_IO, "cannot write '%s': %s", tmp,
-                        strerror(errno));
+    return rc != XD_OK ? rc
+                       : xd_partial_end(&w, xd_error_set(err, XD_ERR_IO,
+                                                         "cannot write '%s': %s",
+                                                         w.path, strerror(errno)),
+                                        err);
   }
   csv_header(f, sw, u, n_u);
   for (size_t i = 0; i < sw->n_cases; ++i) csv_row(f, sw, i, &res[i], u, n_u);
   free(u);
-  return commit(tmp, path, f, err);
+  return commit(&w, f, err);
 }
 
 /* ---- HDF5 ---- */
@@ -458,7 +465,8 @@ static int write_h5(const xd_sweep *sw, const char *tmp,
   if (rc == XD_OK && !grid) rc = xd_error_set(err, XD_ERR_NOMEM, "out of memory");
   h5w w = {-1, 0};
   if (rc == XD_OK) {
-    w.file = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    xd_h5_ctx hc = {tmp, err};
+    w.file = xd_h5_create_partial(&hc, tmp, H5P_DEFAULT, H5P_DEFAULT);
     w.failed = w.file < 0;
   }
   if (rc == XD_OK && !w.failed) {
@@ -481,18 +489,15 @@ static int write_h5(const xd_sweep *sw, const char *tmp,
 int xd_sweep_write_index(const xd_sweep *sw, const char *dir,
                          const xd_sweep_result *res, xd_error *err) {
   XD_TRY(xd_sweep_write_index_csv(sw, dir, res, err));
-  char path[XD_PATH_MAX + 32], tmp[XD_PATH_MAX + 48];
+  char path[XD_PATH_MAX + 32];
   snprintf(path, sizeof path, "%s/index.h5", dir);
-  snprintf(tmp, sizeof tmp, "%s.partial", path);
+  xd_partial part;
+  XD_TRY(xd_partial_begin(&part, path, XD_PARTIAL_WAIT, err));
   H5E_auto2_t func;
   void *data;
   H5Eget_auto2(H5E_DEFAULT, &func, &data);
   H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
-  int rc = write_h5(sw, tmp, res, err);
+  int rc = write_h5(sw, part.path, res, err);
   H5Eset_auto2(H5E_DEFAULT, func, data);
-  if (rc != XD_OK) {
-    remove(tmp);
-    return rc;
-  }
-  return commit(tmp, path, NULL, err);
+  return xd_partial_end(&part, rc, err);
 }

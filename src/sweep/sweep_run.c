@@ -224,25 +224,69 @@ static void progress(const xd_sweep_options *o, size_t i,
   fflush(o->progress);
 }
 
+/* Claim case i for this process: its status file's partial, held for the
+ * whole run, so that two sweeps on one DIR never run a case twice. 1: the
+ * case is left alone (another process runs it, or ran it since the
+ * directory was checked: res says which), 0: claimed, < 0: an error. */
+static int claim_case(const xd_sweep *sw, size_t i, const char *dir,
+                      const char *path, xd_partial *claim,
+                      xd_sweep_result *res, xd_error *err) {
+  char spath[XD_PATH_MAX + 32];
+  xd_sweep_case_path(dir, i, ".status", spath, sizeof spath);
+  xd_error e;
+  xd_error_clear(&e);
+  int rc = xd_partial_begin(claim, spath, 0, &e);
+  if (rc != XD_OK && claim->busy) {
+    char who[48] = "";
+    if (claim->busy > 0) snprintf(who, sizeof who, " (pid %ld)", claim->busy);
+    snprintf(res->message, sizeof res->message,
+             "left to another process%s, which is running it", who);
+    return 1;
+  }
+  if (rc != XD_OK) {
+    *err = e;
+    return rc;
+  }
+  /* done meanwhile by another process (its file and status are there) */
+  if (file_exists(path) &&
+      xd_sweep_check_case(sw, dir, i, res, &e) == XD_OK &&
+      res->status == XD_SWEEP_DONE) {
+    xd_partial_end(claim, XD_ERR_IO, NULL); /* nothing to write: removed */
+    return 1;
+  }
+  xd_sweep_result_reset(res);
+  return 0;
+}
+
 int xd_sweep_run_case(const xd_sweep *sw, size_t i, const xd_sweep_options *o,
                       int rank, xd_sweep_result *res, xd_error *err) {
   XD_TRY(xd_sweep_make_dir(o->dir, err));
   xd_sweep_result_reset(res);
+  char path[XD_PATH_MAX + 32], cmd[XD_PATH_MAX + 64];
+  xd_sweep_case_path(o->dir, i, ".h5", path, sizeof path);
+  xd_partial claim;
+  int held = claim_case(sw, i, o->dir, path, &claim, res, err);
+  if (held < 0) return held;
+  if (held > 0) {
+    if (o->progress)
+      fprintf(o->progress, "sweep: case %zu %s\n", i,
+              res->status == XD_SWEEP_DONE ? "done by another process"
+                                           : res->message);
+    return XD_OK;
+  }
   res->rank = rank;
   if (gethostname(res->host, sizeof res->host) != 0 || !res->host[0])
     snprintf(res->host, sizeof res->host, "unknown");
   res->host[sizeof res->host - 1] = '\0';
   for (char *h = res->host; *h; ++h)
     if (*h == ' ' || *h == '\t') *h = '_';
-  char path[XD_PATH_MAX + 32], cmd[XD_PATH_MAX + 64];
-  xd_sweep_case_path(o->dir, i, ".h5", path, sizeof path);
   snprintf(cmd, sizeof cmd, "%s --case %zu", o->command ? o->command : "sweep",
            i);
   xd_error e;
   xd_error_clear(&e);
   xd_case *c = NULL;
   xd_params *p = xd_calloc(1, sizeof *p, err);
-  if (!p) return XD_ERR_NOMEM;
+  if (!p) return xd_partial_end(&claim, XD_ERR_NOMEM, NULL);
   double t0 = xd_sweep_now();
   int rc = xd_sweep_case(sw, i, &c, p, NULL, &e);
   if (rc == XD_OK && !o->run)
@@ -253,12 +297,34 @@ int xd_sweep_run_case(const xd_sweep *sw, size_t i, const xd_sweep_options *o,
   free(p);
   finish_record(path, rc, &e, res);
   progress(o, i, res);
-  return xd_sweep_write_status(o->dir, i, res, err);
+  return xd_sweep_write_status(&claim, res, err);
 }
 
 /* ---- the serial sweep ---- */
 
 static int stopped(const xd_sweep_options *o) { return o->stop && *o->stop; }
+
+/* A case left to another process: wait for it to finish (its claim on the
+ * status file released), then take what its status file says when done. */
+static void refresh_left(const xd_sweep *sw, const char *dir, size_t i,
+                         xd_sweep_result *r) {
+  char spath[XD_PATH_MAX + 32];
+  xd_sweep_case_path(dir, i, ".status", spath, sizeof spath);
+  xd_partial w;
+  if (xd_partial_begin(&w, spath, XD_PARTIAL_WAIT, NULL) == XD_OK)
+    xd_partial_end(&w, XD_ERR_IO, NULL); /* the empty claim removed */
+  xd_sweep_result t;
+  memset(&t, 0, sizeof t);
+  xd_error e;
+  xd_error_clear(&e);
+  if (xd_sweep_read_status(sw, dir, i, &t, &e) == XD_OK &&
+      t.status == XD_SWEEP_DONE) {
+    xd_sweep_result_reset(r);
+    *r = t;
+  } else {
+    xd_sweep_result_reset(&t);
+  }
+}
 
 int xd_sweep_run(const xd_sweep *sw, const xd_sweep_options *o,
                  xd_sweep_result *res, xd_error *err) {
@@ -283,6 +349,9 @@ int xd_sweep_run(const xd_sweep *sw, const xd_sweep_options *o,
     }
   }
   free(order);
+  for (size_t i = 0; !interrupted && !stopped(o) && i < sw->n_cases; ++i)
+    if (res[i].status == XD_SWEEP_NOT_RUN && res[i].message[0])
+      refresh_left(sw, o->dir, i, &res[i]);
   if (rc == XD_OK) rc = xd_sweep_write_index(sw, o->dir, res, err);
   if (rc == XD_OK && interrupted)
     rc = xd_error_set(err, XD_ERR_INTERRUPTED,

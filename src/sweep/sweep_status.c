@@ -212,15 +212,14 @@ static void put(FILE *f, const char *key, double v) {
   fprintf(f, "%s %.17g\n", key, v);
 }
 
-int xd_sweep_write_status(const char *dir, size_t i,
-                          const xd_sweep_result *r, xd_error *err) {
-  char path[XD_PATH_MAX + 32], tmp[XD_PATH_MAX + 48];
-  xd_sweep_case_path(dir, i, ".status", path, sizeof path);
-  snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  FILE *f = fopen(tmp, "w");
+int xd_sweep_write_status(xd_partial *claim, const xd_sweep_result *r,
+                          xd_error *err) {
+  FILE *f = fopen(claim->path, "w");
   if (!f)
-    return xd_error_set(err, XD_ERR_IO, "cannot write '%s': %s", tmp,
-                        strerror(errno));
+    return xd_partial_end(claim, xd_error_set(err, XD_ERR_IO,
+                                              "cannot write '%s': %s",
+                                              claim->path, strerror(errno)),
+                          err);
   fprintf(f, "%s\nstatus %d\ncode %d\n", STATUS_MAGIC, (int)r->status,
           r->code);
   put(f, "wall_time", r->wall_time);
@@ -236,13 +235,12 @@ int xd_sweep_write_status(const char *dir, size_t i,
             r->snapshot_nose_settlement[s]);
   fprintf(f, "message %s\n", r->message);
   int bad = ferror(f);
-  if (fclose(f) != 0 || bad || rename(tmp, path) != 0) {
-    int e = errno;
-    remove(tmp);
-    return xd_error_set(err, XD_ERR_IO, "cannot write '%s': %s", path,
-                        strerror(e));
-  }
-  return XD_OK;
+  if (fclose(f) != 0 || bad)
+    return xd_partial_end(claim, xd_error_set(err, XD_ERR_IO,
+                                              "cannot write '%s': %s",
+                                              claim->path, strerror(errno)),
+                          err);
+  return xd_partial_end(claim, XD_OK, err);
 }
 
 static int get_double(FILE *f, const char *key, double *v) {

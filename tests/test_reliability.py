@@ -1,0 +1,209 @@
+#!/usr/bin/python3
+"""Reliability on valid input and under concurrent writers (issue #24,
+items 1 and 2).
+
+Usage: test_reliability.py CROSSDYN
+
+Independent truths: a record's length and time span from its pass's own
+time axis and the sample rate; the bytes of the file a refused writer must
+not touch; the first writer's command line in the file it completes; the
+number of cases a sweep file has.
+
+- item 1: `crossdyn sensor` of a 10 km/h pass (resampling ratio 72, past
+  the old 64-sample buffer) and of a 40 mm pass at 50 kHz, and at 5 and
+  10 Hz (ratios below liquid-dsp's 0.004) exits 0 with the record the
+  rate gives; 1 Hz, which leaves fewer than 4 samples of the pass, is bad
+  input naming `[sensor] sample_rate`.
+- item 2: a second `crossdyn run -o SAME.h5` while the first writes
+  SAME.h5.partial fails at once (exit 4, "SAME.h5.partial is being written
+  by another process (pid N)" with the first's pid), the older SAME.h5 is
+  the same bytes until the first renames its file over it, and the first
+  completes with its own file; a stale SAME.h5.partial (no writer) is
+  replaced; two sweeps on one DIR run each case once and both index every
+  case as done.
+"""
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+import h5py
+import numpy as np
+
+CROSSDYN = os.path.abspath(sys.argv[1])
+results = []
+
+
+def check(name, ok, detail=""):
+    results.append(bool(ok))
+    print(("PASS " if ok else "FAIL ") + name + ("" if ok else ": " + detail))
+
+
+def run(args, cwd, timeout=600):
+    p = subprocess.run([CROSSDYN] + args, cwd=cwd, capture_output=True,
+                       text=True, timeout=timeout)
+    return p.returncode, p.stdout, p.stderr
+
+
+def record_matches_pass(d, sim, rec, fs):
+    """The record spans its pass at rate fs: (ok, detail)."""
+    with h5py.File(os.path.join(d, sim), "r") as f:
+        t = f["pass/t"][()]
+    with h5py.File(os.path.join(d, rec), "r") as f:
+        rt = f["record/t"][()]
+        ra = f["record/acceleration"][()]
+    span = t[-1] - t[0]
+    n_expected = np.floor(span * fs + 1e-9) + 1
+    ok = (abs(len(rt) - n_expected) <= 3 and rt[0] >= t[0] - 1e-12
+          and rt[-1] <= t[-1] + 1e-9 and np.all(np.isfinite(ra))
+          and np.allclose(np.diff(rt), 1.0 / fs, rtol=1e-6))
+    return ok, "n %d vs %g, t [%g, %g] vs [%g, %g]" % (
+        len(rt), n_expected, rt[0], rt[-1], t[0], t[-1])
+
+
+def item1(d):
+    rc, _, err = run(["run", "--set", "vehicle.speed=10 km/h", "-o", "p10.h5"], d)
+    check("10 km/h pass runs", rc == 0, err)
+    rc, _, err = run(["sensor", "p10.h5", "-o", "r10.h5"], d)
+    check("sensor of the 10 km/h pass exits 0 (was SIGSEGV)", rc == 0,
+          "exit %d: %s" % (rc, err))
+    if rc == 0:
+        ok, why = record_matches_pass(d, "p10.h5", "r10.h5", 2e4)
+        check("its record spans the pass at 20 kHz", ok, why)
+    rc, _, err = run(["run", "--set", "track.dx=40 mm", "-o", "p40.h5"], d)
+    check("40 mm pass runs", rc == 0, err)
+    rc, _, err = run(["sensor", "p40.h5", "--set", "sensor.sample_rate=50 kHz",
+                      "-o", "r40.h5"], d)
+    check("sensor at 50 kHz of the 40 mm pass exits 0", rc == 0,
+          "exit %d: %s" % (rc, err))
+    if rc == 0:
+        ok, why = record_matches_pass(d, "p40.h5", "r40.h5", 5e4)
+        check("its record spans the pass at 50 kHz", ok, why)
+    rc, _, err = run(["run", "-o", "p.h5"], d)
+    for fs in (5.0, 10.0):
+        out = "r%g.h5" % fs
+        rc, _, err = run(["sensor", "p.h5", "--set",
+                          "sensor.sample_rate=%g Hz" % fs, "-o", out], d)
+        check("sensor at %g Hz exits 0 (was SIGSEGV)" % fs, rc == 0,
+              "exit %d: %s" % (rc, err))
+        if rc == 0:
+            ok, why = record_matches_pass(d, "p.h5", out, fs)
+            check("its record spans the pass at %g Hz" % fs, ok, why)
+    rc, _, err = run(["sensor", "p.h5", "--set", "sensor.sample_rate=1 Hz",
+                      "-o", "r1.h5"], d)
+    check("sensor at 1 Hz (under 4 samples) is exit 2 naming the key",
+          rc == 2 and "[sensor] sample_rate" in err
+          and not os.path.exists(os.path.join(d, "r1.h5"))
+          and not os.path.exists(os.path.join(d, "r1.h5.partial")),
+          "exit %d: %s" % (rc, err))
+
+
+def wait_for(path, limit):
+    t0 = time.monotonic()
+    while not os.path.exists(path) and time.monotonic() - t0 < limit:
+        time.sleep(0.01)
+    return os.path.exists(path)
+
+
+def item2_run(d):
+    rc, _, err = run(["run", "-o", "good.h5"], d)
+    check("the good file runs", rc == 0, err)
+    shutil.copy(os.path.join(d, "good.h5"), os.path.join(d, "same.h5"))
+    good = open(os.path.join(d, "good.h5"), "rb").read()
+    # the first writer: a pass of about 2 s (solver.dt 20 us)
+    first = subprocess.Popen([CROSSDYN, "run", "--set", "solver.dt=20 us",
+                              "-o", "same.h5"], cwd=d, stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)
+    partial = os.path.join(d, "same.h5.partial")
+    check("the first writer makes same.h5.partial", wait_for(partial, 30))
+    t0 = time.monotonic()
+    rc, _, err = run(["run", "--set", "vehicle.speed=120 km/h", "-o",
+                      "same.h5"], d)
+    dt = time.monotonic() - t0
+    running = first.poll() is None
+    check("the second writer fails with exit 4 while the first runs",
+          rc == 4 and running, "exit %d, first running %s: %s" %
+          (rc, running, err))
+    check("... at once (%.2f s)" % dt, dt < 1.5)
+    m = re.search(r"same\.h5\.partial is being written by another process "
+                  r"\(pid (\d+)\)", err)
+    check("... naming the partial and the first's pid",
+          m is not None and int(m.group(1)) == first.pid, err)
+    same_now = open(os.path.join(d, "same.h5"), "rb").read()
+    check("the older same.h5 is untouched while the first runs",
+          first.poll() is not None or same_now == good)
+    out, err1 = first.communicate(timeout=300)
+    check("the first writer completes (exit 0)", first.returncode == 0, err1)
+    with h5py.File(os.path.join(d, "same.h5"), "r") as f:
+        cmd = f.attrs["command_line"]
+        cmd = cmd.decode() if isinstance(cmd, bytes) else str(cmd)
+        fc = f["pass/contact_force"][()]
+    check("same.h5 is the first writer's, complete and finite",
+          "solver.dt=20 us" in cmd and "120 km/h" not in cmd
+          and fc.size > 0 and np.all(np.isfinite(fc)), cmd)
+    check("no partial left", not os.path.exists(partial))
+    # a stale partial (its writer gone) is replaced
+    with open(os.path.join(d, "stale.h5.partial"), "wb") as f:
+        f.write(b"left by a killed run" * 100)
+    rc, _, err = run(["run", "-o", "stale.h5"], d)
+    ok = rc == 0
+    if ok:
+        with h5py.File(os.path.join(d, "stale.h5"), "r") as f:
+            ok = "pass/contact_force" in f
+    check("a stale partial is replaced by the next run", ok,
+          "exit %d: %s" % (rc, err))
+
+
+SWEEP = """[sweep]
+base = default
+[set]
+solver.dt = 40 us
+[axes]
+vehicle.speed = 80 km/h, 100 km/h, 120 km/h, 140 km/h
+"""
+
+
+def item2_sweep(d):
+    with open(os.path.join(d, "sw.ini"), "w") as f:
+        f.write(SWEEP)
+    a = subprocess.Popen([CROSSDYN, "sweep", "sw.ini", "-o", "sw"], cwd=d,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True)
+    wait_for(os.path.join(d, "sw", "case-0000.status.partial"), 30)
+    b = subprocess.Popen([CROSSDYN, "sweep", "sw.ini", "-o", "sw"], cwd=d,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                         text=True)
+    oa, ea = a.communicate(timeout=600)
+    ob, eb = b.communicate(timeout=600)
+    text = oa + ea + ob + eb
+    computed = re.findall(r"sweep: case (\d+) done in", text)
+    check("two sweeps on one DIR both exit 0", a.returncode == 0 and
+          b.returncode == 0, "exit %d, %d: %s" % (a.returncode, b.returncode,
+                                                  text))
+    check("each of the 4 cases computed once (%s)" % ",".join(computed),
+          sorted(computed) == ["0", "1", "2", "3"], text)
+    rows = open(os.path.join(d, "sw", "index.csv")).read().splitlines()[1:]
+    status = [r.split(",")[1] for r in rows]
+    check("the index has every case done", status == ["done"] * 4,
+          str(status))
+    left = [n for n in os.listdir(os.path.join(d, "sw")) if "partial" in n]
+    check("no partial left in DIR", not left, str(left))
+
+
+def main():
+    d = tempfile.mkdtemp(prefix="xd-reliability-")
+    try:
+        item1(d)
+        item2_run(d)
+        item2_sweep(d)
+    finally:
+        shutil.rmtree(d, ignore_errors=True)
+    print("%d of %d checks passed" % (sum(results), len(results)))
+    return 0 if all(results) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
