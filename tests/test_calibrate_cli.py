@@ -329,6 +329,18 @@ def main():
     bad_input(cx, work, "an unknown case key",
               ["predict", "fit.h5", "--limit", "nose_settlement=20 mm",
                "--set", "settlement.nokey=1", "-o", P], ["nokey"], P)
+    # a FIT.h5 with a NaN in a campaign's tonnage (issue #24 item 4)
+    shutil.copy(os.path.join(work, "fit.h5"), os.path.join(work, "fitnan.h5"))
+    with h5py.File(os.path.join(work, "fitnan.h5"), "r+") as f:
+        f["/fit/tonnage"][1] = np.nan
+    PN = os.path.join(work, "badnan.h5")
+    bad_input(cx, work, "a FIT.h5 with a NaN tonnage",
+              ["predict", "fitnan.h5", "--limit", "nose_settlement=20 mm",
+               "-o", PN], ["fitnan.h5", "dataset /fit/tonnage, row 1",
+                           "not a finite number"], PN)
+    check("predict: no PRED.h5.partial or .work after the NaN tonnage",
+          not os.path.exists(PN + ".partial") and
+          not os.path.exists(PN + ".work"))
     F = os.path.join(work, "badfit.h5")
     bad_input(cx, work, "calibrate: an unknown key",
               ["calibrate", "default", "camp.h5", "--fit",

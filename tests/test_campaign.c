@@ -303,6 +303,18 @@ static void test_bad_input(void **state) {
   snprintf(a, sizeof a, "%s " XD_SOURCE_DIR "/README.md -o " DIR "/bad.h5",
            ok[0]);
   expect_bad(a, "README.md", "HDF5");
+  /* the physical limits (issue #24 item 4: a trajectory of 1e300 m gave a
+   * growth of -1e300 m): |z| <= 1 m, tonnage <= 1e13 kg */
+  traj_spec lim[2];
+  memcpy(lim, base, sizeof lim);
+  lim[0].amp = 1e300;
+  lim[1].tonnage = 1e20;
+  char limp[2][256];
+  write_set(lim, 2, limp, "lim");
+  snprintf(a, sizeof a, "%s %s -o " DIR "/bad.h5", ok[1], limp[0]);
+  expect_bad(a, "/trajectory/z, row", "limit of 1 m");
+  snprintf(a, sizeof a, "%s %s -o " DIR "/bad.h5", ok[0], limp[1]);
+  expect_bad(a, "tonnage_kg = 1e+20", "limit of 1e+13 kg");
   /* the same at the library level */
   const char *pp[2] = {ok[0], bad[1]};
   xd_campaign_params p = defaults();

@@ -179,6 +179,21 @@ static void test_bad_records(void **state) {
        {"line 1", "name [unit]", 0}},
       {"unknown column", "t [s], accel [m/s^2], position [m]\n0, 1, 2\n",
        {"line 1", "unknown column 'accel'", 0}},
+      /* the physical limits (issue #24 item 4): 1e300 m/s^2 gave a
+       * trajectory of 2e293 m */
+      {"acceleration 1e300", "t [s], acceleration [m/s^2], position [m]\n"
+       "0, 1, 1\n0.001, 1e300, 2\n0.002, 1, 3\n",
+       {"/record/acceleration", "row 1", "limit of 10000 m/s^2"}},
+      {"acceleration just past 1e4 m/s^2 (in g)",
+       "t [s], acceleration [g], position [m]\n"
+       "0, 1, 1\n0.001, 1, 2\n0.002, -1020, 3\n",
+       {"/record/acceleration", "row 2", "limit of 10000 m/s^2"}},
+      {"position 1e300", "t [s], acceleration [m/s^2], position [m]\n"
+       "0, 1, 1\n0.001, 1, 1e300\n",
+       {"/record/position", "row 1", "limit of 100000 m"}},
+      {"speed 1000 km/h", "t [s], acceleration [m/s^2], speed [km/h]\n"
+       "0, 1, 100\n0.001, 1, 1000\n",
+       {"/record/speed", "row 1", "limit of 200 m/s"}},
   };
   const char *csv = TMP "/rec-bad.csv";
   for (size_t i = 0; i < sizeof rows / sizeof rows[0]; ++i) {
@@ -206,6 +221,23 @@ static void test_bad_records(void **state) {
   H5Fclose(f);
   assert_int_equal(xd_record_read(h5, NULL, &r, &err), XD_ERR_INPUT);
   assert_non_null(strstr(err.msg, "no group /record"));
+}
+
+/* Within the limits: 1000 g (9806.65 m/s^2) and 199 m/s are read. */
+static void test_record_within_limits(void **state) {
+  (void)state;
+  const char *csv = TMP "/rec-limits.csv";
+  FILE *f = fopen(csv, "w");
+  assert_non_null(f);
+  fputs("t [s], acceleration [g], speed [m/s]\n0, 1, 199\n0.001, -1000, 199\n",
+        f);
+  fclose(f);
+  xd_record *r = NULL;
+  xd_error err;
+  xd_error_clear(&err);
+  assert_int_equal(xd_record_read(csv, NULL, &r, &err), XD_OK);
+  XD_ASSERT_REL(r->a[1], -1000.0 * 9.80665, 1e-12);
+  xd_record_destroy(&r);
 }
 
 /* The sensor against its definitions: with dt = 1/fs no resampling, so the
@@ -320,6 +352,7 @@ int main(void) {
       cmocka_unit_test(test_roundtrip),
       cmocka_unit_test(test_units_and_sign),
       cmocka_unit_test(test_bad_records),
+      cmocka_unit_test(test_record_within_limits),
       cmocka_unit_test(test_sensor),
       cmocka_unit_test(test_sensor_resampling),
       cmocka_unit_test(test_sensor_rate_too_low),

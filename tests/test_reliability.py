@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""Reliability on valid input and under concurrent writers (issue #24,
-items 1 and 2).
+"""Reliability on valid input, under concurrent writers, and nothing
+non-finite or absurd (issue #24, items 1, 2 and 4).
 
 Usage: test_reliability.py CROSSDYN
 
@@ -19,12 +19,20 @@ number of cases a sweep file has.
   by another process (pid N)" with the first's pid), the older SAME.h5 is
   the same bytes until the first renames its file over it, and the first
   completes with its own file; a stale SAME.h5.partial (no writer) is
-  replaced; two sweeps on one DIR run each case once and both index every
+  replaced; a --restart while a lifecycle writes is refused the same way,
+  and after SIGINT the kept partial is continued to the lifecycle's last
+  cycle; two sweeps on one DIR run each case once and both index every
   case as done.
+- item 4: the index.h5 of a sweep of single passes holds no NaN: the
+  first and last snapshot's force and the nose settlement, which a single
+  pass does not have, are netCDF's fill with _FillValue; a record sample
+  of 1e300 m/s^2 and a trajectory of 1e300 m are bad input (exit 2) naming
+  the file, the dataset, the row and the limit, and nothing is written.
 """
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -157,6 +165,36 @@ def item2_run(d):
           "exit %d: %s" % (rc, err))
 
 
+def item2_restart(d):
+    """A --restart while the lifecycle still writes is refused; after SIGINT
+    its kept partial (no writer) is continued."""
+    life = ["run", "--set", "longterm.cycles=2e6", "-q"]
+    first = subprocess.Popen([CROSSDYN] + life + ["-o", "life.h5"], cwd=d,
+                             stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                             text=True)
+    partial = os.path.join(d, "life.h5.partial")
+    wait_for(partial, 30)
+    time.sleep(0.5)  # a snapshot or more written
+    rc, _, err = run(life + ["--restart", "life.h5"], d)
+    running = first.poll() is None
+    check("--restart while the lifecycle writes: exit 4 naming its partial "
+          "and pid", rc == 4 and running and
+          "life.h5.partial is being written by another process (pid %d)"
+          % first.pid in err, "exit %d, running %s: %s" % (rc, running, err))
+    first.send_signal(signal.SIGINT)
+    first.communicate(timeout=60)
+    check("the lifecycle stopped by SIGINT (exit 130) keeps its partial",
+          first.returncode == 130 and os.path.exists(partial),
+          "exit %d" % first.returncode)
+    rc, _, err = run(life + ["--restart", "life.h5"], d)
+    ok = rc == 0 and not os.path.exists(partial)
+    if ok:
+        with h5py.File(os.path.join(d, "life.h5"), "r") as f:
+            ok = float(f["/longterm/cycle"][-1]) == 2e6
+    check("then --restart continues the kept partial to 2e6 cycles", ok,
+          "exit %d: %s" % (rc, err))
+
+
 SWEEP = """[sweep]
 base = default
 [set]
@@ -191,6 +229,57 @@ def item2_sweep(d):
           str(status))
     left = [n for n in os.listdir(os.path.join(d, "sw")) if "partial" in n]
     check("no partial left in DIR", not left, str(left))
+    # item 4: the index of single passes holds no NaN; what a single pass
+    # does not have (no snapshots) is netCDF's fill, with _FillValue
+    nonfinite, fills = [], {}
+    with h5py.File(os.path.join(d, "sw", "index.h5"), "r") as f:
+        def visit(name, obj):
+            if isinstance(obj, h5py.Dataset) and obj.dtype.kind == "f":
+                v = obj[()]
+                if not np.all(np.isfinite(v)):
+                    nonfinite.append(name)
+                fills[name] = (np.asarray(v), obj.attrs.get("_FillValue"))
+        f.visititems(visit)
+    check("index.h5 holds no NaN or inf", not nonfinite, str(nonfinite))
+    for name in ("metrics/contact_force_first", "metrics/contact_force_last",
+                 "metrics/nose_settlement"):
+        v, fv = fills.get(name, (None, None))
+        check("index.h5 %s: every case the _FillValue 9.969209968386869e36"
+              % name, v is not None and fv is not None
+              and float(np.ravel(fv)[0]) == FILL and np.all(v == FILL),
+              "%r, _FillValue %r" % (v, fv))
+
+
+FILL = 9.969209968386869e36  # netCDF's default fill for doubles
+
+
+def item4(d):
+    """Absurd but finite inputs are bad input naming file, dataset and row."""
+    if not os.path.exists(os.path.join(d, "p.h5")):
+        run(["run", "-o", "p.h5"], d)
+    rc, _, err = run(["sensor", "p.h5", "-o", "rec.h5"], d)
+    check("item 4: a record from the sensor", rc == 0, err)
+    rc, _, err = run(["trajectory", "rec.h5", "-o", "traj.h5"], d)
+    check("item 4: its trajectory", rc == 0, err)
+    shutil.copy(os.path.join(d, "rec.h5"), os.path.join(d, "rec_big.h5"))
+    with h5py.File(os.path.join(d, "rec_big.h5"), "r+") as f:
+        f["/record/acceleration"][1000] = 1e300
+    rc, _, err = run(["trajectory", "rec_big.h5", "-o", "tbig.h5"], d)
+    check("a record sample of 1e300 m/s^2 is exit 2 naming file, dataset, "
+          "row and the limit", rc == 2 and "rec_big.h5" in err
+          and "/record/acceleration, row 1000" in err
+          and "limit of 10000 m/s^2" in err
+          and not os.path.exists(os.path.join(d, "tbig.h5")), err)
+    shutil.copy(os.path.join(d, "traj.h5"), os.path.join(d, "traj_big.h5"))
+    with h5py.File(os.path.join(d, "traj_big.h5"), "r+") as f:
+        f["/trajectory/z"][7] = 1e300
+        f.attrs["tonnage_kg"] = 1e9
+    rc, _, err = run(["campaign", "traj.h5", "traj_big.h5", "-o",
+                      "camp.h5"], d)
+    check("a trajectory of 1e300 m is exit 2 naming file, dataset and row",
+          rc == 2 and "traj_big.h5" in err and "/trajectory/z, row 7" in err
+          and "limit of 1 m" in err
+          and not os.path.exists(os.path.join(d, "camp.h5")), err)
 
 
 def main():
@@ -198,7 +287,9 @@ def main():
     try:
         item1(d)
         item2_run(d)
+        item2_restart(d)
         item2_sweep(d)
+        item4(d)
     finally:
         shutil.rmtree(d, ignore_errors=True)
     print("%d of %d checks passed" % (sum(results), len(results)))

@@ -61,6 +61,22 @@ XD_API void xd_record_destroy(xd_record **r);
  *         first bad row */
 XD_API int xd_record_check(const xd_record *r, xd_error *err);
 
+/** Physical magnitude limits of a record read from a file
+ * (docs/measurements.md, "Bad records"): |acceleration| <= 1e4 m/s^2
+ * (about 1000 g, beyond any axle-box accelerometer's range), |position| <=
+ * 1e5 m, speed <= 200 m/s (720 km/h). */
+#define XD_RECORD_MAX_ACCELERATION 1e4
+#define XD_RECORD_MAX_POSITION 1e5
+#define XD_RECORD_MAX_SPEED 200.0
+
+/** Check a record's values against the XD_RECORD_MAX_* limits (a reader
+ * does, after xd_record_check).
+ * @param r the record
+ * @param err set on failure
+ * @return XD_OK, or XD_ERR_INPUT naming r->source, the dataset, the first
+ *         row beyond its limit and the limit */
+XD_API int xd_record_check_limits(const xd_record *r, xd_error *err);
+
 /** The speed at sample k: the speed channel, else the position's
  * derivative (central differences).
  * @param r the record (checked)
@@ -108,7 +124,8 @@ XD_API int xd_sensor_record(const xd_pass *p, const xd_sensor_params *sp,
  * Values are converted to SI (udunits2; "g" is standard gravity), an
  * acceleration with the attribute positive = "up" is flipped; the given
  * attributes of overrides (may be NULL: [record] keys, NAN / "" = not
- * given) replace the file's. Then xd_record_check.
+ * given) replace the file's. Then xd_record_check and
+ * xd_record_check_limits.
  * @param path HDF5 or CSV file
  * @param overrides [record] attributes to use instead of the file's, or NULL
  * @param out the new record (xd_record_destroy)

@@ -113,6 +113,17 @@ static size_t dataset_len(hid_t f, const char *path) {
   return (size_t)d[0];
 }
 
+/* Bad input unless every row of dataset path is a finite number (the fill
+ * value included: these datasets have no missing values). */
+static int finite_rows(const char *file, const char *path, const double *v,
+                       size_t n, xd_error *err) {
+  for (size_t i = 0; i < n; ++i)
+    if (!isfinite(v[i]) || fabs(v[i]) >= 0.5 * XD_FILL_VALUE)
+      return xd_error_set(err, XD_ERR_INPUT, "%s: dataset %s, row %zu: %g is "
+                          "not a finite number", file, path, i, v[i]);
+  return XD_OK;
+}
+
 static int read_campaigns(xd_prediction *p, hid_t f, xd_error *err) {
   const char *file = p->o.fit_path;
   size_t nc = dataset_len(f, "/fit/tonnage");
@@ -124,8 +135,12 @@ static int read_campaigns(xd_prediction *p, hid_t f, xd_error *err) {
   XD_TRY(xd_calib_h5_read_vec(f, file, "/fit/tonnage", p->camp_tonnage, nc, err));
   XD_TRY(xd_calib_h5_read_vec(f, file, "/fit/nose_depth_measured",
                               p->camp_measured, nc, err));
-  return xd_calib_h5_read_vec(f, file, "/fit/nose_depth_fitted",
-                              p->camp_fitted, nc, err);
+  XD_TRY(xd_calib_h5_read_vec(f, file, "/fit/nose_depth_fitted",
+                              p->camp_fitted, nc, err));
+  XD_TRY(finite_rows(file, "/fit/tonnage", p->camp_tonnage, nc, err));
+  XD_TRY(finite_rows(file, "/fit/nose_depth_measured", p->camp_measured, nc,
+                     err));
+  return finite_rows(file, "/fit/nose_depth_fitted", p->camp_fitted, nc, err);
 }
 
 static int read_fit(xd_prediction *p, hid_t f, xd_error *err) {

@@ -148,6 +148,9 @@ static int prepare_restart(const xd_cli_run *r, restart_kind *kind,
   snprintf(partial, sizeof partial, "%s.partial", r->path);
   snprintf(src, sizeof src, "%s.partial", r->restart_path);
   int from_partial = exists(src);
+  /* a partial another process writes is neither read nor copied over */
+  if (from_partial) XD_TRY(xd_partial_check(r->restart_path, err));
+  XD_TRY(xd_partial_check(r->path, err));
   if (!from_partial) snprintf(src, sizeof src, "%s", r->restart_path);
   if (!exists(src))
     return xd_error_set(err, XD_ERR_INPUT,
@@ -173,7 +176,6 @@ static int prepare_restart(const xd_cli_run *r, restart_kind *kind,
             src, N, C);
     return XD_OK;
   }
-  XD_TRY(xd_partial_check(r->path, err)); /* before copying over it */
   if (strcmp(src, partial) != 0) XD_TRY(copy_file(src, partial, err));
   *kind = N < 0.0 ? FRESH : CONTINUE;
   return XD_OK;

@@ -166,11 +166,17 @@ static int read_root(hid_t f, const char *file, xd_campaign_input *in,
     rc = xd_error_set(err, XD_ERR_INPUT,
                       "%s: root attribute tonnage_kg = %g is negative", file,
                       in->tonnage);
+  if (rc == XD_OK && !(in->tonnage <= XD_TRAJECTORY_MAX_TONNAGE))
+    rc = xd_error_set(err, XD_ERR_INPUT,
+                      "%s: root attribute tonnage_kg = %g is above the limit "
+                      "of %g kg (docs/campaign.md)",
+                      file, in->tonnage, XD_TRAJECTORY_MAX_TONNAGE);
   H5Gclose(root);
   return rc;
 }
 
-/* x uniform at dx, z finite, the same length. */
+/* x uniform at dx, x and z finite and within their limits, the same
+ * length. */
 static int check_xz(const char *file, xd_campaign_input *in, size_t nz,
                     xd_error *err) {
   if (in->n < 3 || nz != in->n)
@@ -184,6 +190,14 @@ static int check_xz(const char *file, xd_campaign_input *in, size_t nz,
       return xd_error_set(err, XD_ERR_INPUT,
                           "%s: /trajectory/%s[%zu] is not finite", file,
                           isfinite(in->x[i]) ? "z" : "x", i);
+    const int bad_x = fabs(in->x[i]) > XD_TRAJECTORY_MAX_X;
+    if (bad_x || fabs(in->z[i]) > XD_TRAJECTORY_MAX_Z)
+      return xd_error_set(err, XD_ERR_INPUT,
+                          "%s: /trajectory/%s, row %zu: |value| %g m above "
+                          "the limit of %g m (docs/campaign.md)",
+                          file, bad_x ? "x" : "z", i,
+                          fabs(bad_x ? in->x[i] : in->z[i]),
+                          bad_x ? XD_TRAJECTORY_MAX_X : XD_TRAJECTORY_MAX_Z);
     if (i && fabs(in->x[i] - in->x[i - 1] - h) > 1e-6 * h)
       return xd_error_set(err, XD_ERR_INPUT,
                           "%s: /trajectory/x is not uniform at dx = %g m "

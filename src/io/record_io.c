@@ -424,6 +424,7 @@ int xd_record_read(const char *path, const xd_record_params *overrides,
   if (rc == XD_OK) {
     apply_overrides(*out, overrides);
     rc = xd_record_check(*out, err); /* at least 2 samples, t increasing */
+    if (rc == XD_OK) rc = xd_record_check_limits(*out, err);
     if (rc == XD_OK) (*out)->fs = 1.0 / ((*out)->t[1] - (*out)->t[0]);
   }
   if (rc != XD_OK) xd_record_destroy(out);

@@ -1,6 +1,7 @@
 /* crossdyn: an axle-box acceleration record in memory, and its checks
  * (docs/measurements.md). Files: io/record_io.c. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -97,6 +98,27 @@ int xd_record_check(const xd_record *r, xd_error *err) {
     return xd_error_set(err, XD_ERR_INPUT, "%s: nose_position is not finite",
                         r->source);
   return XD_OK;
+}
+
+static int beyond(const xd_record *r, const char *dataset, const double *v,
+                  size_t n, double limit, const char *unit, xd_error *err) {
+  char what[96];
+  for (size_t k = 0; v && k < n; ++k)
+    if (fabs(v[k]) > limit) {
+      snprintf(what, sizeof what, "|value| above the limit of %g %s "
+               "(docs/measurements.md)", limit, unit);
+      return bad_row(r, dataset, k, what, v[k], err);
+    }
+  return XD_OK;
+}
+
+int xd_record_check_limits(const xd_record *r, xd_error *err) {
+  XD_TRY(beyond(r, "/record/acceleration", r->a, r->n,
+                XD_RECORD_MAX_ACCELERATION, "m/s^2", err));
+  XD_TRY(beyond(r, "/record/position", r->x, r->n, XD_RECORD_MAX_POSITION,
+                "m", err));
+  return beyond(r, "/record/speed", r->v, r->n_v, XD_RECORD_MAX_SPEED, "m/s",
+                err);
 }
 
 double xd_record_speed(const xd_record *r, size_t k) {

@@ -210,13 +210,24 @@ static hid_t dataset(h5w *w, hid_t loc, const char *name, hid_t type,
   return ds;
 }
 
+/* A value not known (a single pass has no first or last snapshot, a case
+ * not run no metrics) is written as XD_FILL_VALUE, and the dataset carries
+ * the _FillValue attribute (docs/output.md, "Missing values"): never NaN. */
 static void put_doubles(h5w *w, const char *name, const double *v, int rank,
                         const hsize_t *dims, const char *units,
                         const char *long_name) {
   hid_t ds = dataset(w, w->file, name, H5T_NATIVE_DOUBLE, rank, dims);
   if (ds < 0) return;
-  if (H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0)
+  size_t n = rank ? (size_t)dims[0] * (rank > 1 ? (size_t)dims[1] : 1) : 1;
+  xd_h5_ctx c = {name, NULL};
+  const double *out = v;
+  double *buf = NULL;
+  int filled = 0;
+  if (xd_h5_finite(&c, name, v, n, 1, &out, &buf, &filled) != XD_OK ||
+      H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0)
     w->failed = 1;
+  free(buf);
+  if (filled && xd_h5_attr_fill(&c, ds, name) != XD_OK) w->failed = 1;
   attr_string(w, ds, "units", units && units[0] ? units : "1"); /* CF */
   attr_string(w, ds, "long_name", long_name);
   H5Dclose(ds);
@@ -375,7 +386,7 @@ static void write_snapshots(h5w *w, const xd_sweep_result *res, size_t n,
   for (size_t i = 0; i < n; ++i)
     for (size_t s = 0; s < n_u; ++s) grid[i * n_u + s] = nose_at(&res[i], u[s]);
   put_doubles(w, "/metrics/nose_settlement_at", grid, 2, d2, "m",
-              "settlement at the nose at each snapshot cycle (NaN: none)");
+              "settlement at the nose at each snapshot cycle (_FillValue: none)");
 }
 
 /* Dimension scales, so that netCDF readers (xarray with netcdf4 or
