@@ -38,8 +38,14 @@ import sys
 import tempfile
 import time
 
-import h5py
-import numpy as np
+# the children run with the environment as given; this process reads a
+# partial file while its writer holds the claim (HDF5's own lock would
+# refuse that)
+CHILD_ENV = dict(os.environ)
+os.environ["HDF5_USE_FILE_LOCKING"] = "FALSE"
+
+import h5py  # noqa: E402
+import numpy as np  # noqa: E402
 
 CROSSDYN = os.path.abspath(sys.argv[1])
 results = []
@@ -52,7 +58,7 @@ def check(name, ok, detail=""):
 
 def run(args, cwd, timeout=600):
     p = subprocess.run([CROSSDYN] + args, cwd=cwd, capture_output=True,
-                       text=True, timeout=timeout)
+                       text=True, timeout=timeout, env=CHILD_ENV)
     return p.returncode, p.stdout, p.stderr
 
 
@@ -116,6 +122,20 @@ def wait_for(path, limit):
     return os.path.exists(path)
 
 
+def wait_snapshot(path, limit):
+    """Until the partial of a running lifecycle holds a snapshot."""
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < limit:
+        try:
+            with h5py.File(path, "r") as f:
+                if f["/longterm/cycle"].shape[0] >= 1:
+                    return True
+        except (OSError, KeyError):
+            pass
+        time.sleep(0.05)
+    return False
+
+
 def item2_run(d):
     rc, _, err = run(["run", "-o", "good.h5"], d)
     check("the good file runs", rc == 0, err)
@@ -124,7 +144,7 @@ def item2_run(d):
     # the first writer: a pass of about 2 s (solver.dt 20 us)
     first = subprocess.Popen([CROSSDYN, "run", "--set", "solver.dt=20 us",
                               "-o", "same.h5"], cwd=d, stdout=subprocess.PIPE,
-                             stderr=subprocess.PIPE, text=True)
+                             stderr=subprocess.PIPE, text=True, env=CHILD_ENV)
     partial = os.path.join(d, "same.h5.partial")
     check("the first writer makes same.h5.partial", wait_for(partial, 30))
     t0 = time.monotonic()
@@ -171,10 +191,10 @@ def item2_restart(d):
     life = ["run", "--set", "longterm.cycles=2e6", "-q"]
     first = subprocess.Popen([CROSSDYN] + life + ["-o", "life.h5"], cwd=d,
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                             text=True)
+                             text=True, env=CHILD_ENV)
     partial = os.path.join(d, "life.h5.partial")
     wait_for(partial, 30)
-    time.sleep(0.5)  # a snapshot or more written
+    check("the lifecycle has written a snapshot", wait_snapshot(partial, 120))
     rc, _, err = run(life + ["--restart", "life.h5"], d)
     running = first.poll() is None
     check("--restart while the lifecycle writes: exit 4 naming its partial "
@@ -209,11 +229,11 @@ def item2_sweep(d):
         f.write(SWEEP)
     a = subprocess.Popen([CROSSDYN, "sweep", "sw.ini", "-o", "sw"], cwd=d,
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                         text=True)
+                         text=True, env=CHILD_ENV)
     wait_for(os.path.join(d, "sw", "case-0000.status.partial"), 30)
     b = subprocess.Popen([CROSSDYN, "sweep", "sw.ini", "-o", "sw"], cwd=d,
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                         text=True)
+                         text=True, env=CHILD_ENV)
     oa, ea = a.communicate(timeout=600)
     ob, eb = b.communicate(timeout=600)
     text = oa + ea + ob + eb

@@ -22,7 +22,9 @@ extern "C" {
 typedef struct xd_output xd_output;
 
 /** Create (truncate) PATH.partial, an HDF5 file, and write the provenance
- * (xd_output_close renames it to PATH): root attributes
+ * (xd_output_close renames it to PATH). PATH.partial is claimed for this
+ * process until the close or abort (docs/output.md, "Partial files"):
+ * XD_ERR_IO at once when another process is writing it. Root attributes
  * crossdyn_version, git_commit, sundials_version, hdf5_version,
  * command_line, created_utc; /input/case (case_text verbatim) and
  * /input/parameters/SECTION/KEY (resolved SI values with units);

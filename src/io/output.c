@@ -682,7 +682,12 @@ int xd_output_close(xd_output **o, xd_error *err) {
                        : XD_OK;
   int rc2 = xd_output_close_file(out, err);
   if (rc == XD_OK) rc = rc2;
-  rc = xd_partial_end(&out->part, rc, err);
+  /* a failed close keeps PATH.partial as it was (its last flush), as
+   * xd_output_abort(&o, 1) does */
+  if (rc == XD_OK)
+    rc = xd_partial_end(&out->part, rc, err);
+  else
+    xd_partial_keep(&out->part);
   /* the sidecar follows the commit; its failure leaves PATH as it is */
   if (rc == XD_OK && out->final[0]) rc = xd_xdmf_sidecar(out->final, err);
   free(out);
