@@ -38,11 +38,12 @@ endif()
 
 # Reliability on valid input and under concurrent writers: the sensor at
 # extreme resampling ratios, two writers of one file, two sweeps on one DIR
-# (tests/test_reliability.py, h5py; issue #24).
+# (tests/test_reliability.py, h5py; issue #24; about 25 s, 4 min under
+# the sanitizers).
 add_test(NAME reliability
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_reliability.py
                  $<TARGET_FILE:crossdyn_cli>)
-set_tests_properties(reliability PROPERTIES LABELS unit TIMEOUT 300)
+set_tests_properties(reliability PROPERTIES LABELS unit TIMEOUT 900)
 
 # A run rebuilt from its file alone (crossdyn case, crossdyn rerun) and a
 # --restart that checks the case (tests/test_reproduce.py, h5py).
