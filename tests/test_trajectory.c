@@ -236,11 +236,33 @@ static void test_bad_input(void **state) {
   xd_record_destroy(&r);
 }
 
+/* The result's limit (issue #24 item 4): an in-band wave of 0.5 m comes
+ * back (response 1 at 1 m), one of 2 m would be a trajectory beyond the 1
+ * m of a wheel's path: XD_ERR_SOLVER naming the source, nothing made. */
+static void test_limit(void **state) {
+  (void)state;
+  const wave ok = {0.5, 1.0, 0.3}, big = {2.0, 1.0, 0.3};
+  xd_record *r = make_record(&ok, 1, LENGTH, FS, 0);
+  xd_trajectory *t = compute(r);
+  assert_true(max_error(t, &ok, 1, 0) <= TOL_IN * 0.5);
+  xd_trajectory_destroy(&t);
+  xd_record_destroy(&r);
+  r = make_record(&big, 1, LENGTH, FS, 0);
+  xd_error err;
+  xd_error_clear(&err);
+  assert_int_equal(xd_trajectory_compute(r, &P, &t, &err), XD_ERR_SOLVER);
+  assert_null(t);
+  if (!strstr(err.msg, "synthetic.h5") ||
+      !strstr(err.msg, "beyond the limit of 1 m"))
+    fail_msg("message '%s'", err.msg);
+  xd_record_destroy(&r);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_in_band),    cmocka_unit_test(test_edges),
       cmocka_unit_test(test_design),     cmocka_unit_test(test_bandpass_x),
-      cmocka_unit_test(test_bad_input),
+      cmocka_unit_test(test_bad_input),  cmocka_unit_test(test_limit),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

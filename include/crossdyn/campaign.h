@@ -32,15 +32,6 @@ extern "C" {
  * of docs/output.md). */
 #define XD_CAMPAIGN_NONE 9.9692099683868690e+36
 
-/** Physical magnitude limits of a trajectory read by a campaign
- * (docs/campaign.md): |z| <= 1 m (a wheel's vertical path over a crossing,
- * dips and settlement included, is of millimetres to centimetres),
- * |x| <= 1e5 m, tonnage <= 1e13 kg (10 000 Mt, centuries of the heaviest
- * traffic). */
-#define XD_TRAJECTORY_MAX_Z 1.0
-#define XD_TRAJECTORY_MAX_X 1e5
-#define XD_TRAJECTORY_MAX_TONNAGE 1e13
-
 /** One trajectory file as read (the layout of `crossdyn trajectory`). */
 typedef struct {
   char path[XD_PATH_MAX];     /**< the file */

@@ -28,6 +28,16 @@ extern "C" {
 
 struct xd_trajectory_filters; /**< the designed filters (private) */
 
+/** Physical magnitude limits of a trajectory (docs/campaign.md): |z| <= 1
+ * m (a wheel's vertical path over a crossing, dips and settlement included,
+ * is of millimetres to centimetres), |x| <= 1e5 m, tonnage <= 1e13 kg
+ * (10 000 Mt, centuries of the heaviest traffic). xd_trajectory_compute
+ * refuses to make a z beyond its limit (XD_ERR_SOLVER), a campaign to read
+ * one (XD_ERR_INPUT). */
+#define XD_TRAJECTORY_MAX_Z 1.0
+#define XD_TRAJECTORY_MAX_X 1e5
+#define XD_TRAJECTORY_MAX_TONNAGE 1e13
+
 /** A trajectory and the band it was made with (its attributes). */
 typedef struct {
   size_t n; /**< points of x and z */

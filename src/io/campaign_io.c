@@ -11,6 +11,7 @@
 #include <hdf5.h>
 
 #include "crossdyn/campaign.h"
+#include "crossdyn/trajectory.h"
 #include "io/h5util_impl.h"
 #include "measure/campaign_impl.h"
 

@@ -403,6 +403,21 @@ static int compute(const xd_record *r, xd_trajectory *t, xd_error *err) {
   return rc;
 }
 
+/* The result passes the finiteness check of a pass and the trajectory's
+ * limit (a record within its own limits at a crawl integrates to metres). */
+static int check_result(const xd_record *r, const xd_trajectory *t,
+                        xd_error *err) {
+  for (size_t k = 0; k < t->n; ++k)
+    if (!(fabs(t->z[k]) <= XD_TRAJECTORY_MAX_Z))
+      return xd_error_set(err, XD_ERR_SOLVER,
+                          "%s: the trajectory's z at x = %.6g m is %g m, "
+                          "beyond the limit of %g m of a wheel's path "
+                          "(docs/campaign.md): not written",
+                          r->source[0] ? r->source : "record", t->x[k],
+                          t->z[k], XD_TRAJECTORY_MAX_Z);
+  return XD_OK;
+}
+
 int xd_trajectory_compute(const xd_record *r, const xd_trajectory_params *p,
                           xd_trajectory **out, xd_error *err) {
   *out = NULL;
@@ -412,6 +427,7 @@ int xd_trajectory_compute(const xd_record *r, const xd_trajectory_params *p,
   XD_TRY(alloc_traj(p, &t, err));
   int rc = plan(r, p, t, err);
   if (rc == XD_OK) rc = compute(r, t, err);
+  if (rc == XD_OK) rc = check_result(r, t, err);
   if (rc != XD_OK) xd_trajectory_destroy(&t);
   *out = t;
   return rc;
