@@ -9,8 +9,9 @@ time axis and the sample rate; the bytes of the file a refused writer must
 not touch; the first writer's command line in the file it completes; the
 number of cases a sweep file has.
 
-- item 1: `crossdyn sensor` of a 10 km/h pass (resampling ratio 72, past
-  the old 64-sample buffer) and of a 40 mm pass at 50 kHz, and at 5 and
+- item 1: `crossdyn sensor` of a 10 km/h and a 1 km/h pass (resampling
+  ratios 72 and 720, past the old 64-sample buffer) and of a 40 mm pass at
+  50 kHz, and at 5 and
   10 Hz (ratios below liquid-dsp's 0.004) exits 0 with the record the
   rate gives; 1 Hz, which leaves fewer than 4 samples of the pass, is bad
   input naming `[sensor] sample_rate`.
@@ -86,6 +87,14 @@ def item1(d):
           "exit %d: %s" % (rc, err))
     if rc == 0:
         ok, why = record_matches_pass(d, "p10.h5", "r10.h5", 2e4)
+        check("its record spans the pass at 20 kHz", ok, why)
+    rc, _, err = run(["run", "--set", "vehicle.speed=1 km/h", "-o", "p1.h5"], d)
+    check("1 km/h pass runs", rc == 0, err)
+    rc, _, err = run(["sensor", "p1.h5", "-o", "r1kmh.h5"], d)
+    check("sensor of the 1 km/h pass exits 0 (was SIGSEGV)", rc == 0,
+          "exit %d: %s" % (rc, err))
+    if rc == 0:
+        ok, why = record_matches_pass(d, "p1.h5", "r1kmh.h5", 2e4)
         check("its record spans the pass at 20 kHz", ok, why)
     rc, _, err = run(["run", "--set", "track.dx=40 mm", "-o", "p40.h5"], d)
     check("40 mm pass runs", rc == 0, err)
