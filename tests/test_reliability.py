@@ -20,7 +20,8 @@ number of cases a sweep file has.
   by another process (pid N)" with the first's pid), the older SAME.h5 is
   the same bytes until the first renames its file over it, and the first
   completes with its own file; a stale SAME.h5.partial (no writer) is
-  replaced; a --restart while a lifecycle writes is refused the same way,
+  replaced; a --restart while a lifecycle writes is refused the same way
+  (and `sweep --case N` of a case a sweep is running),
   and after SIGINT the kept partial is continued to the lifecycle's last
   cycle; two sweeps on one DIR run each case once and both index every
   case as done.
@@ -240,6 +241,10 @@ def item2_sweep(d):
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          text=True, env=CHILD_ENV)
     wait_for(os.path.join(d, "sw", "case-0000.status.partial"), 30)
+    rc, _, err = run(["sweep", "sw.ini", "-o", "sw", "--case", "0"], d)
+    check("--case 0 while a sweep runs it: exit 4, left to the sweep's pid",
+          rc == 4 and "left to another process (pid %d)" % a.pid in err,
+          "exit %d: %s" % (rc, err))
     b = subprocess.Popen([CROSSDYN, "sweep", "sw.ini", "-o", "sw"], cwd=d,
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          text=True, env=CHILD_ENV)

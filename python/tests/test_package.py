@@ -151,10 +151,13 @@ def valid(path, fmt):
                 or b"/Type /Page" not in data:
             return "not a PDF with a page (%d bytes)" % len(data)
         ops = []
-        for m in re.finditer(rb"stream\r?\n(.*?)\r?\nendstream", data, re.S):
+        # up to endstream, the end-of-line before it included: a compressed
+        # stream may end in the byte 13 itself, and decompressobj leaves
+        # what follows the stream's end aside
+        for m in re.finditer(rb"stream\r?\n(.*?)endstream", data, re.S):
             try:
                 ops += re.findall(rb"([0-9.]+) ([0-9.]+) ([0-9.]+) (?:RG|rg)",
-                                  zlib.decompress(m.group(1)))
+                                  zlib.decompressobj().decompress(m.group(1)))
             except zlib.error:
                 pass
         if not any(_colour([float(v) for v in op]) for op in ops):

@@ -241,6 +241,7 @@ static int claim_case(const xd_sweep *sw, size_t i, const char *dir,
     if (claim->busy > 0) snprintf(who, sizeof who, " (pid %ld)", claim->busy);
     snprintf(res->message, sizeof res->message,
              "left to another process%s, which is running it", who);
+    res->code = XD_ERR_IO; /* --case N: exit 4, as any writer's */
     return 1;
   }
   if (rc != XD_OK) {
