@@ -80,42 +80,31 @@ def record_matches_pass(d, sim, rec, fs):
         len(rt), n_expected, rt[0], rt[-1], t[0], t[-1])
 
 
+# the reproducers: (the pass's --set, the sensor's --set, the rate)
+PASSES = (("vehicle.speed=10 km/h", None, 2e4),
+          ("vehicle.speed=1 km/h", None, 2e4),
+          ("track.dx=40 mm", "sensor.sample_rate=50 kHz", 5e4),
+          (None, "sensor.sample_rate=5 Hz", 5.0),
+          (None, "sensor.sample_rate=10 Hz", 10.0))
+
+
+def sets(s):
+    return ["--set", s] if s else []
+
+
 def item1(d):
-    rc, _, err = run(["run", "--set", "vehicle.speed=10 km/h", "-o", "p10.h5"], d)
-    check("10 km/h pass runs", rc == 0, err)
-    rc, _, err = run(["sensor", "p10.h5", "-o", "r10.h5"], d)
-    check("sensor of the 10 km/h pass exits 0 (was SIGSEGV)", rc == 0,
-          "exit %d: %s" % (rc, err))
-    if rc == 0:
-        ok, why = record_matches_pass(d, "p10.h5", "r10.h5", 2e4)
-        check("its record spans the pass at 20 kHz", ok, why)
-    rc, _, err = run(["run", "--set", "vehicle.speed=1 km/h", "-o", "p1.h5"], d)
-    check("1 km/h pass runs", rc == 0, err)
-    rc, _, err = run(["sensor", "p1.h5", "-o", "r1kmh.h5"], d)
-    check("sensor of the 1 km/h pass exits 0 (was SIGSEGV)", rc == 0,
-          "exit %d: %s" % (rc, err))
-    if rc == 0:
-        ok, why = record_matches_pass(d, "p1.h5", "r1kmh.h5", 2e4)
-        check("its record spans the pass at 20 kHz", ok, why)
-    rc, _, err = run(["run", "--set", "track.dx=40 mm", "-o", "p40.h5"], d)
-    check("40 mm pass runs", rc == 0, err)
-    rc, _, err = run(["sensor", "p40.h5", "--set", "sensor.sample_rate=50 kHz",
-                      "-o", "r40.h5"], d)
-    check("sensor at 50 kHz of the 40 mm pass exits 0", rc == 0,
-          "exit %d: %s" % (rc, err))
-    if rc == 0:
-        ok, why = record_matches_pass(d, "p40.h5", "r40.h5", 5e4)
-        check("its record spans the pass at 50 kHz", ok, why)
-    rc, _, err = run(["run", "-o", "p.h5"], d)
-    for fs in (5.0, 10.0):
-        out = "r%g.h5" % fs
-        rc, _, err = run(["sensor", "p.h5", "--set",
-                          "sensor.sample_rate=%g Hz" % fs, "-o", out], d)
-        check("sensor at %g Hz exits 0 (was SIGSEGV)" % fs, rc == 0,
+    for k, (pset, sset, fs) in enumerate(PASSES):
+        sim, rec = "p%d.h5" % k, "sens%d.h5" % k
+        rc, _, err = run(["run", "-o", sim] + sets(pset), d)
+        check("the pass %s runs" % (pset or "(default)"), rc == 0, err)
+        rc, _, err = run(["sensor", sim, "-o", rec] + sets(sset), d)
+        check("sensor of the pass %s %s exits 0 (was SIGSEGV)"
+              % (pset or "(default)", sset or ""), rc == 0,
               "exit %d: %s" % (rc, err))
         if rc == 0:
-            ok, why = record_matches_pass(d, "p.h5", out, fs)
+            ok, why = record_matches_pass(d, sim, rec, fs)
             check("its record spans the pass at %g Hz" % fs, ok, why)
+    rc, _, err = run(["run", "-o", "p.h5"], d)
     rc, _, err = run(["sensor", "p.h5", "--set", "sensor.sample_rate=1 Hz",
                       "-o", "r1.h5"], d)
     check("sensor at 1 Hz (under 4 samples) is exit 2 naming the key",
