@@ -20,6 +20,7 @@
 #include "calibrate/calib_impl.h"
 #include "crossdyn/case.h"
 #include "crossdyn/params.h"
+#include "core/partial_impl.h"
 #include "io/h5util_impl.h"
 
 #define NMAX XD_CALIB_MAX_PARAMS
@@ -115,6 +116,17 @@ static size_t dataset_len(hid_t f, const char *path) {
   return (size_t)d[0];
 }
 
+/* Bad input unless every row of dataset path is a finite number (the fill
+ * value included: these datasets have no missing values). */
+static int finite_rows(const char *file, const char *path, const double *v,
+                       size_t n, xd_error *err) {
+  for (size_t i = 0; i < n; ++i)
+    if (!isfinite(v[i]) || fabs(v[i]) >= 0.5 * XD_FILL_VALUE)
+      return xd_error_set(err, XD_ERR_INPUT, "%s: dataset %s, row %zu: %g is "
+                          "not a finite number", file, path, i, v[i]);
+  return XD_OK;
+}
+
 static int read_campaigns(xd_prediction *p, hid_t f, xd_error *err) {
   const char *file = p->o.fit_path;
   size_t nc = dataset_len(f, "/fit/tonnage");
@@ -126,8 +138,12 @@ static int read_campaigns(xd_prediction *p, hid_t f, xd_error *err) {
   XD_TRY(xd_calib_h5_read_vec(f, file, "/fit/tonnage", p->camp_tonnage, nc, err));
   XD_TRY(xd_calib_h5_read_vec(f, file, "/fit/nose_depth_measured",
                               p->camp_measured, nc, err));
-  return xd_calib_h5_read_vec(f, file, "/fit/nose_depth_fitted",
-                              p->camp_fitted, nc, err);
+  XD_TRY(xd_calib_h5_read_vec(f, file, "/fit/nose_depth_fitted",
+                              p->camp_fitted, nc, err));
+  XD_TRY(finite_rows(file, "/fit/tonnage", p->camp_tonnage, nc, err));
+  XD_TRY(finite_rows(file, "/fit/nose_depth_measured", p->camp_measured, nc,
+                     err));
+  return finite_rows(file, "/fit/nose_depth_fitted", p->camp_fitted, nc, err);
 }
 
 static int read_fit(xd_prediction *p, hid_t f, xd_error *err) {
@@ -603,16 +619,15 @@ int xd_prediction_write(const xd_prediction *p, const char *path,
   if (!p->ran)
     return xd_error_set(err, XD_ERR_INPUT, "%s: the prediction has not run",
                         path);
-  char partial[XD_PATH_MAX + 16];
-  snprintf(partial, sizeof partial, "%s.partial", path);
+  xd_partial w;
+  XD_TRY(xd_partial_begin(&w, path, 0, err));
   xd_h5_quiet q; /* crossdyn's message, not HDF5's error stack */
   xd_h5_quiet_begin(&q);
-  xd_h5_ctx hc = {partial, err};
-  hid_t f = H5Fcreate(partial, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  xd_h5_ctx hc = {w.path, err};
+  hid_t f = xd_h5_create_partial(&hc, w.path, H5P_DEFAULT, H5P_DEFAULT);
   if (f < 0) {
-    int rc = xd_h5_fail(&hc, XD_ERR_IO, "create the file", NULL, NULL);
     xd_h5_quiet_end(&q);
-    return rc;
+    return xd_partial_end(&w, XD_ERR_IO, err);
   }
   int rc = XD_OK;
   H5LTset_attribute_string(f, "/", "Conventions", "CF-1.8");
@@ -620,11 +635,8 @@ int xd_prediction_write(const xd_prediction *p, const char *path,
   H5LTset_attribute_string(f, "/", "command_line", cmdline ? cmdline : "");
   if (p->o.fit_path) H5LTset_attribute_string(f, "/", "fit_file", p->o.fit_path);
   if (write_pred(p, f) < 0)
-    rc = xd_error_set(err, XD_ERR_IO, "%s: write failed", partial);
+    rc = xd_error_set(err, XD_ERR_IO, "%s: write failed", w.path);
   H5Fclose(f);
   xd_h5_quiet_end(&q);
-  if (rc == XD_OK && rename(partial, path) != 0)
-    rc = xd_error_set(err, XD_ERR_IO, "%s: cannot rename to %s", partial, path);
-  if (rc != XD_OK) remove(partial);
-  return rc;
+  return xd_partial_end(&w, rc, err);
 }

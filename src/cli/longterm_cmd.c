@@ -18,6 +18,7 @@
 #include <unistd.h>
 
 #include "cli/cli_impl.h"
+#include "core/partial_impl.h"
 
 /* Jumps are kept in memory and written with the next snapshot, so that the
  * file is only touched (and then flushed) at snapshots: a run killed in
@@ -147,6 +148,9 @@ static int prepare_restart(const xd_cli_run *r, restart_kind *kind,
   snprintf(partial, sizeof partial, "%s.partial", r->path);
   snprintf(src, sizeof src, "%s.partial", r->restart_path);
   int from_partial = exists(src);
+  /* a partial another process writes is neither read nor copied over */
+  if (from_partial) XD_TRY(xd_partial_check(r->restart_path, err));
+  XD_TRY(xd_partial_check(r->path, err));
   if (!from_partial) snprintf(src, sizeof src, "%s", r->restart_path);
   if (!exists(src))
     return xd_error_set(err, XD_ERR_INPUT,
