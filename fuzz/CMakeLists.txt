@@ -16,7 +16,7 @@ target_compile_options(crossdyn_objects PRIVATE -fsanitize=fuzzer-no-link ${XD_F
 target_link_options(crossdyn PRIVATE -fsanitize=address,undefined)
 target_link_options(crossdyn_static INTERFACE -fsanitize=address,undefined)
 
-set(XD_FUZZ_TARGETS fuzz_case fuzz_table fuzz_restart fuzz_record)
+set(XD_FUZZ_TARGETS fuzz_case fuzz_table fuzz_restart fuzz_record fuzz_trajectory)
 foreach(t IN LISTS XD_FUZZ_TARGETS)
   add_executable(${t} ${t}.c)
   target_include_directories(${t} PRIVATE ${CMAKE_SOURCE_DIR}/src)
@@ -35,7 +35,7 @@ foreach(t fuzz_case fuzz_record)
   target_link_options(${t} PRIVATE -Wl,--export-dynamic-symbol=ut_read_xml
                       -Wl,--export-dynamic-symbol=ut_free_system)
 endforeach()
-foreach(t fuzz_restart fuzz_record)
+foreach(t fuzz_restart fuzz_record fuzz_trajectory)
   target_sources(${t} PRIVATE xd_fuzz_h5.c)
   target_link_libraries(${t} PRIVATE PkgConfig::HDF5)
   target_link_options(${t} PRIVATE

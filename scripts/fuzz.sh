@@ -40,15 +40,16 @@ cmake -S "$root" -B "$build" -DCMAKE_C_COMPILER=clang-14 \
   -DCROSSDYN_BUILD_TESTS=OFF >/dev/null
 cmake --build "$build" --target fuzzers -j"$(nproc)"
 
-declare -A max_len=([fuzz_case]=4096 [fuzz_table]=4096 [fuzz_restart]=512 [fuzz_record]=4096)
+declare -A max_len=([fuzz_case]=4096 [fuzz_table]=4096 [fuzz_restart]=512 [fuzz_record]=4096
+                 [fuzz_trajectory]=512)
 declare -A dict=([fuzz_case]="$root/fuzz/case.dict" [fuzz_table]="$root/fuzz/table.dict"
-              [fuzz_restart]="" [fuzz_record]="$root/fuzz/record.dict")
+              [fuzz_restart]="" [fuzz_record]="$root/fuzz/record.dict" [fuzz_trajectory]="")
 # the HDF5 targets: a smaller ASan quarantine keeps HDF5's many small blocks
 # on resident pages (twice the executions/s); 64 MiB still holds far more
 # than one execution frees
 declare -A asan=([fuzz_case]="" [fuzz_table]="" [fuzz_restart]="quarantine_size_mb=64"
-              [fuzz_record]="quarantine_size_mb=64")
-read -r -a targets <<<"${XD_FUZZ_TARGETS:-fuzz_case fuzz_table fuzz_restart fuzz_record}"
+              [fuzz_record]="quarantine_size_mb=64" [fuzz_trajectory]="quarantine_size_mb=64")
+read -r -a targets <<<"${XD_FUZZ_TARGETS:-fuzz_case fuzz_table fuzz_restart fuzz_record fuzz_trajectory}"
 
 run="$build/fuzz-run"
 rm -rf "$run"

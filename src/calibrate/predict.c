@@ -71,8 +71,12 @@ static char *read_string(hid_t f, const char *path, int attr,
                    : H5Dopen2(f, path, H5P_DEFAULT);
   if (obj < 0) return NULL;
   hid_t t = attr ? H5Aget_type(obj) : H5Dget_type(obj);
+  hid_t sp = attr ? H5Aget_space(obj) : H5Dget_space(obj);
+  /* one string: an array of them would be read past the buffer */
+  const int one = sp >= 0 && H5Sget_simple_extent_npoints(sp) == 1;
+  if (sp >= 0) H5Sclose(sp);
   char *s = NULL;
-  if (t >= 0 && H5Tget_class(t) == H5T_STRING && !H5Tis_variable_str(t)) {
+  if (one && t >= 0 && H5Tget_class(t) == H5T_STRING && !H5Tis_variable_str(t)) {
     size_t len = H5Tget_size(t);
     hid_t mt = H5Tcopy(t);
     H5Tset_size(mt, len + 1);

@@ -21,28 +21,7 @@ typedef struct {
 
 /* A scalar string attribute into buf: 1 read, 0 absent, -1 not a string. */
 static int attr_string(hid_t obj, const char *name, char *buf, size_t n) {
-  buf[0] = '\0';
-  if (H5Aexists(obj, name) <= 0) return 0;
-  hid_t a = H5Aopen(obj, name, H5P_DEFAULT), ft = a >= 0 ? H5Aget_type(a) : -1;
-  int rc = -1;
-  if (ft >= 0 && H5Tget_class(ft) == H5T_STRING) {
-    int vlen = H5Tis_variable_str(ft) > 0;
-    size_t sz = vlen ? sizeof(char *) : H5Tget_size(ft) + 1;
-    hid_t mt = H5Tcopy(H5T_C_S1);
-    H5Tset_size(mt, vlen ? H5T_VARIABLE : sz);
-    H5Tset_cset(mt, H5Tget_cset(ft));
-    char *tmp = calloc(sz, 1), *vs = NULL;
-    if (tmp && H5Aread(a, mt, vlen ? (void *)&vs : (void *)tmp) >= 0) {
-      snprintf(buf, n, "%s", vlen ? (vs ? vs : "") : tmp);
-      rc = 1;
-    }
-    if (vs) H5free_memory(vs);
-    free(tmp);
-    H5Tclose(mt);
-  }
-  if (ft >= 0) H5Tclose(ft);
-  if (a >= 0) H5Aclose(a);
-  return rc;
+  return xd_h5_read_attr_string(obj, name, buf, n);
 }
 
 /* The factor from the dataset's units attribute to si. */

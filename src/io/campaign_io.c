@@ -35,34 +35,9 @@ static int attr_num(hid_t obj, const char *name, double *v) {
   return rc;
 }
 
-/* A scalar string attribute: 1 read, 0 absent, -1 not a string. */
+/* A scalar string attribute: 1 read, 0 absent, -1 not one string. */
 static int attr_str(hid_t obj, const char *name, char *buf, size_t n) {
-  buf[0] = '\0';
-  if (H5Aexists(obj, name) <= 0) return 0;
-  hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
-  if (a < 0) return -1;
-  hid_t ft = H5Aget_type(a);
-  int rc = -1;
-  if (ft >= 0 && H5Tget_class(ft) == H5T_STRING) {
-    hid_t mt = H5Tcopy(H5T_C_S1);
-    H5Tset_cset(mt, H5Tget_cset(ft));
-    if (H5Tis_variable_str(ft) > 0) {
-      char *v = NULL;
-      H5Tset_size(mt, H5T_VARIABLE);
-      if (H5Aread(a, mt, &v) >= 0 && v) snprintf(buf, n, "%s", v), rc = 1;
-      if (v) H5free_memory(v);
-    } else {
-      size_t sz = H5Tget_size(ft);
-      char *tmp = calloc(sz + 1, 1);
-      H5Tset_size(mt, sz + 1);
-      if (tmp && H5Aread(a, mt, tmp) >= 0) snprintf(buf, n, "%s", tmp), rc = 1;
-      free(tmp);
-    }
-    H5Tclose(mt);
-  }
-  if (ft >= 0) H5Tclose(ft);
-  H5Aclose(a);
-  return rc;
+  return xd_h5_read_attr_string(obj, name, buf, n);
 }
 
 /* A double dataset of rank 1 or 2 (dims[1] = 1 for rank 1), or a scalar
@@ -129,8 +104,12 @@ static int read_band(hid_t g, const char *file, xd_campaign_input *in,
   XD_TRY(need_num(g, file, w, "v_mean", &in->v_mean, err));
   XD_TRY(need_num(g, file, w, "x_first_valid", &in->x_first_valid, err));
   XD_TRY(need_num(g, file, w, "x_last_valid", &in->x_last_valid, err));
-  in->band.order = (long)order;
-  if (!(in->band.dx > 0.0) || (double)in->band.order != order)
+  /* the order as the trajectory command allows it, checked before the cast
+   * (a double beyond long's range does not convert: found by
+   * fuzz_trajectory) */
+  const int order_ok = order >= 1.0 && order <= 8.0 && order == floor(order);
+  in->band.order = order_ok ? (long)order : 0;
+  if (!(in->band.dx > 0.0) || !order_ok)
     return xd_error_set(err, XD_ERR_INPUT,
                         "%s: attribute /trajectory/%s = %g is not valid", file,
                         in->band.dx > 0.0 ? "order" : "dx",

@@ -123,6 +123,36 @@ static int attr_write(const xd_h5_ctx *c, hid_t obj, const char *obj_path,
   return rc;
 }
 
+int xd_h5_read_attr_string(hid_t obj, const char *name, char *buf, size_t n) {
+  buf[0] = '\0';
+  if (H5Aexists(obj, name) <= 0) return 0;
+  hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+  if (a < 0) return -1;
+  hid_t ft = H5Aget_type(a), sp = H5Aget_space(a);
+  const int one = sp >= 0 && H5Sget_simple_extent_npoints(sp) == 1;
+  if (sp >= 0) H5Sclose(sp);
+  int rc = -1;
+  if (one && ft >= 0 && H5Tget_class(ft) == H5T_STRING) {
+    const int vlen = H5Tis_variable_str(ft) > 0;
+    const size_t sz = vlen ? sizeof(char *) : H5Tget_size(ft) + 1;
+    hid_t mt = H5Tcopy(H5T_C_S1);
+    H5Tset_size(mt, vlen ? H5T_VARIABLE : sz);
+    H5Tset_cset(mt, H5Tget_cset(ft));
+    char *tmp = calloc(sz, 1), *vs = NULL;
+    if (tmp && H5Aread(a, mt, vlen ? (void *)&vs : (void *)tmp) >= 0 &&
+        (!vlen || vs)) {
+      snprintf(buf, n, "%s", vlen ? vs : tmp);
+      rc = 1;
+    }
+    if (vs) H5free_memory(vs);
+    free(tmp);
+    H5Tclose(mt);
+  }
+  if (ft >= 0) H5Tclose(ft);
+  H5Aclose(a);
+  return rc;
+}
+
 int xd_h5_attr_string(const xd_h5_ctx *c, hid_t obj, const char *obj_path,
                       const char *name, const char *value) {
   hid_t t = vlen_utf8();

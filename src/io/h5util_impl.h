@@ -52,6 +52,11 @@ void xd_h5_join(char *buf, size_t n, const char *loc, const char *name);
  * attribute of that name is replaced. Strings are variable-length UTF-8. */
 int xd_h5_attr_string(const xd_h5_ctx *c, hid_t obj, const char *obj_path,
                       const char *name, const char *value);
+/* The reader of one: a scalar (one-element) string attribute, fixed or
+ * variable length, into buf (at most n - 1 bytes, terminated). 1 read, 0
+ * absent, -1 not one string (another type, or an array of strings, which
+ * would not fit one pointer or one string's size). */
+int xd_h5_read_attr_string(hid_t obj, const char *name, char *buf, size_t n);
 int xd_h5_attr_double(const xd_h5_ctx *c, hid_t obj, const char *obj_path,
                       const char *name, double value);
 int xd_h5_attr_int64(const xd_h5_ctx *c, hid_t obj, const char *obj_path,
