@@ -61,7 +61,7 @@ int main(int argc, char **argv) {
   last_state L = {0};
   if (rc == XD_OK) {
     L.x_nose = p.geometry.nose_position, L.dx = p.track.dx;
-    xd_longterm_sink sink = {keep, NULL, &L, NULL, NULL};
+    xd_longterm_sink sink = {keep, NULL, &L, NULL, NULL, NULL};
     double t0 = bench_clock(CLOCK_MONOTONIC);
     double c0 = bench_clock(CLOCK_PROCESS_CPUTIME_ID);
     rc = xd_longterm_run(&p, beam, geom, pass, NULL, &sink, NULL, &err);

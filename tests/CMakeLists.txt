@@ -50,6 +50,14 @@ add_test(NAME compare_cli
                  $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR})
 set_tests_properties(compare_cli PROPERTIES LABELS unit TIMEOUT 300)
 
+# The model's range of validity (issue #24 item 5): each reproducer warns and
+# flags model_range (or exits 3 beyond the ballast layer), the default pass
+# and a normal lifecycle do neither (tests/test_validity.py, h5py).
+add_test(NAME validity
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_validity.py
+                 $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR})
+set_tests_properties(validity PROPERTIES LABELS unit TIMEOUT 300)
+
 # Every label the code and the docs cite (S1-S7, G1-G4, K1-K8, L1-L7, eq. (n),
 # anchor n) is defined in docs/model-notes.md, its map names functions and
 # tests that exist, and no file names a path of this machine

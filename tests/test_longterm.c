@@ -83,7 +83,7 @@ static void run_with(const xd_params *p, const xd_longterm_restart *from,
 static void run_loop(const xd_params *p, last_snap *out) {
   out->n = 0, out->s = NULL;
   out->jump_rows = out->jump_rejected = 0;
-  xd_longterm_sink sink = {keep_last, count_jump, out, NULL, NULL};
+  xd_longterm_sink sink = {keep_last, count_jump, out, NULL, NULL, NULL};
   run_with(p, NULL, &sink, NULL);
 }
 
@@ -359,7 +359,7 @@ static void run_state(const xd_params *p, const xd_longterm_restart *from,
   char *text = NULL;
   size_t len = 0;
   FILE *warn = warn_text ? open_memstream(&text, &len) : NULL;
-  xd_longterm_sink sink = {keep_restart, NULL, out, NULL, NULL};
+  xd_longterm_sink sink = {keep_restart, NULL, out, NULL, NULL, NULL};
   run_with(p, from, &sink, warn);
   if (warn_text) *warn_text = text;
 }

@@ -280,7 +280,7 @@ static int cross_case(const char *const *sets, size_t n_sets, double nose,
     r->q = r->x + r->n, r->s = r->q + r->n;
     for (size_t i = 0; i < r->n; ++i) r->x[i] = xd_beam_x(b, i) - nose;
     xd_geometry_set_cycles(g, p.geometry.wear_cycles);
-    xd_longterm_sink sink = {on_snap, NULL, r, NULL, NULL};
+    xd_longterm_sink sink = {on_snap, NULL, r, NULL, NULL, NULL};
     rc = lifecycle ? xd_longterm_run(&p, b, g, ps, NULL, &sink, NULL, &err)
                    : xd_pass_run(&p, b, g, ps, &err);
   }

@@ -169,7 +169,7 @@ static int run_loop(const cfg_t *c, double dx, double ell, double budget,
     rc = xd_pass_create(r->n, &pass, &err);
   }
   if (rc == XD_OK) {
-    xd_longterm_sink sink = {keep_snap, watch_jump, r, NULL, &r->stop};
+    xd_longterm_sink sink = {keep_snap, watch_jump, r, NULL, &r->stop, NULL};
     rc = xd_longterm_run(&r->p, b, g, pass, NULL, &sink, stderr, &err);
   }
   r->wall = xdv_now() - r->t0;

@@ -115,7 +115,7 @@ static int run_loop(const xd_params *p, const char *tag, FILE *jlog, rec *r) {
   if (rc == XD_OK) rc = xd_pass_create(xd_beam_num_nodes(b), &pass, &err);
   if (rc == XD_OK) {
     r->n = xd_beam_num_nodes(b), r->tag = tag, r->jlog = jlog;
-    xd_longterm_sink sink = {on_snap, on_jump, r, NULL, NULL};
+    xd_longterm_sink sink = {on_snap, on_jump, r, NULL, NULL, NULL};
     rc = xd_longterm_run(p, b, g, pass, NULL, &sink, NULL, &err);
   }
   r->wall = xdv_now() - t0;

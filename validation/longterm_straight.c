@@ -141,7 +141,7 @@ static int run_loop(const xd_params *p, run_rec *r, int restart) {
   int rc = xd_beam_create_from_params(&p->track, &b, &err);
   if (rc == XD_OK) rc = xd_geometry_create(&p->geometry, "validation", &g, &err);
   if (rc == XD_OK) rc = xd_pass_create(xd_beam_num_nodes(b), &pass, &err);
-  xd_longterm_sink sink = {on_snapshot, NULL, r, NULL, NULL};
+  xd_longterm_sink sink = {on_snapshot, NULL, r, NULL, NULL, NULL};
   if (rc == XD_OK)
     rc = xd_longterm_run(p, b, g, pass, restart ? &r->last : NULL, &sink, NULL,
                          &err);

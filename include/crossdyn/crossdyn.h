@@ -21,6 +21,7 @@
 #include "crossdyn/solver.h"
 #include "crossdyn/trajectory.h"
 #include "crossdyn/trajectory_io.h"
+#include "crossdyn/validity.h"
 #include "crossdyn/vehicle.h"
 #include "crossdyn/version.h"
 

@@ -24,6 +24,7 @@
 #include "crossdyn/params.h"
 #include "crossdyn/pass.h"
 #include "crossdyn/settlement.h"
+#include "crossdyn/validity.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -77,6 +78,10 @@ typedef struct {
   void *ctx; /**< passed to the callbacks */
   FILE *progress;                 /**< a terminal line, or NULL */
   const volatile sig_atomic_t *stop; /**< set (by a signal) to stop, or NULL */
+  /** filled (or NULL) with the range-of-validity criteria that the accepted
+   * passes and their settlement exceeded (crossdyn/validity.h), also when
+   * the loop fails */
+  xd_validity *validity;
 } xd_longterm_sink;
 
 /** A state to continue from (a restart), or NULL to start with s = 0. */
@@ -119,8 +124,10 @@ XD_API int xd_longterm_snapshot_cycles(const xd_longterm_params *lt,
  *        comes back larger at the next pass (two extra passes at the start,
  *        not counted, the state untouched; docs/longterm.md)
  * @param err set on failure; it names the cycle and the pass
- * @return XD_OK or an XD_ERR_* code (a failing pass's, a sink's, or
- *         XD_ERR_INTERRUPTED when the stop flag was set) */
+ * @return XD_OK or an XD_ERR_* code (a failing pass's, a sink's,
+ *         XD_ERR_SOLVER when the settlement passes the ballast layer
+ *         (xd_validity_check_settlement), or XD_ERR_INTERRUPTED when the
+ *         stop flag was set) */
 XD_API int xd_longterm_run(const xd_params *params, xd_beam *beam,
                            xd_geometry *geom, xd_pass *pass,
                            const xd_longterm_restart *restart,

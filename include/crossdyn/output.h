@@ -12,6 +12,7 @@
 #include "crossdyn/longterm.h"
 #include "crossdyn/params.h"
 #include "crossdyn/pass.h"
+#include "crossdyn/validity.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -82,6 +83,17 @@ XD_API int xd_output_write_field(xd_output *o, const char *group,
 XD_API int xd_output_write_scalar(xd_output *o, const char *group,
                                   const char *name, double value,
                                   const char *units, xd_error *err);
+
+/** The root attribute `model_range`: the criteria of the model's range of
+ * validity that the run exceeded (xd_validity_text); nothing is written
+ * when none was (docs/output.md, docs/cases.md "Range of validity").
+ * @param o the output
+ * @param v the criteria (NULL: nothing)
+ * @param err set on failure
+ * @return XD_OK, or XD_ERR_IO (err names the file and the system's
+ *         reason) or another XD_ERR_* code */
+XD_API int xd_output_write_validity(xd_output *o, const xd_validity *v,
+                                    xd_error *err);
 
 /** The long-term loop (/longterm): append one snapshot row to every field
  * (cycle x node) and scalar (cycle), then flush.

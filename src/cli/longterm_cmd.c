@@ -192,22 +192,28 @@ static int open_output(const xd_cli_run *r, restart_kind kind,
   return rc;
 }
 
+/* The loop; the range-of-validity criteria it exceeded are warned and
+ * flagged in the file (docs/cases.md, "Range of validity"). */
 static int run_loop(const xd_cli_run *r, xd_output *out,
                     const xd_longterm_restart *state, sink_state *S,
                     xd_error *err) {
+  xd_validity v;
+  xd_validity_init(&v);
   xd_pass *pass = NULL;
   XD_TRY(xd_pass_create(xd_beam_num_nodes(r->beam), &pass, err));
   pass->stop = xd_cli_stop_flag();
   S->out = out;
   xd_longterm_sink sink = {sink_snapshot, sink_jump, S,
                            xd_cli_progress_wanted(r->quiet) ? stderr : NULL,
-                           xd_cli_stop_flag()};
+                           xd_cli_stop_flag(), &v};
   if (!r->quiet)
     printf("long-term loop: %.0f cycles%s, output %s\n",
            r->params->longterm.cycles, state ? " (restarted)" : "", r->path);
   int rc = xd_longterm_run(r->params, r->beam, r->geom, pass, state, &sink,
                            stderr, err);
   xd_pass_destroy(&pass);
+  xd_validity_warn(&v, stderr);
+  if (rc == XD_OK) rc = xd_output_write_validity(out, &v, err);
   return rc;
 }
 

@@ -307,7 +307,12 @@ static int run_pass(const xd_cli_case_run *r, const xd_params *p,
   if (o->pass->progress) xd_cli_progress_end();
   XD_TRY(rc);
   double wall = xd_wall_seconds() - t0;
+  xd_validity v; /* the range of validity: warned and flagged in the file */
+  xd_validity_init(&v);
+  xd_validity_check_pass(&v, p, o->beam, o->pass, 0.0);
+  xd_validity_warn(&v, stderr);
   XD_TRY(xd_output_write_pass(o->out, "/pass", o->pass, err));
+  XD_TRY(xd_output_write_validity(o->out, &v, err));
   XD_TRY(xd_output_close(&o->out, err));
   if (!r->quiet) print_summary(o->pass, o->beam, wall, r->path);
   return XD_OK;

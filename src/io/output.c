@@ -18,6 +18,7 @@
 
 #include "crossdyn/case.h"
 #include "crossdyn/output.h"
+#include "crossdyn/validity.h"
 #include "crossdyn/version.h"
 #include "io/h5util_impl.h"
 #include "io/output_impl.h"
@@ -649,6 +650,21 @@ int xd_output_write_scalar(xd_output *o, const char *group, const char *name,
   }
   if (rc == XD_OK)
     rc = flush(o, err);
+  xd_h5_quiet_end(&q);
+  return rc;
+}
+
+int xd_output_write_validity(xd_output *o, const xd_validity *v,
+                             xd_error *err) {
+  XD_TRY(check_handle(o, "/", "xd_output_write_validity", err));
+  if (!v || xd_validity_count(v) == 0) return XD_OK;
+  char text[4096];
+  xd_validity_text(v, text, sizeof text);
+  xd_h5_quiet q;
+  xd_h5_quiet_begin(&q);
+  xd_h5_ctx c = ctx_of(o, err);
+  int rc = xd_h5_attr_string(&c, o->file, "/", "model_range", text);
+  if (rc == XD_OK) rc = flush(o, err);
   xd_h5_quiet_end(&q);
   return rc;
 }

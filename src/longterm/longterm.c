@@ -26,6 +26,7 @@ typedef struct {
   double *snaps;
   size_t n_snaps, next_snap;
   double t_start;
+  xd_validity validity;   /* the range of validity over the accepted passes */
 } lt_loop;
 
 void xd_longterm_restart_free(xd_longterm_restart *r) {
@@ -136,7 +137,11 @@ static int accept(lt_loop *L, xd_settlement *st, double c, xd_error *err) {
   L->F_max = pass_peak_force(L->pass);
   trajectory(L);
   if (st != L->st) XD_TRY(xd_settlement_copy(L->st, st, err));
-  return XD_OK;
+  /* the range of validity (docs/cases.md): a warning for the pass's
+   * criteria, a hard stop for a settlement deeper than the ballast layer */
+  xd_validity_check_pass(&L->validity, L->par, L->beam, L->pass, c);
+  return xd_validity_check_settlement(&L->validity, xd_settlement_total(L->st),
+                                      xd_beam_nodes(L->beam), L->n, c, err);
 }
 
 static int snapshot(lt_loop *L, xd_error *err) {
@@ -419,6 +424,7 @@ int xd_longterm_run(const xd_params *params, xd_beam *beam, xd_geometry *geom,
   memset(&L, 0, sizeof L);
   L.par = params, L.beam = beam, L.geom = geom, L.pass = pass, L.sink = sink;
   L.t_start = xd_wall_seconds();
+  xd_validity_init(&L.validity);
   int rc = loop_init(&L, restart, warn, err);
   if (rc == XD_OK) rc = path_gain(&L, warn, err);
   const double C = floor(params->longterm.cycles);
@@ -438,6 +444,7 @@ int xd_longterm_run(const xd_params *params, xd_beam *beam, xd_geometry *geom,
     progress(&L, 0);
   }
   progress(&L, 1);
+  if (sink && sink->validity) *sink->validity = L.validity;
   xd_settlement_destroy(&L.st);
   xd_settlement_destroy(&L.trial);
   free(L.q_last);
