@@ -158,6 +158,24 @@ def main():
           "one error naming the ballast layer and the cycle: %s" % errors)
     check(not os.path.exists(path), "no stop.h5 written")
 
+    # ... after snapshots: PATH.partial keeps the last one, which is within
+    # the layer, and the message does not offer a --restart (it would stop
+    # at the same cycle again)
+    rc, err, path = run(exe, ["longterm.cycles=20", "track.dx=20mm",
+                              fast % "2.8e-6"], tmp, "late.h5")
+    errors = [l for l in err.splitlines() if l.startswith("crossdyn: error:")]
+    check(rc == 3 and len(errors) == 1 and "ballast layer" in errors[0]
+          and "--restart" not in errors[0],
+          "a later stop: exit 3, no --restart offered: %d %s" % (rc, errors))
+    partial = path + ".partial"
+    check(not os.path.exists(path) and os.path.exists(partial),
+          "a later stop: late.h5.partial kept, no late.h5")
+    if os.path.exists(partial):
+        with h5py.File(partial, "r") as f:
+            s = np.abs(f["longterm/settlement"][...]).max(axis=1)
+        check(len(s) >= 1 and s[-1] <= BALLAST,
+              "the kept snapshots are within the layer: %s" % s)
+
     print("%d failed" % len(FAILS))
     return 1 if FAILS else 0
 

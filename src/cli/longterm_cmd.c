@@ -27,6 +27,7 @@ typedef struct {
   xd_longterm_jump *jumps;
   size_t n, cap;
   long snapshots; /* written by this run */
+  int beyond;     /* stopped beyond the ballast layer: no restart helps */
 } sink_state;
 
 static int sink_snapshot(void *ctx, const xd_longterm_snapshot *s,
@@ -213,6 +214,7 @@ static int run_loop(const xd_cli_run *r, xd_output *out,
                            stderr, err);
   xd_pass_destroy(&pass);
   xd_validity_warn(&v, stderr);
+  S->beyond = v.item[XD_VALIDITY_SETTLEMENT].value > XD_VALIDITY_BALLAST_DEPTH;
   if (rc == XD_OK) rc = xd_output_write_validity(out, &v, err);
   return rc;
 }
@@ -224,7 +226,7 @@ int xd_cli_run_longterm(const xd_cli_run *r, xd_error *err) {
   xd_output *out = NULL;
   xd_longterm_restart state;
   memset(&state, 0, sizeof state);
-  sink_state S = {NULL, NULL, 0, 0, 0};
+  sink_state S = {NULL, NULL, 0, 0, 0, 0};
   int rc = open_output(r, kind, &out, &state, err);
   if (rc == XD_OK)
     rc = run_loop(r, out, kind == CONTINUE ? &state : NULL, &S, err);
@@ -237,10 +239,15 @@ int xd_cli_run_longterm(const xd_cli_run *r, xd_error *err) {
     if (keep) { /* say so in the one message of the failure */
       char msg[XD_ERROR_MSG_MAX];
       snprintf(msg, sizeof msg, "%s", err->msg);
-      snprintf(err->msg, sizeof err->msg,
-               "%.500s; %.200s.partial holds the last complete snapshot: "
-               "continue with the same command and --restart %.200s",
-               msg, r->path, r->path);
+      if (S.beyond) /* a restart would stop at the same cycle again */
+        snprintf(err->msg, sizeof err->msg,
+                 "%.500s; %.200s.partial holds the last complete snapshot",
+                 msg, r->path);
+      else
+        snprintf(err->msg, sizeof err->msg,
+                 "%.500s; %.200s.partial holds the last complete snapshot: "
+                 "continue with the same command and --restart %.200s",
+                 msg, r->path, r->path);
     }
   }
   xd_longterm_restart_free(&state);
