@@ -28,6 +28,7 @@ typedef struct {
   xd_longterm_jump *jumps;
   size_t n, cap;
   long snapshots; /* written by this run */
+  int beyond;     /* stopped beyond the ballast layer: no restart helps */
 } sink_state;
 
 static int sink_snapshot(void *ctx, const xd_longterm_snapshot *s,
@@ -202,22 +203,29 @@ static int open_output(const xd_cli_run *r, restart_kind kind,
   return rc;
 }
 
+/* The loop; the range-of-validity criteria it exceeded are warned and
+ * flagged in the file (docs/cases.md, "Range of validity"). */
 static int run_loop(const xd_cli_run *r, xd_output *out,
                     const xd_longterm_restart *state, sink_state *S,
                     xd_error *err) {
+  xd_validity v;
+  xd_validity_init(&v);
   xd_pass *pass = NULL;
   XD_TRY(xd_pass_create(xd_beam_num_nodes(r->beam), &pass, err));
   pass->stop = xd_cli_stop_flag();
   S->out = out;
   xd_longterm_sink sink = {sink_snapshot, sink_jump, S,
                            xd_cli_progress_wanted(r->quiet) ? stderr : NULL,
-                           xd_cli_stop_flag()};
+                           xd_cli_stop_flag(), &v};
   if (!r->quiet)
     printf("long-term loop: %.0f cycles%s, output %s\n",
            r->params->longterm.cycles, state ? " (restarted)" : "", r->path);
   int rc = xd_longterm_run(r->params, r->beam, r->geom, pass, state, &sink,
                            stderr, err);
   xd_pass_destroy(&pass);
+  xd_validity_warn(&v, stderr);
+  S->beyond = v.item[XD_VALIDITY_SETTLEMENT].value > XD_VALIDITY_BALLAST_DEPTH;
+  if (rc == XD_OK) rc = xd_output_write_validity(out, &v, err);
   return rc;
 }
 
@@ -228,7 +236,7 @@ int xd_cli_run_longterm(const xd_cli_run *r, xd_error *err) {
   xd_output *out = NULL;
   xd_longterm_restart state;
   memset(&state, 0, sizeof state);
-  sink_state S = {NULL, NULL, 0, 0, 0};
+  sink_state S = {NULL, NULL, 0, 0, 0, 0};
   int rc = open_output(r, kind, &out, &state, err);
   if (rc == XD_OK)
     rc = run_loop(r, out, kind == CONTINUE ? &state : NULL, &S, err);
@@ -241,10 +249,15 @@ int xd_cli_run_longterm(const xd_cli_run *r, xd_error *err) {
     if (keep) { /* say so in the one message of the failure */
       char msg[XD_ERROR_MSG_MAX];
       snprintf(msg, sizeof msg, "%s", err->msg);
-      snprintf(err->msg, sizeof err->msg,
-               "%.500s; %.200s.partial holds the last complete snapshot: "
-               "continue with the same command and --restart %.200s",
-               msg, r->path, r->path);
+      if (S.beyond) /* a restart would stop at the same cycle again */
+        snprintf(err->msg, sizeof err->msg,
+                 "%.500s; %.200s.partial holds the last complete snapshot",
+                 msg, r->path);
+      else
+        snprintf(err->msg, sizeof err->msg,
+                 "%.500s; %.200s.partial holds the last complete snapshot: "
+                 "continue with the same command and --restart %.200s",
+                 msg, r->path, r->path);
     }
   }
   xd_longterm_restart_free(&state);
