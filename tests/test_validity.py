@@ -96,6 +96,19 @@ def main():
         rc, err, path = run(exe, ["track.dx=%g m" % dx], tmp, "mesh.h5")
         expect("dx = %g m" % dx, rc, err, path, {"mesh"})
 
+    # a graded mesh (docs/model.md): its coarse cells against a quarter of
+    # 1/beta (0.39 m): dx_max 1 m warns, 100 mm does not
+    graded = ["solver.method=ida", "solver.contact=hertz",
+              "track.length=60 m", "geometry.nose_position=30 m",
+              "vehicle.x_start=5 m", "vehicle.x_end=55 m",
+              "track.fine_zone=20 m, 40 m", "track.grading=1.5"]
+    check(1.0 > 0.25 / beta > 0.1, "1/(4 beta) = %g m between 0.1 and 1 m"
+          % (0.25 / beta))
+    rc, err, path = run(exe, graded + ["track.dx_max=1 m"], tmp, "g1.h5")
+    expect("graded, dx_max = 1 m", rc, err, path, {"mesh"})
+    rc, err, path = run(exe, graded + ["track.dx_max=100 mm"], tmp, "g2.h5")
+    expect("graded, dx_max = 100 mm", rc, err, path, set())
+
     # (b) a 1 GN wheel load: the deflection; the force stays ~F_0 (= load)
     rc, err, path = run(exe, ["vehicle.wheel_load=1e6 kN"], tmp, "load.h5")
     expect("wheel_load = 1e6 kN", rc, err, path, {"deflection"})

@@ -31,13 +31,17 @@ static void note(xd_validity *v, xd_validity_criterion c, double value,
  * influence length 1/beta, beta = (k/(4 EI))^(1/4) of eq. (1) (the stiffest
  * node gives the shortest length), and a tenth of the dip length lambda_ED
  * when there is a dip (G1). */
-static double dx_allowed(const xd_params *p, const xd_pass *pass) {
+/* The bed's influence length 1/beta at its stiffest node. */
+static double dx_allowed_bed(const xd_params *p, const xd_pass *pass) {
   double k = p->track.bed_stiffness;
   if (pass->bed_k)
     for (size_t i = 0; i < pass->n_nodes; ++i)
       k = fmax(k, pass->bed_k[i]);
-  double beta = pow(k / (4.0 * p->track.bending_stiffness), 0.25);
-  double dx = 0.25 / beta;
+  return 1.0 / pow(k / (4.0 * p->track.bending_stiffness), 0.25);
+}
+
+static double dx_allowed(const xd_params *p, const xd_pass *pass) {
+  double dx = 0.25 * dx_allowed_bed(p, pass);
   if (p->geometry.dip_depth != 0.0)
     dx = fmin(dx, p->geometry.dip_length / XD_VALIDITY_DIP_CELLS);
   return dx;
@@ -84,6 +88,11 @@ void xd_validity_check_pass(xd_validity *v, const xd_params *params,
   if (params->track.dx > dx)
     note(v, XD_VALIDITY_MESH, params->track.dx, dx,
          params->geometry.nose_position, NAN, cycle);
+  /* a graded mesh (model-notes M1): its coarse cells, away from the dip,
+   * still resolve the influence length */
+  const double quarter = 0.25 * dx_allowed_bed(params, pass);
+  if (beam && xd_beam_dx_max(beam) > quarter)
+    note(v, XD_VALIDITY_MESH, xd_beam_dx_max(beam), quarter, NAN, NAN, cycle);
   check_deflection(v, beam, pass, cycle);
   check_force(v, pass, params, cycle);
 }
@@ -137,9 +146,10 @@ static void sentence(const xd_validity_item *it, xd_validity_criterion c,
   switch (c) {
   case XD_VALIDITY_MESH:
     snprintf(buf, size,
-             "track.dx = %.4g m is coarser than %.4g m (a quarter of the "
-             "bed's influence length 1/beta, a tenth of the dip length): "
-             "the mesh does not resolve the pass",
+             "a mesh spacing of %.4g m (track.dx, or track.dx_max of a "
+             "graded mesh) is coarser than %.4g m (a quarter of the bed's "
+             "influence length 1/beta, and for track.dx a tenth of the dip "
+             "length): the mesh does not resolve the pass",
              it->value, it->limit);
     break;
   case XD_VALIDITY_DEFLECTION:
