@@ -184,7 +184,7 @@ static double ghost_sign(const xd_beam *b) {
 static void graded_stencil(const xd_beam *b, size_t q, double a[3], long *p0,
                            double *c) {
   const size_t N = b->n_cells;
-  const double g = b->bc == XD_BOUNDARY_CLAMPED ? 1.0 : -1.0;
+  const double g = ghost_sign(b);
   if (q == 0 || q == N) {
     double h = q == 0 ? b->x[1] - b->x[0] : b->x[N] - b->x[N - 1];
     a[0] = (1.0 + g) / h, a[1] = a[2] = 0.0;
@@ -198,30 +198,31 @@ static void graded_stencil(const xd_beam *b, size_t q, double a[3], long *p0,
   *c = b->EI[q] / (0.5 * (h0 + h1) * b->dx);
 }
 
-/* G_q z with the ghost node's value g z_1 (or g z_{N-1}) at an end. */
-static double graded_G(const xd_beam *b, size_t q, const double *z) {
-  double a[3], c;
-  long p0;
-  graded_stencil(b, q, a, &p0, &c);
+/* out_p += sign a_{q,p} c_q G_q z at the interior nodes, for curvatures
+ * q = q0..q1: the nodal forces G^T diag(c) G z (over dx) of M3; G_q z takes
+ * z_0 and z_N as given and the ghost node's g z_1 (g z_{N-1}) at an end. */
+static void graded_moments(const xd_beam *b, size_t q0, size_t q1,
+                           const double *z, double sign, double *out) {
   const size_t N = b->n_cells;
-  if (q == 0) return a[0] * z[1] - 2.0 * z[0] / (b->x[1] - b->x[0]);
-  if (q == N) return a[0] * z[N - 1] - 2.0 * z[N] / (b->x[N] - b->x[N - 1]);
-  return a[0] * z[q - 1] + a[1] * z[q] + a[2] * z[q + 1];
+  for (size_t q = q0; q <= q1; ++q) {
+    double a[3], c;
+    long p0;
+    graded_stencil(b, q, a, &p0, &c);
+    double G = q == 0   ? a[0] * z[1] - 2.0 * z[0] / (b->x[1] - b->x[0])
+               : q == N ? a[0] * z[N - 1] - 2.0 * z[N] / (b->x[N] - b->x[N - 1])
+                        : a[0] * z[q - 1] + a[1] * z[q] + a[2] * z[q + 1];
+    const double M = c * G; /* the moment */
+    for (int r = 0; r < 3; ++r) {
+      long p = p0 + r;
+      if (p >= 1 && p <= (long)N - 1) out[p] += sign * a[r] * M;
+    }
+  }
 }
 
 static void graded_bending(const xd_beam *b, const double *z, double *out) {
   const size_t N = b->n_cells;
   for (size_t p = 0; p <= N; ++p) out[p] = 0.0;
-  for (size_t q = 0; q <= N; ++q) {
-    double a[3], c;
-    long p0;
-    graded_stencil(b, q, a, &p0, &c);
-    double M = c * graded_G(b, q, z);
-    for (int r = 0; r < 3; ++r) {
-      long p = p0 + r;
-      if (p >= 1 && p <= (long)N - 1) out[p] += a[r] * M;
-    }
-  }
+  graded_moments(b, 0, N, z, 1.0, out);
   for (size_t p = 1; p < N; ++p) out[p] /= b->r[p]; /* line load */
 }
 
@@ -392,16 +393,7 @@ int xd_beam_rest_line(const xd_beam *b, const double *s, double *w,
   if (rc == XD_OK) rc = xd_band_create(n, d, d + n, d + 2 * n, &band, err);
   if (rc == XD_OK && !b->uniform) { /* M3: the same without ghost nodes */
     for (size_t p = 0; p <= N; ++p) w[p] = 0.0;
-    for (size_t q = 1; q < N; ++q) {
-      double a[3], c;
-      long p0;
-      graded_stencil(b, q, a, &p0, &c);
-      M[q] = c * graded_G(b, q, s);
-      for (int k = 0; k < 3; ++k) {
-        long p = p0 + k;
-        if (p >= 1 && p <= (long)N - 1) w[p] -= a[k] * M[q];
-      }
-    }
+    graded_moments(b, 1, N - 1, s, -1.0, w);
   } else if (rc == XD_OK) {
     M[0] = M[N] = 0.0;
     for (size_t q = 1; q < N; ++q)
