@@ -168,15 +168,15 @@ int xd_track_mesh(const xd_track_params *t, double **x, size_t *n_cells,
   for (size_t j = 0; j < nr; ++j) u[nl + (i1 - i0) + 1 + j] += X1;
   if (nr) u[N] = t->length;
   /* M2: the spacing never grows by more than `grading` between neighbours */
-  for (size_t p = 1; p + 1 <= N; ++p) {
-    double h0 = u[p] - u[p - 1], h1 = p + 1 <= N ? u[p + 1] - u[p] : h0;
-    if (!(h0 > 0.0) || (p < N && fmax(h0 / h1, h1 / h0) >
-                                     t->grading * (1.0 + 1e-9))) {
+  for (size_t p = 0; p < N; ++p) { /* cell p against cell p - 1 */
+    double h1 = u[p + 1] - u[p], h0 = p ? u[p] - u[p - 1] : h1;
+    if (!(h1 > 0.0) || fmax(h0 / h1, h1 / h0) > t->grading * (1.0 + 1e-9)) {
       free(u);
       return xd_error_set(err, XD_ERR_LIB,
                           "[track] graded mesh: cells %zu and %zu are %.6g m "
-                          "and %.6g m, a ratio above grading = %g",
-                          p - 1, p, h0, h1, t->grading);
+                          "and %.6g m: not increasing, or a ratio above "
+                          "grading = %g",
+                          p ? p - 1 : p, p, h0, h1, t->grading);
     }
   }
   *x = u;
