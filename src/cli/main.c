@@ -352,11 +352,11 @@ static int run_static(cli_state *s, const xd_params *p, const char *path,
 
 static void print_derived(const xd_params *p) {
   printf("# derived\n");
-  const size_t cells = xd_track_mesh_cells(&p->track);
-  printf("#   cells = %zu, nodes = %zu\n", cells, cells + 1);
   if (xd_track_mesh_is_uniform(&p->track)) {
+    const size_t cells = xd_track_mesh_cells(&p->track);
+    printf("#   cells = %zu, nodes = %zu\n", cells, cells + 1);
     printf("#   spacing = %.6g m (uniform)\n", p->track.dx);
-  } else {
+  } else { /* the mesh once: its cells and its finest and coarsest cell */
     double *x = NULL, hmin = INFINITY, hmax = 0.0;
     size_t n = 0;
     xd_error e;
@@ -367,6 +367,7 @@ static void print_derived(const xd_params *p) {
         hmax = fmax(hmax, x[i + 1] - x[i]);
       }
     free(x);
+    printf("#   cells = %zu, nodes = %zu\n", n, n + 1);
     printf("#   spacing = %.6g m to %.6g m (graded; fine zone [%.6g m, "
            "%.6g m], grading %.4g; the uniform grid would have %.0f cells)\n",
            hmin, hmax, p->track.fine_start, p->track.fine_end,
