@@ -55,6 +55,10 @@ XD_API double xd_calib_dtheta_du(const xd_calib_map *m, double u);
  * (I + 1 1^T)^(-1/2) = I + b 1 1^T, b = (1/sqrt(1 + m) - 1)/m. */
 XD_API void xd_calib_whiten(double *f, size_t m, size_t per);
 
+/* The normal matrix A = J^T J (n x n, row-major) of the Jacobian J
+ * (column j at J + j ldj, m residuals). */
+XD_API void xd_calib_jtj(const double *J, size_t m, size_t n, size_t ldj,
+                         double *A);
 /* cov = s2 (J^T J)^-1 of the m x n Jacobian J (column-major, leading
  * dimension ldj >= m); XD_ERR_SOLVER when J^T J is not positive definite
  * (the parameters cannot be told apart at all). */

@@ -271,12 +271,7 @@ static void refusal(xd_calibration *c) {
   /* J^T J scaled to a unit diagonal: its condition number is the
    * correlation's, whatever s^2 (a fit with zero residual included) */
   double A[XD_CALIB_NMAX * XD_CALIB_NMAX], d[XD_CALIB_NMAX];
-  for (size_t i = 0; i < n; ++i)
-    for (size_t j = 0; j < n; ++j) {
-      double v = 0.0;
-      for (size_t k = 0; k < c->m; ++k) v += c->J[i * c->m + k] * c->J[j * c->m + k];
-      A[i * n + j] = v;
-    }
+  xd_calib_jtj(c->J, c->m, n, c->m, A);
   int zero = 0;
   for (size_t i = 0; i < n; ++i) zero |= !((d[i] = sqrt(A[i * n + i])) > 0.0);
   double cond = INFINITY;

@@ -68,6 +68,16 @@ static void chol_inverse(const double *L, size_t n, double *inv) {
   }
 }
 
+void xd_calib_jtj(const double *J, size_t m, size_t n, size_t ldj,
+                  double *A) {
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = 0; j < n; ++j) {
+      double s = 0.0;
+      for (size_t k = 0; k < m; ++k) s += J[i * ldj + k] * J[j * ldj + k];
+      A[i * n + j] = s;
+    }
+}
+
 int xd_calib_covariance(const double *J, size_t m, size_t n, size_t ldj,
                         double s2, double *cov, xd_error *err) {
   double A[XD_CALIB_MAX_PARAMS * XD_CALIB_MAX_PARAMS] = {0};
@@ -75,12 +85,7 @@ int xd_calib_covariance(const double *J, size_t m, size_t n, size_t ldj,
   if (n == 0 || n > XD_CALIB_MAX_PARAMS)
     return xd_error_set(err, XD_ERR_INPUT, "%zu parameters (1 to %d)", n,
                         XD_CALIB_MAX_PARAMS);
-  for (size_t i = 0; i < n; ++i)
-    for (size_t j = 0; j < n; ++j) {
-      double s = 0.0;
-      for (size_t k = 0; k < m; ++k) s += J[i * ldj + k] * J[j * ldj + k];
-      A[i * n + j] = s;
-    }
+  xd_calib_jtj(J, m, n, ldj, A);
   XD_TRY(xd_calib_cholesky(A, n, L, err));
   chol_inverse(L, n, cov);
   for (size_t i = 0; i < n * n; ++i) cov[i] *= s2;
