@@ -12,70 +12,48 @@
  * Usage: bench_graded [repeats] */
 #include <stdio.h>
 #include <stdlib.h>
-#include <time.h>
 
-#include "bench_clock.h"
-#include "crossdyn/crossdyn.h"
+#include "bench_case.h"
 
 typedef struct {
   const char *name;
-  const char *sets[8];
+  const char *sets[10];
 } row;
 
 static int bench_one(const row *r, int repeats, double *best, size_t *cells,
                      long *steps, double *peak) {
   xd_error err;
   xd_error_clear(&err);
-  xd_case *c = NULL;
-  xd_params p;
-  xd_beam *beam = NULL;
-  xd_geometry *geom = NULL;
-  xd_pass *pass = NULL;
-  static const char *const ida[] = {"solver.method=ida", "solver.contact=hertz"};
-  int rc = xd_case_load_default(&c, &err);
-  for (int k = 0; k < 2 && rc == XD_OK; ++k) rc = xd_case_set(c, ida[k], &err);
-  for (int k = 0; r->sets[k] && rc == XD_OK; ++k)
-    rc = xd_case_set(c, r->sets[k], &err);
-  if (rc == XD_OK) rc = xd_case_resolve(c, &p, NULL, &err);
-  if (rc == XD_OK) rc = xd_beam_create_from_params(&p.track, &beam, &err);
-  if (rc == XD_OK) rc = xd_geometry_create(&p.geometry, "default", &geom, &err);
-  if (rc == XD_OK) rc = xd_pass_create(xd_beam_num_nodes(beam), &pass, &err);
-  *best = 1e300;
-  for (int k = 0; rc == XD_OK && k < repeats; ++k) {
-    double t0 = bench_clock(CLOCK_MONOTONIC);
-    rc = xd_pass_run(&p, beam, geom, pass, &err);
-    double t = bench_clock(CLOCK_MONOTONIC) - t0;
-    if (t < *best) *best = t;
-  }
+  bench_case b;
+  int rc = bench_case_open(&b, r->sets, &err);
+  if (rc == XD_OK) rc = bench_case_time(&b, repeats, best, NULL, &err);
   if (rc == XD_OK) {
-    *cells = xd_beam_num_nodes(beam) - 1;
-    *steps = pass->n_steps;
-    *peak = 0.0;
-    for (size_t i = 0; i < pass->n_t; ++i)
-      if (pass->contact_force[i] > *peak) *peak = pass->contact_force[i];
+    *cells = xd_beam_num_nodes(b.beam) - 1;
+    *steps = b.pass->n_steps;
+    *peak = bench_case_peak(&b);
   } else {
     fprintf(stderr, "bench_graded: %s: %s\n", r->name, err.msg);
   }
-  xd_pass_destroy(&pass);
-  xd_geometry_destroy(&geom);
-  xd_beam_destroy(&beam);
-  xd_case_destroy(&c);
+  bench_case_close(&b);
   return rc;
 }
 
 int main(int argc, char **argv) {
   int repeats = argc > 1 ? atoi(argv[1]) : 3;
   if (repeats < 1) repeats = 1;
+#define IDA "solver.method=ida", "solver.contact=hertz"
 #define LONG150 "track.length=150 m", "geometry.nose_position=75 m"
 #define GRADED "track.dx_max=100 mm", "track.fine_zone=60 m, 90 m"
   const row rows[] = {
-      {"40 m uniform, wheel 5-35 m", {NULL}},
+      {"40 m uniform, wheel 5-35 m", {IDA, NULL}},
       {"150 m graded, wheel 63-93 m",
-       {LONG150, GRADED, "vehicle.x_start=63 m", "vehicle.x_end=93 m", NULL}},
+       {IDA, LONG150, GRADED, "vehicle.x_start=63 m", "vehicle.x_end=93 m",
+        NULL}},
       {"150 m graded, wheel 10-140 m",
-       {LONG150, GRADED, "vehicle.x_start=10 m", "vehicle.x_end=140 m", NULL}},
+       {IDA, LONG150, GRADED, "vehicle.x_start=10 m", "vehicle.x_end=140 m",
+        NULL}},
       {"150 m uniform, wheel 63-93 m",
-       {LONG150, "vehicle.x_start=63 m", "vehicle.x_end=93 m", NULL}},
+       {IDA, LONG150, "vehicle.x_start=63 m", "vehicle.x_end=93 m", NULL}},
   };
   printf("IDA Hertz pass, dx = 10 mm (the finest), best of %d; ratio to the "
          "first row\n",

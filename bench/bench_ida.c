@@ -12,10 +12,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
-#include "bench_clock.h"
-#include "crossdyn/crossdyn.h"
+#include "bench_case.h"
 
 typedef struct {
   const char *label;
@@ -25,47 +23,23 @@ typedef struct {
 static int bench_one(const bench_cfg *b, int repeats) {
   xd_error err;
   xd_error_clear(&err);
-  xd_case *c = NULL;
-  xd_params p;
-  xd_beam *beam = NULL;
-  xd_geometry *geom = NULL;
-  xd_pass *pass = NULL;
-  int rc = xd_case_load_default(&c, &err);
-  for (int i = 0; rc == XD_OK && b->sets[i]; ++i)
-    rc = xd_case_set(c, b->sets[i], &err);
-  if (rc == XD_OK) rc = xd_case_resolve(c, &p, NULL, &err);
-  if (rc == XD_OK) rc = xd_beam_create_from_params(&p.track, &beam, &err);
-  if (rc == XD_OK)
-    rc = xd_geometry_create(&p.geometry, "default", &geom, &err);
-  double wall = 1e300, cpu = 1e300;
-  for (int r = 0; rc == XD_OK && r < repeats; ++r) {
-    xd_pass_destroy(&pass);
-    rc = xd_pass_create(xd_beam_num_nodes(beam), &pass, &err);
-    double w0 = bench_clock(CLOCK_MONOTONIC), c0 = bench_clock(CLOCK_PROCESS_CPUTIME_ID);
-    if (rc == XD_OK) rc = xd_pass_run(&p, beam, geom, pass, &err);
-    double w = bench_clock(CLOCK_MONOTONIC) - w0;
-    double cp = bench_clock(CLOCK_PROCESS_CPUTIME_ID) - c0;
-    if (w < wall) wall = w;
-    if (cp < cpu) cpu = cp;
-  }
+  bench_case bc;
+  double wall, cpu;
+  int rc = bench_case_open(&bc, b->sets, &err);
+  if (rc == XD_OK) rc = bench_case_time(&bc, repeats, &wall, &cpu, &err);
   if (rc == XD_OK) {
-    double peak = 0.0;
-    for (size_t i = 0; i < pass->n_t; ++i)
-      if (pass->contact_force[i] > peak) peak = pass->contact_force[i];
+    const xd_pass *pass = bc.pass;
     const xd_solver_stats *s = &pass->stats;
     printf("| %-26s | %7.3f | %7.3f | %7ld | %7ld | %6ld | %6ld | %7ld | "
            "%5ld | %5ld | %3ld | %9.3g | %d | %8.2f | %7.2f |\n",
            b->label, wall, cpu, s->steps ? s->steps : pass->n_steps,
            s->res_evals, s->jac_evals, s->lin_setups, s->nonlin_iters,
            s->nonlin_fails, s->err_test_fails, s->restarts, s->last_step,
-           s->last_order, 1e-3 * peak, pass->nose_impulse);
+           s->last_order, 1e-3 * bench_case_peak(&bc), pass->nose_impulse);
   } else {
     fprintf(stderr, "bench_ida: %s: %s\n", b->label, err.msg);
   }
-  xd_pass_destroy(&pass);
-  xd_geometry_destroy(&geom);
-  xd_beam_destroy(&beam);
-  xd_case_destroy(&c);
+  bench_case_close(&bc);
   return rc;
 }
 
