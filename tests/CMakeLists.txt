@@ -45,6 +45,14 @@ add_test(NAME reliability
                  $<TARGET_FILE:crossdyn_cli>)
 set_tests_properties(reliability PROPERTIES LABELS unit TIMEOUT 900)
 
+# The sensor's measuring run: the lifecycle's row over it and the sensor's
+# rerun against a plain pass over the same run on the same (unsettled) bed
+# (tests/test_measuring_run.py, h5py; about 5 s).
+add_test(NAME measuring_run
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_measuring_run.py
+                 $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR})
+set_tests_properties(measuring_run PROPERTIES LABELS unit TIMEOUT 300)
+
 # A run rebuilt from its file alone (crossdyn case, crossdyn rerun) and a
 # --restart that checks the case (tests/test_reproduce.py, h5py).
 add_test(NAME reproduce

@@ -264,6 +264,9 @@ typedef struct {
   double speed_error; /**< relative error of the odometer (-): the position
                          channel runs at (1 + e) times the true speed */
   long seed;          /**< of the noise */
+  double x_start;     /**< the measuring run's start (m); the resolved case
+                         holds the vehicle's x_start when not given */
+  double x_end;       /**< the measuring run's end (m); as x_start */
 } xd_sensor_params;
 
 /** `[trajectory]`: axle-box acceleration -> wheel trajectory (`crossdyn

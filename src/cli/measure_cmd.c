@@ -160,7 +160,7 @@ static int from_snapshot(sensor_state *S, const char *path, double wanted,
  * of the machine's memory, before anything is allocated. */
 static int check_sensor_memory(const char *sim, const xd_params *p,
                                xd_error *err) {
-  const double T = (p->vehicle.x_end - p->vehicle.x_start) / p->vehicle.speed;
+  const double T = (p->sensor.x_end - p->sensor.x_start) / p->vehicle.speed;
   const double need = xd_params_memory_estimate(p) +
                       (T * p->sensor.sample_rate + 1.0) * 8.0 * sizeof(double);
   const double avail = xd_memory_budget();
@@ -201,6 +201,10 @@ static int run_sensor(const xd_cli_measure_args *a, sensor_state *S,
     return xd_error_set(err, XD_ERR_INPUT,
                         "--cycle %g: %s is a single pass, not a lifecycle",
                         a->cycle, sim);
+  /* the measuring run (docs/measurements.md; the vehicle's by default),
+   * set after the snapshot's path, whose window is the lifecycle's */
+  p->vehicle.x_start = p->sensor.x_start;
+  p->vehicle.x_end = p->sensor.x_end;
   XD_TRY(xd_pass_create(xd_beam_num_nodes(S->beam), &S->pass, err));
   S->pass->stop = xd_cli_stop_flag();
   XD_TRY(xd_pass_run(p, S->beam, S->geom, S->pass, err));

@@ -428,6 +428,16 @@ const xd_key xd_case_keys[] = {
      "docs/measurements.md"},
     {"sensor", "seed", XD_KIND_INT, "", "1", 0, XD_RANGE_AT_LEAST, 0.0, 0.0,
      OFF(sensor.seed), 0, NULL, "seed of the noise", "docs/measurements.md"},
+    {"sensor", "x_start", XD_KIND_QUANTITY, "m", "auto", 1, XD_RANGE_ANY, 0.0,
+     0.0, OFF(sensor.x_start), 0, NULL,
+     "start of the measuring run (auto = [vehicle] x_start); a run longer "
+     "than the vehicle's also makes the lifecycle record the wheel's path "
+     "over it at each snapshot",
+     "docs/measurements.md"},
+    {"sensor", "x_end", XD_KIND_QUANTITY, "m", "auto", 1, XD_RANGE_ANY, 0.0,
+     0.0, OFF(sensor.x_end), 0, NULL,
+     "end of the measuring run (auto = [vehicle] x_end)",
+     "docs/measurements.md"},
     /* [trajectory] (issue #9) */
     Q("trajectory", "lambda_min", "m", "0.2 m", XD_RANGE_POSITIVE, 0.0,
       trajectory.lambda_min,

@@ -397,6 +397,27 @@ static int check_path(const xd_case *c, const xd_params *p, xd_error *err) {
   return XD_OK;
 }
 
+/* The sensor's measuring run (docs/measurements.md): auto = the vehicle's;
+ * on the beam, start before end. */
+static int check_sensor_run(const xd_case *c, xd_params *p, xd_error *err) {
+  char o[XD_PATH_MAX + 32];
+  xd_sensor_params *s = &p->sensor;
+  const double L = p->track.length;
+  if (isnan(s->x_start)) s->x_start = p->vehicle.x_start;
+  if (isnan(s->x_end)) s->x_end = p->vehicle.x_end;
+  const char *bad = !(s->x_start >= 0.0 && s->x_start <= L)  ? "x_start"
+                    : !(s->x_end >= 0.0 && s->x_end <= L)    ? "x_end"
+                    : !(s->x_end > s->x_start)               ? "x_end"
+                                                             : NULL;
+  if (!bad) return XD_OK;
+  origin_of(c, "sensor", bad, o, sizeof o);
+  return xd_error_set(err, XD_ERR_INPUT,
+                      "%s: [sensor] x_start = %.6g m, x_end = %.6g m: "
+                      "expected 0 <= x_start < x_end <= the track's length "
+                      "%.6g m (the measuring run)",
+                      o, s->x_start, s->x_end, L);
+}
+
 static int check_vehicle(const xd_case *c, const xd_params *p, xd_error *err) {
   char o[XD_PATH_MAX + 32];
   const xd_vehicle_params *v = &p->vehicle;
@@ -649,6 +670,7 @@ int xd_case_resolve(const xd_case *c, xd_params *out, FILE *warn,
   XD_TRY(check_band(c, &p, err));
   XD_TRY(check_path(c, &p, err));
   XD_TRY(check_vehicle(c, &p, err));
+  XD_TRY(check_sensor_run(c, &p, err));
   XD_TRY(check_solver(c, &p, err));
   XD_TRY(check_longterm(c, &p, err));
   XD_TRY(resolve_probes(c, &p, err));

@@ -13,6 +13,8 @@ typedef struct {
   xd_beam *beam;
   xd_geometry *geom;
   xd_pass *pass;
+  xd_params *rec_par;     /* the measuring run's case, or NULL (the vehicle's) */
+  xd_pass *rec;           /* its pass */
   const xd_longterm_sink *sink;
   size_t n;               /* nodes */
   size_t i_a, i_b;        /* evaluated window (nodes) */
@@ -110,9 +112,9 @@ static double pass_peak_force(const xd_pass *p) {
   return F;
 }
 
-/* The wheel trajectory z_U(x_c) on the mesh nodes (NaN outside the run). */
-static void trajectory(lt_loop *L) {
-  const xd_pass *p = L->pass;
+/* The wheel trajectory z_U(x_c) of pass p on the mesh nodes (NaN outside
+ * the run). */
+static void trajectory(lt_loop *L, const xd_pass *p) {
   size_t k = 0;
   for (size_t i = 0; i < L->n; ++i) {
     double x = xd_beam_x(L->beam, i);
@@ -135,7 +137,7 @@ static int accept(lt_loop *L, xd_settlement *st, double c, xd_error *err) {
   L->N_prev = L->N;
   L->N = c;
   L->F_max = pass_peak_force(L->pass);
-  trajectory(L);
+  trajectory(L, L->pass);
   if (st != L->st) XD_TRY(xd_settlement_copy(L->st, st, err));
   /* the range of validity (docs/cases.md): a warning for the pass's
    * criteria, a hard stop for a settlement deeper than the ballast layer */
@@ -144,8 +146,31 @@ static int accept(lt_loop *L, xd_settlement *st, double c, xd_error *err) {
                                       xd_beam_nodes(L->beam), L->n, c, err);
 }
 
+/* The wheel's path over the sensor's measuring run ([sensor] x_start,
+ * x_end, when it is not the vehicle's) on the snapshot's state: the bed,
+ * the wear and the path (L7) of cycle N's accepted state, the state the
+ * sensor command reruns (docs/measurements.md). Not a pass of the loop:
+ * its envelope is not folded in, and the next pass sets its own bed. */
+static int record_pass(lt_loop *L, xd_error *err) {
+  const xd_settlement *st = L->st;
+  const double c = L->N;
+  XD_TRY_CTX(err, xd_settlement_apply(st, L->beam, err),
+             "lifecycle: the bed of the measuring run at cycle %.0f", c);
+  xd_geometry_set_cycles(L->geom, c);
+  if (L->par->settlement.settlement_in_geometry != XD_SETTLEMENT_GEOMETRY_OFF)
+    XD_TRY_CTX(err, set_path(L, xd_settlement_total(st), err),
+               "lifecycle: the geometry of the measuring run at cycle %.0f",
+               c);
+  XD_TRY_CTX(err, xd_pass_run(L->rec_par, L->beam, L->geom, L->rec, err),
+             "lifecycle: the measuring run ([sensor] x_start..x_end) at "
+             "cycle %.0f", c);
+  trajectory(L, L->rec);
+  return XD_OK;
+}
+
 static int snapshot(lt_loop *L, xd_error *err) {
   const xd_settlement *st = L->st;
+  if (L->rec) XD_TRY(record_pass(L, err));
   for (size_t i = 0; i < L->n; ++i)
     L->zE[i] = xd_geometry_eval(L->geom, xd_beam_x(L->beam, i));
   xd_longterm_snapshot s = {
@@ -400,6 +425,17 @@ static int loop_init(lt_loop *L, const xd_longterm_restart *r, FILE *warn,
             p->settlement.curvature_length, stab.wavelength, stab.gain,
             XD_LOOP_GAIN_LIMIT, 1e3 * stab.settlement,
             stab.curvature_length_min);
+  const xd_sensor_params *sr = &p->sensor;
+  if ((sr->x_start != p->vehicle.x_start || sr->x_end != p->vehicle.x_end) &&
+      sr->x_end > sr->x_start) {
+    L->rec_par = xd_calloc(1, sizeof *L->rec_par, err);
+    if (!L->rec_par) return XD_ERR_NOMEM;
+    *L->rec_par = *p;
+    L->rec_par->vehicle.x_start = sr->x_start;
+    L->rec_par->vehicle.x_end = sr->x_end;
+    XD_TRY(xd_pass_create(L->n, &L->rec, err));
+    L->rec->stop = L->pass->stop;
+  }
   L->dN = 1.0;
   if (!r) return XD_OK;
   if (r->n_nodes != L->n)
@@ -449,5 +485,7 @@ int xd_longterm_run(const xd_params *params, xd_beam *beam, xd_geometry *geom,
   xd_settlement_destroy(&L.trial);
   free(L.q_last);
   free(L.snaps);
+  free(L.rec_par);
+  xd_pass_destroy(&L.rec);
   return rc;
 }
