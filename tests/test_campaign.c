@@ -286,8 +286,9 @@ static void test_bad_input(void **state) {
   expect_bad(a, ok[0], "at least 2");
   snprintf(a, sizeof a, "%s %s -o " DIR "/bad.h5", ok[0], bad[2]);
   expect_bad(a, bad[2], "tonnage_kg");
+  /* runs of one tonnage are averaged; all of one tonnage is no campaign */
   snprintf(a, sizeof a, "%s %s -o " DIR "/bad.h5", ok[1], bad[3]);
-  expect_bad(a, bad[3], "tonnage_kg");
+  expect_bad(a, "at least 2 tonnages", NULL);
   snprintf(a, sizeof a,
            "%s %s --set campaign.reference_start=-6m "
            "--set campaign.reference_end=-4m -o " DIR "/bad.h5",
@@ -330,9 +331,50 @@ static void test_bad_input(void **state) {
   assert_int_equal(access(DIR "/cli.h5", F_OK), 0);
 }
 
+/* Runs of one tonnage are one campaign, their mean: runs of amplitude
+ * A + e and A - e (and an offset, which the levelling removes) give the
+ * campaign of the one run of amplitude A, to rounding. */
+static void test_runs_averaged(void **state) {
+  (void)state;
+  mkdir(DIR, 0755);
+  traj_spec one[2], two[3];
+  memcpy(one, base, sizeof one);
+  memcpy(two, base, 2 * sizeof *two);
+  two[2] = base[1];
+  const double A = amp_of(&base[1]), e = 0.4e-3;
+  one[1].amp = A;
+  two[1].amp = A + e, two[2].amp = A - e, two[2].offset = 1e-3;
+  char p1[2][256], p2[3][256];
+  write_set(one, 2, p1, "one");
+  write_set(two, 3, p2, "runs");
+  const char *q1[2] = {p1[0], p1[1]}, *q2[3] = {p2[0], p2[1], p2[2]};
+  xd_campaign_params p = defaults();
+  xd_campaign *c1 = NULL, *c2 = NULL;
+  xd_error err;
+  xd_error_clear(&err);
+  if (xd_campaign_build(q1, 2, &p, &c1, &err) != XD_OK ||
+      xd_campaign_build(q2, 3, &p, &c2, &err) != XD_OK)
+    fail_msg("%s", err.msg);
+  assert_int_equal(c2->n_camp, 2);
+  assert_int_equal(c2->n_in, 3);
+  assert_int_equal(c2->runs[0], 2); /* sorted: 2 Mt (two runs), 9 Mt */
+  assert_int_equal(c2->runs[1], 1);
+  double d = 0.0;
+  for (size_t j = 0; j < c1->n_x; ++j)
+    d = fmax(d, fabs(c1->growth[c1->n_x + j] - c2->growth[c2->n_x + j]));
+  print_message("runs: growth of the mean of 2 runs against the one run: "
+                "%.3g m (growth %.3g m)\n",
+                d, c1->nose_depth[1]);
+  assert_true(d <= 1e-12 * fabs(c1->nose_depth[1]) + 1e-18);
+  assert_int_equal(xd_campaign_write(DIR "/runs.h5", c2, "test", &err), XD_OK);
+  xd_campaign_destroy(&c1);
+  xd_campaign_destroy(&c2);
+}
+
 /* ---- --compare ------------------------------------------------------------ */
 
 #define AXLE 22500.0
+#define WEAR_RATE 1e-9 /* m per cycle, G3 */
 static double B_of(double n) { return 2e-3 + 0.2e-3 * log(n); }
 
 /* A lifecycle: z_U = B(n) cos(2 pi (x - NOSE)) + 1 mm over the wheel's run
@@ -360,11 +402,14 @@ static void write_life(const char *path) {
   H5Gclose(lt);
   hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
   H5Pset_create_intermediate_group(lcpl, 1);
-  const char *names[3] = {"/input/parameters/settlement/axle_load",
+  const char *names[6] = {"/input/parameters/settlement/axle_load",
                           "/input/parameters/vehicle/speed",
-                          "/input/parameters/geometry/nose_position"};
-  const double vals[3] = {AXLE, 27.78, NOSE};
-  for (int i = 0; i < 3; ++i) {
+                          "/input/parameters/geometry/nose_position",
+                          "/input/parameters/geometry/wear_rate",
+                          "/input/parameters/geometry/wear_length",
+                          "/input/parameters/geometry/wear_offset"};
+  const double vals[6] = {AXLE, 27.78, NOSE, WEAR_RATE, 0.5, 0.1};
+  for (int i = 0; i < 6; ++i) {
     hid_t s = H5Screate(H5S_SCALAR);
     hid_t d = H5Dcreate2(f, names[i], H5T_IEEE_F64LE, s, lcpl, H5P_DEFAULT,
                          H5P_DEFAULT);
@@ -423,6 +468,22 @@ static void test_compare(void **state) {
   const double tol = 1e-3 * (B_of(n[2]) - B_of(n[0]));
   assert_true(e_sim <= tol && e_diff <= tol && e_rms <= tol);
   assert_true(e_tr <= 0.1 * DX);
+  /* the wear apart (G2, G3): its band-passed growth is linear in the cycles
+   * since the first campaign (zhat = wear_rate N, a linear filter), and the
+   * settlement's part is the growth less it */
+  double e_lin = 0.0, e_part = 0.0;
+  const double w2 = sim->wear_nose_depth[2];
+  for (size_t k = 0; k < 3; ++k) {
+    e_lin = fmax(e_lin, fabs(sim->wear_nose_depth[k] -
+                             w2 * (n[k] - n[0]) / (n[2] - n[0])));
+    e_part = fmax(e_part, fabs(sim->settlement_nose_depth[k] -
+                               (c->nose_depth[k] - sim->wear_nose_depth[k])));
+  }
+  print_message("compare: wear at the nose %.3g m by %.3g cycles, "
+                "non-linearity %.3g m, settlement part %.3g m\n",
+                w2, n[2], e_lin, e_part);
+  assert_true(fabs(w2) > 0.0);
+  assert_true(e_lin <= 1e-9 * fabs(w2) && e_part == 0.0);
   rc = xd_campaign_write(DIR "/camp_cmp.h5", c, "test", &err);
   if (rc != XD_OK) fail_msg("%s", err.msg);
   xd_campaign_destroy(&c);
@@ -444,6 +505,7 @@ int main(void) {
       cmocka_unit_test(test_growth_recovered),
       cmocka_unit_test(test_intensities),
       cmocka_unit_test(test_bad_input),
+      cmocka_unit_test(test_runs_averaged),
       cmocka_unit_test(test_compare),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

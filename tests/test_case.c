@@ -290,7 +290,7 @@ static const bad_row bad_rows[] = {
     {"band and lambda_max", VALID "[trajectory]\nband = D1\nlambda_max = 30 m\n",
      NULL, NULL, {"[trajectory] band = 'D1'", "lambda_max", "both given"}},
     {"unknown band", VALID, NULL, "trajectory.band=D3",
-     {"[trajectory] band = 'D3'", "'short', 'D1' or 'D2'", 0}},
+     {"[trajectory] band = 'D3'", "'D1', 'D2' or 'settlement'", 0}},
     {"graded mesh with newmark-paper", TRACK
      "dx_max = 50 mm\nfine_zone = 4 m, 20 m\n" VEHICLE GEOMETRY, NULL, NULL,
      {"[track] dx_max", "newmark-paper", "uniform grid"}},

@@ -255,7 +255,7 @@ static void test_sensor(void **state) {
                                     1e5, 0.0, 0.0, 0.0,
                                     10.0 * sin(0.002 * (double)k), NULL),
                      XD_OK);
-  xd_sensor_params sp = {2e4, 0.5, 0.2, 0.01, 0.0, 0.005, 7, 0.0, 0.0};
+  xd_sensor_params sp = {2e4, 0.5, 0.2, 0.01, 0.0, 0.005, 7, 0.0, 0.0, 1};
   xd_sensor_frame fr = {5e-5, 5.0, 27.5, 17.0, 1e9, "x"};
   xd_record *a = NULL, *b = NULL;
   assert_int_equal(xd_sensor_record(p, &sp, &fr, &a, NULL), XD_OK);
@@ -290,7 +290,7 @@ static double resampled_sine_error(double fin, double fout, double f, double T) 
     assert_int_equal(xd_pass_append(p, h * (double)k, 5.0 + 0.011 * (double)k, 0, 0,
                                     0, 0, sin(w * h * (double)k), NULL),
                      XD_OK);
-  xd_sensor_params sp = {fout, 0.0, 0.0, 0.0, 0.0, 0.0, 1, 0.0, 0.0};
+  xd_sensor_params sp = {fout, 0.0, 0.0, 0.0, 0.0, 0.0, 1, 0.0, 0.0, 1};
   xd_sensor_frame fr = {h, 5.0, 27.5, 17.0, 0.0, "x"};
   xd_record *r = NULL;
   xd_error err;
@@ -337,7 +337,7 @@ static void test_sensor_rate_too_low(void **state) {
   for (size_t k = 0; k < 1000; ++k)
     assert_int_equal(xd_pass_append(p, 1e-3 * (double)k, 5.0, 0, 0, 0, 0, 1.0, NULL),
                      XD_OK);
-  xd_sensor_params sp = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1, 0.0, 0.0};
+  xd_sensor_params sp = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1, 0.0, 0.0, 1};
   xd_sensor_frame fr = {1e-3, 5.0, 27.5, 17.0, 0.0, "x"};
   xd_record *r = NULL;
   xd_error err;

@@ -95,6 +95,17 @@ typedef struct {
   double *nose_depth_diff; /**< m: measured minus simulated */
   double *trough_diff;     /**< m: measured minus simulated (NONE at k = 1) */
   xd_campaign_intensity intensity; /**< the simulated Table 5 readings */
+  /** @{ n_camp x n_x: the case's wear bump alone (G2, G3 at each campaign's
+   * cycles), band-passed and levelled as the measurements, and its growth */
+  double *wear_z, *wear_growth;
+  /** @} */
+  /** @{ n_camp, m: the wear's growth at the nose; the measured and the
+   * simulated growth at the nose less it (the settlement's part) */
+  double *wear_nose_depth, *settlement_nose_depth, *settlement_nose_depth_sim;
+  /** @} */
+  /** @{ m/kg: the Table 5 readings of the settlement's part */
+  xd_campaign_intensity settlement_intensity, settlement_intensity_sim;
+  /** @} */
 } xd_campaign_sim;
 
 /** A campaign: the trajectories of one crossing on a common grid, levelled,
@@ -125,6 +136,11 @@ typedef struct {
   /** @} */
   xd_campaign_intensity intensity; /**< the measured Table 5 readings */
   xd_campaign_sim *sim; /**< NULL without a comparison */
+  size_t n_in;   /**< trajectory files read (in), >= n_camp */
+  /** @{ n_camp: the first of in (sorted) and the number of runs averaged
+   * into each campaign (the runs of one tonnage, docs/campaign.md) */
+  size_t *first, *runs;
+  /** @} */
 } xd_campaign;
 
 /** The campaign of the n trajectory files (read, checked, sorted, on the

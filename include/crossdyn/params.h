@@ -267,6 +267,8 @@ typedef struct {
   double x_start;     /**< the measuring run's start (m); the resolved case
                          holds the vehicle's x_start when not given */
   double x_end;       /**< the measuring run's end (m); as x_start */
+  long runs;          /**< records of independent runs over one pass (seeds
+                         seed, seed + 1, ...) */
 } xd_sensor_params;
 
 /** `[trajectory]`: axle-box acceleration -> wheel trajectory (`crossdyn

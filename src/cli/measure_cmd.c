@@ -25,7 +25,9 @@ static const char sensor_usage[] =
     "axle-box record like a measured one (docs/measurements.md).\n"
     "\n"
     "  --set sensor.KEY=VALUE   sample_rate, noise, bias, scale_error,\n"
-    "                           anti_alias, speed_error, seed\n"
+    "                           anti_alias, speed_error, seed, x_start,\n"
+    "                           x_end (the measuring run), runs (records of\n"
+    "                           independent runs: -o REC-%d.h5)\n"
     "  --set record.KEY=VALUE   crossing, date (attributes of the record)\n"
     "  --cycle N                the snapshot nearest load cycle N\n"
     "  -o REC.h5                the record (written as REC.h5.partial)\n"
@@ -173,6 +175,29 @@ static int check_sensor_memory(const char *sim, const xd_params *p,
                       avail / 0.75 / 1073741824.0);
 }
 
+/* The record of run r: -o itself for one run, else -o with its one %d
+ * replaced by r. */
+static void run_name(const char *tmpl, long runs, long r, char *out) {
+  if (runs <= 1) {
+    snprintf(out, XD_PATH_MAX, "%s", tmpl);
+    return;
+  }
+  const char *d = strstr(tmpl, "%d");
+  snprintf(out, XD_PATH_MAX, "%.*s%ld%s", (int)(d - tmpl), tmpl, r, d + 2);
+}
+
+static int check_run_names(const char *tmpl, long runs, xd_error *err) {
+  const char *d = strstr(tmpl, "%d");
+  const int one = d && !strstr(d + 2, "%d") && !strchr(d + 2, '%') &&
+                  (size_t)(d - tmpl) == strcspn(tmpl, "%");
+  if (runs <= 1 || one) return XD_OK;
+  return xd_error_set(err, XD_ERR_INPUT,
+                      "-o %s: [sensor] runs = %ld records need a name with "
+                      "one %%d (the run number, e.g. rec-%%d.h5) and no "
+                      "other %%",
+                      tmpl, runs);
+}
+
 static int run_sensor(const xd_cli_measure_args *a, sensor_state *S,
                       xd_error *err) {
   const char *sim = a->inputs[0];
@@ -183,8 +208,13 @@ static int run_sensor(const xd_cli_measure_args *a, sensor_state *S,
   XD_TRY(xd_cli_apply_sets(S->c, a, sections, err));
   XD_TRY(xd_case_resolve(S->c, &S->p, NULL, err));
   const xd_cli_input in[] = {{sim, "is the simulation file"}};
-  XD_TRY(xd_cli_check_output_against(a->out, "-o", in, 1, err));
   xd_params *p = &S->p;
+  XD_TRY(check_run_names(a->out, p->sensor.runs, err));
+  for (long r = 1; r <= p->sensor.runs; ++r) {
+    char out[XD_PATH_MAX];
+    run_name(a->out, p->sensor.runs, r, out);
+    XD_TRY(xd_cli_check_output_against(out, "-o", in, 1, err));
+  }
   /* the adaptive solvers sample at the sensor's rate (dense output) */
   const xd_solver_type *type = xd_solver_of(p);
   const int fixed = type && (type->caps & XD_SOLVER_FIXED_STEP);
@@ -218,13 +248,21 @@ static int run_sensor(const xd_cli_measure_args *a, sensor_state *S,
   fr.tonnage = cycle * p->settlement.axle_load;
   snprintf(fr.crossing, sizeof fr.crossing, "%s",
            p->record.crossing[0] ? p->record.crossing : p->name);
-  XD_TRY(xd_sensor_record(S->pass, &p->sensor, &fr, &S->r, err));
-  if (p->record.date[0])
-    snprintf(S->r->date, sizeof S->r->date, "%s", p->record.date);
-  XD_TRY(xd_record_write(a->out, S->r, a->cmdline, err));
-  if (!a->quiet)
-    printf("sensor: %zu samples at %.6g Hz, cycle %.0f (%.4g Mt), wrote %s\n",
-           S->r->n, S->r->fs, cycle, fr.tonnage / 1e9, a->out);
+  for (long r = 1; r <= p->sensor.runs; ++r) {
+    char out[XD_PATH_MAX];
+    run_name(a->out, p->sensor.runs, r, out);
+    xd_sensor_params sp = p->sensor;
+    sp.seed = p->sensor.seed + (r - 1);
+    xd_record_destroy(&S->r);
+    XD_TRY(xd_sensor_record(S->pass, &sp, &fr, &S->r, err));
+    if (p->record.date[0])
+      snprintf(S->r->date, sizeof S->r->date, "%s", p->record.date);
+    XD_TRY(xd_record_write(out, S->r, a->cmdline, err));
+    if (!a->quiet)
+      printf("sensor: %zu samples at %.6g Hz, cycle %.0f (%.4g Mt), run %ld "
+             "(seed %ld), wrote %s\n",
+             S->r->n, S->r->fs, cycle, fr.tonnage / 1e9, r, sp.seed, out);
+  }
   return XD_OK;
 }
 

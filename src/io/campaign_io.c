@@ -319,6 +319,17 @@ int xd_campaign_life_read(const char *path, xd_campaign_life *L,
   if (rc == XD_OK)
     rc = life_param(f, path, "/input/parameters/geometry/nose_position",
                     &L->nose_position, err);
+  /* the wear bump's growth (G2, G3), which the campaign shows apart */
+  L->wear.nose_position = L->nose_position;
+  if (rc == XD_OK)
+    rc = life_param(f, path, "/input/parameters/geometry/wear_rate",
+                    &L->wear.wear_rate, err);
+  if (rc == XD_OK)
+    rc = life_param(f, path, "/input/parameters/geometry/wear_length",
+                    &L->wear.wear_length, err);
+  if (rc == XD_OK)
+    rc = life_param(f, path, "/input/parameters/geometry/wear_offset",
+                    &L->wear.wear_offset, err);
   if (rc == XD_OK && (!(L->axle_load > 0.0) || !(L->speed > 0.0)))
     rc = xd_error_set(err, XD_ERR_INPUT,
                       "%s: /input/parameters: axle_load = %g kg and speed = "

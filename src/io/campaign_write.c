@@ -88,24 +88,54 @@ static int scales(wr *w, hid_t g, const xd_campaign *c) {
   return xd_h5_set_scale(&w->c, w->x, CG "/x", "x");
 }
 
-static int sources(wr *w, hid_t g, const xd_campaign *c, xd_error *err) {
-  const char **s = xd_calloc(3 * c->n_camp, sizeof *s, err);
-  if (!s) return XD_ERR_NOMEM;
-  for (size_t k = 0; k < c->n_camp; ++k) {
-    s[k] = c->in[k].path;
-    s[c->n_camp + k] = c->in[k].record_sha256;
-    s[2 * c->n_camp + k] = c->in[k].date;
+/* "a; b; c": the field of each run of campaign k (malloc'ed). */
+static char *joined(const xd_campaign *c, size_t k, size_t field,
+                    xd_error *err) {
+  size_t len = 1;
+  for (size_t r = 0; r < c->runs[k]; ++r) {
+    const xd_campaign_input *t = &c->in[c->first[k] + r];
+    const char *f = field == 0 ? t->path : field == 1 ? t->record_sha256
+                                                      : t->date;
+    len += strlen(f) + 2;
   }
-  int rc = put_strings(w, g, "source", s, c->n_camp,
-                       "the trajectory file of each campaign");
+  char *s = xd_calloc(len, 1, err);
+  for (size_t r = 0; s && r < c->runs[k]; ++r) {
+    const xd_campaign_input *t = &c->in[c->first[k] + r];
+    const char *f = field == 0 ? t->path : field == 1 ? t->record_sha256
+                                                      : t->date;
+    if (r) strcat(s, "; ");
+    strcat(s, f);
+  }
+  return s;
+}
+
+static int sources(wr *w, hid_t g, const xd_campaign *c, xd_error *err) {
+  const size_t nc = c->n_camp;
+  char **s = xd_calloc(3 * nc, sizeof *s, err);
+  double *runs = xd_calloc(nc, sizeof *runs, err);
+  int rc = s && runs ? XD_OK : XD_ERR_NOMEM;
+  for (size_t i = 0; rc == XD_OK && i < 3 * nc; ++i)
+    if (!(s[i] = joined(c, i % nc, i / nc, err))) rc = XD_ERR_NOMEM;
+  for (size_t k = 0; rc == XD_OK && k < nc; ++k) runs[k] = (double)c->runs[k];
   if (rc == XD_OK)
-    rc = put_strings(w, g, "record_sha256", s + c->n_camp, c->n_camp,
+    rc = put_strings(w, g, "source", (const char **)s, nc,
+                     "the trajectory files of each campaign ('; ' between "
+                     "runs)");
+  if (rc == XD_OK)
+    rc = put_strings(w, g, "record_sha256", (const char **)s + nc, nc,
                      "SHA-256 of each trajectory's record (its root "
-                     "attribute record_sha256)");
+                     "attribute record_sha256; '; ' between runs)");
   if (rc == XD_OK)
-    rc = put_strings(w, g, "date", s + 2 * c->n_camp, c->n_camp,
-                     "date of each campaign's record");
+    rc = put_strings(w, g, "date", (const char **)s + 2 * nc, nc,
+                     "date of each campaign's records ('; ' between runs)");
+  if (rc == XD_OK)
+    rc = put_1d(w, g, CG, "runs", runs, nc, "1",
+                "runs (trajectories of one tonnage) averaged into each "
+                "campaign",
+                0, w->ton);
+  for (size_t i = 0; s && i < 3 * nc; ++i) free(s[i]);
   free(s);
+  free(runs);
   return rc;
 }
 
@@ -246,6 +276,10 @@ static int compare_group(wr *w, const xd_campaign *c) {
   if (rc == XD_OK)
     rc = put_2d(w, g, XG, "growth_sim", s->growth, nc, nx, "m",
                 "simulated growth since the simulated first campaign");
+  if (rc == XD_OK)
+    rc = put_2d(w, g, XG, "wear_growth", s->wear_growth, nc, nx, "m",
+                "growth of the case's wear bump alone (G2, G3), band-passed "
+                "and levelled as the measurements");
   const struct {
     const char *name, *units, *ln;
     const double *v;
@@ -264,6 +298,16 @@ static int compare_group(wr *w, const xd_campaign *c) {
        s->trough_position, 1},
       {"wave_length_sim", "m", "simulated settlement wave length",
        s->wave_length, 1},
+      {"wear_nose_depth", "m",
+       "growth of the case's wear bump alone (G2, G3) at the nose, "
+       "band-passed as the measurements",
+       s->wear_nose_depth, 0},
+      {"settlement_nose_depth", "m",
+       "measured nose_depth less wear_nose_depth: the settlement's part",
+       s->settlement_nose_depth, 0},
+      {"settlement_nose_depth_sim", "m",
+       "nose_depth_sim less wear_nose_depth: the simulated settlement's part",
+       s->settlement_nose_depth_sim, 0},
   };
   for (size_t i = 0; rc == XD_OK && i < sizeof vars / sizeof vars[0]; ++i)
     rc = put_1d(w, g, XG, vars[i].name, vars[i].v, nc, vars[i].units,
@@ -276,6 +320,10 @@ static int compare_group(wr *w, const xd_campaign *c) {
   if (rc == XD_OK)
     rc = xd_h5_attr_double(&w->c, g, XG, "nose_position", s->nose_position);
   if (rc == XD_OK) rc = intensities(w, g, "sim_", &s->intensity);
+  if (rc == XD_OK)
+    rc = intensities(w, g, "settlement_", &s->settlement_intensity);
+  if (rc == XD_OK)
+    rc = intensities(w, g, "settlement_sim_", &s->settlement_intensity_sim);
   H5Gclose(g);
   return rc;
 }

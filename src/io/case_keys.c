@@ -434,6 +434,12 @@ const xd_key xd_case_keys[] = {
      "than the vehicle's also makes the lifecycle record the wheel's path "
      "over it at each snapshot",
      "docs/measurements.md"},
+    {"sensor", "runs", XD_KIND_INT, "", "1", 0, XD_RANGE_CLOSED, 1.0, 1000.0,
+     OFF(sensor.runs), 0, NULL,
+     "independent runs of the measuring wheel over the state, one record "
+     "each (noise seeds seed, seed + 1, ...; -o holds one %d, the run "
+     "number, when runs > 1): a campaign averages the runs of a tonnage",
+     "docs/measurements.md"},
     {"sensor", "x_end", XD_KIND_QUANTITY, "m", "auto", 1, XD_RANGE_ANY, 0.0,
      0.0, OFF(sensor.x_end), 0, NULL,
      "end of the measuring run (auto = [vehicle] x_end)",
@@ -451,7 +457,8 @@ const xd_key xd_case_keys[] = {
      OFF(trajectory.band), SZ(trajectory.band), NULL,
      "a named band instead of lambda_min and lambda_max: short (0.2-3 m, "
      "the crossing's dip and wear), D1 (3-25 m) or D2 (25-70 m) of EN "
-     "13848-1, where the settlement wave lies (empty = the two keys)",
+     "13848-1, or settlement (3-40 m: D1 and the settlement wave's long "
+     "tails, docs/measurements.md) (empty = the two keys)",
      "docs/measurements.md"},
     {"trajectory", "order", XD_KIND_INT, "", "4", 0, XD_RANGE_CLOSED, 1.0,
      8.0, OFF(trajectory.order), 0, NULL,

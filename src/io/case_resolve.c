@@ -268,7 +268,10 @@ static int check_band(const xd_case *c, xd_params *p, xd_error *err) {
   static const struct {
     const char *name;
     double lo, hi;
-  } bands[] = {{"short", 0.2, 3.0}, {"D1", 3.0, 25.0}, {"D2", 25.0, 70.0}};
+  } bands[] = {{"short", 0.2, 3.0},
+               {"D1", 3.0, 25.0},
+               {"D2", 25.0, 70.0},
+               {"settlement", 3.0, 40.0}};
   xd_trajectory_params *t = &p->trajectory;
   const char *b = t->band + strspn(t->band, " \t");
   if (!*b) return XD_OK;
@@ -279,6 +282,10 @@ static int check_band(const xd_case *c, xd_params *p, xd_error *err) {
     const char *both = find_entry_c(c, "trajectory", "lambda_min") ? "lambda_min"
                        : find_entry_c(c, "trajectory", "lambda_max") ? "lambda_max"
                                                                     : NULL;
+    /* a --set of the wavelengths overrides the file's band */
+    const xd_case_entry *eb = find_entry_c(c, "trajectory", "band");
+    const xd_case_entry *el = both ? find_entry_c(c, "trajectory", both) : NULL;
+    if (el && eb && eb->line > 0 && el->line == 0) return XD_OK;
     if (both)
       return xd_error_set(err, XD_ERR_INPUT,
                           "%s: [trajectory] band = '%s' and [trajectory] %s "
@@ -289,8 +296,9 @@ static int check_band(const xd_case *c, xd_params *p, xd_error *err) {
     return XD_OK;
   }
   return xd_error_set(err, XD_ERR_INPUT,
-                      "%s: [trajectory] band = '%s'; expected 'short', 'D1' "
-                      "or 'D2' (or no band and lambda_min, lambda_max)",
+                      "%s: [trajectory] band = '%s'; expected 'short', "
+                      "'D1', 'D2' or 'settlement' (or no band and "
+                      "lambda_min, lambda_max)",
                       o, b);
 }
 

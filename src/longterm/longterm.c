@@ -27,6 +27,8 @@ typedef struct {
   double F_max;           /* peak contact force of the last accepted pass */
   double *snaps;
   size_t n_snaps, next_snap;
+  double *rec_cycles;     /* the measuring run's cycles: snapshot_cycles, C */
+  size_t n_rec;
   double t_start;
   xd_validity validity;   /* the range of validity over the accepted passes */
 } lt_loop;
@@ -168,9 +170,15 @@ static int record_pass(lt_loop *L, xd_error *err) {
   return XD_OK;
 }
 
+static int recorded_at(const lt_loop *L, double c) {
+  for (size_t i = 0; i < L->n_rec; ++i)
+    if (L->rec_cycles[i] == c) return 1;
+  return 0;
+}
+
 static int snapshot(lt_loop *L, xd_error *err) {
   const xd_settlement *st = L->st;
-  if (L->rec) XD_TRY(record_pass(L, err));
+  if (L->rec && recorded_at(L, L->N)) XD_TRY(record_pass(L, err));
   for (size_t i = 0; i < L->n; ++i)
     L->zE[i] = xd_geometry_eval(L->geom, xd_beam_x(L->beam, i));
   xd_longterm_snapshot s = {
@@ -435,6 +443,11 @@ static int loop_init(lt_loop *L, const xd_longterm_restart *r, FILE *warn,
     L->rec_par->vehicle.x_end = sr->x_end;
     XD_TRY(xd_pass_create(L->n, &L->rec, err));
     L->rec->stop = L->pass->stop;
+    /* measured at the listed snapshot cycles and at the end only: the
+     * log-spaced snapshots keep the loop's pass (docs/measurements.md) */
+    xd_longterm_params only = p->longterm;
+    only.snapshots = 1;
+    XD_TRY(xd_longterm_snapshot_cycles(&only, &L->rec_cycles, &L->n_rec, err));
   }
   L->dN = 1.0;
   if (!r) return XD_OK;
@@ -486,6 +499,7 @@ int xd_longterm_run(const xd_params *params, xd_beam *beam, xd_geometry *geom,
   free(L.q_last);
   free(L.snaps);
   free(L.rec_par);
+  free(L.rec_cycles);
   xd_pass_destroy(&L.rec);
   return rc;
 }

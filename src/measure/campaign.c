@@ -124,12 +124,29 @@ static int check_set(const xd_campaign_input *in, size_t n, xd_error *err) {
                           "%s: the trajectories of a campaign must share one "
                           "band",
                           b->path, bad, a->path);
-    if (k && in[k].tonnage == in[k - 1].tonnage)
-      return xd_error_set(err, XD_ERR_INPUT,
-                          "%s: root attribute tonnage_kg = %.10g kg equals "
-                          "that of %s: one trajectory per tonnage",
-                          b->path, b->tonnage, in[k - 1].path);
   }
+  return XD_OK;
+}
+
+/* The campaigns: runs of one tonnage (sorted in) are one campaign. */
+static int group_runs(xd_campaign *c, xd_error *err) {
+  size_t m = 0;
+  for (size_t k = 0; k < c->n_in; ++k)
+    if (k == 0 || c->in[k].tonnage != c->in[k - 1].tonnage) ++m;
+  c->first = xd_calloc(2 * m, sizeof *c->first, err);
+  if (!c->first) return XD_ERR_NOMEM;
+  c->runs = c->first + m;
+  size_t g = 0;
+  for (size_t k = 0; k < c->n_in; ++k) {
+    if (k > 0 && c->in[k].tonnage != c->in[k - 1].tonnage) ++g;
+    if (c->runs[g]++ == 0) c->first[g] = k;
+  }
+  c->n_camp = m;
+  if (m < 2)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: all %zu trajectories are at tonnage %.6g Mt: a "
+                        "campaign needs at least 2 tonnages",
+                        c->in[0].path, c->n_in, c->in[0].tonnage / MT);
   return XD_OK;
 }
 
@@ -176,7 +193,7 @@ static int alloc_arrays(xd_campaign *c, xd_error *err) {
 static int common_grid(xd_campaign *c, xd_error *err) {
   const xd_campaign_input *f = &c->in[0];
   double lo, hi;
-  XD_TRY(overlap(c->in, c->n_camp, &lo, &hi, err));
+  XD_TRY(overlap(c->in, c->n_in, &lo, &hi, err));
   c->dx = f->band.dx;
   c->nose = f->nose_position;
   const double eps = 1e-6 * c->dx;
@@ -257,16 +274,23 @@ static void analyse(const xd_campaign *c, double *z, double *offset,
 }
 
 static int build(xd_campaign *c, xd_error *err) {
-  qsort(c->in, c->n_camp, sizeof *c->in, by_tonnage);
-  XD_TRY(check_set(c->in, c->n_camp, err));
+  qsort(c->in, c->n_in, sizeof *c->in, by_tonnage);
+  XD_TRY(check_set(c->in, c->n_in, err));
+  XD_TRY(group_runs(c, err));
   XD_TRY(common_grid(c, err));
   XD_TRY(zones(c, err));
+  /* each campaign's z: the mean of its runs on the common grid (the noise
+   * of independent runs falls as 1/sqrt(runs)) */
   for (size_t k = 0; k < c->n_camp; ++k) {
-    const xd_campaign_input *t = &c->in[k];
-    c->tonnage[k] = t->tonnage;
-    for (size_t j = 0; j < c->n_x; ++j)
-      c->z[k * c->n_x + j] = xd_campaign_interp_uniform(
-          t->x[0], t->band.dx, t->z, t->n, t->nose_position + c->x_rel[j]);
+    double *zk = c->z + k * c->n_x;
+    c->tonnage[k] = c->in[c->first[k]].tonnage;
+    for (size_t r = 0; r < c->runs[k]; ++r) {
+      const xd_campaign_input *t = &c->in[c->first[k] + r];
+      for (size_t j = 0; j < c->n_x; ++j)
+        zk[j] += xd_campaign_interp_uniform(t->x[0], t->band.dx, t->z, t->n,
+                                            t->nose_position + c->x_rel[j]);
+    }
+    for (size_t j = 0; j < c->n_x; ++j) zk[j] /= (double)c->runs[k];
   }
   analyse(c, c->z, c->offset, c->growth, c->nose_depth, c->trough_position,
           c->trough_depth, c->wave_length);
@@ -292,9 +316,9 @@ int xd_campaign_build(const char *const *paths, size_t n,
   c->p = *p;
   c->in = xd_calloc(n, sizeof *c->in, err);
   int rc = c->in ? XD_OK : XD_ERR_NOMEM;
-  for (size_t k = 0; rc == XD_OK && k < n; ++k, c->n_camp = k)
+  for (size_t k = 0; rc == XD_OK && k < n; ++k, c->n_in = k)
     rc = xd_campaign_input_read(paths[k], &c->in[k], err);
-  if (rc == XD_OK) c->n_camp = n, rc = build(c, err);
+  if (rc == XD_OK) c->n_in = n, rc = build(c, err);
   if (rc != XD_OK) xd_campaign_destroy(&c);
   *out = c;
   return rc;
@@ -309,9 +333,10 @@ static void sim_free(xd_campaign_sim **s) {
 
 void xd_campaign_destroy(xd_campaign **c) {
   if (!c || !*c) return;
-  for (size_t k = 0; (*c)->in && k < (*c)->n_camp; ++k)
+  for (size_t k = 0; (*c)->in && k < (*c)->n_in; ++k)
     xd_campaign_input_free(&(*c)->in[k]);
   free((*c)->in);
+  free((*c)->first);
   free((*c)->x);
   sim_free(&(*c)->sim);
   free(*c);
@@ -325,7 +350,7 @@ static int sim_alloc(xd_campaign *c, xd_error *err) {
   c->sim = xd_calloc(1, sizeof *c->sim, err);
   if (!c->sim) return XD_ERR_NOMEM;
   xd_campaign_sim *s = c->sim;
-  s->cycle = xd_calloc(2 * nc * nx + 8 * nc, sizeof *s->cycle, err);
+  s->cycle = xd_calloc(4 * nc * nx + 11 * nc, sizeof *s->cycle, err);
   if (!s->cycle) return XD_ERR_NOMEM;
   s->z = s->cycle + nc;
   s->growth = s->z + nc * nx;
@@ -336,6 +361,11 @@ static int sim_alloc(xd_campaign *c, xd_error *err) {
   s->nose_depth_diff = s->rms + nc;
   s->trough_diff = s->nose_depth_diff + nc;
   s->trough_depth = s->trough_diff + nc;
+  s->wear_z = s->trough_depth + nc;
+  s->wear_growth = s->wear_z + nc * nx;
+  s->wear_nose_depth = s->wear_growth + nc * nx;
+  s->settlement_nose_depth = s->wear_nose_depth + nc;
+  s->settlement_nose_depth_sim = s->settlement_nose_depth + nc;
   return XD_OK;
 }
 
@@ -352,6 +382,11 @@ static int row_at(const xd_campaign_life *L, const char *path, double T,
                         "cycles at the run's axle load of %.6g kg, outside "
                         "its snapshots (/longterm/cycle %.6g..%.6g)",
                         path, T / MT, n, L->axle_load, cy[0], cy[ns - 1]);
+  for (size_t s = 0; s < ns; ++s) /* a snapshot's own row, alone */
+    if (fabs(cy[s] - n) <= tol) {
+      memcpy(row, L->wheel + s * nn, nn * sizeof *row);
+      return XD_OK;
+    }
   size_t i = 0;
   while (i + 2 < ns && cy[i + 1] < n) ++i;
   double w = 0.0;
@@ -431,10 +466,21 @@ static int sim_row(xd_campaign *c, const xd_campaign_life *L,
   XD_TRY(uniform_run(L, row, a, b, band, path, c->tonnage[k], &u, &nu, &x0, &h,
                      err));
   double *y = u ? u : row + a;
+  /* the case's wear bump alone at this cycle on the same grid (G2, G3) */
+  double *wr = xd_calloc(nu, sizeof *wr, err);
+  if (!wr) {
+    free(u);
+    return XD_ERR_NOMEM;
+  }
+  const double zhat = L->wear.wear_rate * c->tonnage[k] / L->axle_load;
+  for (size_t i = 0; i < nu; ++i)
+    wr[i] = xd_geometry_wear(&L->wear, zhat, x0 + (double)i * h);
   xd_error e2;
   xd_error_clear(&e2);
-  if (xd_trajectory_bandpass_x(y, nu, h, band, L->speed, y, &e2) != XD_OK) {
+  if (xd_trajectory_bandpass_x(y, nu, h, band, L->speed, y, &e2) != XD_OK ||
+      xd_trajectory_bandpass_x(wr, nu, h, band, L->speed, wr, &e2) != XD_OK) {
     free(u);
+    free(wr);
     return xd_error_set(err, XD_ERR_INPUT,
                         "%s: /longterm/wheel_trajectory at %.6g Mt: %s", path,
                         c->tonnage[k] / MT, e2.msg);
@@ -444,6 +490,7 @@ static int sim_row(xd_campaign *c, const xd_campaign_life *L,
   const double eps = 1e-6 * c->dx;
   if (c->x_rel[0] < lo - eps || c->x_rel[c->n_x - 1] > hi + eps) {
     free(u);
+    free(wr);
     return xd_error_set(err, XD_ERR_INPUT,
                         "%s: /longterm/wheel_trajectory band-passed is valid "
                         "%.6g..%.6g m from the nose (the wheel's run less 2 "
@@ -452,12 +499,16 @@ static int sim_row(xd_campaign *c, const xd_campaign_life *L,
                         path, lo, hi, 2.0 * band->lambda_max, c->x_rel[0],
                         c->x_rel[c->n_x - 1]);
   }
-  double *zk = c->sim->z + k * c->n_x;
-  for (size_t j = 0; j < c->n_x; ++j)
+  double *zk = c->sim->z + k * c->n_x, *wk = c->sim->wear_z + k * c->n_x;
+  for (size_t j = 0; j < c->n_x; ++j) {
     zk[j] = xd_campaign_interp_uniform(x0, h, y, nu,
                                        L->nose_position + c->x_rel[j]);
+    wk[j] = xd_campaign_interp_uniform(x0, h, wr, nu,
+                                       L->nose_position + c->x_rel[j]);
+  }
   c->sim->cycle[k] = c->tonnage[k] / L->axle_load;
   free(u);
+  free(wr);
   return XD_OK;
 }
 
@@ -500,6 +551,22 @@ static int compare(xd_campaign *c, const xd_campaign_life *L,
           s->trough_depth, s->wave_length);
   differences(c);
   xd_campaign_intensities(c->tonnage, s->nose_depth, c->n_camp, &s->intensity);
+  /* the wear apart: its band-passed growth at the nose, and the settlement's
+   * part of the measured and the simulated growth (docs/campaign.md) */
+  const size_t nc = c->n_camp;
+  double *wd = xd_calloc(3 * nc, sizeof *wd, err);
+  if (!wd) return XD_ERR_NOMEM;
+  analyse(c, s->wear_z, NULL, s->wear_growth, s->wear_nose_depth, wd, wd + nc,
+          wd + 2 * nc);
+  free(wd);
+  for (size_t k = 0; k < nc; ++k) {
+    s->settlement_nose_depth[k] = c->nose_depth[k] - s->wear_nose_depth[k];
+    s->settlement_nose_depth_sim[k] = s->nose_depth[k] - s->wear_nose_depth[k];
+  }
+  xd_campaign_intensities(c->tonnage, s->settlement_nose_depth, nc,
+                          &s->settlement_intensity);
+  xd_campaign_intensities(c->tonnage, s->settlement_nose_depth_sim, nc,
+                          &s->settlement_intensity_sim);
   return XD_OK;
 }
 

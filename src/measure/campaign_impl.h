@@ -6,6 +6,7 @@
 #include <stddef.h>
 
 #include "crossdyn/campaign.h"
+#include "crossdyn/geometry.h"
 
 typedef struct {
   size_t n_snap, n_nodes;
@@ -14,10 +15,12 @@ typedef struct {
   double *wheel; /* n_snap x n_nodes, m; NAN outside the wheel's run */
   double axle_load, speed, nose_position; /* kg, m/s, m */
   char case_name[XD_NAME_MAX];
+  xd_geometry_params wear; /* the case's wear bump (G2, G3): nose_position,
+                              wear_rate, wear_length, wear_offset */
 } xd_campaign_life;
 
 /* Read /longterm/cycle, /longterm/wheel_trajectory (its _FillValue as
- * NAN), /mesh/x and the run's axle load, speed and nose position;
+ * NAN), /mesh/x and the run's axle load, speed, nose position and wear;
  * XD_ERR_INPUT naming the file and the dataset. */
 int xd_campaign_life_read(const char *path, xd_campaign_life *L,
                           xd_error *err);
