@@ -56,7 +56,7 @@ add_custom_target(xd_version
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/version.c
   COMMENT "Reading the git commit")
 
-set(XD_DEFAULT_CASE ${CMAKE_SOURCE_DIR}/cases/paper-consistent.ini)
+set(XD_DEFAULT_CASE ${CMAKE_SOURCE_DIR}/cases/reference.ini)
 add_custom_command(
   OUTPUT ${CMAKE_BINARY_DIR}/generated/default_case.c
   COMMAND ${CMAKE_COMMAND} -DIN=${XD_DEFAULT_CASE}

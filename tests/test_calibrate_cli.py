@@ -44,6 +44,10 @@ import sys
 import h5py
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                "faults"))
+import common  # noqa: E402  (tests/faults/common.py: the paper case)
+
 FILL = 9.969209968386869e36
 FAILED = []
 GEOM = ["--set", "track.length=40m", "--set", "vehicle.x_start=2m",
@@ -62,8 +66,17 @@ def check(name, ok, detail=""):
         FAILED.append(name)
 
 
+def paper(argv):
+    """argv with the paper case (tests/faults/common.py, with_paper) after
+    the crossdyn program, wherever it stands (mpiexec ... crossdyn ...)."""
+    for i in range(len(argv) - 1):
+        if os.path.basename(argv[i]) == "crossdyn":
+            return argv[:i + 1] + common.with_paper(argv[i + 1:])
+    return argv
+
+
 def run(argv, cwd, timeout=600):
-    p = subprocess.run(argv, cwd=cwd, capture_output=True, text=True,
+    p = subprocess.run(paper(argv), cwd=cwd, capture_output=True, text=True,
                        timeout=timeout)
     return p.returncode, p.stdout, p.stderr
 

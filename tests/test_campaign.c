@@ -244,7 +244,10 @@ static void test_intensities(void **state) {
 /* Run the program; exit status, stderr in buf. */
 static int run(const char *args, char *buf, size_t n) {
   char cmd[4096];
-  snprintf(cmd, sizeof cmd, "%s campaign %s >/dev/null 2>%s/stderr.txt",
+  /* the [campaign] keys of the paper case (levelling zone 6..9 m), which
+   * these trajectories are made for */
+  snprintf(cmd, sizeof cmd,
+           "%s campaign %s --case " XD_PAPER_CASE " >/dev/null 2>%s/stderr.txt",
            XD_CLI_PATH, args, DIR);
   int st = system(cmd);
   FILE *f = fopen(DIR "/stderr.txt", "r");

@@ -35,7 +35,9 @@ static void resolve_ok(const xd_case *c, xd_params *p) {
     fail_msg("resolve failed: %s", err.msg);
 }
 
-/* The embedded default is the paper's Table 1 (model-notes: Table 1 in SI). */
+/* The embedded default is the paper's Table 1 (model-notes: Table 1 in SI)
+ * solved as the reference: ida, Hertz, `rail`, the 240 m graded track, the
+ * measuring run and the settlement band (cases/reference.ini). */
 static void test_default_is_table1(void **state) {
   (void)state;
   xd_case *c = NULL;
@@ -44,7 +46,7 @@ static void test_default_is_table1(void **state) {
   assert_int_equal(xd_case_load_default(&c, &err), XD_OK);
   xd_params p;
   resolve_ok(c, &p);
-  assert_string_equal(p.name, "paper-consistent");
+  assert_string_equal(p.name, "reference");
   assert_string_equal(xd_case_source(c), "<embedded default>");
   XD_ASSERT_REL(p.vehicle.wheel_load, XD_T1_F0, 1e-12);
   XD_ASSERT_REL(p.vehicle.unsprung_mass, XD_T1_MU, 1e-12);
@@ -62,9 +64,17 @@ static void test_default_is_table1(void **state) {
   XD_ASSERT_REL(p.vehicle.speed, 1e5 / 3600.0, 1e-12);
   XD_ASSERT_REL(p.solver.dt, 0.01 / (1e5 / 3600.0), 1e-12);
   assert_int_equal(p.track.boundary, XD_BOUNDARY_SIMPLY_SUPPORTED);
-  assert_int_equal(p.solver.method, XD_METHOD_NEWMARK_PAPER);
+  assert_int_equal(p.solver.method, XD_METHOD_IDA);
+  assert_int_equal(p.solver.contact, XD_CONTACT_HERTZ);
+  assert_int_equal(p.settlement.settlement_in_geometry,
+                   XD_SETTLEMENT_GEOMETRY_RAIL);
   assert_int_equal(p.solver.initial_state, XD_INIT_STATIC);
-  assert_string_equal(p.output.file, "paper-consistent.h5");
+  XD_ASSERT_REL(p.track.length, 240.0, 1e-12);
+  XD_ASSERT_REL(p.track.dx_max, 0.2, 1e-12);
+  XD_ASSERT_REL(p.geometry.nose_position, 120.0, 1e-12);
+  XD_ASSERT_REL(p.sensor.x_end - p.sensor.x_start, 222.0, 1e-12);
+  XD_ASSERT_REL(p.trajectory.lambda_max, 40.0, 1e-12);
+  assert_string_equal(p.output.file, "reference.h5");
   xd_case_destroy(&c);
   assert_null(c);
 }
@@ -300,9 +310,9 @@ static const bad_row bad_rows[] = {
  * D1 3-25 m and D2 25-70 m, written here by hand). */
 static void test_named_bands(void **state) {
   (void)state;
-  const char *names[3] = {"short", "D1", "D2"};
-  const double lo[3] = {0.2, 3.0, 25.0}, hi[3] = {3.0, 25.0, 70.0};
-  for (int b = 0; b < 3; ++b) {
+  const char *names[4] = {"short", "D1", "D2", "settlement"};
+  const double lo[4] = {0.2, 3.0, 25.0, 3.0}, hi[4] = {3.0, 25.0, 70.0, 40.0};
+  for (int b = 0; b < 4; ++b) {
     xd_case *c = load_text(VALID);
     char set[64];
     snprintf(set, sizeof set, "trajectory.band=%s", names[b]);
@@ -313,6 +323,16 @@ static void test_named_bands(void **state) {
     resolve_ok(c, &p);
     XD_ASSERT_REL(p.trajectory.lambda_min, lo[b], 1e-15);
     XD_ASSERT_REL(p.trajectory.lambda_max, hi[b], 1e-15);
+    /* the resolved text a result file keeps loads to the same band */
+    char *text = NULL;
+    assert_int_equal(xd_case_resolved_text(c, &p, &text, &err), XD_OK);
+    xd_case *c2 = load_text(text);
+    xd_params p2;
+    resolve_ok(c2, &p2);
+    assert_true(p2.trajectory.lambda_min == lo[b] &&
+                p2.trajectory.lambda_max == hi[b]);
+    free(text);
+    xd_case_destroy(&c2);
     xd_case_destroy(&c);
   }
 }

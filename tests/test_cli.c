@@ -107,7 +107,8 @@ static void test_bad_set(void **state) {
   expect_bad(a1, "sped");
   const char *a2[] = {"static", "--set", "vehicle.speed", "-o", OUT_H5, NULL};
   expect_bad(a2, "vehicle.speed");
-  const char *a3[] = {"run", "--set", "solver.method=cvode", "-o", OUT_H5, NULL};
+  const char *a3[] = {"run",   "--set", "solver.method=cvode", "--set",
+                      "solver.contact=rigid", "-o", OUT_H5, NULL};
   expect_bad(a3, "method");
 }
 

@@ -188,8 +188,10 @@ def main():
     exe = os.path.abspath(sys.argv[1])
     d = tempfile.mkdtemp(prefix="xd-compare-")
     try:
-        rc, so, se = run([exe, "run", "--set", "track.dx=20 mm", "-o", "ref.h5",
-                          "--quiet"], d)
+        paper = os.path.join(os.path.abspath(sys.argv[2]), "cases",
+                             "paper-consistent.ini")
+        rc, so, se = run([exe, "run", paper, "--set", "track.dx=20 mm", "-o",
+                          "ref.h5", "--quiet"], d)
         if rc != 0:
             print("FAIL the reference run: %s" % se)
             return 1

@@ -58,7 +58,19 @@ def check(name, ok, detail=""):
     print(("PASS " if ok else "FAIL ") + name + ("" if ok else ": " + detail))
 
 
+# The runs here are of the paper-consistent case (newmark-paper on the 40 m
+# track, whose sensor record spans its 30 m pass), not of the embedded
+# default (cases/reference.ini: ida on 240 m, a 222 m measuring run).
+PAPER = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(
+    __file__))), "cases", "paper-consistent.ini")
+
+
 def run(args, cwd, timeout=600):
+    if args and args[0] == "run" and not any(a.endswith(".ini")
+                                             for a in args):
+        args = ["run", PAPER] + args[1:]
+    if args and args[0] == "trajectory" and "--case" not in args:
+        args = args + ["--set", "trajectory.band=short"]
     p = subprocess.run([CROSSDYN] + args, cwd=cwd, capture_output=True,
                        text=True, timeout=timeout, env=CHILD_ENV)
     return p.returncode, p.stdout, p.stderr
@@ -141,7 +153,7 @@ def item2_run(d):
     shutil.copy(os.path.join(d, "good.h5"), os.path.join(d, "same.h5"))
     good = open(os.path.join(d, "good.h5"), "rb").read()
     # the first writer: a pass of about 2 s (solver.dt 20 us)
-    first = subprocess.Popen([CROSSDYN, "run", "--set", "solver.dt=20 us",
+    first = subprocess.Popen([CROSSDYN, "run", PAPER, "--set", "solver.dt=20 us",
                               "-o", "same.h5"], cwd=d, stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE, text=True, env=CHILD_ENV)
     partial = os.path.join(d, "same.h5.partial")
@@ -187,7 +199,7 @@ def item2_run(d):
 def item2_restart(d):
     """A --restart while the lifecycle still writes is refused; after SIGINT
     its kept partial (no writer) is continued."""
-    life = ["run", "--set", "longterm.cycles=2e6", "-q"]
+    life = ["run", PAPER, "--set", "longterm.cycles=2e6", "-q"]
     first = subprocess.Popen([CROSSDYN] + life + ["-o", "life.h5"], cwd=d,
                              stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                              text=True, env=CHILD_ENV)

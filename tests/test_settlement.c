@@ -461,7 +461,7 @@ static xd_case *default_case(void) {
   xd_case *c = NULL;
   xd_error err;
   xd_error_clear(&err);
-  assert_int_equal(xd_case_load_default(&c, &err), XD_OK);
+  assert_int_equal(xd_case_load_file(XD_PAPER_CASE, &c, &err), XD_OK);
   return c;
 }
 

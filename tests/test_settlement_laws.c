@@ -19,7 +19,7 @@ static xd_settlement_params case_sp(const char *word, const char *extra) {
   xd_case *c = NULL;
   char set[128];
   snprintf(set, sizeof set, "settlement.law=%s", word);
-  if (xd_case_load_default(&c, &err) != XD_OK ||
+  if (xd_case_load_file(XD_PAPER_CASE, &c, &err) != XD_OK ||
       xd_case_set(c, set, &err) != XD_OK ||
       (extra && xd_case_set(c, extra, &err) != XD_OK))
     fail_msg("case: %s", err.msg);

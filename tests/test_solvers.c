@@ -38,7 +38,7 @@ static void run_case(const xd_solver_type *type, const char *contact,
   xd_error err;
   xd_error_clear(&err);
   xd_case *c = NULL;
-  assert_int_equal(xd_case_load_default(&c, &err), XD_OK);
+  assert_int_equal(xd_case_load_file(XD_PAPER_CASE, &c, &err), XD_OK);
   char buf[256];
   for (const char *const *s = straight; *s; ++s)
     assert_int_equal(xd_case_set(c, *s, &err), XD_OK);
@@ -198,7 +198,7 @@ static void graded_quasi_static(const xd_solver_type *type,
     xd_error err;
     xd_error_clear(&err);
     xd_case *c = NULL;
-    assert_int_equal(xd_case_load_default(&c, &err), XD_OK);
+    assert_int_equal(xd_case_load_file(XD_PAPER_CASE, &c, &err), XD_OK);
     for (const char *const *s = straight; *s; ++s)
       assert_int_equal(xd_case_set(c, *s, &err), XD_OK);
     char buf[128];

@@ -25,7 +25,7 @@ import numpy as np
 FAILS = []
 WARN = "crossdyn: warning: outside the model's range"
 
-# the default case (cases/paper-consistent.ini, `crossdyn check`)
+# the paper-consistent case (cases/paper-consistent.ini, `crossdyn check`)
 EI, K, F0, DIP_LENGTH, LENGTH = 24.4e6, 16e6, 100e3, 2.0, 40.0
 # docs/cases.md, "Range of validity"
 DEFLECTION_MAX, FORCE_RATIO, SETTLEMENT_WARN, BALLAST = 0.025, 10.0, 0.05, 0.3
@@ -37,8 +37,12 @@ def check(cond, what):
         FAILS.append(what)
 
 
-def run(exe, sets, cwd, name):
-    argv = [exe, "run", "--quiet", "-o", name]
+PAPER = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(
+    __file__))), "cases", "paper-consistent.ini")
+
+
+def run(exe, sets, cwd, name, case=PAPER):
+    argv = [exe, "run"] + ([case] if case else []) + ["--quiet", "-o", name]
     for s in sets:
         argv += ["--set", s]
     p = subprocess.run(argv, cwd=cwd, capture_output=True, text=True,
@@ -83,9 +87,12 @@ def main():
     beta = (K / (4.0 * EI)) ** 0.25
     dx_max = min(0.25 / beta, DIP_LENGTH / 10.0)  # 0.2 m: the dip decides
 
-    # no false positives: the default pass, a mesh just inside the limit
+    # no false positives: the embedded default's pass (cases/reference.ini),
+    # the paper-consistent pass, a mesh just inside the limit
+    rc, err, path = run(exe, [], tmp, "reference.h5", case=None)
+    expect("default pass (reference)", rc, err, path, set())
     rc, err, path = run(exe, [], tmp, "default.h5")
-    expect("default pass", rc, err, path, set())
+    expect("paper-consistent pass", rc, err, path, set())
     rc, err, path = run(exe, ["track.dx=%g m" % dx_max], tmp, "inside.h5")
     expect("dx = %g m (= the limit)" % dx_max, rc, err, path, set())
 

@@ -10,6 +10,11 @@
 
 #include "crossdyn/crossdyn.h"
 
+/* The paper's scheme on its 40 m track (cases/paper-consistent.ini: the
+ * default case before the reference case, which most unit tests are
+ * written against). */
+#define XD_PAPER_CASE XD_SOURCE_DIR "/cases/paper-consistent.ini"
+
 /* Table 1 of the paper in SI, written out by hand (not read from a case). */
 #define XD_T1_F0 1.0e5     /* N */
 #define XD_T1_MU 2000.0    /* kg */

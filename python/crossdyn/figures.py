@@ -231,6 +231,16 @@ def campaign_figures(path):
                    "nose": P.display(P.filled(f, "/compare/nose_depth_sim"),
                                      P.units_of(f, "/compare/nose_depth_sim"))[0],
                    "case": P.text(f["/compare"].attrs.get("case_name", ""))}
+            if "/compare/wear_nose_depth" in f:  # the wear apart
+                for k, n in (("wear", "wear_nose_depth"),
+                             ("settle", "settlement_nose_depth"),
+                             ("settle_sim", "settlement_nose_depth_sim")):
+                    sim[k] = P.display(P.filled(f, "/compare/" + n),
+                                       P.units_of(f, "/compare/" + n))[0]
+        band = (float(ga["lambda_min"]), float(ga["lambda_max"])) \
+            if "lambda_min" in ga and "lambda_max" in ga else None
+        runs = (np.asarray(f["/campaign/runs"][()], dtype=int)
+                if "/campaign/runs" in f else None)
     out = {}
     ncol = 2 if sim else 1
     fig, axes = P.plt.subplots(1, ncol, sharey=True, figsize=(6.0 * ncol, 4.2),
@@ -260,16 +270,28 @@ def campaign_figures(path):
     out["growth"] = fig
 
     fig, (ax,) = P.figure(1)
-    ax.plot(mt, nose, "o", color="C0", label="measured")
+    nruns = "" if runs is None or runs.max() <= 1 else \
+        f", mean of {runs.max()} runs"
+    ax.plot(mt, nose, "o", color="C0",
+            label="measured: the wheel's path (settlement and wear)" + nruns)
     if sim:
         ax.plot(mt, sim["nose"], "-", color="C1",
-                label="simulated (band-passed $z_U$)")
+                label="simulated wheel's path (lifecycle, band-passed)")
+        if "wear" in sim:
+            ax.plot(mt, sim["settle"], "s", color="C2", markerfacecolor="none",
+                    label="measured less the case's wear: the settlement")
+            ax.plot(mt, sim["settle_sim"], "--", color="C2",
+                    label="simulated less the case's wear: the settlement")
+            ax.plot(mt, sim["wear"], ":", color="C3",
+                    label="the case's wear bump alone (G2, G3), band-passed")
     ax.set_xlabel(P.label("tonnage", "Mt"))
     ax.set_ylabel(P.label("growth at the nose since the first campaign",
                           nose_u))
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
-    ax.set_title(f"crossing '{crossing}': growth at the nose")
+    ax.legend(fontsize=7, loc="upper left")
+    inband = f", band {band[0]:g}-{band[1]:g} m" if band else ""
+    ax.set_title(f"crossing '{crossing}': growth at the nose{inband}",
+                 fontsize=10)
     out["nose"] = fig
     return out
 

@@ -18,7 +18,7 @@
 static const char campaign_usage[] =
     "usage: crossdyn campaign TRAJ1.h5 TRAJ2.h5 ... -o CAMP.h5 [--compare "
     "LIFE.h5]\n"
-    "                         [--set campaign.KEY=VALUE]...\n"
+    "                         [--case CASE] [--set campaign.KEY=VALUE]...\n"
     "\n"
     "The wheel trajectories of one crossing at growing tonnage (files of\n"
     "crossdyn trajectory, at least 2, one band) as settlement growth since\n"
@@ -28,20 +28,24 @@ static const char campaign_usage[] =
     "  --compare LIFE.h5        a lifecycle (crossdyn run --set\n"
     "                           longterm.cycles=...): its wheel trajectories\n"
     "                           at the campaigns' tonnages, band-passed alike\n"
+    "  --case CASE              the [campaign] section of CASE (default: the\n"
+    "                           embedded default case's)\n"
     "  --set campaign.KEY=VALUE reference_start, reference_end (the levelling\n"
     "                           zone from the nose), search_half_width,\n"
     "                           wave_fraction\n"
     "  -o CAMP.h5               the campaign (written as CAMP.h5.partial)\n"
     "  --quiet                  no summary\n";
 
-/* The [campaign] keys: the embedded default case with the --set. */
+/* The [campaign] keys: those of --case CASE (default: the embedded default
+ * case) with the --set. */
 static int campaign_params(const xd_cli_measure_args *a, xd_campaign_params *p,
                            xd_error *err) {
   xd_case *c = NULL;
   xd_params *all = xd_calloc(1, sizeof *all, err);
   if (!all) return XD_ERR_NOMEM;
   const char *sections[] = {"campaign", NULL};
-  int rc = xd_case_load_default(&c, err);
+  int rc = a->case_path ? xd_case_load_file(a->case_path, &c, err)
+                        : xd_case_load_default(&c, err);
   if (rc == XD_OK) rc = xd_cli_apply_sets(c, a, sections, err);
   if (rc == XD_OK) rc = xd_case_resolve(c, all, NULL, err);
   if (rc == XD_OK) *p = all->campaign;
@@ -94,8 +98,6 @@ int xd_cli_campaign(int argc, char **argv) {
   int code = xd_cli_measure_parse(argc, argv, campaign_usage, &a);
   if (code == 0 && !isnan(a.cycle))
     code = xd_cli_usage("campaign takes no --cycle", NULL, campaign_usage);
-  if (code == 0 && a.case_path)
-    code = xd_cli_usage("campaign takes no --case", NULL, campaign_usage);
   if (code == 0 && !(a.cmdline = xd_cli_join_args(argc, argv))) code = 1;
   if (code == 0) {
     xd_error err;

@@ -327,7 +327,7 @@ int xd_case_load_file(const char *path, xd_case **out, xd_error *err) {
 }
 
 int xd_case_load_default(xd_case **out, xd_error *err) {
-  XD_TRY(xd_case_load_string("paper-consistent", xd_default_case_text, ".",
+  XD_TRY(xd_case_load_string("reference", xd_default_case_text, ".",
                              out, err));
   snprintf((*out)->source, sizeof (*out)->source, "%s", XD_DEFAULT_SOURCE);
   return XD_OK;

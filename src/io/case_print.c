@@ -246,6 +246,10 @@ int xd_case_resolved_text(const xd_case *c, const xd_params *p, char **out,
     }
     const char *v = xd_case_value(c, k->section, k->key);
     if (!v) v = k->def;
+    /* a named band stands for its wavelengths: not both (case_resolve.c) */
+    if (p && p->trajectory.band[0] && strcmp(k->section, "trajectory") == 0 &&
+        (strcmp(k->key, "lambda_min") == 0 || strcmp(k->key, "lambda_max") == 0))
+      continue;
     /* a file name as resolved (absolute), so that the text loads to the
      * same parameters from any directory */
     if (p && k->kind == XD_KIND_PATH && v && v[0])

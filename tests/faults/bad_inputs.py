@@ -147,7 +147,7 @@ class Row:
             a = ["run", "case.ini", "-o", "out.h5"]
         for s in self.sets:
             a += ["--set", s]
-        return a
+        return common.with_paper(a) if a[:1] != ["run"] else a
 
 
 def S(name, set_, expect, **kw):
@@ -812,7 +812,8 @@ def _chain_dir(binary):
                   "campaign.reference_start=-9m", "--set",
                   "campaign.reference_end=-6m"])
     for a in steps:
-        rc, out, err, to = common.run([binary] + a, d, TIMEOUT)
+        rc, out, err, to = common.run([binary] + common.with_paper(a), d,
+                                      TIMEOUT)
         if rc != 0:
             raise RuntimeError("chain setup %s failed (rc %s): %s"
                                % (a[0], rc, common.tail(err)))

@@ -12,6 +12,33 @@ ERROR_PREFIX = "crossdyn: error: "
 WARNING_PREFIX = "crossdyn: warning:"
 
 
+# The paper's scheme on its 40 m track: the base of the chains and the
+# [trajectory] and [campaign] sections of the commands of these tests, which
+# were written before the embedded default became cases/reference.ini (a
+# 240 m graded track whose campaign band needs 222 m records).
+PAPER = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
+    os.path.abspath(__file__)))), "cases", "paper-consistent.ini")
+
+
+def with_paper(args):
+    """args with the paper case: as the case of a `run` that names none,
+    its short band for trajectory (the paper case has no [trajectory]), its
+    [campaign] as campaign's --case, in place of calibrate's and predict's
+    `default`."""
+    a = list(args)
+    if a and a[0] == "run" and not any(x.endswith(".ini") for x in a[1:2]):
+        a = ["run", PAPER] + a[1:]
+    elif a and a[0] == "trajectory" and "--case" not in a and \
+            not any(x.startswith("trajectory.") for x in a):
+        a = a + ["--set", "trajectory.band=short"]
+    elif a and a[0] == "campaign" and "--case" not in a:
+        a = a + ["--case", PAPER]
+    elif a and a[0] in ("calibrate", "predict") and len(a) > 1 and \
+            a[1] == "default":
+        a = [a[0], PAPER] + a[2:]
+    return a
+
+
 def short_case_text(src):
     with open(os.path.join(src, "cases", "validation-longterm-short.ini")) as f:
         return f.read()

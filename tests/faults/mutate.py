@@ -43,7 +43,8 @@ SHORT = ["--set", "longterm.cycles=200"]
 
 
 def sh(binary, d, argv):
-    rc, out, err, to = common.run([binary] + argv, d, TIMEOUT)
+    rc, out, err, to = common.run([binary] + common.with_paper(argv), d,
+                                  TIMEOUT)
     if rc != 0:
         raise RuntimeError("setup %s failed (rc %s): %s"
                            % (" ".join(argv), rc, common.tail(err)))
@@ -231,7 +232,8 @@ def run_mutant(binary, inputs, reader, kind, rng, keep):
         shutil.copy2(os.path.join(d, "pass.h5"), os.path.join(d, "ref.h5"))
         what = mutate(os.path.join(d, victim), rng, kind)
         mutated = common.file_state(os.path.join(d, victim))
-        rc, out, err, to = common.run([binary] + argv, d, TIMEOUT)
+        rc, out, err, to = common.run([binary] + common.with_paper(argv), d,
+                                      TIMEOUT)
         problems = []
         if to:
             problems.append("timed out")

@@ -1,7 +1,8 @@
 /* A downstream program of an installed libcrossdyn (tests/test_install.sh):
  * the public API only. Loads the embedded default case, resolves it, builds
  * its beam and prints the version, the node count and the critical speed;
- * exits 0 when they are consistent with the case (nodes = length/dx + 1). */
+ * exits 0 when the mesh is consistent with the case (it spans the track,
+ * increasing, with at most length/dx + 1 nodes). */
 #include <math.h>
 #include <stdio.h>
 
@@ -21,11 +22,17 @@ int main(void) {
     xd_case_destroy(&c);
     return 1;
   }
+  /* the mesh spans the track, increasing, with at most the uniform grid's
+   * nodes (the default case is graded: docs/model.md, "Graded mesh") */
   size_t n = xd_beam_num_nodes(beam);
-  double expect = p.track.length / p.track.dx + 1.0;
+  const double *x = xd_beam_nodes(beam);
+  int ok = n >= 2 && x[0] == 0.0 &&
+           fabs(x[n - 1] - p.track.length) <= 1e-9 * p.track.length &&
+           (double)n <= p.track.length / p.track.dx + 1.5;
+  for (size_t i = 1; ok && i < n; ++i) ok = x[i] > x[i - 1];
   printf("crossdyn %s: %zu nodes, critical speed %.2f m/s\n", xd_version(), n,
          xd_critical_speed(&p.track));
   xd_beam_destroy(&beam);
   xd_case_destroy(&c);
-  return fabs((double)n - expect) < 0.5 ? 0 : 1;
+  return ok ? 0 : 1;
 }
