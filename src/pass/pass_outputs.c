@@ -7,6 +7,14 @@
 
 #include "crossdyn/pass.h"
 
+/* fold_ends vectorised: -O2's cost model ("very cheap") refuses a loop
+ * whose count needs a scalar epilogue; the same operations per element,
+ * so the same results (bsys_nvec.c). */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("tree-vectorize")
+#endif
+#include "core/simd_impl.h"
+
 /* p(s) = q0 + s (c1 + s (c2 + s c3)), the cubic Hermite form. */
 static double cubic(double q0, double c1, double c2, double c3, double s) {
   return q0 + s * (c1 + s * (c2 + s * c3));
@@ -46,13 +54,16 @@ void xd_hermite_extrema(double q0, double d0, double q1, double d1, double h,
  * one, only if the vertex of p', s_v = -c2 / (3 c3), lies inside and
  * p'(s_v) = c1 - c2^2 / (3 c3) has the other sign (c2^2 > 3 c3 c1 with c3
  * of c1's sign). Written without branches: most spans are monotone. */
-static inline __attribute__((always_inline)) int may_turn(double c1, double e1,
-                                                          double D) {
+static inline __attribute__((always_inline)) double may_turn(double c1,
+                                                            double e1,
+                                                            double D) {
   const double c2 = 3.0 * D - 2.0 * c1 - e1, c3 = c1 + e1 - 2.0 * D;
   const int opposite = !(c1 * e1 > 0.0);
   const int vertex_in = (c1 * c3 > 0.0) & (c1 * c2 < 0.0) &
                         (fabs(c2) < 3.0 * fabs(c3));
-  return opposite | (vertex_in & (c2 * c2 > 3.0 * c3 * c1));
+  /* 1.0 or 0.0: a mask of the doubles' own width (SSE2 has no select of
+   * 64-bit integers by a comparison of doubles) */
+  return opposite | (vertex_in & (c2 * c2 > 3.0 * c3 * c1)) ? 1.0 : 0.0;
 }
 
 /* The closed form for a span that may turn inside. */
@@ -69,19 +80,19 @@ static void refine(double *env_max, double *env_min, double q0, double d0,
  * vectorises), then the closed form for the few nodes that may. */
 enum { XD_FOLD_BLOCK = 256 };
 
-static void fold_block(xd_pass *p, const double *restrict k,
-                       const double *restrict eta, const xd_pass_span *sp,
-                       size_t i0, size_t m) {
-  const double h = sp->h;
-  const size_t f = sp->first + i0;
-  const double *restrict z0 = sp->z[0] + i0, *restrict z1 = sp->z[1] + i0;
-  const double *restrict zt0 = sp->z_t[0] + i0, *restrict zt1 = sp->z_t[1] + i0;
-  const double *restrict u0 = sp->u[0] + i0, *restrict u1 = sp->u[1] + i0;
-  const double *restrict ut0 = sp->u_t[0] + i0, *restrict ut1 = sp->u_t[1] + i0;
-  double *restrict qmax = p->support_load_max + f;
-  double *restrict zmax = p->deflection_max + f, *restrict zmin = p->deflection_min + f;
-  const double *restrict kk = k + f, *restrict ee = eta + f;
-  unsigned char turn[XD_FOLD_BLOCK];
+/* The ends of m nodes into the envelopes, and turn[i] (0; 1: the support
+ * load may turn inside, 2: the deflection, 3: both). Every array a parameter of
+ * its own, restrict: the vectoriser then needs no run-time alias check
+ * (which -O2's cost model refuses). */
+XD_VECTOR_CLONES
+static void fold_ends(size_t m, double h, const double *restrict kk,
+                      const double *restrict ee, const double *restrict z0,
+                      const double *restrict z1, const double *restrict zt0,
+                      const double *restrict zt1, const double *restrict u0,
+                      const double *restrict u1, const double *restrict ut0,
+                      const double *restrict ut1, double *restrict qmax,
+                      double *restrict zmax, double *restrict zmin,
+                      double *restrict turn) {
   for (size_t i = 0; i < m; ++i) {
     const double q0 = kk[i] * z0[i] + ee[i] * u0[i];
     const double q1 = kk[i] * z1[i] + ee[i] * u1[i];
@@ -93,17 +104,32 @@ static void fold_block(xd_pass *p, const double *restrict k,
     qmax[i] = qmax[i] > qhi ? qmax[i] : qhi;
     zmax[i] = zmax[i] > zhi ? zmax[i] : zhi;
     zmin[i] = zmin[i] < zlo ? zmin[i] : zlo;
-    turn[i] = (unsigned char)(may_turn(h * qt0, h * qt1, q1 - q0) |
-                              (may_turn(h * zt0[i], h * zt1[i], z1[i] - z0[i])
-                               << 1));
+    turn[i] = may_turn(h * qt0, h * qt1, q1 - q0) +
+              2.0 * may_turn(h * zt0[i], h * zt1[i], z1[i] - z0[i]);
   }
+}
+
+static void fold_block(xd_pass *p, const double *k, const double *eta,
+                       const xd_pass_span *sp, size_t i0, size_t m) {
+  const double h = sp->h;
+  const size_t f = sp->first + i0;
+  const double *z0 = sp->z[0] + i0, *z1 = sp->z[1] + i0;
+  const double *zt0 = sp->z_t[0] + i0, *zt1 = sp->z_t[1] + i0;
+  const double *u0 = sp->u[0] + i0, *u1 = sp->u[1] + i0;
+  const double *ut0 = sp->u_t[0] + i0, *ut1 = sp->u_t[1] + i0;
+  double *qmax = p->support_load_max + f;
+  double *zmax = p->deflection_max + f, *zmin = p->deflection_min + f;
+  const double *kk = k + f, *ee = eta + f;
+  double turn[XD_FOLD_BLOCK];
+  fold_ends(m, h, kk, ee, z0, z1, zt0, zt1, u0, u1, ut0, ut1, qmax, zmax,
+            zmin, turn);
   for (size_t i = 0; i < m; ++i) {
-    if (!turn[i]) continue;
-    if (turn[i] & 1)
+    if (turn[i] == 0.0) continue;
+    if (turn[i] != 2.0) /* 1 or 3 */
       refine(&qmax[i], NULL, kk[i] * z0[i] + ee[i] * u0[i],
              kk[i] * zt0[i] + ee[i] * ut0[i], kk[i] * z1[i] + ee[i] * u1[i],
              kk[i] * zt1[i] + ee[i] * ut1[i], h);
-    if (turn[i] & 2)
+    if (turn[i] >= 2.0)
       refine(&zmax[i], &zmin[i], z0[i], zt0[i], z1[i], zt1[i], h);
   }
 }
