@@ -26,12 +26,14 @@
 #pragma GCC optimize("tree-vectorize")
 #endif
 
+#include "core/simd_impl.h"
 #include "solver/bsys/bsys_impl.h"
 
 static sunindextype len(N_Vector v) { return NV_LENGTH_S(v); }
 static double *dat(N_Vector v) { return NV_DATA_S(v); }
 
 /* y += a x (SUNDIALS' axpy, with its a = +-1 cases). */
+XD_VECTOR_CLONES
 static void axpy(double a, N_Vector x, N_Vector y) {
   const double *xd = dat(x);
   double *yd = dat(y);
@@ -45,9 +47,11 @@ static void axpy(double a, N_Vector x, N_Vector y) {
 }
 
 /* The forms of N_VLinearSum's special cases: z = c v1 + v2, c v1 - v2,
- * c (v1 + v2), c (v1 - v2). */
-enum { XD_LIN_PLUS, XD_LIN_MINUS, XD_LIN_SUM, XD_LIN_DIFF };
-static void lin(int form, double c, N_Vector v1, N_Vector v2, N_Vector z) {
+ * c (v1 + v2), c (v1 - v2), and its general case c v1 + d v2. */
+enum { XD_LIN_PLUS, XD_LIN_MINUS, XD_LIN_SUM, XD_LIN_DIFF, XD_LIN_AB };
+XD_VECTOR_CLONES
+static void lin2(int form, double c, double d, N_Vector v1, N_Vector v2,
+                 N_Vector z) {
   const double *a = dat(v1), *b = dat(v2);
   double *zd = dat(z);
   const sunindextype n = len(z);
@@ -61,9 +65,16 @@ static void lin(int form, double c, N_Vector v1, N_Vector v2, N_Vector z) {
   case XD_LIN_SUM:
     for (sunindextype i = 0; i < n; ++i) zd[i] = c * (a[i] + b[i]);
     break;
-  default:
+  case XD_LIN_DIFF:
     for (sunindextype i = 0; i < n; ++i) zd[i] = c * (a[i] - b[i]);
+    break;
+  default:
+    for (sunindextype i = 0; i < n; ++i) zd[i] = c * a[i] + d * b[i];
   }
+}
+
+static void lin(int form, double c, N_Vector v1, N_Vector v2, N_Vector z) {
+  lin2(form, c, 0.0, v1, v2, z);
 }
 
 /* N_VLinearSum's cases, in its order. */
@@ -80,30 +91,30 @@ static void linear_sum(double a, N_Vector x, double b, N_Vector y,
   else if (b == -1.0) lin(XD_LIN_MINUS, a, x, y, z);
   else if (a == b) lin(XD_LIN_SUM, a, x, y, z);
   else if (a == -b) lin(XD_LIN_DIFF, a, x, y, z);
-  else {
-    const double *xd = dat(x), *yd = dat(y);
-    double *zd = dat(z);
-    for (sunindextype i = 0; i < len(z); ++i) zd[i] = a * xd[i] + b * yd[i];
-  }
+  else lin2(XD_LIN_AB, a, b, x, y, z);
 }
 
+XD_VECTOR_CLONES
 static void vconst(double c, N_Vector z) {
   double *zd = dat(z);
   for (sunindextype i = 0; i < len(z); ++i) zd[i] = c;
 }
 
+XD_VECTOR_CLONES
 static void prod(N_Vector x, N_Vector y, N_Vector z) {
   const double *xd = dat(x), *yd = dat(y);
   double *zd = dat(z);
   for (sunindextype i = 0; i < len(z); ++i) zd[i] = xd[i] * yd[i];
 }
 
+XD_VECTOR_CLONES
 static void vdiv(N_Vector x, N_Vector y, N_Vector z) {
   const double *xd = dat(x), *yd = dat(y);
   double *zd = dat(z);
   for (sunindextype i = 0; i < len(z); ++i) zd[i] = xd[i] / yd[i];
 }
 
+XD_VECTOR_CLONES
 static void scale(double c, N_Vector x, N_Vector z) {
   const double *xd = dat(x);
   double *zd = dat(z);
@@ -116,18 +127,21 @@ static void scale(double c, N_Vector x, N_Vector z) {
     for (sunindextype i = 0; i < n; ++i) zd[i] = c * xd[i];
 }
 
+XD_VECTOR_CLONES
 static void vabs(N_Vector x, N_Vector z) {
   const double *xd = dat(x);
   double *zd = dat(z);
   for (sunindextype i = 0; i < len(z); ++i) zd[i] = fabs(xd[i]);
 }
 
+XD_VECTOR_CLONES
 static void inv(N_Vector x, N_Vector z) {
   const double *xd = dat(x);
   double *zd = dat(z);
   for (sunindextype i = 0; i < len(z); ++i) zd[i] = 1.0 / xd[i];
 }
 
+XD_VECTOR_CLONES
 static void add_const(N_Vector x, double b, N_Vector z) {
   const double *xd = dat(x);
   double *zd = dat(z);
@@ -195,6 +209,7 @@ static double l1_norm(N_Vector x) {
   return s;
 }
 
+XD_VECTOR_CLONES
 static void compare(double c, N_Vector x, N_Vector z) {
   const double *xd = dat(x);
   double *zd = dat(z);
@@ -216,6 +231,7 @@ static booleantype inv_test(N_Vector x, N_Vector z) {
 /* Fused: z = c_0 X_0, then z += c_k X_k (the fallback's order), in one
  * sweep; sequentially as the fallback if z is one of X_1.. (its result
  * then depends on the order). */
+XD_VECTOR_CLONES
 static int linear_combination(int nvec, double *c, N_Vector *X, N_Vector z) {
   int alias = 0;
   for (int k = 1; k < nvec; ++k) alias |= X[k] == z;
