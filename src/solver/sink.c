@@ -2,13 +2,12 @@
 #include <math.h>
 
 #include "crossdyn/solver.h"
+#include "core/finite_impl.h"
 
 int xd_sink_check_state(const xd_sink *sink, const double *z,
                         const double *zd, size_t n, double t, double x_c,
                         const char *solver, xd_error *err) {
-  double sum = 0.0;
-  for (size_t i = 0; i < n; ++i) sum += z[i] + zd[i];
-  if (!isfinite(sum)) {
+  if (!xd_all_finite(z, n) || !xd_all_finite(zd, n)) {
     size_t i = 0;
     while (i + 1 < n && isfinite(z[i]) && isfinite(zd[i])) ++i;
     return xd_error_set(err, XD_ERR_SOLVER,

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "core/finite_impl.h"
 #include "solver/dense/dense_impl.h"
 
 typedef struct {
@@ -50,9 +51,9 @@ static int field(dense_run *d, double t, const double *y, xd_error *err) {
 /* The end of a span: finite (else the message names the node), and the
  * stop flag. */
 static int check_end(dense_run *d, const double *y, double t, xd_error *err) {
-  double sum = 0.0;
-  for (sunindextype i = 0; i < d->sys->nv; ++i) sum += y[i];
-  if (isfinite(sum) && !(d->sink->stop && *d->sink->stop)) return XD_OK;
+  if (xd_all_finite(y, (size_t)d->sys->nv) &&
+      !(d->sink->stop && *d->sink->stop))
+    return XD_OK;
   nodal(d, y);
   return xd_sink_check_state(d->sink, d->z, d->u, d->sys->N + 1, t,
                              d->sys->x0 + d->sys->v * t, d->sys->name, err);

@@ -16,6 +16,7 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include "core/clock_impl.h"
+#include "core/finite_impl.h"
 #include "solver/dense/dense_impl.h"
 #include "solver/linsol/linsol_impl.h"
 #include "solver/solvers_impl.h"
@@ -38,8 +39,10 @@ static int res_fn(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r,
   xd_bsys_residual(&R->sys, t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp),
                    N_VGetArrayPointer(r));
   /* a non-finite residual is not recoverable: stop at once (IDA would
-   * otherwise cut the step until it reaches its limits) */
-  return isfinite(N_VDotProd(r, r)) ? 0 : -1;
+   * otherwise cut the step until it reaches its limits); element-wise, as
+   * the norms of IDA would square it */
+  return xd_all_squarable(N_VGetArrayPointer(r), (size_t)N_VGetLength(r)) ? 0
+                                                                         : -1;
 }
 
 static int jac_fn(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp,

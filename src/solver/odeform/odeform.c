@@ -1,6 +1,7 @@
 /* crossdyn: the ODE form of the residual system (odeform_impl.h). */
 #include <math.h>
 
+#include "core/finite_impl.h"
 #include "solver/odeform/odeform_impl.h"
 
 int xd_odeform_init(xd_odeform *o, const xd_bsys *s, const xd_params *par,
@@ -38,8 +39,12 @@ int xd_odeform_rhs(const xd_odeform *o, double t, N_Vector y, N_Vector ydot) {
                    N_VGetArrayPointer(o->zero), N_VGetArrayPointer(ydot));
   N_VProd(ydot, o->minv, ydot);
   N_VScale(-1.0, ydot, ydot);
-  /* a non-finite right-hand side is not recoverable: stop at once */
-  return isfinite(N_VDotProd(ydot, ydot)) ? 0 : -1;
+  /* a non-finite right-hand side is not recoverable: stop at once
+   * (element-wise, as the integrator's norms would square it) */
+  return xd_all_squarable(N_VGetArrayPointer(ydot),
+                          (size_t)N_VGetLength(ydot))
+             ? 0
+             : -1;
 }
 
 void xd_odeform_jac(const xd_odeform *o, double t, N_Vector y, SUNMatrix J) {
