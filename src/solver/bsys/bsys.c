@@ -14,7 +14,13 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "core/simd_impl.h"
 #include "solver/bsys/bsys_impl.h"
+
+/* the rail rows vectorised (rail_rows_inner; bsys_nvec.c) */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("tree-vectorize")
+#endif
 
 int xd_bsys_init(xd_bsys *s, const xd_params *par, const xd_beam *beam,
                  const xd_geometry *geom, xd_error *err) {
@@ -183,21 +189,54 @@ double xd_bsys_contact_force(const xd_bsys *s, double t, const double *y,
   return rigid_force(s, &c, y, Fs);
 }
 
+/* The rail rows i of [i0, i1), 2 <= i0, i1 <= n - 2, where the stencil
+ * has all five entries: no branch, so that the loop vectorises (the sums
+ * in the order of rail_row). */
+XD_VECTOR_CLONES
+static void rail_rows_inner(size_t i0, size_t i1, const double *restrict K0,
+                            const double *restrict K1,
+                            const double *restrict K2,
+                            const double *restrict m,
+                            const double *restrict eta,
+                            const double *restrict z, const double *restrict u,
+                            const double *restrict zp,
+                            const double *restrict up, double *restrict rz,
+                            double *restrict ru) {
+  for (size_t i = i0; i < i1; ++i) {
+    double Kz = K0[i] * z[i];
+    Kz += K1[i - 1] * z[i - 1];
+    Kz += K2[i - 2] * z[i - 2];
+    Kz += K1[i] * z[i + 1];
+    Kz += K2[i] * z[i + 2];
+    rz[i] = zp[i] - u[i];
+    ru[i] = m[i + 1] * up[i] + eta[i + 1] * u[i] + Kz;
+  }
+}
+
+/* Rail row i anywhere (the stencil cut at the ends). */
+static void rail_row(const xd_bsys *s, size_t i, const double *z,
+                     const double *u, const double *zp, const double *up,
+                     double *rz, double *ru) {
+  const size_t n = s->n, p = i + 1;
+  double Kz = s->K0[i] * z[i];
+  if (i >= 1) Kz += s->K1[i - 1] * z[i - 1];
+  if (i >= 2) Kz += s->K2[i - 2] * z[i - 2];
+  if (i + 1 < n) Kz += s->K1[i] * z[i + 1];
+  if (i + 2 < n) Kz += s->K2[i] * z[i + 2];
+  rz[i] = zp[i] - u[i];
+  ru[i] = s->m[p] * up[i] + s->eta[p] * u[i] + Kz;
+}
+
 void xd_bsys_residual(const xd_bsys *s, double t, const double *y,
                       const double *yp, double *r) {
   const size_t n = s->n;
   const double *z = y, *u = y + n, *zp = yp, *up = yp + n;
   double *rz = r, *ru = r + n;
-  for (size_t i = 0; i < n; ++i) {
-    size_t p = i + 1;
-    double Kz = s->K0[i] * z[i];
-    if (i >= 1) Kz += s->K1[i - 1] * z[i - 1];
-    if (i >= 2) Kz += s->K2[i - 2] * z[i - 2];
-    if (i + 1 < n) Kz += s->K1[i] * z[i + 1];
-    if (i + 2 < n) Kz += s->K2[i] * z[i + 2];
-    rz[i] = zp[i] - u[i];
-    ru[i] = s->m[p] * up[i] + s->eta[p] * u[i] + Kz;
-  }
+  const size_t i0 = n < 2 ? n : 2, i1 = n < 4 ? i0 : n - 2;
+  for (size_t i = 0; i < i0; ++i) rail_row(s, i, z, u, zp, up, rz, ru);
+  rail_rows_inner(i0, i1, s->K0, s->K1, s->K2, s->m, s->eta, z, u, zp, up,
+                  rz, ru);
+  for (size_t i = i1; i < n; ++i) rail_row(s, i, z, u, zp, up, rz, ru);
   xd_contact_state c;
   xd_bsys_contact(s, t, y, &c);
   double zU, zdU, F_C;
