@@ -24,7 +24,14 @@
 
 #include <sunmatrix/sunmatrix_sparse.h>
 
+#include "core/simd_impl.h"
 #include "solver/linsol/linsol_impl.h"
+
+/* the element-wise loops of the solve vectorised (reduce_rhs,
+ * back_substitute: the same operations per element, the same results) */
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC optimize("tree-vectorize")
+#endif
 
 /* One stored nonzero (i, j, v) of a coupling block. */
 typedef struct {
@@ -393,16 +400,42 @@ static int ls_setup(SUNLinearSolver LS, SUNMatrix A) {
 
 /* The right-hand sides of the reduced system: q = r_z / b into B->q,
  * r_u - J_uu q into x_z, r_v - J_vu q into B->rv. x may alias b. */
+/* q = r_z / b (zb_inv = 1 / b) and x = r_u - diag(J_uu) q: x may alias
+ * rz, never ru or q. */
+XD_VECTOR_CLONES
+static void reduce_diag(sunindextype n, const double *rz,
+                        const double *restrict ru,
+                        const double *restrict zb_inv,
+                        const double *restrict uu_d, double *restrict q,
+                        double *x) {
+  for (sunindextype j = 0; j < n; ++j) q[j] = rz[j] * zb_inv[j];
+  for (sunindextype j = 0; j < n; ++j) x[j] = ru[j] - uu_d[j] * q[j];
+}
+
 static void reduce_rhs(xd_band_ls *B, const double *b, double *x) {
   const sunindextype n = B->n;
   double *q = B->q;
-  for (sunindextype j = 0; j < n; ++j) q[j] = b[j] * B->zb_inv[j];
-  for (sunindextype j = 0; j < n; ++j) x[j] = b[n + j] - B->uu_d[j] * q[j];
+  reduce_diag(n, b, b + n, B->zb_inv, B->uu_d, q, x);
   for (size_t e = 0; e < B->uu.len; ++e)
     x[B->uu.e[e].i] -= B->uu.e[e].v * q[B->uu.e[e].j];
   for (sunindextype k = 0; k < B->nb; ++k) B->rv[k] = b[2 * n + k];
   for (size_t e = 0; e < B->vu.len; ++e)
     B->rv[B->vu.e[e].i] -= B->vu.e[e].v * q[B->vu.e[e].j];
+}
+
+/* x -= d g */
+XD_VECTOR_CLONES
+static void sub_scaled(sunindextype n, const double *restrict g, double d,
+                       double *restrict x) {
+  for (sunindextype j = 0; j < n; ++j) x[j] -= g[j] * d;
+}
+
+/* du = q - (a/b) dz */
+XD_VECTOR_CLONES
+static void velocities(sunindextype n, const double *restrict q,
+                       const double *restrict ratio,
+                       const double *restrict dz, double *restrict du) {
+  for (sunindextype j = 0; j < n; ++j) du[j] = q[j] - ratio[j] * dz[j];
 }
 
 static int ls_solve(SUNLinearSolver LS, SUNMatrix A, N_Vector xv, N_Vector bv,
@@ -421,10 +454,9 @@ static int ls_solve(SUNLinearSolver LS, SUNMatrix A, N_Vector xv, N_Vector bv,
   for (sunindextype k = 0; k < nb; ++k) {
     dv[k] = B->rv[k];
     if (!B->gcol[k] || dv[k] == 0.0) continue;
-    const double *g = B->G + (size_t)k * (size_t)n;
-    for (sunindextype j = 0; j < n; ++j) x[j] -= g[j] * dv[k];
+    sub_scaled(n, B->G + (size_t)k * (size_t)n, dv[k], x);
   }
-  for (sunindextype j = 0; j < n; ++j) x[n + j] = B->q[j] - B->ratio[j] * x[j];
+  velocities(n, B->q, B->ratio, x, x + n);
   B->last_flag = info == 0 ? SUNLS_SUCCESS : SUNLS_PACKAGE_FAIL_UNREC;
   return (int)B->last_flag;
 }
