@@ -187,7 +187,7 @@ static N_Vector op_state(void *ctx) { return ((ark_run *)ctx)->y; }
 /* Hertz contact only: no impulse at the kink */
 static const xd_adaptive_ops ark_ops = {
     op_step, op_dky,     op_time,  op_stop, op_root_dir,
-    NULL,    op_restart, op_stats, op_state};
+    NULL,    op_restart, op_stats, op_state, 0};
 
 int xd_arkode_run(const xd_params *par, const xd_beam *beam,
                   const xd_geometry *geom, xd_sink *sink, xd_error *err) {

@@ -132,5 +132,12 @@ double xd_bsys_mass(const xd_bsys *s, sunindextype i);
  * IDAGetSolution(.., yp) runs the library's own loops unless yp is done
  * too. 0, or -1 if v is not a serial vector (left unchanged). */
 int xd_bsys_nvector_fast(N_Vector v);
+/* Between these, the linear combinations of the fast vectors wait and are
+ * then made together, in blocks (the interpolations of one span read the
+ * integrator's history once): the results are those of each alone. Only
+ * N_VLinearCombination may be called in between (its outputs are not
+ * ready before _end). */
+void xd_bsys_lc_batch_begin(void);
+void xd_bsys_lc_batch_end(void);
 
 #endif

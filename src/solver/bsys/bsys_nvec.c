@@ -231,7 +231,84 @@ static booleantype inv_test(N_Vector x, N_Vector z) {
 /* Fused: z = c_0 X_0, then z += c_k X_k (the fallback's order), in one
  * sweep; sequentially as the fallback if z is one of X_1.. (its result
  * then depends on the order). */
+/* z[i0, i1) = c_0 x_0 + c_1 x_1 (+ c_2 x_2 (+ c_3 x_3)), 2 <= nvec <= 4:
+ * the fused form, left to right (the fallback's order: N_VScale, then
+ * N_VLinearSum term by term, per element). */
 XD_VECTOR_CLONES
+static void lc_range(int nvec, const double *c, const double *const *x,
+                     double *z, sunindextype i0, sunindextype i1) {
+  const double *x0 = x[0], *x1 = x[1], *x2 = x[2], *x3 = x[3];
+  if (nvec == 2)
+    for (sunindextype i = i0; i < i1; ++i) z[i] = c[0] * x0[i] + c[1] * x1[i];
+  else if (nvec == 3)
+    for (sunindextype i = i0; i < i1; ++i)
+      z[i] = c[0] * x0[i] + c[1] * x1[i] + c[2] * x2[i];
+  else
+    for (sunindextype i = i0; i < i1; ++i)
+      z[i] = c[0] * x0[i] + c[1] * x1[i] + c[2] * x2[i] + c[3] * x3[i];
+}
+
+/* Linear combinations deferred between xd_bsys_lc_batch_begin and _end
+ * (the four interpolations of a span: IDAGetDky reads the same history
+ * vectors four times), then made block by block, each block of the inputs
+ * read from memory once and from the cache by the others. Each z is
+ * computed by lc_range as it would be at once: the same bits. */
+enum { XD_LC_BATCH = 4, XD_LC_BLOCK = 512 };
+typedef struct {
+  int nvec;
+  double c[4];
+  const double *x[4];
+  double *z;
+} lc_job;
+static _Thread_local struct {
+  int on, n;
+  sunindextype len;
+  lc_job job[XD_LC_BATCH];
+} lc_batch;
+
+static void lc_flush(void) {
+  const sunindextype n = lc_batch.len;
+  for (sunindextype i0 = 0; i0 < n; i0 += XD_LC_BLOCK) {
+    const sunindextype i1 = n - i0 < XD_LC_BLOCK ? n : i0 + XD_LC_BLOCK;
+    for (int j = 0; j < lc_batch.n; ++j) {
+      const lc_job *b = &lc_batch.job[j];
+      lc_range(b->nvec, b->c, b->x, b->z, i0, i1);
+    }
+  }
+  lc_batch.n = 0;
+}
+
+/* Whether the combination may wait: the batch has room, the length
+ * matches, and the order of the deferred ones cannot matter (no output is
+ * an input or an output of another). */
+static int lc_may_defer(int nvec, const double *const *x, const double *z,
+                        sunindextype n) {
+  if (!lc_batch.on || nvec < 2 || nvec > 4) return 0;
+  if (lc_batch.n == XD_LC_BATCH || (lc_batch.n && lc_batch.len != n))
+    lc_flush();
+  for (int j = 0; j < lc_batch.n; ++j) {
+    const lc_job *b = &lc_batch.job[j];
+    int clash = b->z == z;
+    for (int k = 0; k < nvec; ++k) clash |= x[k] == b->z;
+    for (int k = 0; k < b->nvec; ++k) clash |= b->x[k] == z;
+    if (clash) {
+      lc_flush();
+      break;
+    }
+  }
+  return 1;
+}
+
+void xd_bsys_lc_batch_begin(void) {
+  lc_batch.on = 1;
+  lc_batch.n = 0;
+}
+
+void xd_bsys_lc_batch_end(void) {
+  if (lc_batch.n) lc_flush();
+  lc_batch.on = 0;
+}
+
 static int linear_combination(int nvec, double *c, N_Vector *X, N_Vector z) {
   int alias = 0;
   for (int k = 1; k < nvec; ++k) alias |= X[k] == z;
@@ -240,20 +317,23 @@ static int linear_combination(int nvec, double *c, N_Vector *X, N_Vector z) {
     for (int k = 1; k < nvec; ++k) axpy(c[k], X[k], z);
     return 0;
   }
-  const double *x[4] = {dat(X[0]), NULL, NULL, NULL};
-  for (int k = 1; k < nvec; ++k) x[k] = dat(X[k]);
+  if (nvec == 1) {
+    scale(c[0], X[0], z);
+    return 0;
+  }
+  const double *x[4] = {NULL, NULL, NULL, NULL};
+  for (int k = 0; k < nvec; ++k) x[k] = dat(X[k]);
   double *zd = dat(z);
   const sunindextype n = len(z);
-  if (nvec == 1) scale(c[0], X[0], z);
-  else if (nvec == 2)
-    for (sunindextype i = 0; i < n; ++i) zd[i] = c[0] * x[0][i] + c[1] * x[1][i];
-  else if (nvec == 3)
-    for (sunindextype i = 0; i < n; ++i)
-      zd[i] = c[0] * x[0][i] + c[1] * x[1][i] + c[2] * x[2][i];
-  else
-    for (sunindextype i = 0; i < n; ++i)
-      zd[i] = c[0] * x[0][i] + c[1] * x[1][i] + c[2] * x[2][i] +
-              c[3] * x[3][i];
+  if (lc_may_defer(nvec, x, zd, n)) {
+    lc_job *b = &lc_batch.job[lc_batch.n++];
+    b->nvec = nvec;
+    b->z = zd;
+    for (int k = 0; k < 4; ++k) b->c[k] = k < nvec ? c[k] : 0.0, b->x[k] = x[k];
+    lc_batch.len = n;
+    return 0;
+  }
+  lc_range(nvec, c, x, zd, 0, n);
   return 0;
 }
 

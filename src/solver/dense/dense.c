@@ -64,10 +64,14 @@ static int advance(dense_run *d, double t_hi, xd_error *err) {
   const double a = d->t_done, b = fmin(t_hi, d->t_last);
   if (!(b > a)) return XD_OK;
   const xd_adaptive_ops *o = d->ops;
-  XD_TRY(o->dky(d->ctx, a, 0, d->ya, err));
-  XD_TRY(o->dky(d->ctx, a, 1, d->yta, err));
-  XD_TRY(o->dky(d->ctx, b, 0, d->yb, err));
-  XD_TRY(o->dky(d->ctx, b, 1, d->ytb, err));
+  /* the four interpolations made together (bsys_nvec.c) */
+  if (o->dky_batch) xd_bsys_lc_batch_begin();
+  int rc = o->dky(d->ctx, a, 0, d->ya, err);
+  if (rc == XD_OK) rc = o->dky(d->ctx, a, 1, d->yta, err);
+  if (rc == XD_OK) rc = o->dky(d->ctx, b, 0, d->yb, err);
+  if (rc == XD_OK) rc = o->dky(d->ctx, b, 1, d->ytb, err);
+  xd_bsys_lc_batch_end();
+  XD_TRY(rc);
   const double *ya = N_VGetArrayPointer(d->ya), *yta = N_VGetArrayPointer(d->yta);
   const double *yb = N_VGetArrayPointer(d->yb), *ytb = N_VGetArrayPointer(d->ytb);
   const size_t n = d->sys->n;

@@ -44,6 +44,11 @@ typedef struct {
   void (*stats)(void *ctx, xd_solver_stats *st);
   /* the state vector y of the solver (at t_ret after a step) */
   N_Vector (*state)(void *ctx);
+  /* 1 when dky is one N_VLinearCombination into v and nothing else, so
+   * that the loop may batch the four of a span (xd_bsys_lc_batch_begin):
+   * IDAGetDky; not CVodeGetDky nor ARKStepGetDky, which scale the result
+   * after (by h^-k) */
+  int dky_batch;
 } xd_adaptive_ops;
 
 /* Run the pass: the schedule of sys, from the state y0 (y0' = yp0, may be

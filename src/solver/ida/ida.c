@@ -228,7 +228,7 @@ static N_Vector op_state(void *ctx) { return ((ida_run *)ctx)->y; }
 
 static const xd_adaptive_ops ida_ops = {
     op_step,    op_dky,     op_time,  op_stop, op_root_dir,
-    op_impulse, op_restart, op_stats, op_state};
+    op_impulse, op_restart, op_stats, op_state, 1};
 
 int xd_ida_run(const xd_params *par, const xd_beam *beam,
                const xd_geometry *geom, xd_sink *sink, xd_error *err) {
