@@ -56,14 +56,32 @@ void xd_hermite_extrema(double q0, double d0, double q1, double d1, double h,
  * of c1's sign). Written without branches: most spans are monotone. */
 static inline __attribute__((always_inline)) double may_turn(double c1,
                                                             double e1,
-                                                            double D) {
+                                                            double D,
+                                                            int matters) {
   const double c2 = 3.0 * D - 2.0 * c1 - e1, c3 = c1 + e1 - 2.0 * D;
   const int opposite = !(c1 * e1 > 0.0);
   const int vertex_in = (c1 * c3 > 0.0) & (c1 * c2 < 0.0) &
                         (fabs(c2) < 3.0 * fabs(c3));
   /* 1.0 or 0.0: a mask of the doubles' own width (SSE2 has no select of
    * 64-bit integers by a comparison of doubles) */
-  return opposite | (vertex_in & (c2 * c2 > 3.0 * c3 * c1)) ? 1.0 : 0.0;
+  return (opposite | (vertex_in & (c2 * c2 > 3.0 * c3 * c1))) & matters ? 1.0
+                                                                         : 0.0;
+}
+
+/* How far the cubic can leave its ends: p(s) = q0 H00 + q1 H01 + c1 H10 +
+ * e1 H11 with H00 + H01 = 1, both in [0, 1], and |H10|, |H11| <= 4/27, so
+ * that p(s) lies within max(q0, q1) + 4/27 (|c1| + |e1|) and
+ * min(q0, q1) - 4/27 (|c1| + |e1|). The margin returned, 0.15 (|c1| +
+ * |e1|) + 1e-12 (|q0| + |q1| + |c1| + |e1|), also covers the rounding of
+ * xd_hermite_extrema's evaluation (a few ulps of that sum): a span whose
+ * ends widened by it stay inside the envelope cannot move it, and its
+ * closed form is skipped, with the same envelope, bit for bit (a NaN
+ * fails every comparison: its span is refined as before). */
+static inline __attribute__((always_inline)) double reach(double q0, double q1,
+                                                         double c1,
+                                                         double e1) {
+  const double t = fabs(c1) + fabs(e1);
+  return 0.15 * t + 1e-12 * (fabs(q0) + fabs(q1) + t);
 }
 
 /* The closed form for a span that may turn inside. */
@@ -81,7 +99,8 @@ static void refine(double *env_max, double *env_min, double q0, double d0,
 enum { XD_FOLD_BLOCK = 256 };
 
 /* The ends of m nodes into the envelopes, and turn[i] (0; 1: the support
- * load may turn inside, 2: the deflection, 3: both). Every array a parameter of
+ * load may turn inside and reach past its envelope, 2: the deflection,
+ * 3: both). Every array a parameter of
  * its own, restrict: the vectoriser then needs no run-time alias check
  * (which -O2's cost model refuses). */
 XD_VECTOR_CLONES
@@ -104,8 +123,13 @@ static void fold_ends(size_t m, double h, const double *restrict kk,
     qmax[i] = qmax[i] > qhi ? qmax[i] : qhi;
     zmax[i] = zmax[i] > zhi ? zmax[i] : zhi;
     zmin[i] = zmin[i] < zlo ? zmin[i] : zlo;
-    turn[i] = may_turn(h * qt0, h * qt1, q1 - q0) +
-              2.0 * may_turn(h * zt0[i], h * zt1[i], z1[i] - z0[i]);
+    /* a turn matters only if it may reach past the envelope */
+    const double rq = reach(q0, q1, h * qt0, h * qt1);
+    const double rz = reach(z0[i], z1[i], h * zt0[i], h * zt1[i]);
+    const int mq = !(qhi + rq <= qmax[i]);
+    const int mz = !(zhi + rz <= zmax[i]) | !(zlo - rz >= zmin[i]);
+    turn[i] = may_turn(h * qt0, h * qt1, q1 - q0, mq) +
+              2.0 * may_turn(h * zt0[i], h * zt1[i], z1[i] - z0[i], mz);
   }
 }
 
