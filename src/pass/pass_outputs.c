@@ -100,11 +100,11 @@ enum { XD_FOLD_BLOCK = 256 };
 
 /* The ends of m nodes into the envelopes, and turn[i] (0; 1: the support
  * load may turn inside and reach past its envelope, 2: the deflection,
- * 3: both). Every array a parameter of
+ * 3: both); whether any turn[i] is not 0. Every array a parameter of
  * its own, restrict: the vectoriser then needs no run-time alias check
  * (which -O2's cost model refuses). */
 XD_VECTOR_CLONES
-static void fold_ends(size_t m, double h, const double *restrict kk,
+static long fold_ends(size_t m, double h, const double *restrict kk,
                       const double *restrict ee, const double *restrict z0,
                       const double *restrict z1, const double *restrict zt0,
                       const double *restrict zt1, const double *restrict u0,
@@ -112,6 +112,7 @@ static void fold_ends(size_t m, double h, const double *restrict kk,
                       const double *restrict ut1, double *restrict qmax,
                       double *restrict zmax, double *restrict zmin,
                       double *restrict turn) {
+  long any = 0;
   for (size_t i = 0; i < m; ++i) {
     const double q0 = kk[i] * z0[i] + ee[i] * u0[i];
     const double q1 = kk[i] * z1[i] + ee[i] * u1[i];
@@ -130,7 +131,9 @@ static void fold_ends(size_t m, double h, const double *restrict kk,
     const int mz = !(zhi + rz <= zmax[i]) | !(zlo - rz >= zmin[i]);
     turn[i] = may_turn(h * qt0, h * qt1, q1 - q0, mq) +
               2.0 * may_turn(h * zt0[i], h * zt1[i], z1[i] - z0[i], mz);
+    any |= turn[i] != 0.0;
   }
+  return any;
 }
 
 static void fold_block(xd_pass *p, const double *k, const double *eta,
@@ -145,8 +148,9 @@ static void fold_block(xd_pass *p, const double *k, const double *eta,
   double *zmax = p->deflection_max + f, *zmin = p->deflection_min + f;
   const double *kk = k + f, *ee = eta + f;
   double turn[XD_FOLD_BLOCK];
-  fold_ends(m, h, kk, ee, z0, z1, zt0, zt1, u0, u1, ut0, ut1, qmax, zmax,
-            zmin, turn);
+  if (!fold_ends(m, h, kk, ee, z0, z1, zt0, zt1, u0, u1, ut0, ut1, qmax,
+                 zmax, zmin, turn))
+    return; /* no span of the block turns past its envelope */
   for (size_t i = 0; i < m; ++i) {
     if (turn[i] == 0.0) continue;
     if (turn[i] != 2.0) /* 1 or 3 */
