@@ -92,6 +92,7 @@ static int setup(ark_run *R, const xd_params *par, xd_error *err) {
     return xd_error_set(err, XD_ERR_LIB, "SUNContext_Create failed");
   R->y = N_VNew_Serial(s->nv, R->ctx);
   R->J = SUNSparseMatrix(s->nv, s->nv, xd_bsys_nnz(s), CSC_MAT, R->ctx);
+  if (R->J) xd_bsys_matrix_fast(R->J);
   if (!R->y || !R->J)
     return xd_error_set(err, XD_ERR_NOMEM, "ARKODE: out of memory");
   xd_bsys_nvector_fast(R->y);

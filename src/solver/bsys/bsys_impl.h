@@ -11,6 +11,7 @@
 #ifndef CROSSDYN_BSYS_IMPL_H
 #define CROSSDYN_BSYS_IMPL_H
 
+#include <sundials/sundials_matrix.h>
 #include <sundials/sundials_nvector.h>
 #include <sundials/sundials_types.h>
 
@@ -132,6 +133,9 @@ double xd_bsys_mass(const xd_bsys *s, sunindextype i);
  * IDAGetSolution(.., yp) runs the library's own loops unless yp is done
  * too. 0, or -1 if v is not a serial vector (left unchanged). */
 int xd_bsys_nvector_fast(N_Vector v);
+/* The same for a CSC matrix of the Jacobian: its zeroing (SUNMatZero) by
+ * memset; 0, or -1 if A is not sparse. */
+int xd_bsys_matrix_fast(SUNMatrix A);
 /* Between these, the linear combinations of the fast vectors wait and are
  * then made together, in blocks (the interpolations of one span read the
  * integrator's history once): the results are those of each alone. Only

@@ -17,8 +17,10 @@
  * compute what the library's fallbacks compute when they are disabled (the
  * default): N_VScale, then N_VLinearSum term by term, per element here. */
 #include <math.h>
+#include <string.h>
 
 #include <nvector/nvector_serial.h>
+#include <sunmatrix/sunmatrix_sparse.h>
 
 /* The element-wise loops vectorised (the same operations per element, so
  * the same results; reductions stay sequential without -ffast-math). */
@@ -405,5 +407,21 @@ int xd_bsys_nvector_fast(N_Vector v) {
   o->nvconstvectorarray = const_array;
   o->nvwrmsnormvectorarray = wrms_array;
   o->nvwrmsnormmaskvectorarray = wrms_mask_array;
+  return 0;
+}
+
+/* SUNMatZero_Sparse, which IDA and CVODE call before every Jacobian: the
+ * values, the row indices and the column pointers zeroed (the library's
+ * loop is the -O0 one, element by element) */
+static int sparse_zero(SUNMatrix A) {
+  memset(SM_DATA_S(A), 0, (size_t)SM_NNZ_S(A) * sizeof(sunrealtype));
+  memset(SM_INDEXVALS_S(A), 0, (size_t)SM_NNZ_S(A) * sizeof(sunindextype));
+  memset(SM_INDEXPTRS_S(A), 0, (size_t)(SM_NP_S(A) + 1) * sizeof(sunindextype));
+  return SUNMAT_SUCCESS;
+}
+
+int xd_bsys_matrix_fast(SUNMatrix A) {
+  if (!A || !A->ops || SUNMatGetID(A) != SUNMATRIX_SPARSE) return -1;
+  A->ops->zero = sparse_zero;
   return 0;
 }

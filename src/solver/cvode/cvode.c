@@ -80,6 +80,7 @@ static int setup(cv_run *R, const xd_params *par, xd_error *err) {
     return xd_error_set(err, XD_ERR_LIB, "SUNContext_Create failed");
   R->y = N_VNew_Serial(nv, R->ctx);
   R->J = SUNSparseMatrix(nv, nv, xd_bsys_nnz(s), CSC_MAT, R->ctx);
+  if (R->J) xd_bsys_matrix_fast(R->J);
   R->mem = CVodeCreate(CV_BDF, R->ctx);
   if (!R->y || !R->J || !R->mem)
     return xd_error_set(err, XD_ERR_NOMEM, "CVODE: out of memory");

@@ -117,6 +117,7 @@ static int setup(ida_run *R, const xd_params *par, xd_error *err) {
   R->atol = N_VNew_Serial(nv, R->ctx);
   R->id = N_VNew_Serial(nv, R->ctx);
   R->J = SUNSparseMatrix(nv, nv, xd_bsys_nnz(s), CSC_MAT, R->ctx);
+  if (R->J) xd_bsys_matrix_fast(R->J);
   R->mem = IDACreate(R->ctx);
   if (!R->y || !R->yp || !R->atol || !R->id || !R->J || !R->mem)
     return xd_error_set(err, XD_ERR_NOMEM, "IDA: out of memory (%ld unknowns)",
