@@ -92,6 +92,7 @@ static int setup(ark_run *R, const xd_params *par, xd_error *err) {
     return xd_error_set(err, XD_ERR_LIB, "SUNContext_Create failed");
   R->y = N_VNew_Serial(s->nv, R->ctx);
   R->J = SUNSparseMatrix(s->nv, s->nv, xd_bsys_nnz(s), CSC_MAT, R->ctx);
+  if (R->J) xd_bsys_matrix_fast(R->J);
   if (!R->y || !R->J)
     return xd_error_set(err, XD_ERR_NOMEM, "ARKODE: out of memory");
   xd_bsys_nvector_fast(R->y);
@@ -187,7 +188,7 @@ static N_Vector op_state(void *ctx) { return ((ark_run *)ctx)->y; }
 /* Hertz contact only: no impulse at the kink */
 static const xd_adaptive_ops ark_ops = {
     op_step, op_dky,     op_time,  op_stop, op_root_dir,
-    NULL,    op_restart, op_stats, op_state};
+    NULL,    op_restart, op_stats, op_state, 0};
 
 int xd_arkode_run(const xd_params *par, const xd_beam *beam,
                   const xd_geometry *geom, xd_sink *sink, xd_error *err) {

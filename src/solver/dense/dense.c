@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "core/finite_impl.h"
 #include "solver/dense/dense_impl.h"
 
 typedef struct {
@@ -50,9 +51,9 @@ static int field(dense_run *d, double t, const double *y, xd_error *err) {
 /* The end of a span: finite (else the message names the node), and the
  * stop flag. */
 static int check_end(dense_run *d, const double *y, double t, xd_error *err) {
-  double sum = 0.0;
-  for (sunindextype i = 0; i < d->sys->nv; ++i) sum += y[i];
-  if (isfinite(sum) && !(d->sink->stop && *d->sink->stop)) return XD_OK;
+  if (xd_all_finite(y, (size_t)d->sys->nv) &&
+      !(d->sink->stop && *d->sink->stop))
+    return XD_OK;
   nodal(d, y);
   return xd_sink_check_state(d->sink, d->z, d->u, d->sys->N + 1, t,
                              d->sys->x0 + d->sys->v * t, d->sys->name, err);
@@ -63,10 +64,14 @@ static int advance(dense_run *d, double t_hi, xd_error *err) {
   const double a = d->t_done, b = fmin(t_hi, d->t_last);
   if (!(b > a)) return XD_OK;
   const xd_adaptive_ops *o = d->ops;
-  XD_TRY(o->dky(d->ctx, a, 0, d->ya, err));
-  XD_TRY(o->dky(d->ctx, a, 1, d->yta, err));
-  XD_TRY(o->dky(d->ctx, b, 0, d->yb, err));
-  XD_TRY(o->dky(d->ctx, b, 1, d->ytb, err));
+  /* the four interpolations made together (bsys_nvec.c) */
+  if (o->dky_batch) xd_bsys_lc_batch_begin();
+  int rc = o->dky(d->ctx, a, 0, d->ya, err);
+  if (rc == XD_OK) rc = o->dky(d->ctx, a, 1, d->yta, err);
+  if (rc == XD_OK) rc = o->dky(d->ctx, b, 0, d->yb, err);
+  if (rc == XD_OK) rc = o->dky(d->ctx, b, 1, d->ytb, err);
+  xd_bsys_lc_batch_end();
+  XD_TRY(rc);
   const double *ya = N_VGetArrayPointer(d->ya), *yta = N_VGetArrayPointer(d->yta);
   const double *yb = N_VGetArrayPointer(d->yb), *ytb = N_VGetArrayPointer(d->ytb);
   const size_t n = d->sys->n;

@@ -16,6 +16,7 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include "core/clock_impl.h"
+#include "core/finite_impl.h"
 #include "solver/dense/dense_impl.h"
 #include "solver/linsol/linsol_impl.h"
 #include "solver/solvers_impl.h"
@@ -38,8 +39,10 @@ static int res_fn(sunrealtype t, N_Vector y, N_Vector yp, N_Vector r,
   xd_bsys_residual(&R->sys, t, N_VGetArrayPointer(y), N_VGetArrayPointer(yp),
                    N_VGetArrayPointer(r));
   /* a non-finite residual is not recoverable: stop at once (IDA would
-   * otherwise cut the step until it reaches its limits) */
-  return isfinite(N_VDotProd(r, r)) ? 0 : -1;
+   * otherwise cut the step until it reaches its limits); element-wise, as
+   * the norms of IDA would square it */
+  return xd_all_squarable(N_VGetArrayPointer(r), (size_t)N_VGetLength(r)) ? 0
+                                                                         : -1;
 }
 
 static int jac_fn(sunrealtype t, sunrealtype cj, N_Vector y, N_Vector yp,
@@ -114,6 +117,7 @@ static int setup(ida_run *R, const xd_params *par, xd_error *err) {
   R->atol = N_VNew_Serial(nv, R->ctx);
   R->id = N_VNew_Serial(nv, R->ctx);
   R->J = SUNSparseMatrix(nv, nv, xd_bsys_nnz(s), CSC_MAT, R->ctx);
+  if (R->J) xd_bsys_matrix_fast(R->J);
   R->mem = IDACreate(R->ctx);
   if (!R->y || !R->yp || !R->atol || !R->id || !R->J || !R->mem)
     return xd_error_set(err, XD_ERR_NOMEM, "IDA: out of memory (%ld unknowns)",
@@ -225,7 +229,7 @@ static N_Vector op_state(void *ctx) { return ((ida_run *)ctx)->y; }
 
 static const xd_adaptive_ops ida_ops = {
     op_step,    op_dky,     op_time,  op_stop, op_root_dir,
-    op_impulse, op_restart, op_stats, op_state};
+    op_impulse, op_restart, op_stats, op_state, 1};
 
 int xd_ida_run(const xd_params *par, const xd_beam *beam,
                const xd_geometry *geom, xd_sink *sink, xd_error *err) {
