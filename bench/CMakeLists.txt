@@ -4,7 +4,9 @@ foreach(src ${XD_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_compile_options(${name} PRIVATE ${XD_WARNINGS})
-  target_compile_definitions(${name} PRIVATE _POSIX_C_SOURCE=200809L)
+  # the benches time the paper's scheme case (cases/paper-consistent.ini)
+  target_compile_definitions(${name} PRIVATE _POSIX_C_SOURCE=200809L
+    XD_PAPER_CASE="${CMAKE_SOURCE_DIR}/cases/paper-consistent.ini")
   target_link_libraries(${name} PRIVATE crossdyn_static m)
   if(name STREQUAL "bench_solvers") # reads /pass wall_time of its runs
     target_link_libraries(${name} PRIVATE PkgConfig::HDF5)

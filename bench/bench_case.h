@@ -1,4 +1,4 @@
-/* crossdyn benches: one pass of the embedded default case with overrides,
+/* crossdyn benches: one pass of the paper-consistent case with overrides,
  * set up once and timed over repeats (the set-up the pass benches share). */
 #ifndef CROSSDYN_BENCH_CASE_H
 #define CROSSDYN_BENCH_CASE_H
@@ -16,12 +16,13 @@ typedef struct {
   xd_pass *pass;
 } bench_case;
 
-/* The default case with the NULL-terminated overrides sets (or NULL),
+/* The paper-consistent case (cases/paper-consistent.ini, the default before
+ * cases/reference.ini) with the NULL-terminated overrides sets (or NULL),
  * resolved, with its beam, geometry and a pass. */
 static inline int bench_case_open(bench_case *b, const char *const *sets,
                                   xd_error *err) {
   b->c = NULL, b->beam = NULL, b->geom = NULL, b->pass = NULL;
-  int rc = xd_case_load_default(&b->c, err);
+  int rc = xd_case_load_file(XD_PAPER_CASE, &b->c, err);
   for (int i = 0; rc == XD_OK && sets && sets[i]; ++i)
     rc = xd_case_set(b->c, sets[i], err);
   if (rc == XD_OK) rc = xd_case_resolve(b->c, &b->p, NULL, err);

@@ -43,7 +43,7 @@ int main(int argc, char **argv) {
   xd_beam *beam = NULL;
   xd_geometry *geom = NULL;
   xd_pass *pass = NULL;
-  int rc = xd_case_load_default(&c, &err);
+  int rc = xd_case_load_file(XD_PAPER_CASE, &c, &err);
   if (rc == XD_OK) rc = xd_case_set(c, "longterm.cycles=2e6", &err);
   for (int i = 1; rc == XD_OK && i < argc; ++i) {
     if (strcmp(argv[i], "--set") == 0 && i + 1 < argc)

@@ -77,7 +77,7 @@ typedef struct {
 
 static int setup_of(const bench_cfg *b, bench_setup *s, xd_error *err) {
   memset(s, 0, sizeof *s);
-  int rc = xd_case_load_default(&s->c, err);
+  int rc = xd_case_load_file(XD_PAPER_CASE, &s->c, err);
   for (int i = 0; rc == XD_OK && b->sets[i]; ++i)
     rc = xd_case_set(s->c, b->sets[i], err);
   if (rc == XD_OK) rc = xd_case_resolve(s->c, &s->p, NULL, err);

@@ -45,7 +45,7 @@ static int run(const char *const *sets, wp_run *r, xd_error *err) {
   xd_beam *beam = NULL;
   xd_geometry *geom = NULL;
   xd_pass *ps = NULL;
-  int rc = xd_case_load_default(&c, err);
+  int rc = xd_case_load_file(XD_PAPER_CASE, &c, err);
   for (int i = 0; rc == XD_OK && sets[i]; ++i) rc = xd_case_set(c, sets[i], err);
   if (rc == XD_OK) rc = xd_case_resolve(c, &p, NULL, err);
   if (rc == XD_OK) rc = xd_beam_create_from_params(&p.track, &beam, err);

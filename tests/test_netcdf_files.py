@@ -2,9 +2,16 @@
 test_paraview.py and python/tests): make(XD, DIR) returns {kind: path}."""
 import os
 import subprocess
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                "faults"))
+import common  # noqa: E402  (the paper case)
 
 
 def _run(cmd, cwd):
+    # the files of the paper-consistent case (tests/faults/common.py)
+    cmd = cmd[:1] + common.with_paper(cmd[1:])
     p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
     if p.returncode != 0:
         raise RuntimeError("%s: exit %d: %s" % (" ".join(cmd), p.returncode,

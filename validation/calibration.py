@@ -59,6 +59,11 @@ from concurrent.futures import ThreadPoolExecutor
 import h5py
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                "..", "tests", "faults"))
+import common  # noqa: E402  (the paper case: these studies are of it)
+
+
 GEOM = ["--set", "track.length=45m", "--set", "vehicle.x_end=40m",
         "--set", "geometry.nose_position=25m", "--set", "track.dx=40mm",
         "--set", "settlement.settlement_in_geometry=rail",
@@ -109,7 +114,7 @@ def unfill(v, missing=np.nan):
 def must(argv, cwd, mpi=None):
     t0 = time.time()
     cmd = (mpi + argv) if mpi else argv
-    p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
+    p = subprocess.run(cmd[:1] + common.with_paper(cmd[1:]), cwd=cwd, capture_output=True, text=True)
     if p.returncode != 0:
         print("FAIL  %s: exit %d\n%s%s" % (" ".join(cmd), p.returncode,
                                            p.stdout, p.stderr))
@@ -264,7 +269,8 @@ def part_c(cx, out):
     camp = measured(cx, work, EARLY)
     # a fit along a valley it cannot resolve may stop short of a minimum:
     # then calibrate exits 3, writes nothing and says why in its message
-    p = subprocess.run(fit_argv(cx, camp, "fit_c.h5"), cwd=work,
+    argv_c = fit_argv(cx, camp, "fit_c.h5")
+    p = subprocess.run(argv_c[:1] + common.with_paper(argv_c[1:]), cwd=work,
                        capture_output=True, text=True)
     if p.returncode == 0:
         r = fit_result(work, "fit_c.h5")

@@ -23,6 +23,11 @@ import time
 
 import h5py
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                "..", "tests", "faults"))
+import common  # noqa: E402  (the paper case: these studies are of it)
+
+
 CROSSDYN, SRC, OUT = (os.path.abspath(a) for a in sys.argv[1:4])
 MT = [0.15, 1, 5, 15, 27.2]
 AXLE = 22500.0
@@ -30,7 +35,7 @@ TOL = 0.03
 
 
 def run(args):
-    p = subprocess.run([CROSSDYN] + args, cwd=OUT, capture_output=True, text=True)
+    p = subprocess.run([CROSSDYN] + common.with_paper(args), cwd=OUT, capture_output=True, text=True)
     if p.returncode != 0:
         sys.exit("crossdyn %s: exit %d: %s" % (args[0], p.returncode, p.stderr))
     return p.stdout

@@ -25,6 +25,11 @@ import time
 import h5py
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                "..", "tests", "faults"))
+import common  # noqa: E402  (the paper case: these studies are of it)
+
+
 TABLE = {"q": 1.360e-01, "F": 8.174e-02}
 REF_SETS = ["solver.method=ida", "solver.contact=hertz",
             "solver.output_interval=2e-5 s", "solver.rtol=1e-9",
@@ -35,7 +40,7 @@ NM_SETS = ["solver.method=newmark-paper", "solver.dt=0.00036 s"]
 
 def run(argv, cwd):
     t0 = time.time()
-    p = subprocess.run(argv, cwd=cwd, capture_output=True, text=True,
+    p = subprocess.run(argv[:1] + common.with_paper(argv[1:]), cwd=cwd, capture_output=True, text=True,
                        timeout=3000)
     return p.returncode, p.stdout, p.stderr, time.time() - t0
 

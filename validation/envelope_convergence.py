@@ -32,6 +32,11 @@ import sys
 import h5py
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                "..", "tests", "faults"))
+import common  # noqa: E402  (the paper case: these studies are of it)
+
+
 CROSSDYN, OUT = (os.path.abspath(a) for a in sys.argv[1:3])
 DX = [0.04, 0.02, 0.01, 0.005]
 TIGHT = ["solver.rtol=1e-8", "solver.atol=1e-11 m",
@@ -53,7 +58,8 @@ def run(method, extra, dx):
             "track.dx=%.17g m" % dx, "-o", path]
     for e in extra:
         args += ["--set", e]
-    p = subprocess.run(args, capture_output=True, text=True)
+    p = subprocess.run(args[:1] + common.with_paper(args[1:]),
+                       capture_output=True, text=True)
     if p.returncode != 0:
         sys.exit("%s: exit %d: %s" % (" ".join(args), p.returncode, p.stderr))
     with h5py.File(path, "r") as f:

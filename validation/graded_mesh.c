@@ -261,7 +261,8 @@ static int cross_case(const char *const *sets, size_t n_sets, double nose,
   xd_geometry *g = NULL;
   xd_pass *ps = NULL;
   const double t0 = xdv_now();
-  int rc = xd_case_load_default(&c, &err);
+  int rc = xd_case_load_file(XD_SOURCE_DIR "/cases/paper-consistent.ini", &c,
+                              &err);
   const char *ida[] = {"solver.method=ida", "solver.contact=hertz",
                        lifecycle ? "longterm.cycles=2e6" : "longterm.cycles=0"};
   for (size_t i = 0; rc == XD_OK && i < 3; ++i) rc = xd_case_set(c, ida[i], &err);

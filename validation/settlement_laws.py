@@ -32,6 +32,11 @@ import time
 import h5py
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                "..", "tests", "faults"))
+import common  # noqa: E402  (the paper case: these studies are of it)
+
+
 CROSSDYN, SRC, OUT = (os.path.abspath(a) for a in sys.argv[1:4])
 LAWS = ["paper", "paper-gradual", "sato", "shenton", "li-selig", "varandas"]
 TABLE5 = {"O": (4.5, 4.6), "I": (5.5, 7.8)}  # theory, measured
@@ -81,7 +86,8 @@ def run(law):
             "--set", "settlement.law=" + law, "--set",
             "longterm.snapshot_cycles=3e3,1e4,1e5,1e6", "-o", path]
     t0 = time.time()
-    p = subprocess.run(args, capture_output=True, text=True)
+    p = subprocess.run(args[:1] + common.with_paper(args[1:]),
+                       capture_output=True, text=True)
     if p.returncode != 0:
         sys.exit("%s: exit %d: %s" % (" ".join(args), p.returncode, p.stderr))
     return path, time.time() - t0

@@ -115,9 +115,10 @@ typedef int (*xd_calib_sweep_fn)(const xd_sweep *sw, const xd_sweep_options *o,
 
 /* The measured chain applied to a run (calibrate.model=sensor): the pass
  * of the lifecycle file life at the snapshot nearest cycle through the
- * sensor and the trajectory (`crossdyn sensor`, `crossdyn trajectory`),
- * written to traj. */
+ * sensor and the trajectory (`crossdyn sensor`, `crossdyn trajectory`) in
+ * band, the measured campaign's, written to traj. */
 typedef int (*xd_calib_chain_fn)(void *ctx, const char *life, double cycle,
+                                 const xd_trajectory_params *band,
                                  const char *traj, xd_error *err);
 
 typedef struct {

@@ -33,6 +33,8 @@ ROOT = os.path.abspath(os.path.join(HERE, "..", ".."))
 POST = os.path.join(ROOT, "postprocess")
 sys.path.insert(0, os.path.join(ROOT, "tests"))
 import test_netcdf_files  # noqa: E402
+sys.path.insert(0, os.path.join(ROOT, "tests", "faults"))
+import common  # noqa: E402  (the paper case)
 
 FAILS = []
 RTOL = 1e-12
@@ -46,6 +48,9 @@ def check(what, ok, detail=""):
 
 
 def run(cmd, cwd):
+    # the files of the paper-consistent case (tests/faults/common.py): the
+    # package reads them the same on every case, and they are quick to make
+    cmd = cmd[:1] + common.with_paper(cmd[1:])
     p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
     if p.returncode != 0:
         raise RuntimeError("%s: exit %d: %s" % (" ".join(cmd), p.returncode,

@@ -113,7 +113,7 @@ static int chain_campaign(xd_calibration *c, const char *life,
      * the chain's own files are the process's (no two writers) */
     snprintf(paths[k], len, "%s.traj%zu.p%ld.h5", life, k, (long)getpid());
     rc = c->o.chain(c->o.chain_ctx, life, c->camp->tonnage[k] / c->axle_load,
-                    paths[k], err);
+                    &c->camp->in[0].band, paths[k], err);
   }
   if (rc == XD_OK)
     rc = xd_campaign_build((const char *const *)paths, n, &c->camp->p, sim,

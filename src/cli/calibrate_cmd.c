@@ -63,20 +63,29 @@ int xd_cli_fresh_runner(void *ctx, const xd_case *c, xd_params *p,
 
 /* calibrate.model=sensor: `crossdyn sensor` and `crossdyn trajectory` of
  * the run's snapshot, as the measured campaign was made. */
-static int chain(void *ctx, const char *life, double cycle, const char *traj,
+static int chain(void *ctx, const char *life, double cycle,
+                 const xd_trajectory_params *band, const char *traj,
                  xd_error *err) {
   (void)ctx;
-  char cyc[64], rec[XD_PATH_MAX + 48];
+  char cyc[64], rec[XD_PATH_MAX + 48], b[5][96];
   snprintf(cyc, sizeof cyc, "%.15g", cycle);
   snprintf(rec, sizeof rec, "%s.rec.h5", traj);
+  /* the measured campaign's band, not the case's [trajectory] */
+  snprintf(b[0], sizeof b[0], "trajectory.lambda_min=%.17g m", band->lambda_min);
+  snprintf(b[1], sizeof b[1], "trajectory.lambda_max=%.17g m", band->lambda_max);
+  snprintf(b[2], sizeof b[2], "trajectory.order=%ld", band->order);
+  snprintf(b[3], sizeof b[3], "trajectory.taper=%.17g", band->taper);
+  snprintf(b[4], sizeof b[4], "trajectory.dx=%.17g m", band->dx);
   char *sa[] = {"crossdyn", "sensor", (char *)life, "--cycle", cyc, "-o", rec,
                 "--quiet", NULL};
-  char *ta[] = {"crossdyn", "trajectory", rec, "-o", (char *)traj, "--quiet",
-                NULL};
+  char *ta[] = {"crossdyn", "trajectory", rec,   "-o",  (char *)traj,
+                "--quiet",  "--set",      b[0],  "--set", b[1],
+                "--set",    b[2],         "--set", b[3], "--set",
+                b[4],       NULL};
   if (xd_cli_sensor(8, sa) != 0)
     return xd_error_set(err, XD_ERR_SOLVER, "calibrate.model=sensor: crossdyn "
                         "sensor %s --cycle %s failed", life, cyc);
-  int code = xd_cli_trajectory(6, ta);
+  int code = xd_cli_trajectory(16, ta);
   remove(rec);
   if (code != 0)
     return xd_error_set(err, XD_ERR_SOLVER, "calibrate.model=sensor: crossdyn "
