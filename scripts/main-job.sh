@@ -21,11 +21,12 @@ mkdir -p "$out"
 # its first axle, then 0.15, 1, 5, 15, 27.2 Mt at 22.5 t per axle: the
 # paper's Fig. 12) and at those of the profile figure; at each listed cycle
 # it also records the wheel's path over the sensor's 222 m measuring run,
-# the truth the campaign is compared with
+# the truth the campaign is compared with (no log-spaced snapshots: each is
+# a jump limit, and these 11 are enough for the figures)
 campaign_mt=(0 0.15 1 5 15 27.2)
 campaign_cycles=(1 6667 44444 222222 666667 1208889)
 life="$out/reference-lifecycle.h5"
-"$xd" run --set longterm.cycles=2e6 \
+"$xd" run --set longterm.cycles=2e6 --set longterm.snapshots=2 \
   --set longterm.snapshot_cycles=1,3e3,6667,1e4,44444,1e5,222222,666667,1e6,1208889,2e6 \
   -o "$life"
 /usr/bin/python3 "$root/postprocess/plot_longterm.py" \

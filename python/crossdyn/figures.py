@@ -263,7 +263,9 @@ def campaign_figures(path):
         ax.set_xlabel(P.label("position from the nose $x - x_{ED}$", "m"))
         ax.set_title(f"{what}: growth since {mt[0]:.4g} Mt")
         ax.grid(True, alpha=0.3)
-    axes[0].set_ylabel(P.label("settlement growth $d_k$, downward", d_u))
+    inb = f" in {band[0]:g}-{band[1]:g} m" if band else ""
+    axes[0].set_ylabel(P.label("growth of the wheel's path $d_k$" + inb +
+                               ", downward", d_u))
     axes[0].invert_yaxis()  # settlement downward, like the paper's figures
     axes[-1].legend(fontsize=8, loc="lower right")
     fig.suptitle(f"campaign of crossing '{crossing}'")

@@ -55,9 +55,9 @@ static int campaign_params(const xd_cli_measure_args *a, xd_campaign_params *p,
 }
 
 static void summary(const xd_campaign *c, const char *out) {
-  printf("campaign: %zu trajectories of '%s', %.4g..%.4g Mt, %zu nodes "
-         "(%.4g..%.4g m from the nose)\n",
-         c->n_camp, c->in[0].crossing, c->tonnage[0] / 1e9,
+  printf("campaign: %zu campaigns (%zu trajectories) of '%s', %.4g..%.4g Mt, "
+         "%zu nodes (%.4g..%.4g m from the nose)\n",
+         c->n_camp, c->n_in, c->in[0].crossing, c->tonnage[0] / 1e9,
          c->tonnage[c->n_camp - 1] / 1e9, c->n_x, c->x_rel[0],
          c->x_rel[c->n_x - 1]);
   for (size_t k = 0; k < c->n_camp; ++k) {
@@ -72,8 +72,15 @@ static void summary(const xd_campaign *c, const char *out) {
     printf("\n");
   }
   printf("  growth at the nose %.4g mm per 10 Mt (first to last), %.4g mm "
-         "per Mt (first two); wrote %s\n",
-         c->intensity.overall * 1e13, c->intensity.initial * 1e12, out);
+         "per Mt (first two)\n",
+         c->intensity.overall * 1e13, c->intensity.initial * 1e12);
+  if (c->sim)
+    printf("  less the case's wear (%.3f mm by the last): the settlement's "
+           "part %.4g mm per 10 Mt measured, %.4g simulated\n",
+           c->sim->wear_nose_depth[c->n_camp - 1] * 1e3,
+           c->sim->settlement_intensity.overall * 1e13,
+           c->sim->settlement_intensity_sim.overall * 1e13);
+  printf("  wrote %s\n", out);
 }
 
 static int run_campaign(const xd_cli_measure_args *a, xd_error *err) {
