@@ -67,6 +67,17 @@ add_test(NAME validation_campaign_roundtrip
 set_tests_properties(validation_campaign_roundtrip PROPERTIES
                      LABELS "validation;slow" TIMEOUT 3600)
 
+# Table 5 and section 4 of the paper through the measurement chain: the
+# default case's lifecycle with the laws paper and paper-gradual, campaigns of
+# 4 sensor runs, four readings of each quantity (issue #23 item 5; about 6
+# minutes).
+add_test(NAME validation_table5_chain
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/table5_chain.py
+                 $<TARGET_FILE:crossdyn_cli>
+                 ${CMAKE_BINARY_DIR}/validation/table5_chain)
+set_tests_properties(validation_table5_chain PROPERTIES
+                     LABELS "validation;slow" TIMEOUT 3600)
+
 # crossdyn compare reproduces the work-precision figures of
 # docs/convergence.md from the command line (IDA reference: ~40 s).
 add_test(NAME validation_compare_workprecision
