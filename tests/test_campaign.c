@@ -21,6 +21,7 @@
 #include <hdf5.h>
 
 #include "crossdyn/campaign.h"
+#include "calibrate/calib_impl.h"
 #include "xd_test_util.h"
 
 #define DIR XD_TEST_TMPDIR "/campaign"
@@ -370,6 +371,15 @@ static void test_runs_averaged(void **state) {
                 d, c1->nose_depth[1]);
   assert_true(d <= 1e-12 * fabs(c1->nose_depth[1]) + 1e-18);
   assert_int_equal(xd_campaign_write(DIR "/runs.h5", c2, "test", &err), XD_OK);
+  /* calibrate rebuilds it from /campaign/source, runs joined by "; " */
+  xd_campaign *c3 = NULL;
+  if (xd_calib_campaign_read(DIR "/runs.h5", &c3, &err) != XD_OK)
+    fail_msg("%s", err.msg);
+  assert_int_equal(c3->n_in, 3);
+  assert_int_equal(c3->n_camp, 2);
+  for (size_t j = 0; j < c2->n_x; ++j)
+    assert_true(c3->growth[c2->n_x + j] == c2->growth[c2->n_x + j]);
+  xd_campaign_destroy(&c3);
   xd_campaign_destroy(&c1);
   xd_campaign_destroy(&c2);
 }

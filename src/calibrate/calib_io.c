@@ -20,8 +20,12 @@ static void resolve_source(const char *camp, const char *src, char *out,
   snprintf(out, n, "%s", src);
   if (exists(out) || src[0] == '/') return;
   const char *slash = strrchr(camp, '/');
-  if (slash)
-    snprintf(out, n, "%.*s/%s", (int)(slash - camp), camp, src);
+  const size_t dir = slash ? (size_t)(slash - camp) : 0;
+  if (slash && dir + 1 + strlen(src) < n) { /* else as given: not found */
+    memcpy(out, camp, dir);
+    out[dir] = '/';
+    memcpy(out + dir + 1, src, strlen(src) + 1);
+  }
 }
 
 static int read_attr(hid_t f, const char *camp, const char *name, double *v,
@@ -42,7 +46,8 @@ static int read_params(hid_t f, const char *camp, xd_campaign_params *p,
   return read_attr(f, camp, "wave_fraction", &p->wave_fraction, err);
 }
 
-/* /campaign/source: n variable-length strings, resolved. */
+/* /campaign/source: variable-length strings, each the runs of a campaign
+ * joined by "; ", resolved: *n paths in all. */
 static int read_sources(hid_t f, const char *camp, char ***paths, size_t *n,
                         xd_error *err) {
   if (H5Lexists(f, "/campaign", H5P_DEFAULT) <= 0 ||
@@ -62,21 +67,37 @@ static int read_sources(hid_t f, const char *camp, char ***paths, size_t *n,
     rc = xd_error_set(err, XD_ERR_INPUT,
                       "%s: /campaign/source: expected at least 2 file names",
                       camp);
-  *n = rc == XD_OK && np >= 2 && np < 100000 ? (size_t)np : 0;
-  *paths = *n ? calloc(*n, sizeof **paths) : NULL;
-  if (rc == XD_OK && !*paths) rc = xd_error_set(err, XD_ERR_NOMEM, "out of memory");
-  for (size_t k = 0; rc == XD_OK && k < *n; ++k) {
-    (*paths)[k] = malloc(XD_PATH_MAX);
-    if (!(*paths)[k]) {
-      rc = xd_error_set(err, XD_ERR_NOMEM, "out of memory");
-      break;
+  const size_t rows = rc == XD_OK && np >= 2 && np < 100000 ? (size_t)np : 0;
+  /* a row holds the runs of one campaign, joined by "; " (campaign_write.c) */
+  size_t total = 0;
+  for (size_t k = 0; k < rows; ++k)
+    for (const char *q = raw[k] ? raw[k] : ""; q; total++) {
+      q = strstr(q, "; ");
+      if (q) q += 2;
     }
-    resolve_source(camp, raw[k] ? raw[k] : "", (*paths)[k], XD_PATH_MAX);
-    if (!exists((*paths)[k]))
-      rc = xd_error_set(err, XD_ERR_INPUT,
-                        "%s: /campaign/source row %zu: trajectory file '%s' "
-                        "not found (as given, or beside %s)",
-                        camp, k, raw[k] ? raw[k] : "", camp);
+  *n = total;
+  *paths = total ? calloc(total, sizeof **paths) : NULL;
+  if (rc == XD_OK && !*paths) rc = xd_error_set(err, XD_ERR_NOMEM, "out of memory");
+  size_t i = 0;
+  for (size_t k = 0; rc == XD_OK && k < rows; ++k) {
+    for (const char *q = raw[k] ? raw[k] : ""; rc == XD_OK && q && i < total;
+         ++i) {
+      const char *e = strstr(q, "; ");
+      char one[XD_PATH_MAX];
+      snprintf(one, sizeof one, "%.*s", e ? (int)(e - q) : (int)strlen(q), q);
+      q = e ? e + 2 : NULL;
+      (*paths)[i] = malloc(XD_PATH_MAX);
+      if (!(*paths)[i]) {
+        rc = xd_error_set(err, XD_ERR_NOMEM, "out of memory");
+        break;
+      }
+      resolve_source(camp, one, (*paths)[i], XD_PATH_MAX);
+      if (!exists((*paths)[i]))
+        rc = xd_error_set(err, XD_ERR_INPUT,
+                          "%s: /campaign/source row %zu: trajectory file "
+                          "'%s' not found (as given, or beside %s)",
+                          camp, k, one, camp);
+    }
   }
   if (raw) H5Dvlen_reclaim(t, sp, H5P_DEFAULT, raw);
   free(raw);
