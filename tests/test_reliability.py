@@ -61,16 +61,14 @@ def check(name, ok, detail=""):
 # The runs here are of the paper-consistent case (newmark-paper on the 40 m
 # track, whose sensor record spans its 30 m pass), not of the embedded
 # default (cases/reference.ini: ida on 240 m, a 222 m measuring run).
-PAPER = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(
-    __file__))), "cases", "paper-consistent.ini")
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                "faults"))
+import common  # noqa: E402  (with_paper)
+PAPER = common.PAPER
 
 
 def run(args, cwd, timeout=600):
-    if args and args[0] == "run" and not any(a.endswith(".ini")
-                                             for a in args):
-        args = ["run", PAPER] + args[1:]
-    if args and args[0] == "trajectory" and "--case" not in args:
-        args = args + ["--set", "trajectory.band=short"]
+    args = common.with_paper(args)
     p = subprocess.run([CROSSDYN] + args, cwd=cwd, capture_output=True,
                        text=True, timeout=timeout, env=CHILD_ENV)
     return p.returncode, p.stdout, p.stderr

@@ -44,9 +44,6 @@ import numpy as np
 
 AXLE = 22500.0
 CYCLES = [1, 10000, 6667, 44444, 222222, 666667, 1208889]
-LABELS = ["new track", "1e4 axles", "0.15 Mt", "1 Mt", "5 Mt", "15 Mt",
-          "27.2 Mt"]
-ORDER = sorted(range(len(CYCLES)), key=lambda i: CYCLES[i])
 RUNS = 4
 PAPER = {"initial (mm/Mt)": "5.5 / 7.8", "overall (mm/10 Mt)": "4.5 / 4.6",
          "share by 0.15 Mt": "- / up to 2/3", "share by 1e4 axles": "- / up to 2/3",

@@ -187,10 +187,8 @@ static void run_name(const char *tmpl, long runs, long r, char *out) {
 }
 
 static int check_run_names(const char *tmpl, long runs, xd_error *err) {
-  const char *d = strstr(tmpl, "%d");
-  const int one = d && !strstr(d + 2, "%d") && !strchr(d + 2, '%') &&
-                  (size_t)(d - tmpl) == strcspn(tmpl, "%");
-  if (runs <= 1 || one) return XD_OK;
+  const char *d = strchr(tmpl, '%'); /* the first %: "%d", and no other */
+  if (runs <= 1 || (d && d[1] == 'd' && !strchr(d + 2, '%'))) return XD_OK;
   return xd_error_set(err, XD_ERR_INPUT,
                       "-o %s: [sensor] runs = %ld records need a name with "
                       "one %%d (the run number, e.g. rec-%%d.h5) and no "

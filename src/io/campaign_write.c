@@ -88,23 +88,23 @@ static int scales(wr *w, hid_t g, const xd_campaign *c) {
   return xd_h5_set_scale(&w->c, w->x, CG "/x", "x");
 }
 
+/* Field 0 (path), 1 (record hash) or 2 (date) of run r of campaign k. */
+static const char *run_field(const xd_campaign *c, size_t k, size_t r,
+                             size_t field) {
+  const xd_campaign_input *t = &c->in[c->first[k] + r];
+  return field == 0 ? t->path : field == 1 ? t->record_sha256 : t->date;
+}
+
 /* "a; b; c": the field of each run of campaign k (malloc'ed). */
 static char *joined(const xd_campaign *c, size_t k, size_t field,
                     xd_error *err) {
   size_t len = 1;
-  for (size_t r = 0; r < c->runs[k]; ++r) {
-    const xd_campaign_input *t = &c->in[c->first[k] + r];
-    const char *f = field == 0 ? t->path : field == 1 ? t->record_sha256
-                                                      : t->date;
-    len += strlen(f) + 2;
-  }
+  for (size_t r = 0; r < c->runs[k]; ++r)
+    len += strlen(run_field(c, k, r, field)) + 2;
   char *s = xd_calloc(len, 1, err);
   for (size_t r = 0; s && r < c->runs[k]; ++r) {
-    const xd_campaign_input *t = &c->in[c->first[k] + r];
-    const char *f = field == 0 ? t->path : field == 1 ? t->record_sha256
-                                                      : t->date;
     if (r) strcat(s, "; ");
-    strcat(s, f);
+    strcat(s, run_field(c, k, r, field));
   }
   return s;
 }

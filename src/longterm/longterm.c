@@ -91,16 +91,25 @@ static int set_path(lt_loop *L, const double *s, xd_error *err) {
                                     L->path, err);
 }
 
+/* The state st at cycle number c on the beam and geometry: the bed, the
+ * wear (G3) and the settlement in the path (L7); what names the pass for
+ * the messages. */
+static int set_state(lt_loop *L, const xd_settlement *st, double c,
+                     const char *what, xd_error *err) {
+  XD_TRY_CTX(err, xd_settlement_apply(st, L->beam, err),
+             "lifecycle: the bed of %s at cycle %.0f", what, c);
+  xd_geometry_set_cycles(L->geom, c);
+  if (L->par->settlement.settlement_in_geometry != XD_SETTLEMENT_GEOMETRY_OFF)
+    XD_TRY_CTX(err, set_path(L, xd_settlement_total(st), err),
+               "lifecycle: the geometry of %s at cycle %.0f", what, c);
+  return XD_OK;
+}
+
 /* One dynamic pass at cycle number c with the stiffness of state st:
  * wear (G3), settlement in the path (L7) and the bed, then the pass. */
 static int run_pass(lt_loop *L, const xd_settlement *st, double c,
                     xd_error *err) {
-  XD_TRY_CTX(err, xd_settlement_apply(st, L->beam, err),
-             "lifecycle: the bed of the pass at cycle %.0f", c);
-  xd_geometry_set_cycles(L->geom, c);
-  if (L->par->settlement.settlement_in_geometry != XD_SETTLEMENT_GEOMETRY_OFF)
-    XD_TRY_CTX(err, set_path(L, xd_settlement_total(st), err),
-               "lifecycle: the geometry of the pass at cycle %.0f", c);
+  XD_TRY(set_state(L, st, c, "the pass", err));
   XD_TRY_CTX(err, xd_pass_run(L->par, L->beam, L->geom, L->pass, err),
              "lifecycle: the pass at cycle %.0f (pass %ld)", c,
              L->passes + 1);
@@ -154,15 +163,8 @@ static int accept(lt_loop *L, xd_settlement *st, double c, xd_error *err) {
  * sensor command reruns (docs/measurements.md). Not a pass of the loop:
  * its envelope is not folded in, and the next pass sets its own bed. */
 static int record_pass(lt_loop *L, xd_error *err) {
-  const xd_settlement *st = L->st;
   const double c = L->N;
-  XD_TRY_CTX(err, xd_settlement_apply(st, L->beam, err),
-             "lifecycle: the bed of the measuring run at cycle %.0f", c);
-  xd_geometry_set_cycles(L->geom, c);
-  if (L->par->settlement.settlement_in_geometry != XD_SETTLEMENT_GEOMETRY_OFF)
-    XD_TRY_CTX(err, set_path(L, xd_settlement_total(st), err),
-               "lifecycle: the geometry of the measuring run at cycle %.0f",
-               c);
+  XD_TRY(set_state(L, L->st, c, "the measuring run", err));
   XD_TRY_CTX(err, xd_pass_run(L->rec_par, L->beam, L->geom, L->rec, err),
              "lifecycle: the measuring run ([sensor] x_start..x_end) at "
              "cycle %.0f", c);
