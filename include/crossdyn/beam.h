@@ -184,6 +184,60 @@ XD_API size_t xd_beam_nearest_node(const xd_beam *b, double x);
 XD_API int xd_beam_static(const xd_beam *b, size_t n_load, const size_t *nodes,
                           const double *w, double P, double *z, xd_error *err);
 
+/** @name The tensionless bed (docs/model.md, "Tensionless bed", B1-B5)
+ * @{ */
+/** The bed's law: bilateral (the default of xd_beam_create: k z + eta z_t)
+ * or tensionless, k f(w - g) + eta h z_t with f the max(0, .) regularised
+ * over eps (B1, B3), the rail hanging under its weight q over the gap g
+ * (xd_beam_gap; zero from create).
+ * @param b the beam @param tensionless 0 bilateral, 1 tensionless
+ * @param q the hanging weight per length (N/m, >= 0)
+ * @param eps the regularisation width (m; 0 = the exact law) */
+XD_API void xd_beam_set_bed(xd_beam *b, int tensionless, double q,
+                            double eps);
+/** @param b the beam @return 1 when its bed is tensionless */
+XD_API int xd_beam_is_tensionless(const xd_beam *b);
+/** @param b the beam @return the hanging weight per length q (N/m) */
+XD_API double xd_beam_hanging_load(const xd_beam *b);
+/** @param b the beam @return the regularisation width (m) */
+XD_API double xd_beam_bed_smoothing(const xd_beam *b);
+/** @param b the beam @return the gap under the rail, N + 1 values (m,
+ * >= 0), writable */
+XD_API double *xd_beam_gap(xd_beam *b);
+/** @param b the beam @return the gap, read-only */
+XD_API const double *xd_beam_gap_c(const xd_beam *b);
+/** A prescribed void of [track] (void_start, void_end, void_depth,
+ * void_shape; B5) at the beam's nodes.
+ * @param b the beam @param t the resolved [track] section
+ * @param g N + 1 gap values (m) */
+XD_API void xd_beam_void_gap(const xd_beam *b, const xd_track_params *t,
+                             double *g);
+/** The bilateral self-weight line w_s, (K_b + diag(r k)) w_s = r q (B2):
+ * the origin of the solvers' z on a tensionless bed (w = z + w_s).
+ * @param b the beam @param ws N + 1 values (m, downward; zero ends)
+ * @param err set on failure @return XD_OK or an XD_ERR_* code */
+XD_API int xd_beam_self_weight_line(const xd_beam *b, double *ws,
+                                    xd_error *err);
+/** Static deflection under a point load on the beam's bed: xd_beam_static
+ * on a bilateral bed; on a tensionless one the rail under its weight and
+ * the load over the gap, by Newton's method on the regularised law (eps >
+ * 0) or the active-set method on the exact one (eps = 0). z is from the
+ * self-weight line (w = z + w_s: equal to the bilateral z where the rail
+ * stays in contact over no gap).
+ * @param b the beam
+ * @param n_load number of loaded nodes @param nodes their indices
+ * @param w their weights (sum 1) @param P the load (N, downward)
+ * @param eps the law's regularisation width (m; 0 = exact)
+ * @param z N + 1 deflections from w_s (m, downward; ends zero)
+ * @param ws N + 1 values of w_s (m), or NULL
+ * @param err set on failure
+ * @return XD_OK, XD_ERR_SOLVER (no convergence) or another XD_ERR_* */
+XD_API int xd_beam_static_bed(const xd_beam *b, size_t n_load,
+                              const size_t *nodes, const double *w, double P,
+                              double eps, double *z, double *ws,
+                              xd_error *err);
+/** @} */
+
 /** The unloaded beam's line over a bed whose rest position is s (L7,
  * `settlement_in_geometry = rail`): (K_bend + diag k) w = diag(k) s at the
  * interior nodes with the bed stiffness the beam holds, w = s at the two

@@ -91,7 +91,32 @@ typedef struct {
                                     track when fine_zone is "" */
   double grading;           /**< largest ratio of neighbouring spacings
                                  (M2), in (1, 1.5] */
+  /** `[track] bed`: xd_bed (bilateral or tensionless, B1-B4) */
+  int bed;
+  double hanging_mass;  /**< mass per length whose weight the tensionless
+                             bed carries (kg/m; auto = mass_per_length), B2 */
+  double bed_smoothing; /**< width of the tensionless bed's regularised
+                             contact (m), B3 */
+  double void_start, void_end; /**< a prescribed void under the rail (m) */
+  double void_depth;    /**< its depth (m; 0 = none), B5 */
+  int void_shape;       /**< xd_void_shape */
+  double hanging_load;  /**< resolved: hanging_mass times [vehicle] gravity
+                             (N/m), the weight the tensionless bed carries */
 } xd_track_params;
+
+/** `[track] bed`: the support's law (docs/model.md, "Tensionless bed"). */
+typedef enum {
+  XD_BED_BILATERAL = 0,  /**< k z + eta z_t, pushes and pulls (eq. (1)) */
+  XD_BED_TENSIONLESS = 1 /**< k max(0, w - g) + eta z_t in contact only: a
+                              bed that carries no tension, the rail hanging
+                              over a gap g (B1-B4) */
+} xd_bed;
+
+/** `[track] void_shape`: how a prescribed void's depth runs. */
+typedef enum {
+  XD_VOID_COSINE = 0,     /**< depth (1 - cos 2 pi s) / 2 over the void, C1 */
+  XD_VOID_RECTANGULAR = 1 /**< the full depth at nodes strictly inside */
+} xd_void_shape;
 
 /** `[vehicle]`: the wheel, its sprung mass and the pass. */
 typedef struct {
@@ -165,10 +190,13 @@ typedef enum {
   XD_SETTLEMENT_GEOMETRY_OFF = 0, /**< settlement changes the stiffness only */
   XD_SETTLEMENT_GEOMETRY_ON = 1,  /**< ... and the settlement line is the
                                        wheel's path, L7 */
-  XD_SETTLEMENT_GEOMETRY_RAIL = 2 /**< ... and the rail's line over the
+  XD_SETTLEMENT_GEOMETRY_RAIL = 2, /**< ... and the rail's line over the
                                        settled bed is the wheel's path (the
                                        beam bridges short-wave settlement,
                                        xd_beam_rest_line), L7 */
+  XD_SETTLEMENT_GEOMETRY_GAP = 3  /**< ... and the settlement opens a gap
+                                       under the rail of a tensionless bed
+                                       (the rail hangs over it), L7, B5 */
 } xd_settlement_geometry;
 
 /** `[longterm] cycle_jump`: how the lifecycle advances over load cycles. */

@@ -93,6 +93,14 @@ typedef struct {
   /** @{ set by xd_pass_run: the contact's way and the last report's time */
   double progress_x0, progress_x1, progress_last;
   /** @} */
+  /** @{ set by xd_pass_run on a tensionless bed (NULL on a bilateral one):
+   * the self-weight line w_s, the gap and the law's width, so that the
+   * support load is the bed's force less its self-weight share, k (f(z +
+   * w_s - g) - w_s) + eta h z_t (docs/model.md, B1-B4) */
+  const double *bed_ws, *bed_gap;
+  double bed_eps;
+  double *bed_buf; /**< owns bed_ws */
+  /** @} */
 } xd_pass;
 
 /** Seconds of wall time between two calls of xd_pass::progress. */

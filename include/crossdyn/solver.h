@@ -128,8 +128,10 @@ enum {
   XD_SOLVER_FIXED_STEP = 1u << 4, /**< solver.dt is its step */
   XD_SOLVER_WHEEL_MASS = 1u << 5, /**< needs unsprung_mass > 0 (an ODE with
                                      the wheel's mass on the diagonal) */
-  XD_SOLVER_GRADED = 1u << 6      /**< runs on a graded mesh ([track]
+  XD_SOLVER_GRADED = 1u << 6,     /**< runs on a graded mesh ([track]
                                      dx_max > dx; model-notes M1-M5) */
+  XD_SOLVER_TENSIONLESS = 1u << 7 /**< runs on a tensionless bed ([track]
+                                     bed = tensionless; B1-B5) */
 };
 
 /** A solver's run function: one pass of params on the beam and geometry,

@@ -3,6 +3,8 @@
 #include <stdlib.h>
 
 #include "beam/band_impl.h"
+#include "beam/bed_impl.h"
+#include "core/math_impl.h"
 #include "crossdyn/beam.h"
 #include "geometry/table_impl.h"
 
@@ -15,6 +17,10 @@ struct xd_beam {
   double *m, *k, *eta, *EI; /* N + 1 each */
   double *x, *r;  /* N + 1 each: nodes, row weights ell_p / dx (M3) */
   xd_table *map;  /* graded: the mesh coordinate xi(x), C2 (M5) */
+  int tensionless; /* the bed's law (B1): 0 bilateral, 1 tensionless */
+  double q;        /* the hanging weight per length (N/m), B2 */
+  double eps;      /* the regularisation width (m), B3 */
+  double *gap;     /* N + 1: the gap g under the rail (m), B5 */
 };
 
 /* The node arrays of a beam: x and the row weights r_p = ell_p / dx, ell_p
@@ -50,6 +56,12 @@ int xd_beam_create(size_t n_cells, double dx, xd_boundary bc, xd_beam **out,
   b->k = b->m + n;
   b->eta = b->k + n;
   b->EI = b->eta + n;
+  b->gap = xd_calloc(n, sizeof(double), err);
+  if (!b->gap) {
+    free(b->m);
+    free(b);
+    return XD_ERR_NOMEM;
+  }
   b->dx_max = dx;
   b->uniform = 1;
   if (alloc_nodes(b, err) != XD_OK) {
@@ -120,12 +132,42 @@ int xd_beam_create_from_params(const xd_track_params *t, xd_beam **out,
   if (rc != XD_OK) return rc;
   xd_beam_set_uniform(*out, t->mass_per_length, t->bed_stiffness,
                       t->bed_viscosity, t->bending_stiffness);
+  if (t->bed != XD_BED_TENSIONLESS) return XD_OK;
+  xd_beam_set_bed(*out, 1, t->hanging_load, t->bed_smoothing);
+  xd_beam_void_gap(*out, t, xd_beam_gap(*out));
   return XD_OK;
 }
+
+/* B5: a prescribed void, g = D (1 - cos 2 pi s) / 2 with s = (x - x0) /
+ * (x1 - x0) over [x0, x1] (C1), or D at the nodes strictly inside. */
+void xd_beam_void_gap(const xd_beam *b, const xd_track_params *t, double *g) {
+  const double D = t->void_depth, x0 = t->void_start, x1 = t->void_end;
+  for (size_t p = 0; p <= b->n_cells; ++p) {
+    const double x = b->x[p];
+    double v = 0.0;
+    if (D > 0.0 && x > x0 && x < x1)
+      v = t->void_shape == XD_VOID_RECTANGULAR
+              ? D
+              : 0.5 * D * (1.0 - cos(2.0 * XD_PI * (x - x0) / (x1 - x0)));
+    g[p] = v;
+  }
+}
+
+void xd_beam_set_bed(xd_beam *b, int tensionless, double q, double eps) {
+  b->tensionless = tensionless != 0;
+  b->q = q;
+  b->eps = eps;
+}
+int xd_beam_is_tensionless(const xd_beam *b) { return b->tensionless; }
+double xd_beam_hanging_load(const xd_beam *b) { return b->q; }
+double xd_beam_bed_smoothing(const xd_beam *b) { return b->eps; }
+double *xd_beam_gap(xd_beam *b) { return b->gap; }
+const double *xd_beam_gap_c(const xd_beam *b) { return b->gap; }
 
 void xd_beam_destroy(xd_beam **b) {
   if (!b || !*b) return;
   free((*b)->m);
+  free((*b)->gap);
   free((*b)->x);
   xd_table_destroy(&(*b)->map);
   free(*b);
@@ -369,6 +411,117 @@ int xd_beam_static(const xd_beam *b, size_t n_load, const size_t *nodes,
     z[0] = z[N] = 0.0;
   }
   xd_band_destroy(&band);
+  free(d);
+  return rc;
+}
+
+/* B2: the bilateral self-weight line, (K_b + diag(r k)) w_s = r q. */
+int xd_beam_self_weight_line(const xd_beam *b, double *ws, xd_error *err) {
+  const size_t N = b->n_cells, n = N - 1;
+  for (size_t p = 0; p <= N; ++p) ws[p] = 0.0;
+  if (!(b->q > 0.0)) return XD_OK;
+  double *d = xd_calloc(3 * n, sizeof *d, err);
+  if (!d) return XD_ERR_NOMEM;
+  xd_band *band = NULL;
+  int rc = xd_beam_stiffness_diagonals(b, d, d + n, d + 2 * n, err);
+  if (rc == XD_OK) rc = xd_band_create(n, d, d + n, d + 2 * n, &band, err);
+  for (size_t p = 1; rc == XD_OK && p < N; ++p) ws[p] = b->r[p] * b->q;
+  if (rc == XD_OK) rc = xd_band_solve(band, ws + 1, err);
+  ws[0] = ws[N] = 0.0;
+  xd_band_destroy(&band);
+  free(d);
+  return rc;
+}
+
+/* The static rail on the tensionless bed (B1-B4): Newton on
+ *   R(z) = K z + r c(z) - F = 0,  J = K + diag(r dc/dz) = K_b + diag(r k h),
+ * from the bilateral solution. Each node's state is lifted (d <= -e), in
+ * the smoothing (|d| < e) or in contact (d >= e); where no node is in the
+ * smoothing the law is linear, and a step that leaves every state as it
+ * was has solved it (e = 0: the active-set method, finite). Otherwise
+ * Newton converges quadratically: stop at a step below 1e-8 of the
+ * deflection (the band solve's own rounding is about cond(K) 1e-16). */
+static int static_tensionless(const xd_beam *b, const double *F, double eps,
+                              double *z, const double *ws, double *d,
+                              unsigned char *state, xd_error *err) {
+  const size_t N = b->n_cells, n = N - 1;
+  double *J = d + 3 * n, *R = J + n;
+  xd_band *band = NULL;
+  int rc = xd_band_create(n, d, d + n, d + 2 * n, &band, err);
+  for (size_t i = 0; rc == XD_OK && i < n; ++i) z[i + 1] = F[i];
+  if (rc == XD_OK) rc = xd_band_solve(band, z + 1, err);
+  xd_band_destroy(&band);
+  double scale = 0.0;
+  for (size_t p = 0; p <= N; ++p) scale = fmax(scale, fabs(ws[p]));
+  for (int it = 0; rc == XD_OK; ++it) {
+    if (it == 200)
+      return xd_error_set(err, XD_ERR_SOLVER,
+                          "static: the tensionless bed's contact did not "
+                          "settle in 200 Newton steps");
+    size_t changed = 0, smooth = 0, acting = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const size_t p = i + 1;
+      double dz;
+      double c = xd_bed_correction(b->k[p], 0.0, ws[p], b->gap[p], eps, z[p],
+                                   0.0, &dz, NULL);
+      const double dd = z[p] + ws[p] - b->gap[p];
+      const unsigned char st = dd <= -eps ? 0 : (dd >= eps ? 2 : 1);
+      changed += it == 0 || st != state[i];
+      smooth += st == 1;
+      acting += c != 0.0;
+      state[i] = st;
+      double Kz = d[i] * z[p];
+      if (i >= 1) Kz += d[n + i - 1] * z[p - 1];
+      if (i >= 2) Kz += d[2 * n + i - 2] * z[p - 2];
+      if (i + 1 < n) Kz += d[n + i] * z[p + 1];
+      if (i + 2 < n) Kz += d[2 * n + i] * z[p + 2];
+      R[i] = -(Kz + b->r[p] * c - F[i]);
+      J[i] = d[i] + b->r[p] * dz;
+    }
+    if (!acting) break; /* the bilateral solution holds: in contact over no
+                           gap everywhere */
+    if (it > 0 && !changed && !smooth) break; /* the last step solved it */
+    rc = xd_band_create(n, J, d + n, d + 2 * n, &band, err);
+    if (rc == XD_OK) rc = xd_band_solve(band, R, err);
+    xd_band_destroy(&band);
+    double step = 0.0, size = scale;
+    for (size_t i = 0; rc == XD_OK && i < n; ++i) {
+      z[i + 1] += R[i];
+      step = fmax(step, fabs(R[i]));
+      size = fmax(size, fabs(z[i + 1]));
+    }
+    if (rc == XD_OK && smooth && !changed && step <= 1e-8 * size) break;
+  }
+  return rc;
+}
+
+int xd_beam_static_bed(const xd_beam *b, size_t n_load, const size_t *nodes,
+                       const double *w, double P, double eps, double *z,
+                       double *ws, xd_error *err) {
+  const size_t N = b->n_cells, n = N - 1;
+  if (!b->tensionless) {
+    if (ws)
+      for (size_t p = 0; p <= N; ++p) ws[p] = 0.0;
+    return xd_beam_static(b, n_load, nodes, w, P, z, err);
+  }
+  double *d = xd_calloc(6 * n + N + 1, sizeof *d, err);
+  unsigned char *state = d ? xd_calloc(n, 1, err) : NULL;
+  if (!state) {
+    free(d);
+    return XD_ERR_NOMEM;
+  }
+  double *F = d + 5 * n, *line = F + n;
+  for (size_t l = 0; l < n_load; ++l)
+    if (nodes[l] >= 1 && nodes[l] <= N - 1)
+      F[nodes[l] - 1] += P * w[l] / b->dx; /* line load, eq. (5) */
+  int rc = xd_beam_self_weight_line(b, line, err);
+  if (rc == XD_OK) rc = xd_beam_stiffness_diagonals(b, d, d + n, d + 2 * n, err);
+  for (size_t p = 0; p <= N; ++p) z[p] = 0.0;
+  if (rc == XD_OK) rc = static_tensionless(b, F, eps, z, line, d, state, err);
+  z[0] = z[N] = 0.0;
+  if (rc == XD_OK && ws)
+    for (size_t p = 0; p <= N; ++p) ws[p] = line[p];
+  free(state);
   free(d);
   return rc;
 }

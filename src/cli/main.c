@@ -318,6 +318,36 @@ static int run_pass(const xd_cli_case_run *r, const xd_params *p,
   return XD_OK;
 }
 
+/* The tensionless bed's static state (B1-B5): the rail's position from
+ * its weightless rest (w = z + w_s), the gap and the bed's force per
+ * length k max(0, w - g), self weight included. */
+static int write_static_bed(cli_state *s, const xd_beam *beam,
+                            const double *ws, xd_error *err) {
+  const size_t n = xd_beam_num_nodes(beam);
+  const double *k = xd_beam_stiffness_c(beam), *g = xd_beam_gap_c(beam);
+  double *buf = xd_calloc(2 * n, sizeof *buf, err);
+  if (!buf) return XD_ERR_NOMEM;
+  double *w = buf, *f = buf + n;
+  for (size_t i = 0; i < n; ++i) {
+    w[i] = s->z[i] + ws[i];
+    f[i] = k[i] * (w[i] - g[i] > 0.0 ? w[i] - g[i] : 0.0);
+  }
+  int rc = xd_output_write_field(s->o.out, "/static", "rail_position", w, "m",
+                                 "the rail's position below its weightless "
+                                 "rest, w = deflection + self-weight line",
+                                 err);
+  if (rc == XD_OK)
+    rc = xd_output_write_field(s->o.out, "/static", "gap", g, "m",
+                               "the gap between the rail's rest and the bed",
+                               err);
+  if (rc == XD_OK)
+    rc = xd_output_write_field(s->o.out, "/static", "support_force", f, "N/m",
+                               "the bed's force per length, k max(0, w - g)",
+                               err);
+  free(buf);
+  return rc;
+}
+
 static int run_static(cli_state *s, const xd_params *p, const char *path,
                       int quiet, xd_error *err) {
   xd_beam *beam = s->o.beam;
@@ -326,8 +356,18 @@ static int run_static(cli_state *s, const xd_params *p, const char *path,
   if (!s->z) return XD_ERR_NOMEM;
   size_t node = xd_beam_nearest_node(beam, p->vehicle.x_start);
   double w = 1.0;
-  XD_TRY(xd_beam_static(beam, 1, &node, &w, p->vehicle.wheel_load, s->z,
-                        err));
+  const int tensionless = xd_beam_is_tensionless(beam);
+  double *ws = NULL;
+  if (tensionless) { /* B1-B4, the exact law (eps = 0) */
+    ws = xd_calloc(n, sizeof *ws, err);
+    if (!ws) return XD_ERR_NOMEM;
+  }
+  int rc = xd_beam_static_bed(beam, 1, &node, &w, p->vehicle.wheel_load, 0.0,
+                              s->z, ws, err);
+  if (rc != XD_OK) {
+    free(ws);
+    return rc;
+  }
   size_t i_max = 0;
   for (size_t i = 0; i < n; ++i) {
     if (!isfinite(s->z[i]))
@@ -336,9 +376,17 @@ static int run_static(cli_state *s, const xd_params *p, const char *path,
                           xd_beam_x(beam, i));
     if (s->z[i] > s->z[i_max]) i_max = i;
   }
-  XD_TRY(create_output(s, p, path, err));
-  XD_TRY(xd_output_write_field(s->o.out, "/static", "deflection", s->z, "m",
-                               "static deflection under the wheel load", err));
+  rc = create_output(s, p, path, err);
+  if (rc == XD_OK)
+    rc = xd_output_write_field(s->o.out, "/static", "deflection", s->z, "m",
+                               tensionless
+                                   ? "static deflection under the wheel load, "
+                                     "from the rail's self-weight line"
+                                   : "static deflection under the wheel load",
+                               err);
+  if (rc == XD_OK && tensionless) rc = write_static_bed(s, beam, ws, err);
+  free(ws);
+  XD_TRY(rc);
   XD_TRY(xd_output_close(&s->o.out, err));
   if (!quiet) {
     printf("w0 = %.4f mm (max static deflection, at x = %.3f m; load %.2f kN "

@@ -333,6 +333,44 @@ static int check_mesh(const xd_case *c, xd_params *p, xd_error *err) {
   return xd_error_context(err, "%s", o);
 }
 
+/* The tensionless bed's keys (B1-B5): hanging_mass auto = the track's mass;
+ * a void within the track, needing the tensionless bed; the `gap` reading
+ * of the settlement needs it too. */
+static int check_bed(const xd_case *c, xd_params *p, xd_error *err) {
+  xd_track_params *t = &p->track;
+  char o[XD_PATH_MAX + 32];
+  if (isnan(t->hanging_mass)) t->hanging_mass = t->mass_per_length;
+  t->hanging_load = t->hanging_mass * p->vehicle.gravity;
+  const int tensionless = t->bed == XD_BED_TENSIONLESS;
+  if (p->settlement.settlement_in_geometry == XD_SETTLEMENT_GEOMETRY_GAP &&
+      !tensionless) {
+    origin_of(c, "settlement", "settlement_in_geometry", o, sizeof o);
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [settlement] settlement_in_geometry = gap opens "
+                        "a gap under a bed that carries no tension; expected "
+                        "[track] bed = tensionless (the bed is bilateral)",
+                        o);
+  }
+  if (!(t->void_depth > 0.0)) return XD_OK;
+  if (!tensionless) {
+    origin_of(c, "track", "void_depth", o, sizeof o);
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [track] void_depth = %.6g m is a gap under the "
+                        "rail; expected [track] bed = tensionless (the bed "
+                        "is bilateral)",
+                        o, t->void_depth);
+  }
+  if (!(t->void_start < t->void_end) || t->void_end > t->length) {
+    origin_of(c, "track", "void_end", o, sizeof o);
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: [track] void_start = %.6g m, void_end = %.6g m; "
+                        "expected 0 <= void_start < void_end <= length = "
+                        "%.6g m",
+                        o, t->void_start, t->void_end, t->length);
+  }
+  return XD_OK;
+}
+
 static int check_grid(const xd_case *c, const xd_params *p, xd_error *err) {
   char o[XD_PATH_MAX + 32];
   const xd_track_params *t = &p->track;
@@ -675,6 +713,7 @@ int xd_case_resolve(const xd_case *c, xd_params *out, FILE *warn,
   if (rc != XD_OK) return rc;
   XD_TRY(check_grid(c, &p, err));
   XD_TRY(check_mesh(c, &p, err));
+  XD_TRY(check_bed(c, &p, err));
   XD_TRY(check_band(c, &p, err));
   XD_TRY(check_path(c, &p, err));
   XD_TRY(check_vehicle(c, &p, err));

@@ -5,6 +5,7 @@
 
 #include "crossdyn/pass.h"
 #include "core/clock_impl.h"
+#include "pass/pass_bed_impl.h"
 
 int xd_pass_create(size_t n_nodes, xd_pass **out, xd_error *err) {
   *out = NULL;
@@ -33,6 +34,7 @@ void xd_pass_destroy(xd_pass **p) {
   free((*p)->probe_node);
   free((*p)->probe_z);
   free((*p)->field_t);
+  free((*p)->bed_buf);
   free(*p);
   *p = NULL;
 }
@@ -135,7 +137,7 @@ int xd_pass_add_event(xd_pass *p, double t, double x, int kind,
 void xd_pass_update_envelopes(xd_pass *p, const double *k, const double *eta,
                               const double *z, const double *zd) {
   for (size_t i = 0; i < p->n_nodes; ++i) {
-    double q = k[i] * z[i] + eta[i] * zd[i];
+    double q = k[i] * z[i] + eta[i] * zd[i] + xd_pass_bed(p, k, eta, i, z, zd);
     if (q > p->support_load_max[i]) p->support_load_max[i] = q;
     if (z[i] > p->deflection_max[i]) p->deflection_max[i] = z[i];
     if (z[i] < p->deflection_min[i]) p->deflection_min[i] = z[i];
@@ -222,6 +224,17 @@ int xd_pass_run(const xd_params *params, const xd_beam *beam,
   const xd_solver_type *type = xd_solver_of(params);
   XD_TRY(xd_solver_check(type, params, err));
   xd_pass_reset(out);
+  out->bed_ws = out->bed_gap = NULL;
+  if (xd_beam_is_tensionless(beam)) { /* B1-B4: the support load's law */
+    if (!out->bed_buf) {
+      out->bed_buf = xd_calloc(out->n_nodes, sizeof(double), err);
+      if (!out->bed_buf) return XD_ERR_NOMEM;
+    }
+    XD_TRY(xd_beam_self_weight_line(beam, out->bed_buf, err));
+    out->bed_ws = out->bed_buf;
+    out->bed_gap = xd_beam_gap_c(beam);
+    out->bed_eps = xd_beam_bed_smoothing(beam);
+  }
   out->progress_x0 = params->vehicle.x_start;
   out->progress_x1 = params->vehicle.x_end;
   out->progress_last = xd_wall_seconds();

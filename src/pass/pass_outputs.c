@@ -14,6 +14,7 @@
 #pragma GCC optimize("tree-vectorize")
 #endif
 #include "core/simd_impl.h"
+#include "pass/pass_bed_impl.h"
 
 /* p(s) = q0 + s (c1 + s (c2 + s c3)), the cubic Hermite form. */
 static double cubic(double q0, double c1, double c2, double c3, double s) {
@@ -162,8 +163,51 @@ static void fold_block(xd_pass *p, const double *k, const double *eta,
   }
 }
 
+/* The span on a tensionless bed (B1-B4), node by node: the support load
+ * k z + eta u + c(z, u) and its slope k z_t + eta u_t + c_z z_t + c_u u_t
+ * at the ends, and the same cubic in t between them (exact where the law
+ * is linear over the span; a cubic through the ends' values and slopes
+ * where the contact opens or closes inside it). */
+static void fold_span_bed(xd_pass *p, const double *k, const double *eta,
+                          const xd_pass_span *sp) {
+  const double h = sp->h, e = p->bed_eps;
+  for (size_t i = 0; i < sp->count; ++i) {
+    const size_t f = sp->first + i;
+    double q[2], qt[2];
+    for (int j = 0; j < 2; ++j) {
+      const double z = sp->z[j][i], zt = sp->z_t[j][i], u = sp->u[j][i],
+                   ut = sp->u_t[j][i];
+      double cz = 0.0, cu = 0.0, c = 0.0;
+      if (f > 0 && f + 1 < p->n_nodes) /* the ends are held */
+        c = xd_bed_correction(k[f], eta[f], p->bed_ws[f], p->bed_gap[f], e,
+                              z, u, &cz, &cu);
+      q[j] = k[f] * z + eta[f] * u + c;
+      qt[j] = k[f] * zt + eta[f] * ut + cz * zt + cu * ut;
+    }
+    double *qmax = &p->support_load_max[f];
+    const double qhi = q[0] > q[1] ? q[0] : q[1];
+    if (qhi > *qmax) *qmax = qhi;
+    if (!(qhi + reach(q[0], q[1], h * qt[0], h * qt[1]) <= *qmax))
+      refine(qmax, NULL, q[0], qt[0], q[1], qt[1], h);
+    const double z0 = sp->z[0][i], z1 = sp->z[1][i];
+    double *zmax = &p->deflection_max[f], *zmin = &p->deflection_min[f];
+    if (z0 > *zmax) *zmax = z0;
+    if (z1 > *zmax) *zmax = z1;
+    if (z0 < *zmin) *zmin = z0;
+    if (z1 < *zmin) *zmin = z1;
+    const double rz = reach(z0, z1, h * sp->z_t[0][i], h * sp->z_t[1][i]);
+    if (!((z0 > z1 ? z0 : z1) + rz <= *zmax) ||
+        !((z0 > z1 ? z1 : z0) - rz >= *zmin))
+      refine(zmax, zmin, z0, sp->z_t[0][i], z1, sp->z_t[1][i], h);
+  }
+}
+
 void xd_pass_fold_span(xd_pass *p, const double *k, const double *eta,
                        const xd_pass_span *sp) {
+  if (p->bed_ws) {
+    fold_span_bed(p, k, eta, sp);
+    return;
+  }
   for (size_t i0 = 0; i0 < sp->count; i0 += XD_FOLD_BLOCK) {
     size_t m = sp->count - i0;
     fold_block(p, k, eta, sp, i0, m < XD_FOLD_BLOCK ? m : XD_FOLD_BLOCK);
@@ -288,7 +332,8 @@ void xd_pass_sample_probes(xd_pass *p, const double *k, const double *eta,
       size_t i = (size_t)(j0 + m);
       a += w[m] * z[i];
       b += w[m] * zd[i];
-      q += w[m] * (k[i] * z[i] + eta[i] * zd[i]);
+      q += w[m] * (k[i] * z[i] + eta[i] * zd[i] +
+                   xd_pass_bed(p, k, eta, i, z, zd));
     }
     p->probe_z[row + j] = a;
     p->probe_zt[row + j] = b;
@@ -324,7 +369,8 @@ int xd_pass_add_field(xd_pass *p, double t, const double *k,
   p->field_t[p->n_fields] = t;
   for (size_t i = 0; i < n; ++i) {
     p->field_z[row + i] = z[i];
-    p->field_q[row + i] = k[i] * z[i] + eta[i] * zd[i];
+    p->field_q[row + i] =
+        k[i] * z[i] + eta[i] * zd[i] + xd_pass_bed(p, k, eta, i, z, zd);
   }
   p->n_fields++;
   return XD_OK;

@@ -13,19 +13,19 @@
       "node (S5-S7)")                                                          \
   ROW("ida",                                                                   \
       XD_SOLVER_RIGID | XD_SOLVER_HERTZ | XD_SOLVER_ADAPTIVE | XD_SOLVER_DENSE | \
-          XD_SOLVER_GRADED,                                                    \
+          XD_SOLVER_GRADED | XD_SOLVER_TENSIONLESS,                            \
       xd_ida_run,                                                              \
       "the reference: IDA (BDF) with KLU, moving contact between nodes, "      \
       "rigid or Hertz contact")                                                \
   ROW("cvode",                                                                 \
       XD_SOLVER_HERTZ | XD_SOLVER_ADAPTIVE | XD_SOLVER_DENSE |                 \
-          XD_SOLVER_WHEEL_MASS | XD_SOLVER_GRADED,                             \
+          XD_SOLVER_WHEEL_MASS | XD_SOLVER_GRADED | XD_SOLVER_TENSIONLESS,     \
       xd_cvode_run,                                                            \
       "the cross-check: CVODE (BDF) on the same system as an ODE, Hertz "     \
       "contact")                                                               \
   ROW("arkode",                                                                \
       XD_SOLVER_HERTZ | XD_SOLVER_ADAPTIVE | XD_SOLVER_DENSE |                 \
-          XD_SOLVER_WHEEL_MASS | XD_SOLVER_GRADED,                             \
+          XD_SOLVER_WHEEL_MASS | XD_SOLVER_GRADED | XD_SOLVER_TENSIONLESS,     \
       xd_arkode_run,                                                           \
       "ARKODE's ARKStep, an L-stable ESDIRK (solver.arkode_method) on the "   \
       "same ODE, Hertz contact")
@@ -104,6 +104,15 @@ int xd_solver_check(const xd_solver_type *type, const xd_params *p,
                         "mesh: expected dx_max = dx, or a method with graded "
                         "meshes (%s)",
                         type->name, p->track.dx_max, p->track.dx, others);
+  }
+  if (!(type->caps & XD_SOLVER_TENSIONLESS) &&
+      p->track.bed == XD_BED_TENSIONLESS) {
+    names_with(XD_SOLVER_TENSIONLESS, others, sizeof others);
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "[solver] method = '%s' runs on a bilateral bed only; "
+                        "[track] bed = tensionless: expected a method with "
+                        "the tensionless bed (%s)",
+                        type->name, others);
   }
   return XD_OK;
 }

@@ -14,6 +14,7 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "beam/bed_impl.h"
 #include "core/simd_impl.h"
 #include "solver/bsys/bsys_impl.h"
 
@@ -37,14 +38,21 @@ int xd_bsys_init(xd_bsys *s, const xd_params *par, const xd_beam *beam,
   const size_t np = s->N + 1;
   const double *m = xd_beam_mass_c(beam), *eta = xd_beam_viscosity_c(beam),
                *r = xd_beam_row_weights(beam);
-  s->rows = xd_calloc(2 * np, sizeof(double), err);
+  s->rows = xd_calloc(4 * np, sizeof(double), err);
   if (!s->rows) return XD_ERR_NOMEM;
   for (size_t p = 0; p < np; ++p) {
     s->rows[p] = r[p] * m[p];
     s->rows[np + p] = r[p] * eta[p];
+    s->rows[2 * np + p] = r[p] * s->k[p];
   }
   s->m = s->rows;
   s->eta = s->rows + np;
+  s->rk = s->rows + 2 * np;
+  s->ws = s->rows + 3 * np;
+  s->tensionless = xd_beam_is_tensionless(beam);
+  s->gap = xd_beam_gap_c(beam);
+  s->eps = xd_beam_bed_smoothing(beam);
+  if (s->tensionless) XD_TRY(xd_beam_self_weight_line(beam, s->ws, err));
   s->geom = geom;
   s->hertz = par->solver.contact == XD_CONTACT_HERTZ;
   s->C_H = xd_vehicle_hertz_constant(&par->vehicle);
@@ -133,7 +141,13 @@ static double rail_load(const xd_bsys *s, const double *y, size_t i) {
   if (i >= 2) Kz += s->K2[i - 2] * z[i - 2];
   if (i + 1 < n) Kz += s->K1[i] * z[i + 1];
   if (i + 2 < n) Kz += s->K2[i] * z[i + 2];
-  return s->eta[i + 1] * u[i] + Kz;
+  double c = 0.0;
+  if (s->tensionless) {
+    const size_t p = i + 1;
+    c = xd_bed_correction(s->rk[p], s->eta[p], s->ws[p], s->gap[p], s->eps,
+                          z[i], u[i], NULL, NULL);
+  }
+  return s->eta[i + 1] * u[i] + Kz + c;
 }
 
 /* The rigid wheel's equation from the state alone: the rail rows give
@@ -213,6 +227,19 @@ static void rail_rows_inner(size_t i0, size_t i1, const double *restrict K0,
   }
 }
 
+/* B4: the tensionless bed's correction of the rail rows (0.0 where the
+ * rail is in contact over no gap). */
+void xd_bsys_bed_rows(const xd_bsys *s, const double *z, const double *u,
+                      double *ru) {
+  for (size_t i = 0; i < s->n; ++i) {
+    const size_t p = i + 1;
+    const double g = s->gap[p];
+    if (g == 0.0 && z[i] + s->ws[p] >= s->eps) continue;
+    ru[i] += xd_bed_correction(s->rk[p], s->eta[p], s->ws[p], g, s->eps, z[i],
+                               u[i], NULL, NULL);
+  }
+}
+
 /* Rail row i anywhere (the stencil cut at the ends). */
 static void rail_row(const xd_bsys *s, size_t i, const double *z,
                      const double *u, const double *zp, const double *up,
@@ -237,6 +264,7 @@ void xd_bsys_residual(const xd_bsys *s, double t, const double *y,
   rail_rows_inner(i0, i1, s->K0, s->K1, s->K2, s->m, s->eta, z, u, zp, up,
                   rz, ru);
   for (size_t i = i1; i < n; ++i) rail_row(s, i, z, u, zp, up, rz, ru);
+  if (s->tensionless) xd_bsys_bed_rows(s, z, u, ru);
   xd_contact_state c;
   xd_bsys_contact(s, t, y, &c);
   double zU, zdU, F_C;
@@ -269,7 +297,8 @@ int xd_bsys_initial_state(const xd_bsys *s, const xd_params *par,
     size_t nodes[4];
     double w[4];
     size_t nl = xd_contact_load_nodes(beam, s->x0, nodes, w);
-    XD_TRY(xd_beam_static(beam, nl, nodes, w, s->veh.F_0, zbuf, err));
+    XD_TRY(xd_beam_static_bed(beam, nl, nodes, w, s->veh.F_0, s->eps, zbuf,
+                              NULL, err));
     for (size_t i = 0; i < s->n; ++i) y[i] = zbuf[i + 1];
     xd_bsys_contact(s, 0.0, y, &c);
     double zU = c.w + c.zE;

@@ -36,6 +36,12 @@ typedef struct {
   double C_H;            /* Hertz constant (N/m^1.5) */
   int side;              /* geometry at the kink: -1 left limit, +1 right */
   const char *name;      /* the integrator, for messages ("IDA", "CVODE") */
+  /* the tensionless bed (B1-B4; bed_impl.h): rk the rows' r_p k_p, ws the
+   * self-weight line, gap the beam's, eps the law's width */
+  int tensionless;
+  double *rk, *ws;       /* N + 1 each, in rows (owned) */
+  const double *gap;
+  double eps;
 } xd_bsys;
 
 /* Indices of the vehicle unknowns. */
@@ -72,6 +78,10 @@ void xd_bsys_contact(const xd_bsys *s, double t, const double *y,
 /* Contact force F_C (N) and the wheel's displacement from y, y' at t. */
 double xd_bsys_contact_force(const xd_bsys *s, double t, const double *y,
                              const double *yp, double *z_U);
+
+/* The tensionless bed's correction added to the rail rows ru (B4). */
+void xd_bsys_bed_rows(const xd_bsys *s, const double *z, const double *u,
+                      double *ru);
 
 /* F(t, y, y') into r (length nv). */
 void xd_bsys_residual(const xd_bsys *s, double t, const double *y,

@@ -3,6 +3,7 @@
  * included, before every call: the whole pattern is written every time. */
 #include <math.h>
 
+#include "beam/bed_impl.h"
 #include "solver/bsys/bsys_impl.h"
 
 enum { XD_BAND = 3 };
@@ -75,8 +76,12 @@ void xd_bsys_jacobian(const xd_bsys *s, double t, double cj, const double *y,
     size_t p = (size_t)i + 1, ii = (size_t)i;
     ADD(i, i, cj);
     ADD(i, n + i, -1.0);
-    ADD(n + i, n + i, s->eta[p] + cj * s->m[p]);
-    ADD(n + i, i, s->K0[ii]);
+    double bz = 0.0, bu = 0.0; /* the tensionless bed's rows (B4) */
+    if (s->tensionless)
+      (void)xd_bed_correction(s->rk[p], s->eta[p], s->ws[p], s->gap[p],
+                              s->eps, y[ii], y[n + i], &bz, &bu);
+    ADD(n + i, n + i, s->eta[p] + cj * s->m[p] + bu);
+    ADD(n + i, i, s->K0[ii] + bz);
     if (i + 1 < n) {
       ADD(n + i, i + 1, s->K1[ii]);
       ADD(n + i + 1, i, s->K1[ii]);
