@@ -341,7 +341,9 @@ XD_API int xd_settlement_apply(const xd_settlement *st, xd_beam *beam,
  * held at its values at the window's edge nodes outside [i_a, i_b] (the
  * settlement line, K8); with `on` that line, with `rail` the rail's line
  * over the bed settled by it (xd_beam_rest_line, with the bed stiffness the
- * beam holds: call xd_settlement_apply first); with `off` zeros.
+ * beam holds: call xd_settlement_apply first); with `gap` the straight
+ * line through s at the window's edges (xd_settlement_gap opens the rest
+ * under the rail); with `off` zeros.
  * @param sp the [settlement] section (its settlement_in_geometry)
  * @param beam the beam of the pass
  * @param i_a the window's first node
@@ -353,6 +355,21 @@ XD_API int xd_settlement_apply(const xd_settlement *st, xd_beam *beam,
 XD_API int xd_settlement_path(const xd_settlement_params *sp,
                               const xd_beam *beam, size_t i_a, size_t i_b,
                               const double *s, double *path, xd_error *err);
+
+/** The gap under the rail (B5): the [track]'s prescribed void, plus with
+ * `settlement_in_geometry = gap` the settlement s (held outside the window)
+ * less the straight line through its values at the window's edges (that
+ * line is the wheel's path, xd_settlement_path: the track follows it).
+ * @param sp the [settlement] section @param t the [track] section
+ * @param beam the beam of the pass (its gap is set)
+ * @param i_a the window's first node @param i_b its last node
+ * @param s the settlement (m), n_nodes of the beam
+ * @param err set on failure
+ * @return XD_OK or an XD_ERR_* code (err says why) */
+XD_API int xd_settlement_gap(const xd_settlement_params *sp,
+                             const xd_track_params *t, xd_beam *beam,
+                             size_t i_a, size_t i_b, const double *s,
+                             xd_error *err);
 
 /** @param st the state @return the number of nodes, N + 1 */
 XD_API size_t xd_settlement_num_nodes(const xd_settlement *st);

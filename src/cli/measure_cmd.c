@@ -150,6 +150,9 @@ static int from_snapshot(sensor_state *S, const char *path, double wanted,
   if (!zp) return XD_ERR_NOMEM;
   int rc = xd_settlement_path(&S->p.settlement, S->beam, i_a, i_b, S->s,
                               zp, err);
+  if (rc == XD_OK && xd_beam_is_tensionless(S->beam)) /* B5 */
+    rc = xd_settlement_gap(&S->p.settlement, &S->p.track, S->beam, i_a, i_b,
+                           S->s, err);
   if (rc == XD_OK)
     rc = xd_geometry_set_settlement(S->geom, n, xd_beam_nodes(S->beam), zp,
                                     err);

@@ -99,6 +99,11 @@ static int set_state(lt_loop *L, const xd_settlement *st, double c,
   XD_TRY_CTX(err, xd_settlement_apply(st, L->beam, err),
              "lifecycle: the bed of %s at cycle %.0f", what, c);
   xd_geometry_set_cycles(L->geom, c);
+  if (xd_beam_is_tensionless(L->beam)) /* B5: the void and the gap */
+    XD_TRY_CTX(err,
+               xd_settlement_gap(&L->par->settlement, &L->par->track, L->beam,
+                                 L->i_a, L->i_b, xd_settlement_total(st), err),
+               "lifecycle: the gap of %s at cycle %.0f", what, c);
   if (L->par->settlement.settlement_in_geometry != XD_SETTLEMENT_GEOMETRY_OFF)
     XD_TRY_CTX(err, set_path(L, xd_settlement_total(st), err),
                "lifecycle: the geometry of %s at cycle %.0f", what, c);
@@ -342,8 +347,11 @@ static int step(lt_loop *L, double limit, xd_error *err) {
  * the state and the loop's pass sequence are unchanged. Warns only. */
 static int path_gain(lt_loop *L, FILE *warn, xd_error *err) {
   const xd_params *p = L->par;
+  /* `gap`: the settlement opens a gap instead of moving the path (not
+   * measured here: the bumps would have to open the gap) */
   if (!warn ||
-      p->settlement.settlement_in_geometry == XD_SETTLEMENT_GEOMETRY_OFF)
+      p->settlement.settlement_in_geometry == XD_SETTLEMENT_GEOMETRY_OFF ||
+      p->settlement.settlement_in_geometry == XD_SETTLEMENT_GEOMETRY_GAP)
     return XD_OK;
   const size_t n = L->n;
   const double dx = xd_beam_dx(L->beam), c = L->N + 1.0;

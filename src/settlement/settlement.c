@@ -414,6 +414,42 @@ int xd_settlement_apply(const xd_settlement *st, xd_beam *beam, xd_error *err) {
   return XD_OK;
 }
 
+/* B5 (`gap`): the straight line through the settlement at the window's
+ * edge nodes, held outside: the part of the settlement the whole track
+ * follows (the rail's rest moves with it), the rest opening the gap. */
+static void gap_baseline(const xd_beam *beam, size_t i_a, size_t i_b,
+                         const double *s, double *base) {
+  const size_t n = xd_beam_num_nodes(beam);
+  const double xa = xd_beam_x(beam, i_a), xb = xd_beam_x(beam, i_b);
+  for (size_t p = 0; p < n; ++p) {
+    const double x = xd_beam_x(beam, p);
+    if (p <= i_a || !(xb > xa)) base[p] = s[i_a];
+    else if (p >= i_b) base[p] = s[i_b];
+    else base[p] = s[i_a] + (s[i_b] - s[i_a]) * (x - xa) / (xb - xa);
+  }
+}
+
+int xd_settlement_gap(const xd_settlement_params *sp,
+                      const xd_track_params *t, xd_beam *beam, size_t i_a,
+                      size_t i_b, const double *s, xd_error *err) {
+  const size_t n = xd_beam_num_nodes(beam);
+  if (i_a > i_b || i_b >= n)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "settlement gap: window nodes %zu..%zu outside the "
+                        "beam's %zu nodes",
+                        i_a, i_b, n);
+  double *g = xd_beam_gap(beam);
+  xd_beam_void_gap(beam, t, g);
+  if (sp->settlement_in_geometry != XD_SETTLEMENT_GEOMETRY_GAP) return XD_OK;
+  double *base = xd_calloc(n, sizeof *base, err);
+  if (!base) return XD_ERR_NOMEM;
+  gap_baseline(beam, i_a, i_b, s, base);
+  for (size_t p = 0; p < n; ++p)
+    g[p] += s[p < i_a ? i_a : (p > i_b ? i_b : p)] - base[p];
+  free(base);
+  return XD_OK;
+}
+
 /* L7: the wheel's path from a settlement: s held at the window's edge
  * values outside [i_a, i_b] (the line of K8), then that line (`on`) or the
  * rail's unloaded line over the bed settled by it (`rail`,
@@ -433,6 +469,10 @@ int xd_settlement_path(const xd_settlement_params *sp, const xd_beam *beam,
   }
   if (sp->settlement_in_geometry == XD_SETTLEMENT_GEOMETRY_ON) {
     hold(n, i_a, i_b, s, path);
+    return XD_OK;
+  }
+  if (sp->settlement_in_geometry == XD_SETTLEMENT_GEOMETRY_GAP) {
+    gap_baseline(beam, i_a, i_b, s, path);
     return XD_OK;
   }
   double *line = xd_calloc(n, sizeof *line, err);
