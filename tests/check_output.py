@@ -3,7 +3,8 @@
 
 Usage: check_output.py FILE.h5
 
-With h5py: every root attribute and every dataset's units/long_name is a str,
+With h5py: every root attribute and every dataset's units/long_name is a str
+(a string dataset has long_name and no units),
 /mesh/x and /pass/t are dimension scales, the time series in /pass are over
 /pass/t and the per-node datasets over /mesh/x (via the dims API), and the
 time axis is extendible, chunked and compressed. When xarray is importable,
@@ -49,10 +50,15 @@ def check_h5py(path):
         check(len(datasets) >= 12, f"only {len(datasets)} datasets")
         for name in datasets:
             attrs = f[name].attrs
-            for key in ("units", "long_name"):
+            text = f[name].dtype.kind in "OSU"  # strings: no units (CF)
+            for key in ("long_name",) if text else ("units", "long_name"):
                 if check(key in attrs, f"/{name}: attribute {key} missing"):
                     check(isinstance(attrs[key], str),
                           f"/{name}: {key} is {type(attrs[key])}, not str")
+            if text:
+                check("units" not in attrs,
+                      f"/{name}: a string dataset with units "
+                      f"{attrs.get('units')!r}")
             check(attrs.get("long_name", "") != "",
                   f"/{name}: empty long_name")
 

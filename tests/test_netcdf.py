@@ -3,8 +3,10 @@
 ncdump -h reads each file, xarray.open_dataset(path, group=G) reads every
 group with both the netcdf4 and the h5netcdf engines; the root attributes
 Conventions, title, source, history; every numeric dataset has a non-empty
-units ("1" when dimensionless); the counts are integers; no NaN or inf
-except the documented _FillValue.
+units ("1" when dimensionless) and no string dataset has one; the counts
+are integers; no NaN or inf except the documented _FillValue; the CF
+attributes cell_methods (the envelopes and other maxima), featureType
+(probes, records, trajectories) and one tonnage unit (kg) in every kind.
 
 usage: test_netcdf.py CROSSDYN WORKDIR"""
 import os
@@ -59,6 +61,12 @@ def check_file(kind, path):
         f.visititems(visit)
         check("%s: every numeric dataset has units, finite values" % kind,
               not bad, bad[:5])
+        strs = []
+        f.visititems(lambda n, o: strs.append(n)
+                     if isinstance(o, h5py.Dataset) and o.dtype.kind in "OSU"
+                     and "units" in o.attrs else None)
+        check("%s: no string dataset has a units attribute" % kind,
+              not strs, strs[:5])
         groups = all_groups(f)
     p = subprocess.run(["ncdump", "-h", path], capture_output=True,
                        text=True)
@@ -113,6 +121,70 @@ def check_integers(files):
     ds.close()
 
 
+def check_cf(files):
+    """cell_methods on the extrema, featureType, tonnage in kg."""
+    want = {"pass": {"pass/support_load_max": "t: maximum",
+                     "pass/deflection_max": "t: maximum",
+                     "pass/deflection_min": "t: minimum"},
+            "lifecycle": {"longterm/support_load_max": "t: maximum",
+                          "longterm/support_load_prev": "t: maximum",
+                          "longterm/load_history_max": "t: maximum",
+                          "longterm/contact_force_max": "t: maximum"},
+            "sweep_index": {"metrics/peak_contact_force": "t: maximum",
+                            "metrics/max_support_load":
+                                "t: maximum x: maximum"}}
+    for kind, dsets in want.items():
+        with h5py.File(files[kind], "r") as f:
+            got = {n: f[n].attrs.get("cell_methods") for n in dsets}
+        check("%s: cell_methods on the extrema" % kind, got == dsets, got)
+    with h5py.File(files["pass"], "r") as f:
+        check("pass: /pass/probes featureType timeSeries",
+              f["pass/probes"].attrs.get("featureType") == "timeSeries",
+              f["pass/probes"].attrs.get("featureType"))
+        check("pass: no cell_methods on the time series",
+              "cell_methods" not in f["pass/contact_force"].attrs)
+    for kind in ("record", "trajectory"):
+        with h5py.File(files[kind], "r") as f:
+            check("%s: root featureType trajectory" % kind,
+                  f.attrs.get("featureType") == "trajectory",
+                  f.attrs.get("featureType"))
+    with h5py.File(files["lifecycle"], "r") as f, \
+            h5py.File(files["campaign"], "r") as c:
+        lt, ct = f["longterm/tonnage"], c["campaign/tonnage"]
+        check("tonnage in kg in lifecycles and campaigns",
+              lt.attrs.get("units") == "kg" and ct.attrs.get("units") == "kg",
+              (lt.attrs.get("units"), ct.attrs.get("units")))
+        cyc = f["longterm/cycle"][()]
+        axle = f["input/parameters/settlement/axle_load"][()]
+        check("lifecycle: tonnage = cycle x axle load (kg), exactly",
+              np.array_equal(lt[()], cyc * axle), (lt[()], cyc * axle))
+        check("campaign: tonnage_mt = tonnage / 1e9 (Mt, for display)",
+              c["campaign/tonnage_mt"].attrs.get("units") == "Mt" and
+              np.array_equal(c["campaign/tonnage_mt"][()], ct[()] / 1e9))
+
+
+def check_old_tonnage(xd, files, work):
+    """A --restart of a lifecycle written before the tonnage was in kg
+    (units Mt) goes on in Mt: one unit per dataset."""
+    old = os.path.join(work, "old-mt.h5")
+    shutil.copy(files["lifecycle"], old)
+    with h5py.File(old, "r+") as f:
+        d = f["longterm/tonnage"]
+        d[...] = d[()] / 1e9
+        d.attrs["units"] = "Mt"
+    test_netcdf_files._run([xd, "run", "--quiet", "--set",
+                            "longterm.cycles=3000", "--set",
+                            "longterm.snapshot_cycles=1000,2000",
+                            "--restart", old], work)
+    with h5py.File(old, "r") as f:
+        t, cyc = f["longterm/tonnage"], f["longterm/cycle"][()]
+        axle = f["input/parameters/settlement/axle_load"][()]
+        check("restart of an old (Mt) lifecycle: its new rows in Mt",
+              t.attrs.get("units") == "Mt" and cyc[-1] == 3000 and
+              np.allclose(t[()], cyc * axle / 1e9, rtol=1e-15, atol=0),
+              (t.attrs.get("units"), t[-3:], cyc[-3:]))
+
+
 def main():
     if len(sys.argv) != 3:
         sys.exit(__doc__)
@@ -123,6 +195,8 @@ def main():
     for kind, path in files.items():
         check_file(kind, path)
     check_integers(files)
+    check_cf(files)
+    check_old_tonnage(xd, files, work)
     print("%d failed" % len(FAILS))
     return 1 if FAILS else 0
 

@@ -151,7 +151,8 @@ static void assert_is_scale(hid_t f, const char *path) {
   H5Dclose(d);
 }
 
-/* H5Lvisit callback: every dataset carries string units and long_name. */
+/* H5Lvisit callback: every dataset carries a string long_name, and a
+ * string units unless it holds text (CF: no units on strings). */
 static herr_t check_units_cb(hid_t g, const char *name, const H5L_info_t *info,
                              void *data) {
   (void)info;
@@ -161,7 +162,12 @@ static herr_t check_units_cb(hid_t g, const char *name, const H5L_info_t *info,
     return -1;
   if (H5Iget_type(o) == H5I_DATASET) {
     char buf[512];
-    read_str_attr(o, "units", buf, sizeof buf);
+    hid_t t = H5Dget_type(o);
+    const int text = H5Tget_class(t) == H5T_STRING;
+    H5Tclose(t);
+    if (text && H5Aexists(o, "units") > 0)
+      fail_msg("%s holds text but has a units attribute", name);
+    if (!text) read_str_attr(o, "units", buf, sizeof buf);
     read_str_attr(o, "long_name", buf, sizeof buf);
     if (!buf[0])
       fail_msg("%s has an empty long_name", name);

@@ -36,7 +36,8 @@ extern "C" {
 typedef struct {
   size_t n_nodes; /**< entries of each array (the beam's nodes) */
   double cycle;   /**< load cycles so far, N */
-  double tonnage; /**< Mt */
+  double tonnage; /**< kg: cycle x axle load (SI, as every file's tonnage;
+                   * xd_settlement_tonnage gives Mt for display) */
   /** @{ dynamic passes, rejected jumps, log rows */
   long passes, rejected, jumps;
   /** @} */

@@ -142,7 +142,7 @@ def longterm_figures(path, cycles=()):
         x = np.asarray(f["/mesh/x"][()], dtype=float)
         g = f["/longterm"]
         cyc = np.asarray(g["cycle"][()], dtype=float)
-        mt, mt_u = P.display(g["tonnage"][()], P.units_of(f, "/longterm/tonnage"))
+        mt, mt_u = P.tonnage_mt(f, "/longterm/tonnage"), "Mt"
         s, s_u = P.display(g["settlement"][()],
                            P.units_of(f, "/longterm/settlement"))
         k, k_u = P.display(g["stiffness"][()],

@@ -95,6 +95,18 @@ def units_of(f, path):
     return text(f[path].attrs.get("units", ""))
 
 
+def tonnage_mt(f, path):
+    """A tonnage dataset in Mt, the figures' unit: the files hold kg (SI;
+    lifecycles written before that hold Mt, and say so in units)."""
+    v = np.asarray(f[path][()], dtype=float)
+    u = units_of(f, path)
+    if u == "kg":
+        return v / 1e9
+    if u == "Mt":
+        return v
+    raise ValueError(f"{path}: tonnage in units {u!r}, expected kg or Mt")
+
+
 def unit_text(unit):
     """A unit as mathtext for a label: N/mm^2 -> N/mm$^2$."""
     import re

@@ -342,7 +342,7 @@ def _law_run(path):
     with P.open_result(path) as f:
         x = np.asarray(f["/mesh/x"][()], float)
         nose = float(f[P.NOSE_PARAM][()])
-        mt = np.asarray(f["/longterm/tonnage"][()], float)
+        mt = P.tonnage_mt(f, "/longterm/tonnage")
         s, s_u = P.display(f["/longterm/settlement"][()],
                            P.units_of(f, "/longterm/settlement"))
     p = int(np.argmin(np.abs(x - nose)))

@@ -330,7 +330,8 @@ def check_data(crossdyn, files):
             x = f["/mesh/x"][()]
             nose = f["/input/parameters/geometry/nose_position"][()]
             p = int(np.argmin(np.abs(x - nose)))
-            mt = f["/longterm/tonnage"][()]
+            mt = f["/longterm/tonnage"][()] / 1e9      # kg -> Mt
+            assert f["/longterm/tonnage"].attrs["units"] == "kg"
             s = f["/longterm/settlement"][()]
         ln = fig.axes[0].get_lines()[i]
         ok = ok and ln.get_label() == law and same(ln.get_xdata(), mt) and \

@@ -178,10 +178,32 @@ int xd_h5_attr_int64(const xd_h5_ctx *c, hid_t obj, const char *obj_path,
 
 int xd_h5_attr_units(const xd_h5_ctx *c, hid_t obj, const char *obj_path,
                      const char *units, const char *long_name) {
-  /* CF: a dimensionless number has the unit "1" (text keeps "") */
-  const char *u = units == XD_H5_TEXT ? "" : units && units[0] ? units : "1";
-  XD_TRY(xd_h5_attr_string(c, obj, obj_path, "units", u));
+  /* CF: a dimensionless number has the unit "1"; text has no units */
+  if (units != XD_H5_TEXT)
+    XD_TRY(xd_h5_attr_string(c, obj, obj_path, "units",
+                             units && units[0] ? units : "1"));
   return xd_h5_attr_string(c, obj, obj_path, "long_name", long_name);
+}
+
+const char *xd_h5_cell_methods_of(const char *name) {
+  static const char *const max_names[] = {
+      "support_load_max", "deflection_max", "support_load_prev",
+      "load_history_max", "contact_force_max", NULL};
+  if (!name) return NULL;
+  for (size_t i = 0; max_names[i]; ++i)
+    if (strcmp(name, max_names[i]) == 0) return "t: maximum";
+  return strcmp(name, "deflection_min") == 0 ? "t: minimum" : NULL;
+}
+
+int xd_h5_attr_cell_methods(const xd_h5_ctx *c, hid_t ds, const char *path,
+                            const char *name) {
+  const char *m = xd_h5_cell_methods_of(name);
+  return m ? xd_h5_attr_string(c, ds, path, "cell_methods", m) : XD_OK;
+}
+
+int xd_h5_attr_feature_type(const xd_h5_ctx *c, hid_t obj,
+                            const char *obj_path, const char *type) {
+  return xd_h5_attr_string(c, obj, obj_path, "featureType", type);
 }
 
 int xd_h5_attr_cf(const xd_h5_ctx *c, hid_t root, const char *title,

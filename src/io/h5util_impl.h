@@ -61,13 +61,29 @@ int xd_h5_attr_double(const xd_h5_ctx *c, hid_t obj, const char *obj_path,
                       const char *name, double value);
 int xd_h5_attr_int64(const xd_h5_ctx *c, hid_t obj, const char *obj_path,
                      const char *name, long long value);
-/* The two attributes every dataset carries: units and long_name. units
- * NULL or "" is a dimensionless number, written as CF's "1"; XD_H5_TEXT
- * (text, which has no unit) is written as "". */
+/* The two attributes every numeric dataset carries: units and long_name.
+ * units NULL or "" is a dimensionless number, written as CF's "1";
+ * XD_H5_TEXT (text, which has no unit) writes long_name only: CF gives a
+ * string variable no units attribute. */
 #define XD_H5_TEXT ((const char *)xd_h5_text_units)
 extern const char xd_h5_text_units[];
 int xd_h5_attr_units(const xd_h5_ctx *c, hid_t obj, const char *obj_path,
                      const char *units, const char *long_name);
+
+/* CF cell_methods of the extrema over a pass's time: "t: maximum" for
+ * support_load_max, deflection_max, support_load_prev, load_history_max,
+ * contact_force_max, "t: minimum" for deflection_min (by the dataset's
+ * name, in /pass and /longterm alike); NULL for any other name.
+ * xd_h5_attr_cell_methods writes it on ds when there is one. */
+const char *xd_h5_cell_methods_of(const char *name);
+int xd_h5_attr_cell_methods(const xd_h5_ctx *c, hid_t ds, const char *path,
+                            const char *name);
+
+/* CF featureType as an attribute of obj (a group or the root):
+ * "timeSeries" (probes: time histories at fixed x), "trajectory" (records
+ * and wheel trajectories: one moving wheel's path). */
+int xd_h5_attr_feature_type(const xd_h5_ctx *c, hid_t obj,
+                            const char *obj_path, const char *type);
 
 /* The CF root attributes: Conventions ("CF-1.8"), title, source (program,
  * version, commit) and, when the file has none yet, history ("UTC: command

@@ -54,7 +54,7 @@ enum { N_FIELDS = sizeof fields / sizeof fields[0] };
 
 /* Per-snapshot scalars, (cycle,). "cycle" is last: it is the row count. */
 static const lt_var scalars[] = {
-    {"tonnage", "Mt", "tonnage: cycles x axle load, L6", 0},
+    {"tonnage", "kg", "tonnage: cycles x axle load, L6", 0},
     {"passes", "1", "dynamic passes so far", LT_COUNT},
     {"rejected", "1", "rejected cycle jumps so far", LT_COUNT},
     {"jumps_logged", "1", "rows of /longterm/jumps so far", LT_COUNT},
@@ -111,6 +111,7 @@ static hid_t create_ext(xd_output *o, hid_t g, const char *gpath,
   if (ds >= 0) {
     xd_h5_ctx c = xd_output_ctx(o, err);
     if (xd_h5_attr_units(&c, ds, gpath, v->units, v->long_name) != XD_OK ||
+        xd_h5_attr_cell_methods(&c, ds, gpath, v->name) != XD_OK ||
         (v->fill == 1 && xd_h5_attr_fill(&c, ds, v->name) != XD_OK)) {
       H5Dclose(ds);
       return -1;
@@ -301,8 +302,17 @@ int xd_output_longterm_snapshot(xd_output *o, const xd_longterm_snapshot *s,
   for (size_t i = 0; rc == XD_OK && i < N_FIELDS; ++i)
     rc = append(o, g, &fields[i], rows[i], o->n_nodes, err);
   if (rc == XD_OK) rc = law_append(o, g, s, err);
+  /* a --restart of a file written before the tonnage was in kg (units
+   * "Mt") goes on in the file's own unit: one unit per dataset */
+  char tu[16] = "";
+  hid_t td = rc == XD_OK ? H5Dopen2(g, "tonnage", H5P_DEFAULT) : -1;
+  if (td >= 0) {
+    xd_h5_read_attr_string(td, "units", tu, sizeof tu);
+    H5Dclose(td);
+  }
+  const double tonnage = strcmp(tu, "Mt") == 0 ? s->tonnage / 1e9 : s->tonnage;
   const double vals[N_SCALARS] = {
-      s->tonnage, (double)s->passes, (double)s->rejected, (double)s->jumps,
+      tonnage, (double)s->passes, (double)s->rejected, (double)s->jumps,
       s->contact_force_max, s->N_prev, s->dN, s->cycle};
   for (size_t i = 0; rc == XD_OK && i < N_SCALARS; ++i)
     rc = append(o, g, &scalars[i], &vals[i], 0, err);

@@ -382,8 +382,16 @@ static int write_envelopes(const xd_h5_ctx *c, hid_t file, hid_t g,
       {"deflection_min", p->deflection_min, "m",
        "minimum rail deflection min_t z (positive downward)", 1},
   };
-  return write_nodal(c, file, g, gpath, vars, sizeof vars / sizeof vars[0],
-                     p->n_nodes);
+  const size_t nv = sizeof vars / sizeof vars[0];
+  XD_TRY(write_nodal(c, file, g, gpath, vars, nv, p->n_nodes));
+  for (size_t i = 0; i < nv; ++i) { /* CF: extrema over the pass's t */
+    hid_t ds = H5Dopen2(g, vars[i].name, H5P_DEFAULT);
+    if (ds < 0) return xd_h5_fail(c, XD_ERR_IO, "open", gpath, vars[i].name);
+    int rc = xd_h5_attr_cell_methods(c, ds, gpath, vars[i].name);
+    H5Dclose(ds);
+    XD_TRY(rc);
+  }
+  return XD_OK;
 }
 
 /* group/solver_stats: integrator statistics as scalar datasets. */
@@ -504,10 +512,12 @@ static int write_probes(const xd_h5_ctx *c, hid_t file, hid_t g,
        "support load k z + eta z_t at the probe, eq. (44)", 0}};
   hid_t xs = new_scale(c, pg, path, &xv, p->n_probes);
   hid_t ts = H5Dopen2(g, "t", H5P_DEFAULT);
+  /* CF: time histories at fixed stations */
   int rc = xs < 0 ? code_or(c, XD_ERR_IO)
            : ts < 0 ? xd_h5_fail(c, XD_ERR_IO, "open", group, "t")
-                    : write_grid3(c, pg, path, vars, p->n_t, p->n_probes, ts,
-                                  xs);
+                    : xd_h5_attr_feature_type(c, pg, path, "timeSeries");
+  if (rc == XD_OK)
+    rc = write_grid3(c, pg, path, vars, p->n_t, p->n_probes, ts, xs);
   if (xs >= 0) H5Dclose(xs);
   if (ts >= 0) H5Dclose(ts);
   H5Gclose(pg);

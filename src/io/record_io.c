@@ -479,6 +479,8 @@ static int write_root(const xd_h5_ctx *c, hid_t f, const xd_record *r,
   if (rc == XD_OK)
     rc = xd_h5_attr_cf(c, root, "crossdyn record: axle-box acceleration",
                        command_line);
+  if (rc == XD_OK) /* CF: one moving wheel's record */
+    rc = xd_h5_attr_feature_type(c, root, "/", "trajectory");
   H5Gclose(root);
   return rc;
 }

@@ -82,6 +82,8 @@ static int root_attrs(const xd_h5_ctx *c, hid_t f, const xd_record *r,
   if (rc == XD_OK)
     rc = xd_h5_attr_cf(c, root, "crossdyn trajectory: wheel trajectory from an "
                        "axle-box record", m->command_line);
+  if (rc == XD_OK) /* CF: one moving wheel's path */
+    rc = xd_h5_attr_feature_type(c, root, "/", "trajectory");
   H5Gclose(root);
   return rc;
 }

@@ -185,7 +185,7 @@ static int snapshot(lt_loop *L, xd_error *err) {
     L->zE[i] = xd_geometry_eval(L->geom, xd_beam_x(L->beam, i));
   xd_longterm_snapshot s = {
       .n_nodes = L->n, .cycle = L->N,
-      .tonnage = xd_settlement_tonnage(&L->par->settlement, L->N),
+      .tonnage = L->N * L->par->settlement.axle_load, /* kg (SI) */
       .passes = L->passes, .rejected = L->rejected, .jumps = L->jumps,
       .contact_force_max = L->F_max, .N_prev = L->N_prev, .dN = L->dN,
       .settlement = xd_settlement_total(st),

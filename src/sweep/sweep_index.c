@@ -256,7 +256,7 @@ static void put_strings_rank(h5w *w, const char *name, const char **v,
   if (ds >= 0) {
     if (n && H5Dwrite(ds, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0)
       w->failed = 1;
-    attr_string(w, ds, "units", "");
+    /* text: long_name only (CF gives strings no units) */
     attr_string(w, ds, "long_name", long_name);
     H5Dclose(ds);
   }
@@ -371,8 +371,19 @@ static void write_metrics(h5w *w, const xd_sweep_result *res, columns *c) {
       {offsetof(xd_sweep_result, nose_settlement), "/metrics/nose_settlement",
        "m", "settlement at the node nearest the nose, last cycle"},
   };
-  for (size_t k = 0; k < sizeof m / sizeof m[0]; ++k)
+  for (size_t k = 0; k < sizeof m / sizeof m[0]; ++k) {
     put_metric(w, c, res, m[k].off, m[k].name, m[k].units, m[k].long_name);
+    /* CF: the maxima over a pass's time t (and x, for the support load) */
+    const char *cm = k == 1 ? "t: maximum x: maximum" : k < 4 ? "t: maximum"
+                                                              : NULL;
+    hid_t ds = cm ? H5Dopen2(w->file, m[k].name, H5P_DEFAULT) : -1;
+    if (ds >= 0) {
+      attr_string(w, ds, "cell_methods", cm);
+      H5Dclose(ds);
+    } else if (cm) {
+      w->failed = 1;
+    }
+  }
   for (size_t i = 0; i < c->n; ++i) c->l[i] = res[i].passes;
   put_longs(w, "/metrics/passes", c->l, c->n,
             "dynamic passes of the lifecycle (-1: none)");
