@@ -139,6 +139,9 @@ static void test_help_and_version(void **state) {
   const char *a2[] = {"--version", NULL};
   assert_int_equal(run_cli(a2), 0);
   assert_non_null(strstr(slurp(OUT_TXT), xd_version()));
+  const char *a3[] = {"-V", NULL};
+  assert_int_equal(run_cli(a3), 0);
+  assert_non_null(strstr(slurp(OUT_TXT), xd_version()));
 }
 
 /* A curvature_length below the loop's stability bound (docs/longterm.md)
@@ -163,6 +166,92 @@ static void test_unstable_curvature_length_warns(void **state) {
   remove(OUT_H5);
 }
 
+/* A usage error prints the command's own usage, not the global one (exit
+ * 2); `crossdyn --help` stays the global usage. */
+static void test_command_usage(void **state) {
+  (void)state;
+  static const struct {
+    const char *args[4], *usage;
+  } cases[] = {
+      {{"run", "--frobnicate", NULL}, "usage: crossdyn run "},
+      {{"check", "a.ini", "b.ini", NULL}, "usage: crossdyn check "},
+      {{"static", "-o", NULL}, "usage: crossdyn static "},
+      {{"rerun", NULL}, "usage: crossdyn rerun "},
+      {{"case", "-o", "x.h5", NULL}, "usage: crossdyn case "},
+      {{"keys", "extra", NULL}, "usage: crossdyn keys"},
+      {{"sensor", "--frobnicate", NULL}, "usage: crossdyn sensor "},
+      {{"trajectory", "--frobnicate", NULL}, "usage: crossdyn trajectory "},
+      {{"campaign", "--frobnicate", NULL}, "usage: crossdyn campaign "},
+      {{"compare", "--frobnicate", NULL}, "usage: crossdyn compare "},
+      {{"converge", "--frobnicate", NULL}, "usage: crossdyn converge "},
+      {{"sweep", "--frobnicate", NULL}, "usage: crossdyn sweep "},
+      {{"calibrate", "--frobnicate", NULL}, "usage: crossdyn calibrate "},
+      {{"predict", "--frobnicate", NULL}, "usage: crossdyn predict "},
+      {{"static", "--stats", NULL}, "usage: crossdyn static "},
+  };
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+    expect_bad(cases[i].args, cases[i].usage);
+    const char *err = slurp(ERR_TXT);
+    if (strstr(err, "commands:"))
+      fail_msg("%s: the global usage instead of the command's: %s",
+               cases[i].args[0], err);
+  }
+  const char *help[] = {"--help", NULL};
+  assert_int_equal(run_cli(help), 0);
+  assert_non_null(strstr(slurp(OUT_TXT), "commands:"));
+}
+
+/* --quiet is accepted by every command; check --quiet prints nothing. */
+static void test_quiet_everywhere(void **state) {
+  (void)state;
+  const char *a1[] = {"check", "--quiet", NULL};
+  assert_int_equal(run_cli(a1), 0);
+  assert_string_equal(slurp(OUT_TXT), "");
+  const char *a2[] = {"keys", "--quiet", NULL};
+  assert_int_equal(run_cli(a2), 0);
+  assert_non_null(strstr(slurp(OUT_TXT), "`track.length`"));
+  static const char *const cmds[] = {"run", "static", "case", "rerun",
+                                     "sensor", "trajectory", "campaign",
+                                     "compare", "converge", "sweep",
+                                     "calibrate", "predict"};
+  for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; ++i) {
+    /* a usage error for the missing arguments, but not for --quiet */
+    const char *a[] = {cmds[i], "--quiet", "--frobnicate", NULL};
+    expect_bad(a, "--frobnicate");
+    if (strstr(slurp(ERR_TXT), ": --quiet"))
+      fail_msg("%s refuses --quiet: %s", cmds[i], slurp(ERR_TXT));
+  }
+}
+
+/* --stats: the solver's counters after a pass (the fixed-step scheme: its
+ * steps only) and after a lifecycle its counters; the lifecycle's summary
+ * line (nose settlement, peak contact force, passes). */
+static void test_stats_and_summary(void **state) {
+  (void)state;
+  const char *a1[] = {"run", XD_SOURCE_DIR "/cases/paper-consistent.ini",
+                      "--quiet", "--stats", "-o", OUT_H5, NULL};
+  assert_int_equal(run_cli(a1), 0);
+  const char *out = slurp(OUT_TXT);
+  if (!strstr(out, "solver statistics (newmark-paper):\n  steps") ||
+      strstr(out, "Jacobian") || strstr(out, "wrote"))
+    fail_msg("run --quiet --stats (newmark-paper): %s", out);
+  const char *a2[] = {"run", XD_SOURCE_DIR "/cases/validation-longterm-short.ini",
+                      "--stats", "--set", "longterm.cycles=2", "-o", OUT_H5,
+                      NULL};
+  assert_int_equal(run_cli(a2), 0);
+  out = slurp(OUT_TXT);
+  const char *want[] = {"nose settlement ", " mm at 2 cycles",
+                        "peak contact force of the last pass ", " kN, ",
+                        " passes\nwrote ", "lifecycle statistics:",
+                        "  dynamic passes               = ",
+                        "  rejected cycle jumps         = ",
+                        "solver statistics of the last pass",
+                        "  steps                        = "};
+  for (size_t i = 0; i < sizeof want / sizeof want[0]; ++i)
+    if (!strstr(out, want[i])) fail_msg("lacks '%s': %s", want[i], out);
+  remove(OUT_H5);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_bad_unit),
@@ -173,6 +262,9 @@ int main(void) {
       cmocka_unit_test(test_check_default),
       cmocka_unit_test(test_unstable_curvature_length_warns),
       cmocka_unit_test(test_help_and_version),
+      cmocka_unit_test(test_command_usage),
+      cmocka_unit_test(test_quiet_everywhere),
+      cmocka_unit_test(test_stats_and_summary),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

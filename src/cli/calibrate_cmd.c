@@ -57,7 +57,7 @@ typedef struct {
 int xd_cli_fresh_runner(void *ctx, const xd_case *c, xd_params *p,
                         const char *path, const char *cmdline, xd_error *err) {
   (void)ctx;
-  xd_cli_case_run r = {c, NULL, NULL, 0, path, cmdline, NULL, NULL, 1};
+  xd_cli_case_run r = {c, NULL, NULL, 0, path, cmdline, NULL, NULL, 1, 0};
   return xd_cli_run_case(&r, p, err);
 }
 
@@ -277,7 +277,7 @@ int xd_cli_calibrate(int argc, char **argv) {
     a.o.run = xd_cli_fresh_runner, a.o.stop = xd_cli_stop_flag();
     int rank = 0, mpi = xd_cli_mpi_begin(&argc, &argv, &rank);
     if (mpi) a.o.sweep = xd_cli_mpi_sweep, a.o.barrier = xd_cli_mpi_barrier;
-    a.o.progress = rank == 0 ? stderr : NULL;
+    a.o.progress = rank == 0 && !a.quiet ? stderr : NULL;
     code = calibrate(&a, cmdline, rank);
     xd_cli_mpi_end(mpi);
   }

@@ -129,6 +129,24 @@ int xd_cli_set_quantity(const char *what, const char *text, const char *si,
   return 0;
 }
 
+void xd_cli_print_stats(FILE *f, const char *title, const xd_solver_stats *st,
+                        const xd_solver_type *type) {
+  const int fixed = type && (type->caps & XD_SOLVER_FIXED_STEP);
+  fprintf(f, "%s (%s):\n", title, type ? type->name : "solver");
+  fprintf(f, "  steps                        = %ld\n", st->steps);
+  if (!fixed) {
+    fprintf(f, "  residual (RHS) evaluations   = %ld\n", st->res_evals);
+    fprintf(f, "  Jacobian evaluations         = %ld\n", st->jac_evals);
+    fprintf(f, "  linear solver setups         = %ld\n", st->lin_setups);
+    fprintf(f, "  nonlinear iterations         = %ld\n", st->nonlin_iters);
+    fprintf(f, "  nonlinear convergence fails  = %ld\n", st->nonlin_fails);
+    fprintf(f, "  error test failures          = %ld\n", st->err_test_fails);
+    fprintf(f, "  restarts (nose kink)         = %ld\n", st->restarts);
+  }
+  fprintf(f, "  last step                    = %.6g s\n", st->last_step);
+  if (!fixed) fprintf(f, "  last order                   = %d\n", st->last_order);
+}
+
 int xd_cli_usage(const char *what, const char *arg, const char *usage) {
   fprintf(stderr, "crossdyn: error: %s%s%s\n%s", what, arg ? ": " : "",
           arg ? arg : "", usage);

@@ -2,6 +2,8 @@
 #ifndef CROSSDYN_CLI_IMPL_H
 #define CROSSDYN_CLI_IMPL_H
 
+#include <stdio.h>
+
 #include "crossdyn/crossdyn.h"
 
 /* A resolved run: everything the long-term command needs. */
@@ -16,6 +18,7 @@ typedef struct {
   const char *restart_path; /* --restart FILE, or NULL */
   const char *case_path;    /* the case file named on the command line */
   int quiet;
+  int stats; /* --stats: the counters after the run (stdout) */
 } xd_cli_run;
 
 int xd_cli_run_longterm(const xd_cli_run *r, xd_error *err);
@@ -33,6 +36,7 @@ typedef struct {
   const char *restart_path; /* --restart FILE, or NULL */
   const char *case_path;    /* the case file named on the command line */
   int quiet;
+  int stats; /* --stats: the solver's counters after the run (stdout) */
 } xd_cli_case_run;
 int xd_cli_run_case(const xd_cli_case_run *r, xd_params *p, xd_error *err);
 
@@ -134,6 +138,13 @@ void xd_cli_progress_end(void);
  * arguments "--name" "VALUE" (so --output=FILE is -o FILE, for every
  * command); argc and argv are replaced. 0, or -1 when out of memory. */
 int xd_cli_split_long_options(int *argc, char ***argv);
+
+/* --stats: the integrator's counters st (xd_solver_stats) under the
+ * heading title, one "name = value" line each, as SUNDIALS' examples print
+ * their final statistics; type: the solver (a fixed-step one fills steps
+ * and last_step only, and only those are printed). */
+void xd_cli_print_stats(FILE *f, const char *title, const xd_solver_stats *st,
+                        const xd_solver_type *type);
 
 /* Print a usage error followed by the command's usage text; returns 2. */
 int xd_cli_usage(const char *what, const char *arg, const char *usage);

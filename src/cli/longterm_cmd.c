@@ -11,6 +11,7 @@
  * "Restart"). */
 #include <errno.h>
 #include <fcntl.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -29,6 +30,11 @@ typedef struct {
   size_t n, cap;
   long snapshots; /* written by this run */
   int beyond;     /* stopped beyond the ballast layer: no restart helps */
+  /* the last snapshot, for the summary line and --stats */
+  size_t nose;    /* the node nearest the nose */
+  double cycle, tonnage, nose_settlement, contact_force_max;
+  long passes, rejected, logged;
+  xd_solver_stats last; /* the counters of the loop's last pass */
 } sink_state;
 
 static int sink_snapshot(void *ctx, const xd_longterm_snapshot *s,
@@ -40,6 +46,10 @@ static int sink_snapshot(void *ctx, const xd_longterm_snapshot *s,
   S->n = 0;
   XD_TRY(xd_output_longterm_snapshot(S->out, s, err));
   S->snapshots++;
+  S->cycle = s->cycle, S->tonnage = s->tonnage;
+  S->nose_settlement = S->nose < s->n_nodes ? s->settlement[S->nose] : NAN;
+  S->contact_force_max = s->contact_force_max;
+  S->passes = s->passes, S->rejected = s->rejected, S->logged = s->jumps;
   return XD_OK;
 }
 
@@ -222,11 +232,25 @@ static int run_loop(const xd_cli_run *r, xd_output *out,
            r->params->longterm.cycles, state ? " (restarted)" : "", r->path);
   int rc = xd_longterm_run(r->params, r->beam, r->geom, pass, state, &sink,
                            stderr, err);
+  S->last = pass->stats;
   xd_pass_destroy(&pass);
   xd_validity_warn(&v, stderr);
   S->beyond = v.item[XD_VALIDITY_SETTLEMENT].value > XD_VALIDITY_BALLAST_DEPTH;
   if (rc == XD_OK) rc = xd_output_write_validity(out, &v, err);
   return rc;
+}
+
+/* --stats of a lifecycle: its counters (of the whole run, restarts
+ * included: the file's), then the integrator's of its last pass. */
+static void print_stats(const xd_cli_run *r, const sink_state *S) {
+  printf("lifecycle statistics:\n");
+  printf("  cycles                       = %.0f\n", S->cycle);
+  printf("  dynamic passes               = %ld\n", S->passes);
+  printf("  rejected cycle jumps         = %ld\n", S->rejected);
+  printf("  jumps logged                 = %ld\n", S->logged);
+  printf("  snapshots written (this run) = %ld\n", S->snapshots);
+  xd_cli_print_stats(stdout, "solver statistics of the last pass", &S->last,
+                     xd_solver_of(r->params));
 }
 
 int xd_cli_run_longterm(const xd_cli_run *r, xd_error *err) {
@@ -236,7 +260,10 @@ int xd_cli_run_longterm(const xd_cli_run *r, xd_error *err) {
   xd_output *out = NULL;
   xd_longterm_restart state;
   memset(&state, 0, sizeof state);
-  sink_state S = {NULL, NULL, 0, 0, 0, 0};
+  sink_state S;
+  memset(&S, 0, sizeof S);
+  S.nose = xd_beam_nearest_node(r->beam, r->params->geometry.nose_position);
+  S.nose_settlement = S.contact_force_max = NAN;
   int rc = open_output(r, kind, &out, &state, err);
   if (rc == XD_OK)
     rc = run_loop(r, out, kind == CONTINUE ? &state : NULL, &S, err);
@@ -261,6 +288,12 @@ int xd_cli_run_longterm(const xd_cli_run *r, xd_error *err) {
     }
   }
   xd_longterm_restart_free(&state);
+  if (rc == XD_OK && !r->quiet && S.snapshots > 0)
+    printf("nose settlement %.3f mm at %.0f cycles (%.4g Mt), peak contact "
+           "force of the last pass %.2f kN, %ld passes\n",
+           1e3 * S.nose_settlement, S.cycle, S.tonnage / 1e9,
+           1e-3 * S.contact_force_max, S.passes);
   if (rc == XD_OK && !r->quiet) printf("wrote %s\n", r->path);
+  if (rc == XD_OK && r->stats) print_stats(r, &S);
   return rc;
 }

@@ -1,16 +1,18 @@
 /* crossdyn: the command line.
  *
  *   crossdyn run    [CASE] [--set section.key=value]... [-o FILE] [--quiet]
- *                   [--restart FILE]
- *   crossdyn check  [CASE] [--set ...]
+ *                   [--restart FILE] [--stats]
+ *   crossdyn check  [CASE] [--set ...] [--quiet]
  *   crossdyn static [CASE] [--set ...] [-o FILE] [--quiet]
  *   crossdyn case   FILE.h5
- *   crossdyn rerun  FILE.h5 -o NEW.h5 [--quiet]
+ *   crossdyn rerun  FILE.h5 -o NEW.h5 [--quiet] [--stats]
  *   crossdyn converge [CASE] --dx|--dt|--rtol LIST [...] (src/cli/converge.c)
  *   crossdyn sweep SWEEP.ini -o DIR [--list] [--case N] (src/cli/sweep_cmd.c)
  *   crossdyn keys
- *   crossdyn --help | --version | COMMAND --help
+ *   crossdyn --help | --version | -V | COMMAND --help
  *   every --option VALUE may be written --option=VALUE (--output=FILE)
+ *   a usage error prints the command's own usage (exit 2); --quiet is
+ *   accepted by every command
  *
  * Exit codes (cli_impl.h): 0 ok, 1 internal error, 2 bad input or usage,
  * 3 solver failure, 4 I/O failure, 130/143 after SIGINT/SIGTERM. */
@@ -66,7 +68,7 @@ static const char usage_text[] =
     "                 (predict --help)\n"
     "  keys           print the Markdown reference of every case key\n"
     "\n"
-    "options (run, check, static; rerun takes -o and --quiet only):\n"
+    "options (run, check, static; rerun takes -o, --quiet and --stats):\n"
     "  --set section.key=value   override a key (repeatable), e.g.\n"
     "                            --set \"vehicle.speed=120 km/h\"\n"
     "  -o FILE, --output=FILE    output file (default: output.file of the "
@@ -75,9 +77,11 @@ static const char usage_text[] =
     "  --restart FILE            run: continue a long-term run (FILE.partial\n"
     "                            of an interrupted one, or FILE itself to\n"
     "                            more cycles); the case must be FILE's\n"
+    "  --stats                   run: the solver's counters after the run\n"
     "  --quiet                   no summary on stdout, no progress on stderr\n"
-    "                            (progress is drawn on a terminal only)\n"
-    "  --help, --version         (COMMAND --help: that command's usage)\n"
+    "                            (progress is drawn on a terminal only;\n"
+    "                            every command takes it)\n"
+    "  --help, --version, -V     (COMMAND --help: that command's usage)\n"
     "  every --option VALUE is also accepted as --option=VALUE\n"
     "\n"
     "exit status: 0 ok, 1 internal error, 2 bad input or usage, 3 solver\n"
@@ -86,7 +90,7 @@ static const char usage_text[] =
 /* `crossdyn COMMAND --help` of the commands main.c runs itself. */
 static const char run_usage[] =
     "usage: crossdyn run [CASE] [--set section.key=value]... [-o FILE]\n"
-    "                    [--restart FILE] [--quiet]\n"
+    "                    [--restart FILE] [--stats] [--quiet]\n"
     "\n"
     "One wheel pass of CASE (default: the embedded paper-consistent.ini) to\n"
     "HDF5; with [longterm] cycles > 0 the settlement loop over the cycles.\n"
@@ -96,16 +100,22 @@ static const char run_usage[] =
     "                            FILE.partial and renamed on success\n"
     "  --restart FILE            continue a long-term run (FILE.partial of an\n"
     "                            interrupted one, or FILE to more cycles)\n"
+    "  --stats                   after the run, the integrator's counters\n"
+    "                            (steps, residual and Jacobian evaluations,\n"
+    "                            nonlinear iterations, failures; a lifecycle:\n"
+    "                            of its last pass, and its passes and jumps)\n"
     "  --quiet                   no summary on stdout, no progress on stderr\n"
+    "                            (warnings and errors stay on stderr)\n"
     "\n"
     "Progress is drawn on standard error when it is a terminal. Exit status:\n"
     "0 ok, 1 internal, 2 bad input, 3 solver, 4 I/O, 130/143 signals.\n";
 static const char check_usage[] =
-    "usage: crossdyn check [CASE] [--set section.key=value]...\n"
+    "usage: crossdyn check [CASE] [--set section.key=value]... [--quiet]\n"
     "\n"
     "Validate CASE and print the resolved parameters in SI units and the\n"
     "derived quantities (cells, critical speed, time steps, memory). Exit\n"
-    "status 0 when the case is valid, 2 otherwise.\n";
+    "status 0 when the case is valid, 2 otherwise. --quiet: print nothing\n"
+    "but warnings and errors (on stderr); the exit status tells.\n";
 static const char static_usage[] =
     "usage: crossdyn static [CASE] [--set section.key=value]... [-o FILE]\n"
     "                       [--quiet]\n"
@@ -113,20 +123,22 @@ static const char static_usage[] =
     "The static deflection under the wheel load at x_start, to FILE's\n"
     "/static/deflection (-o FILE or --output=FILE; default [output] file).\n";
 static const char case_usage[] =
-    "usage: crossdyn case FILE.h5\n"
+    "usage: crossdyn case FILE.h5 [--quiet]\n"
     "\n"
     "Print the resolved case FILE (a crossdyn output) was run with, as a\n"
-    "case file, on standard output.\n";
+    "case file, on standard output (also with --quiet: it is the output).\n";
 static const char rerun_usage[] =
-    "usage: crossdyn rerun FILE.h5 -o NEW.h5 [--quiet]\n"
+    "usage: crossdyn rerun FILE.h5 -o NEW.h5 [--stats] [--quiet]\n"
     "\n"
     "Run FILE's case again from FILE alone (its geometry table is embedded);\n"
-    "NEW's datasets equal FILE's. -o NEW.h5 or --output=NEW.h5.\n";
+    "NEW's datasets equal FILE's. -o NEW.h5 or --output=NEW.h5; --stats and\n"
+    "--quiet as for run.\n";
 static const char keys_usage[] =
-    "usage: crossdyn keys\n"
+    "usage: crossdyn keys [--quiet]\n"
     "\n"
     "Print the Markdown reference of every case key (docs/cases.md): kind,\n"
-    "SI unit, default, range and meaning.\n";
+    "SI unit, default, range and meaning (also with --quiet: it is the\n"
+    "output).\n";
 
 static const char *command_usage(const char *cmd) {
   static const char *const names[] = {"run",  "check", "static",
@@ -144,41 +156,49 @@ typedef struct {
   const char *out_path;  /* -o */
   const char **sets;
   int n_sets;
-  int quiet;
+  int quiet, stats;
   const char *restart; /* --restart FILE */
 } cli_args;
 
 static int option_value(int argc, char **argv, int *i, const char *what,
-                        const char **dst) {
-  if (*i + 1 >= argc) return xd_cli_usage(what, NULL, usage_text);
+                        const char *usage, const char **dst) {
+  if (*i + 1 >= argc) return xd_cli_usage(what, NULL, usage);
   *dst = argv[++*i];
   return 0;
 }
 
 /* Parse options after the command; returns 0 or an exit code. */
 static int parse_args(int argc, char **argv, cli_args *a) {
+  const char *usage = command_usage(a->command);
   for (int i = 2; i < argc; ++i) {
     const char *s = argv[i];
     int code = 0;
     if (strcmp(s, "--set") == 0 || strcmp(s, "-s") == 0) {
       code = option_value(argc, argv, &i, "--set needs section.key=value",
-                          &a->sets[a->n_sets]);
+                          usage, &a->sets[a->n_sets]);
       if (!code) a->n_sets++;
     } else if (strncmp(s, "--set=", 6) == 0) {
       a->sets[a->n_sets++] = s + 6;
     } else if (strcmp(s, "-o") == 0 || strcmp(s, "--output") == 0) {
-      code = option_value(argc, argv, &i, "-o needs a file name", &a->out_path);
+      code = option_value(argc, argv, &i, "-o needs a file name", usage,
+                          &a->out_path);
     } else if (strcmp(s, "--restart") == 0) {
-      code = option_value(argc, argv, &i, "--restart needs a file",
+      code = option_value(argc, argv, &i, "--restart needs a file", usage,
                           &a->restart);
     } else if (strcmp(s, "--quiet") == 0 || strcmp(s, "-q") == 0) {
       a->quiet = 1;
+    } else if (strcmp(s, "--stats") == 0) {
+      a->stats = 1;
     } else if (s[0] == '-' && s[1]) {
-      code = xd_cli_usage("unknown option", s, usage_text);
+      code = xd_cli_usage("unknown option", s, usage);
     } else if (!a->case_path) {
       a->case_path = s;
     } else {
-      code = xd_cli_usage("more than one case file given", s, usage_text);
+      code = xd_cli_usage(strcmp(a->command, "case") == 0 ||
+                                  strcmp(a->command, "rerun") == 0
+                              ? "more than one file given"
+                              : "more than one case file given",
+                          s, usage);
     }
     if (code) return code;
   }
@@ -190,23 +210,28 @@ static int check_args(const cli_args *a) {
   const char *cmd = a->command;
   int is_run = strcmp(cmd, "run") == 0, is_rerun = strcmp(cmd, "rerun") == 0,
       is_case = strcmp(cmd, "case") == 0;
+  const char *usage = command_usage(cmd);
   if (a->restart && !is_run)
-    return xd_cli_usage("--restart is for run only", NULL, usage_text);
+    return xd_cli_usage("--restart is for run only", NULL, usage);
   if (strcmp(cmd, "check") == 0 && a->out_path)
     return xd_cli_usage("check writes no file: -o is not accepted", NULL,
-                        usage_text);
+                        usage);
   if ((is_rerun || is_case) && !a->case_path)
     return xd_cli_usage(is_case ? "case needs an output file (HDF5)"
                                 : "rerun needs an output file (HDF5)",
-                        NULL, usage_text);
+                        NULL, usage);
   if ((is_rerun || is_case) && a->n_sets)
     return xd_cli_usage("--set is not accepted: the case is the file's", NULL,
-                        usage_text);
+                        usage);
   if (is_case && a->out_path)
     return xd_cli_usage("case prints to stdout: -o is not accepted", NULL,
-                        usage_text);
+                        usage);
+  if (a->stats && !is_run && !is_rerun)
+    return xd_cli_usage("--stats is for run and rerun (static solves one "
+                        "linear system, with no integrator to count)",
+                        NULL, usage);
   if (is_rerun && !a->out_path)
-    return xd_cli_usage("rerun needs -o NEW.h5", NULL, usage_text);
+    return xd_cli_usage("rerun needs -o NEW.h5", NULL, usage);
   return 0;
 }
 
@@ -315,6 +340,8 @@ static int run_pass(const xd_cli_case_run *r, const xd_params *p,
   XD_TRY(xd_output_write_validity(o->out, &v, err));
   XD_TRY(xd_output_close(&o->out, err));
   if (!r->quiet) print_summary(o->pass, o->beam, wall, r->path);
+  if (r->stats) xd_cli_print_stats(stdout, "solver statistics",
+                                   &o->pass->stats, xd_solver_of(p));
   return XD_OK;
 }
 
@@ -426,7 +453,7 @@ int xd_cli_run_case(const xd_cli_case_run *r, xd_params *p, xd_error *err) {
   if (rc == XD_OK && (p->longterm.cycles > 0 || r->restart_path)) {
     xd_cli_run lt = {p,       o.beam,     o.geom,          r->c,
                      r->case_file, r->path, r->cmdline, r->restart_path,
-                     r->case_path, r->quiet};
+                     r->case_path, r->quiet, r->stats};
     rc = xd_cli_run_longterm(&lt, err);
   } else if (rc == XD_OK) {
     rc = run_pass(r, p, &o, err);
@@ -447,9 +474,11 @@ static int do_command(const cli_args *a, int argc, char **argv) {
   if (rc == XD_OK && strcmp(a->command, "check") == 0)
     rc = build_run(s.c, s.rec.table_text, s.rec.table_len, &p, &s.o, &err);
   if (rc == XD_OK && strcmp(a->command, "check") == 0) {
-    printf("# source %s\n", xd_case_source(s.c));
-    xd_params_print(stdout, &p);
-    print_derived(&p);
+    if (!a->quiet) { /* --quiet: the exit status is the answer */
+      printf("# source %s\n", xd_case_source(s.c));
+      xd_params_print(stdout, &p);
+      print_derived(&p);
+    }
     cleanup(&s);
     return 0;
   }
@@ -472,7 +501,8 @@ static int do_command(const cli_args *a, int argc, char **argv) {
     if (strcmp(a->command, "static") != 0) {
       xd_cli_case_run r = {s.c,       s.rec.case_file, s.rec.table_text,
                            s.rec.table_len, path,     s.cmdline,
-                           a->restart, a->case_path,   a->quiet};
+                           a->restart, a->case_path,   a->quiet,
+                           a->stats};
       rc = xd_cli_run_case(&r, &p, &err);
     } else {
       rc = build_run(s.c, s.rec.table_text, s.rec.table_len, &p, &s.o, &err);
@@ -502,7 +532,8 @@ int main(int argc, char **argv) {
     fputs(usage_text, stdout);
     return 0;
   }
-  if (strcmp(cmd, "--version") == 0 || strcmp(cmd, "version") == 0) {
+  if (strcmp(cmd, "--version") == 0 || strcmp(cmd, "-V") == 0 ||
+      strcmp(cmd, "version") == 0) {
     printf("crossdyn %s (git %s)\n", xd_version(), xd_git_commit());
     return 0;
   }
@@ -511,7 +542,9 @@ int main(int argc, char **argv) {
       fputs(keys_usage, stdout);
       return 0;
     }
-    if (argc > 2) return xd_cli_usage("keys takes no arguments", argv[2], usage_text);
+    for (int i = 2; i < argc; ++i) /* --quiet: the reference is the output */
+      if (strcmp(argv[i], "--quiet") != 0 && strcmp(argv[i], "-q") != 0)
+        return xd_cli_usage("keys takes no arguments", argv[i], keys_usage);
     xd_case_keys_markdown(stdout);
     return 0;
   }

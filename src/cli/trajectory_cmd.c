@@ -10,7 +10,7 @@
 #include "cli/measure_cmd.h"
 #include "crossdyn/trajectory_io.h"
 
-static const char usage[] =
+static const char trajectory_usage[] =
     "usage: crossdyn trajectory REC.h5|REC.csv -o TRAJ.h5 [--case CASE]\n"
     "                           [--set KEY=VALUE]...\n"
     "\n"
@@ -83,9 +83,9 @@ static int run(const xd_cli_measure_args *a, traj_state *S, xd_error *err) {
 
 int xd_cli_trajectory(int argc, char **argv) {
   xd_cli_measure_args a;
-  int code = xd_cli_measure_parse(argc, argv, usage, &a);
+  int code = xd_cli_measure_parse(argc, argv, trajectory_usage, &a);
   if (code == 0 && a.n_inputs != 1)
-    code = xd_cli_usage("trajectory takes one record", NULL, usage);
+    code = xd_cli_usage("trajectory takes one record", NULL, trajectory_usage);
   if (code == 0 && !(a.cmdline = xd_cli_join_args(argc, argv))) code = 1;
   if (code == 0) {
     xd_error err;
