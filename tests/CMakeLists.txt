@@ -181,3 +181,13 @@ add_test(NAME paraview
                  $<TARGET_FILE:crossdyn_cli> ${CMAKE_CURRENT_BINARY_DIR}/paraview)
 set_tests_properties(paraview PROPERTIES LABELS slow TIMEOUT 900
                      SKIP_RETURN_CODE 77)
+
+# The bash completion (scripts/bash-completion/crossdyn): COMPREPLY for
+# --set KEY=VALUE with '=' in COMP_WORDBREAKS, --fit lists, predict, *.ini
+# for a CASE; with bash-completion's _init_completion too when installed.
+add_test(NAME completion
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_completion.sh
+                 ${CMAKE_SOURCE_DIR}/scripts/bash-completion/crossdyn
+                 $<TARGET_FILE:crossdyn_cli>
+                 ${CMAKE_CURRENT_BINARY_DIR}/completion)
+set_tests_properties(completion PROPERTIES LABELS unit TIMEOUT 60)
