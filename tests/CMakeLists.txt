@@ -53,6 +53,20 @@ add_test(NAME measuring_run
                  $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR})
 set_tests_properties(measuring_run PROPERTIES LABELS unit TIMEOUT 300)
 
+# The tensionless bed (docs/model.md B1-B5): crossdyn static against the
+# continuum closed forms of validation/tensionless_closed_forms.py, the
+# bilateral bed where nothing lifts, bad input (tests/test_tensionless.py;
+# about 3 s), and the closed forms' own checks (about 4 s).
+add_test(NAME tensionless
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_tensionless.py
+                 $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR})
+set_tests_properties(tensionless PROPERTIES LABELS unit TIMEOUT 300)
+add_test(NAME tensionless_closed_forms
+         COMMAND /usr/bin/python3
+                 ${CMAKE_SOURCE_DIR}/validation/test_tensionless_closed_forms.py)
+set_tests_properties(tensionless_closed_forms PROPERTIES LABELS unit
+                     TIMEOUT 300)
+
 # A run rebuilt from its file alone (crossdyn case, crossdyn rerun) and a
 # --restart that checks the case (tests/test_reproduce.py, h5py).
 add_test(NAME reproduce

@@ -63,7 +63,7 @@ import re
 import sys
 import tokenize
 
-ITEMS = "SGKLM"
+ITEMS = "SGKLMB"
 NOTES = os.path.join("docs", "model-notes.md")
 
 CITE_ROOTS = ["src", "include", "tests", "validation", "docs", "bench",
@@ -71,10 +71,10 @@ CITE_ROOTS = ["src", "include", "tests", "validation", "docs", "bench",
 CITE_FILES = ["README.md"]
 TEXT_EXT = (".c", ".h", ".py", ".md", ".ini", ".sh", ".txt", ".cmake")
 
-LABEL = re.compile(r"\b([SGKLM])([0-9]+)\b(?:\s*-\s*([SGKLM])?([0-9]+)\b)?")
+LABEL = re.compile(r"\b([SGKLMB])([0-9]+)\b(?:\s*-\s*([SGKLMB])?([0-9]+)\b)?")
 AFTER_NOTES = re.compile(
-    r"model-notes'?\s+((?:[SGKLM][0-9]+(?:\s*-\s*[SGKLM]?[0-9]+)?"
-    r"(?:\s*(?:,|and)\s*(?=[SGKLM][0-9]))?)+)")
+    r"model-notes'?\s+((?:[SGKLMB][0-9]+(?:\s*-\s*[SGKLMB]?[0-9]+)?"
+    r"(?:\s*(?:,|and)\s*(?=[SGKLMB][0-9]))?)+)")
 EQ = re.compile(r"\beqs?\.\s*\(([0-9]+)\)((?:\s*(?:-|,|and|/)\s*\([0-9]+\))*)",
                 re.I)
 EQ_MORE = re.compile(r"(-|,|and|/)\s*\(([0-9]+)\)")
@@ -103,7 +103,7 @@ def read_notes(repo):
             head = m.group(2)
             if len(m.group(1)) == 2:
                 section = head
-            h = re.match(r"([SGKLM][0-9]+)\.\s", head)
+            h = re.match(r"([SGKLMB][0-9]+)\.\s", head)
             if h:
                 items.add(h.group(1))
             h = re.match(r"Anchor ([0-9]+)\.\s", head)
@@ -357,7 +357,7 @@ def check_map(repo, items, anchors, rows):
     fails, gaps, cache, have = [], [], {}, set()
     for ln, cells in rows:
         label = cells[0]
-        m = re.match(r"^(?:([SGKLM][0-9]+)|anchor ([0-9]+))$", label)
+        m = re.match(r"^(?:([SGKLMB][0-9]+)|anchor ([0-9]+))$", label)
         if not m:
             fails.append("%s:%d: map row '%s': expected an item or 'anchor n'"
                          % (NOTES, ln, label))
@@ -441,7 +441,7 @@ LINT = [
     (re.compile(r"\bequations?\s+\(?[0-9]+"), "equation n"),
 ]
 BARE_EQ = re.compile(
-    r"(?<![\w.'])\(([0-9]{1,2})(?:\)|,\s*[SGKLM][0-9]|\s+with\b)")
+    r"(?<![\w.'])\(([0-9]{1,2})(?:\)|,\s*[SGKLMB][0-9]|\s+with\b)")
 
 
 def lint_hits(where):

@@ -87,31 +87,31 @@ const xd_key xd_case_keys[] = {
       "bilateral: the bed pushes and pulls (the paper's); tensionless: it "
       "pushes only, k max(0, w - g) with damping in contact, the rail "
       "hanging under hanging_mass over a gap g",
-      "docs/model.md, tensionless bed (B1-B4)"),
+      "model-notes B1-B4"),
     {"track", "hanging_mass", XD_KIND_QUANTITY, "kg/m", "auto", 1,
      XD_RANGE_NONNEG, 0.0, 0.0, OFF(track.hanging_mass), 0, NULL,
      "mass per length whose weight a tensionless bed carries: the rail and "
      "its sleepers (auto = mass_per_length)",
-     "docs/model.md, tensionless bed (B2)"},
+     "model-notes B2"},
     Q("track", "bed_smoothing", "m", "1 um", XD_RANGE_POSITIVE, 0.0,
       track.bed_smoothing,
       "width of the tensionless bed's regularised contact (ida, cvode, "
       "arkode): exact outside |w - g| < bed_smoothing",
-      "docs/model.md, tensionless bed (B3)"),
+      "model-notes B3"),
     Q("track", "void_start", "m", "0 m", XD_RANGE_NONNEG, 0.0,
       track.void_start, "start of a prescribed void under the rail",
-      "docs/model.md, tensionless bed (B5)"),
+      "model-notes B5"),
     Q("track", "void_end", "m", "0 m", XD_RANGE_NONNEG, 0.0, track.void_end,
-      "end of the prescribed void", "docs/model.md, tensionless bed (B5)"),
+      "end of the prescribed void", "model-notes B5"),
     Q("track", "void_depth", "m", "0 m", XD_RANGE_NONNEG, 0.0,
       track.void_depth,
       "depth of the prescribed void, the gap g between the rail's rest "
       "position and the bed (0 = none; needs bed = tensionless)",
-      "docs/model.md, tensionless bed (B5)"),
+      "model-notes B5"),
     E("track", "void_shape", void_words, "cosine", track.void_shape,
       "cosine: g = depth (1 - cos 2 pi s)/2 over the void (C1); "
       "rectangular: the full depth at the nodes inside",
-      "docs/model.md, tensionless bed (B5)"),
+      "model-notes B5"),
     /* [vehicle] */
     Q("vehicle", "wheel_load", "N", NULL, XD_RANGE_POSITIVE, 0.0,
       vehicle.wheel_load, "static wheel force F_0", "Table 1; model-notes S3"),
