@@ -10,9 +10,9 @@ Independent truths:
   either side of a point load on a light rail, a rail hanging over a void
   under its weight, with a load that does not close it and with one that
   does. `crossdyn static` solves the exact law (the active set) on a 60 m
-  track at dx = 4 mm (beta L = 38: the pinned ends are far; finer cells
-  lose more to the rounding of the band matrix, whose bending entries
-  EI/dx^4 swamp k: 1.5e-4 at 2 mm, 3e-3 at 1 mm, measured); its rail
+  track at dx = 4 mm (beta L = 38: the pinned ends are far; the error is
+  about 1e-6 there, while finer cells lose more to the rounding of the
+  fourth difference, which grows as dx^-4: 3e-5 at 2 mm, measured); its rail
   position must match the closed form to 1e-4 of the largest deflection,
   and the ends of contact to one cell, within 12 m of the load (18 m from
   the pinned ends, where their own line has decayed to e^-11 of q/k). A rectangular void's edges lie on

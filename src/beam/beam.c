@@ -434,16 +434,20 @@ int xd_beam_self_weight_line(const xd_beam *b, double *ws, xd_error *err) {
 }
 
 /* The static rail on the tensionless bed (B1-B4): Newton on
- *   R(z) = K z + r c(z) - F = 0,  J = K + diag(r dc/dz) = K_b + diag(r k h),
- * from the bilateral solution. Each node's state is lifted (d <= -e), in
- * the smoothing (|d| < e) or in contact (d >= e); where no node is in the
- * smoothing the law is linear, and a step that leaves every state as it
- * was has solved it (e = 0: the active-set method, finite). Otherwise
- * Newton converges quadratically: stop at a step below 1e-8 of the
- * deflection (the band solve's own rounding is about cond(K) 1e-16). */
+ *   R(z) = F - K_b z - r k z - r c(z) = 0,  J = K_b + diag(r k h),
+ * from the bilateral solution. The residual takes the bending from the
+ * moments (xd_beam_apply_bending) and the bed apart: in the band matrix the
+ * bending entries EI/dx^4 swamp k (at dx = 5 mm, k keeps 3 digits), so the
+ * matrix only preconditions and the iteration refines to the accuracy of
+ * the moments. Each node's state is lifted (d <= -e), in the smoothing
+ * (|d| < e) or in contact (d >= e); with e = 0 it is the active-set method.
+ * Done when no state changed and the step is below 1e-12 of the
+ * deflection (or, where no state changed in 200 steps and the step stays
+ * at the rounding's level, 1e-9). */
 static int static_tensionless(const xd_beam *b, const double *F, double eps,
                               double *z, const double *ws, double *d,
-                              unsigned char *state, xd_error *err) {
+                              unsigned char *state, double *bend,
+                              xd_error *err) {
   const size_t N = b->n_cells, n = N - 1;
   double *J = d + 3 * n, *R = J + n;
   xd_band *band = NULL;
@@ -451,14 +455,11 @@ static int static_tensionless(const xd_beam *b, const double *F, double eps,
   for (size_t i = 0; rc == XD_OK && i < n; ++i) z[i + 1] = F[i];
   if (rc == XD_OK) rc = xd_band_solve(band, z + 1, err);
   xd_band_destroy(&band);
-  double scale = 0.0;
+  double scale = 0.0, step = INFINITY, size = 0.0;
   for (size_t p = 0; p <= N; ++p) scale = fmax(scale, fabs(ws[p]));
   for (int it = 0; rc == XD_OK; ++it) {
-    if (it == 200)
-      return xd_error_set(err, XD_ERR_SOLVER,
-                          "static: the tensionless bed's contact did not "
-                          "settle in 200 Newton steps");
-    size_t changed = 0, smooth = 0, acting = 0;
+    size_t changed = 0, acting = 0;
+    xd_beam_apply_bending(b, z, bend);
     for (size_t i = 0; i < n; ++i) {
       const size_t p = i + 1;
       double dz;
@@ -467,30 +468,31 @@ static int static_tensionless(const xd_beam *b, const double *F, double eps,
       const double dd = z[p] + ws[p] - b->gap[p];
       const unsigned char st = dd <= -eps ? 0 : (dd >= eps ? 2 : 1);
       changed += it == 0 || st != state[i];
-      smooth += st == 1;
       acting += c != 0.0;
       state[i] = st;
-      double Kz = d[i] * z[p];
-      if (i >= 1) Kz += d[n + i - 1] * z[p - 1];
-      if (i >= 2) Kz += d[2 * n + i - 2] * z[p - 2];
-      if (i + 1 < n) Kz += d[n + i] * z[p + 1];
-      if (i + 2 < n) Kz += d[2 * n + i] * z[p + 2];
-      R[i] = -(Kz + b->r[p] * c - F[i]);
+      R[i] = F[i] - (bend[p] + b->r[p] * b->k[p] * z[p] + b->r[p] * c);
       J[i] = d[i] + b->r[p] * dz;
     }
-    if (!acting) break; /* the bilateral solution holds: in contact over no
-                           gap everywhere */
-    if (it > 0 && !changed && !smooth) break; /* the last step solved it */
+    if (!acting) break; /* the bilateral solution holds (B4): in contact
+                           over no gap everywhere */
+    if (!changed && step <= 1e-12 * size) break;
+    if (it == 200) {
+      if (!changed && step <= 1e-9 * size) break;
+      return xd_error_set(err, XD_ERR_SOLVER,
+                          "static: the tensionless bed's contact did not "
+                          "settle in 200 Newton steps (last step %.3g m of "
+                          "%.3g m, %zu nodes changed contact)",
+                          step, size, changed);
+    }
     rc = xd_band_create(n, J, d + n, d + 2 * n, &band, err);
     if (rc == XD_OK) rc = xd_band_solve(band, R, err);
     xd_band_destroy(&band);
-    double step = 0.0, size = scale;
+    step = 0.0, size = scale;
     for (size_t i = 0; rc == XD_OK && i < n; ++i) {
       z[i + 1] += R[i];
       step = fmax(step, fabs(R[i]));
       size = fmax(size, fabs(z[i + 1]));
     }
-    if (rc == XD_OK && smooth && !changed && step <= 1e-8 * size) break;
   }
   return rc;
 }
@@ -504,20 +506,21 @@ int xd_beam_static_bed(const xd_beam *b, size_t n_load, const size_t *nodes,
       for (size_t p = 0; p <= N; ++p) ws[p] = 0.0;
     return xd_beam_static(b, n_load, nodes, w, P, z, err);
   }
-  double *d = xd_calloc(6 * n + N + 1, sizeof *d, err);
+  double *d = xd_calloc(6 * n + 2 * (N + 1), sizeof *d, err);
   unsigned char *state = d ? xd_calloc(n, 1, err) : NULL;
   if (!state) {
     free(d);
     return XD_ERR_NOMEM;
   }
-  double *F = d + 5 * n, *line = F + n;
+  double *F = d + 5 * n, *line = F + n, *bend = line + N + 1;
   for (size_t l = 0; l < n_load; ++l)
     if (nodes[l] >= 1 && nodes[l] <= N - 1)
       F[nodes[l] - 1] += P * w[l] / b->dx; /* line load, eq. (5) */
   int rc = xd_beam_self_weight_line(b, line, err);
   if (rc == XD_OK) rc = xd_beam_stiffness_diagonals(b, d, d + n, d + 2 * n, err);
   for (size_t p = 0; p <= N; ++p) z[p] = 0.0;
-  if (rc == XD_OK) rc = static_tensionless(b, F, eps, z, line, d, state, err);
+  if (rc == XD_OK) rc = static_tensionless(b, F, eps, z, line, d, state, bend,
+                                            err);
   z[0] = z[N] = 0.0;
   if (rc == XD_OK && ws)
     for (size_t p = 0; p <= N; ++p) ws[p] = line[p];
