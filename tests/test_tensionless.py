@@ -21,6 +21,9 @@ Independent truths:
   hangs 0.29 mm under its weight, the wheel lifts it at most 0.09 mm) a
   tensionless pass and a static solve equal the bilateral ones to 1e-12 of
   each dataset's largest value (the law adds exactly 0.0 there).
+- the regularised law's limit: a pass over a void with bed_smoothing 4 um
+  and 0.25 um agree to 1e-5 in the peak force and 1e-4 in the support load
+  (rtol 1e-8; measured 3e-8 and 2.7e-5).
 - bad input: `gap` without `tensionless`, a negative hanging mass or void
   depth, a void outside the track, a void on a bilateral bed, a solver
   without the tensionless bed exit 2 naming the key and write nothing.
@@ -175,6 +178,28 @@ def main():
         check(n > 0 and worst <= 1e-12,
               "%s: tensionless = bilateral with no gap and no lift-off, %d "
               "datasets, worst %.1e (tolerance 1e-12)" % (cmd[0], n, worst))
+
+    # the regularisation's limit (B3): a pass over a 6 m void 3 mm deep at
+    # rtol 1e-8, bed_smoothing 4 um against 0.25 um (16 times narrower)
+    res = []
+    for e in ("4um", "0.25um"):
+        name = "smooth-%s.h5" % e
+        r = crossdyn(exe, ["run", "-o", name, "--quiet", "--set",
+                           "track.bed=tensionless", "--set",
+                           "track.void_start=117m", "--set",
+                           "track.void_end=123m", "--set",
+                           "track.void_depth=3mm", "--set", "solver.rtol=1e-8",
+                           "--set", "track.bed_smoothing=" + e], d)
+        check(r.returncode == 0, "pass over a void, bed_smoothing %s" % e)
+        with h5py.File(os.path.join(d, name), "r") as f:
+            res.append((f["/pass/contact_force"][()].max(),
+                        f["/pass/support_load_max"][()]))
+    dF = abs(res[0][0] - res[1][0]) / res[1][0]
+    dq = np.max(np.abs(res[0][1] - res[1][1])) / np.max(res[1][1])
+    check(dF <= 1e-5 and dq <= 1e-4,
+          "bed_smoothing 4 um against 0.25 um: peak contact force %.1e, "
+          "support load envelope %.1e of its largest (tolerances 1e-5, 1e-4)"
+          % (dF, dq))
 
     # bad input: exit 2, the key named, nothing written
     bad = [
