@@ -126,3 +126,13 @@ if(TARGET validate_graded_mesh)
   set_tests_properties(validation_graded_lifecycle PROPERTIES
                        LABELS "validation;slow" TIMEOUT 1800)
 endif()
+
+# The hanging sleeper's signature (issue #25 item 6): the default case over a
+# 6 m void on the tensionless bed against the bilateral bed, through the
+# virtual sensor and the trajectory (validation/void_signature.py; ~20 s).
+add_test(NAME validation_void_signature
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/void_signature.py
+                 $<TARGET_FILE:crossdyn_cli>
+                 ${CMAKE_BINARY_DIR}/validation/void_signature)
+set_tests_properties(validation_void_signature PROPERTIES
+                     LABELS validation TIMEOUT 900)

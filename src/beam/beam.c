@@ -442,8 +442,8 @@ int xd_beam_self_weight_line(const xd_beam *b, double *ws, xd_error *err) {
  * the moments. Each node's state is lifted (d <= -e), in the smoothing
  * (|d| < e) or in contact (d >= e); with e = 0 it is the active-set method.
  * Done when no state changed and the step is below 1e-12 of the
- * deflection (or, where no state changed in 200 steps and the step stays
- * at the rounding's level, 1e-9). */
+ * deflection or 1e-3 e (or, where no state changed in 200 steps and the
+ * step stays at the rounding's level, 1e-9 of the deflection). */
 static int static_tensionless(const xd_beam *b, const double *F, double eps,
                               double *z, const double *ws, double *d,
                               unsigned char *state, double *bend,
@@ -475,7 +475,10 @@ static int static_tensionless(const xd_beam *b, const double *F, double eps,
     }
     if (!acting) break; /* the bilateral solution holds (B4): in contact
                            over no gap everywhere */
-    if (!changed && step <= 1e-12 * size) break;
+    /* with e > 0 Newton may circle in the smoothing, where h has kinks
+     * (its second derivative jumps at |d| = e): a step below 1e-3 e is
+     * below the law's own resolution */
+    if (!changed && (step <= 1e-12 * size || step <= 1e-3 * eps)) break;
     if (it == 200) {
       if (!changed && step <= 1e-9 * size) break;
       return xd_error_set(err, XD_ERR_SOLVER,

@@ -169,9 +169,9 @@ static void fold_block(xd_pass *p, const double *k, const double *eta,
  * is linear over the span; a cubic through the ends' values and slopes
  * where the contact opens or closes inside it). */
 static void fold_span_bed(xd_pass *p, const double *k, const double *eta,
-                          const xd_pass_span *sp) {
+                          const xd_pass_span *sp, size_t i0, size_t m) {
   const double h = sp->h, e = p->bed_eps;
-  for (size_t i = 0; i < sp->count; ++i) {
+  for (size_t i = i0; i < i0 + m; ++i) {
     const size_t f = sp->first + i;
     double q[2], qt[2];
     for (int j = 0; j < 2; ++j) {
@@ -202,10 +202,31 @@ static void fold_span_bed(xd_pass *p, const double *k, const double *eta,
   }
 }
 
+/* Whether the law is linear over the span at nodes i0 .. i0 + m - 1 of
+ * the span: in contact over no gap at both ends (B4), so that the
+ * bilateral fold is exact there (the ends are held: no bed acts). */
+static int span_linear(const xd_pass *p, const xd_pass_span *sp, size_t i0,
+                       size_t m) {
+  for (size_t i = i0; i < i0 + m; ++i) {
+    const size_t f = sp->first + i;
+    if (f == 0 || f + 1 >= p->n_nodes) continue;
+    const double ws = p->bed_ws[f];
+    if (p->bed_gap[f] != 0.0 || !(sp->z[0][i] + ws >= p->bed_eps) ||
+        !(sp->z[1][i] + ws >= p->bed_eps))
+      return 0;
+  }
+  return 1;
+}
+
 void xd_pass_fold_span(xd_pass *p, const double *k, const double *eta,
                        const xd_pass_span *sp) {
-  if (p->bed_ws) {
-    fold_span_bed(p, k, eta, sp);
+  if (p->bed_ws) { /* block by block: the bilateral fold where linear */
+    for (size_t i0 = 0; i0 < sp->count; i0 += XD_FOLD_BLOCK) {
+      size_t m = sp->count - i0;
+      if (m > XD_FOLD_BLOCK) m = XD_FOLD_BLOCK;
+      if (span_linear(p, sp, i0, m)) fold_block(p, k, eta, sp, i0, m);
+      else fold_span_bed(p, k, eta, sp, i0, m);
+    }
     return;
   }
   for (size_t i0 = 0; i0 < sp->count; i0 += XD_FOLD_BLOCK) {
