@@ -12,8 +12,14 @@
  *      rail by Hetényi's w(0) in a slow pass that runs from the coarse part
  *      of a graded mesh through its ramp into the fine zone; one that does
  *      not refuses the mesh as bad input naming [track] dx_max;
+ *   6. a solver that declares the tensionless bed (XD_SOLVER_TENSIONLESS)
+ *      runs a slow pass over a void with finite results, and the rail over
+ *      the void hangs open before and after the wheel and closes under it
+ *      as the static rail does (xd_beam_static_bed, the exact law, with the
+ *      load at each node of the run);
  * and the capability rules hold through the API (xd_pass_run). */
 #include <stdio.h>
+#include <stdlib.h>
 
 #include "xd_test_util.h"
 
@@ -242,11 +248,85 @@ static void graded_quasi_static(const xd_solver_type *type,
   xd_free_run(&f.r);
 }
 
+/* 6. A 4 m cosine void 2 mm deep at 8-12 m (the straight fixture, model-notes
+ * B1-B5), the slow pass of 3 (2 m/s, no bed damping, no wheel mass): the
+ * rail's largest and smallest deflection at the void's centre are the
+ * static rail's over the load positions (a node every dx of the run, the
+ * exact law): the rail hangs open over the void with the load at the run's
+ * ends (z = 0.49 mm, the void's bottom at z = g - w_s = 1.71 mm) and
+ * closes it under the load (3.1 mm). The tolerance 3e-3 of the largest covers what a slow pass
+ * adds to the static rail: the dynamics, (v/v_cr)^2 ~ 5e-5, the load
+ * between nodes (B-spline, Hertz), the regularised law of width 1 um
+ * (5e-4 of the gap), the wheel mass where a solver needs one (measured:
+ * at most 1.1e-3, every solver). Every series and envelope is finite, and
+ * on the intact bed (x <= 6 m) no node lifts: the envelopes stay within the
+ * bilateral rail's self-weight line (deflection_min > -w_s). */
+static void tensionless_void(const xd_solver_type *type, const char *contact) {
+  const char *const extra[] = {"vehicle.unsprung_mass=0 kg",
+                               "vehicle.speed=2 m/s",
+                               "track.bed_viscosity=0 kN*s/mm^2",
+                               "track.bed=tensionless",
+                               "track.void_start=8 m",
+                               "track.void_end=12 m",
+                               "track.void_depth=2 mm", NULL};
+  if (!(type->caps & XD_SOLVER_TENSIONLESS)) {
+    print_message("%-14s %-5s no tensionless bed\n", type->name, contact);
+    return;
+  }
+  fixture f;
+  run_case(type, contact, extra, &f);
+  const xd_pass *p = f.r.pass;
+  const xd_beam *b = f.r.beam;
+  assert_true(xd_beam_is_tensionless(b));
+  assert_true(p->n_t > 10);
+  for (size_t i = 0; i < p->n_t; ++i)
+    assert_true(isfinite(p->contact_force[i] + p->rail_displacement[i] +
+                         p->wheel_displacement[i]));
+  const size_t n = xd_beam_num_nodes(b), c = xd_beam_nearest_node(b, 10.0);
+  for (size_t i = 0; i < n; ++i)
+    assert_true(isfinite(p->support_load_max[i] + p->deflection_max[i] +
+                         p->deflection_min[i]));
+  /* the static rail at the void's centre, the load at each node of the run */
+  double *z = calloc(2 * n, sizeof *z), *ws = z + n;
+  assert_non_null(z);
+  xd_error err;
+  xd_error_clear(&err);
+  double zmin = INFINITY, zmax = -INFINITY, w = 1.0;
+  for (size_t j = xd_beam_nearest_node(b, f.p.vehicle.x_start);
+       xd_beam_x(b, j) <= f.p.vehicle.x_end + 1e-9; ++j) {
+    assert_int_equal(xd_beam_static_bed(b, 1, &j, &w, f.p.vehicle.wheel_load,
+                                        0.0, z, ws, &err),
+                     XD_OK);
+    zmin = fmin(zmin, z[c]), zmax = fmax(zmax, z[c]);
+  }
+  const double g = xd_beam_gap_c(b)[c];
+  assert_true(zmin + ws[c] < g && zmax + ws[c] > g); /* open, then closed */
+  const double emax = fabs(p->deflection_max[c] - zmax) / zmax,
+               emin = fabs(p->deflection_min[c] - zmin) / zmax;
+  int lifted = 0;
+  for (size_t i = 1; i + 1 < n; ++i)
+    if (xd_beam_x(b, i) <= 6.0) lifted += !(p->deflection_min[i] > -ws[i]);
+  print_message("%-14s %-5s void: centre max %.4g mm (static %.4g), min %.4g "
+                "mm (static %.4g), gap %.3g mm: %.2e, %.2e of the largest "
+                "(tolerance 3e-3)\n",
+                type->name, contact, 1e3 * p->deflection_max[c], 1e3 * zmax,
+                1e3 * p->deflection_min[c], 1e3 * zmin, 1e3 * (g - ws[c]),
+                emax, emin);
+  if (!(emax <= 3e-3 && emin <= 3e-3 && lifted == 0))
+    fail_msg("%s/%s: over the void the rail's deflection at the centre "
+             "differs from the static rail's by %.3g (largest), %.3g "
+             "(smallest) of the largest; %d nodes of the intact bed lifted",
+             type->name, contact, emax, emin, lifted);
+  free(z);
+  xd_free_run(&f.r);
+}
+
 static void test_massless(void **s) { (void)s, for_every_solver(massless_constant_load); }
 static void test_uniform(void **s) { (void)s, for_every_solver(uniform_envelopes); }
 static void test_hetenyi(void **s) { (void)s, for_every_solver(hetenyi_quasi_static); }
 static void test_finite(void **s) { (void)s, for_every_solver(outputs_finite); }
 static void test_graded(void **s) { (void)s, for_every_solver(graded_quasi_static); }
+static void test_tensionless(void **s) { (void)s, for_every_solver(tensionless_void); }
 
 /* The registry itself: unique names, found by name, the case key's words in
  * the same order. */
@@ -317,6 +397,7 @@ int main(void) {
       cmocka_unit_test(test_hetenyi),
       cmocka_unit_test(test_finite),
       cmocka_unit_test(test_graded),
+      cmocka_unit_test(test_tensionless),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

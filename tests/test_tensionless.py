@@ -24,9 +24,18 @@ Independent truths:
 - the regularised law's limit: a pass over a void with bed_smoothing 4 um
   and 0.25 um agree to 1e-5 in the peak force and 1e-4 in the support load
   (rtol 1e-8; measured 3e-8 and 2.7e-5).
+- newmark-paper's active set (the exact law, e = 0): on
+  cases/paper-consistent.ini (no gap, no lift-off) every /pass dataset
+  equals the bilateral bed's bit for bit; over a 4 m void 2 mm deep just
+  past the nose it differs from IDA with rigid contact by not much more
+  than the two solvers differ on the bilateral bed (the snapped wheel's
+  own difference, measured alike: at most 2x it plus 1e-3 of the largest
+  value); its static initial state over the void is `crossdyn static`'s
+  (the exact law) bit for bit.
 - bad input: `gap` without `tensionless`, a negative hanging mass or void
-  depth, a void outside the track, a void on a bilateral bed, a solver
-  without the tensionless bed exit 2 naming the key and write nothing.
+  depth, a void outside the track, a void on a bilateral bed exit 2 naming
+  the key and write nothing. (Every registered solver runs on the
+  tensionless bed, so none is left to refuse it.)
 """
 import os
 import subprocess
@@ -109,6 +118,176 @@ def contact_ends(x, f):
     on = f[right] > 0.0
     xs = x[right] - X0
     return xs[1:][on[1:] != on[:-1]]
+
+
+def read_pass(path):
+    with h5py.File(path, "r") as f:
+        p = f["/pass"]
+        out = {k: p[k][()] for k in ("x", "x_contact", "contact_force",
+                                     "rail_displacement", "deflection_max",
+                                     "deflection_min", "support_load_max")}
+        out["stats"] = {k: int(p["solver_stats/" + k][()])
+                        for k in ("steps", "nonlin_iters", "lin_setups")}
+    return out
+
+
+def differences(a, b, lo, hi):
+    """newmark (a) against IDA (b) over the wheel's x_c and the nodes x in
+    [lo, hi]: the series at newmark's contact points (IDA's interpolated),
+    the envelopes node by node. Returns {name: (max |a - b|, scale)}."""
+    xc = a["x_contact"]
+    m = (xc >= lo) & (xc <= hi)
+    x = a["x"]
+    n = (x >= lo) & (x <= hi)
+    out = {}
+    for k in ("rail_displacement", "contact_force"):
+        v = np.interp(xc, b["x_contact"], b[k])
+        out[k] = (np.max(np.abs(a[k] - v)[m]), np.max(np.abs(v[m])))
+    for k in ("deflection_max", "deflection_min", "support_load_max"):
+        out[k] = (np.max(np.abs(a[k] - b[k])[n]), np.max(np.abs(b[k][n])))
+    return out
+
+
+def newmark_paper(exe, src, d):
+    """newmark-paper on the tensionless bed (docs/model.md, the active set)."""
+    case = os.path.join(src, "cases", "paper-consistent.ini")
+    same = os.path.join(src, "scripts", "same_results.py")
+
+    # (1) no gap, no lift-off: the bilateral bed's pass, bit for bit
+    outs = []
+    for bed in ("bilateral", "tensionless"):
+        name = "nm-%s.h5" % bed
+        r = crossdyn(exe, ["run", case, "-o", name, "--quiet", "--set",
+                           "track.bed=" + bed], d)
+        check(r.returncode == 0, "newmark-paper on the %s bed runs (%s)"
+              % (bed, r.stderr.strip()[:160]))
+        outs.append(os.path.join(d, name))
+    r = subprocess.run([sys.executable, same] + outs, capture_output=True,
+                       text=True, timeout=120)
+    check(r.returncode == 0,
+          "newmark-paper, paper-consistent.ini: tensionless = bilateral bit "
+          "for bit (%s)" % r.stdout.strip().splitlines()[-1][:160])
+
+    # newmark-paper takes the exact law (XD_SOLVER_EXACT_BED): the case's
+    # bed_smoothing changes none of its results over a void, and the
+    # pass's support load takes e = 0 too: in the snapshots, a node off the
+    # bed within 50 um of it (where e = 50 um would give it a force) has
+    # the support load k (0 - w_s) exactly (w_s = w - z of `crossdyn
+    # static`)
+    void = ["track.void_start=18m", "track.void_end=22m",
+            "track.void_depth=2mm", "track.bed=tensionless"]
+    vargs = []
+    for s in void:
+        vargs += ["--set", s]
+    outs = []
+    for e in ("1um", "50um"):
+        name = "nm-smooth-%s.h5" % e
+        r = crossdyn(exe, ["run", case, "-o", name, "--quiet", "--set",
+                           "output.field_interval=1ms", "--set",
+                           "track.bed_smoothing=" + e] + vargs, d)
+        check(r.returncode == 0, "newmark-paper over a void, bed_smoothing "
+              "%s, runs (%s)" % (e, r.stderr.strip()[:160]))
+        outs.append(os.path.join(d, name))
+    r = subprocess.run([sys.executable, same] + outs, capture_output=True,
+                       text=True, timeout=120)
+    check(r.returncode == 0,
+          "newmark-paper over a void: bed_smoothing 1 um and 50 um give the "
+          "same results bit for bit (%s)"
+          % r.stdout.strip().splitlines()[-1][:160])
+    r = crossdyn(exe, ["static", case, "-o", "nm-ws.h5", "--quiet"] + vargs,
+                 d)
+    check(r.returncode == 0, "static over the void runs")
+    with h5py.File(os.path.join(d, "nm-ws.h5"), "r") as f:
+        ws = f["/static/rail_position"][()] - f["/static/deflection"][()]
+        gap = f["/static/gap"][()]
+    with h5py.File(outs[1], "r") as f:
+        z, q = f["/pass/fields/z"][()], f["/pass/fields/support_load"][()]
+    dd = z + ws - gap
+    near = (dd < 0.0) & (dd > -50e-6)
+    near[:, 0] = near[:, -1] = False
+    kb = 0.016e6 / 1e-3  # N/m^2: the case's 0.016 kN/mm^2
+    err = np.max(np.abs(q + kb * ws)[near]) / np.max(np.abs(q)) \
+        if near.any() else np.inf
+    check(near.sum() > 100 and err <= 1e-12,
+          "newmark-paper's support load off the bed: %d snapshot nodes "
+          "within 50 um of it carry -k w_s to %.1e of the largest (the "
+          "exact law; tolerance 1e-12)" % (near.sum(), err))
+
+    # (2) a void of 4 m, 2 mm deep (cosine), 1 m past the nose (17 m),
+    # against IDA with rigid contact. The wheel runs from 17.5 m: the rigid
+    # wheel's impulse at the nose kink costs IDA ~30 s at this tolerance
+    # and is no part of the bed. IDA at atol_velocity 1e-6 m/s, where its
+    # rigid contact force is smooth (tests/test_solvers.c). On the
+    # bilateral bed the two differ by the snapped wheel's own error
+    # (newmark-paper's contact force runs ~2.5 % above IDA's here, its
+    # deflection with it): the tensionless difference may be at most twice
+    # that, plus 1e-3 of the largest value (measured: 1.1-1.3 times it).
+    void = void[:3]
+    window = ["vehicle.x_start=17.5m", "vehicle.x_end=25m"]
+    ida = ["solver.method=ida", "solver.contact=rigid",
+           "solver.atol_velocity=1e-6m/s"]
+    res = {}
+    for bed, extra in (("bilateral", []), ("tensionless", void)):
+        for solver, sets in (("newmark", []), ("ida", ida)):
+            name = "void-%s-%s.h5" % (solver, bed)
+            args = ["run", case, "-o", name, "--quiet"]
+            for s in window + ["track.bed=" + bed] + extra + sets:
+                args += ["--set", s]
+            r = crossdyn(exe, args, d)
+            check(r.returncode == 0, "%s on the %s bed, 17.5-25 m, runs (%s)"
+                  % (solver, bed, r.stderr.strip()[:160]))
+            res[(solver, bed)] = read_pass(os.path.join(d, name))
+    bil = differences(res[("newmark", "bilateral")],
+                      res[("ida", "bilateral")], 18.0, 24.5)
+    ten = differences(res[("newmark", "tensionless")],
+                      res[("ida", "tensionless")], 18.0, 24.5)
+    for k in bil:
+        db, scale = bil[k]
+        dt = ten[k][0]
+        check(dt <= 2.0 * db + 1e-3 * scale,
+              "void pass, newmark-paper against IDA rigid, %s over 18-24.5 "
+              "m: %.3g on the tensionless bed, %.3g on the bilateral one "
+              "(ratio %.2f; tolerance 2x + %.3g)"
+              % (k, dt, db, dt / db, 1e-3 * scale))
+    st = res[("newmark", "tensionless")]["stats"]
+    check(st["nonlin_iters"] > 0 and st["lin_setups"] > 0,
+          "void pass: newmark-paper's active set changes contact: %d steps, "
+          "%d repeated solves (%.3f solves per step), %d refactorisations"
+          % (st["steps"], st["nonlin_iters"],
+             1.0 + st["nonlin_iters"] / st["steps"], st["lin_setups"]))
+
+    # (3) the static initial state is `crossdyn static`'s (the exact law),
+    # bit for bit: with the wheel over the void's centre (the void closed
+    # under it) and 4 m before the void (the rail hanging over it, open)
+    for x0, closed in ((20.0, True), (14.0, False)):
+        args = []
+        for s in void + ["vehicle.x_start=%gm" % x0,
+                         "vehicle.x_end=%gm" % (x0 + 0.5),
+                         "track.bed=tensionless"]:
+            args += ["--set", s]
+        r1 = crossdyn(exe, ["run", case, "-o", "nm-init.h5", "--quiet",
+                            "--set", "output.field_interval=1ms"] + args, d)
+        r2 = crossdyn(exe, ["static", case, "-o", "nm-static.h5",
+                            "--quiet"] + args, d)
+        check(r1.returncode == 0 and r2.returncode == 0,
+              "newmark-paper from %g m and its static state run (%s%s)"
+              % (x0, r1.stderr.strip()[:80], r2.stderr.strip()[:80]))
+        with h5py.File(os.path.join(d, "nm-init.h5"), "r") as a, \
+                h5py.File(os.path.join(d, "nm-static.h5"), "r") as b:
+            t0 = a["/pass/fields/t_field"][0]
+            z0 = a["/pass/fields/z"][0]
+            zs = b["/static/deflection"][()]
+            x = b["/static/x"][()]
+            w, g = b["/static/rail_position"][()], b["/static/gap"][()]
+        e = np.max(np.abs(z0 - zs)) / np.max(np.abs(zs))
+        inside = (x > 18.0) & (x < 22.0)
+        n_open = int(np.sum(w[inside] < g[inside]))
+        check(t0 == 0.0 and e <= 1e-12 and (n_open == 0) == closed,
+              "newmark-paper's static initial state, wheel at %g m = "
+              "crossdyn static: %.1e of the largest (tolerance 1e-12); the "
+              "void %s (%d of its %d nodes open)"
+              % (x0, e, "closed" if closed else "open", n_open,
+                 int(np.sum(inside))))
 
 
 def main():
@@ -201,6 +380,8 @@ def main():
           "support load envelope %.1e of its largest (tolerances 1e-5, 1e-4)"
           % (dF, dq))
 
+    newmark_paper(exe, src, d)
+
     # bad input: exit 2, the key named, nothing written
     bad = [
         (["settlement.settlement_in_geometry=gap"], "settlement_in_geometry"),
@@ -211,8 +392,6 @@ def main():
           "track.void_end=110 m"], "void_depth"),
         (["track.bed=tensionless", "track.void_depth=1 mm",
           "track.void_start=100 m", "track.void_end=300 m"], "void_end"),
-        (["track.bed=tensionless", "solver.method=newmark-paper",
-          "solver.contact=rigid", "track.dx_max=10 mm"], "tensionless"),
     ]
     for sets, key in bad:
         out = os.path.join(d, "bad.h5")

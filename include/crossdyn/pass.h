@@ -94,7 +94,8 @@ typedef struct {
   double progress_x0, progress_x1, progress_last;
   /** @} */
   /** @{ set by xd_pass_run on a tensionless bed (NULL on a bilateral one):
-   * the self-weight line w_s, the gap and the law's width, so that the
+   * the self-weight line w_s, the gap and the law's width (0 for a solver
+   * with XD_SOLVER_EXACT_BED, else bed_smoothing), so that the
    * support load is the bed's force less its self-weight share, k (f(z +
    * w_s - g) - w_s) + eta h z_t (docs/model.md, B1-B4) */
   const double *bed_ws, *bed_gap;

@@ -130,8 +130,13 @@ enum {
                                      the wheel's mass on the diagonal) */
   XD_SOLVER_GRADED = 1u << 6,     /**< runs on a graded mesh ([track]
                                      dx_max > dx; model-notes M1-M5) */
-  XD_SOLVER_TENSIONLESS = 1u << 7 /**< runs on a tensionless bed ([track]
-                                     bed = tensionless; B1-B5) */
+  XD_SOLVER_TENSIONLESS = 1u << 7, /**< runs on a tensionless bed ([track]
+                                      bed = tensionless; B1-B5) */
+  XD_SOLVER_EXACT_BED = 1u << 8    /**< takes the tensionless bed's exact
+                                      law (e = 0, an active set; B3), not
+                                      the regularised one of [track]
+                                      bed_smoothing: the pass's support
+                                      load takes e = 0 too */
 };
 
 /** A solver's run function: one pass of params on the beam and geometry,

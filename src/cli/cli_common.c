@@ -143,6 +143,11 @@ void xd_cli_print_stats(FILE *f, const char *title, const xd_solver_stats *st,
     fprintf(f, "  error test failures          = %ld\n", st->err_test_fails);
     fprintf(f, "  restarts (nose kink)         = %ld\n", st->restarts);
   }
+  if (fixed && (st->nonlin_iters || st->lin_setups)) {
+    /* newmark-paper's active set on a tensionless bed (B1-B4) */
+    fprintf(f, "  active-set repeated solves   = %ld\n", st->nonlin_iters);
+    fprintf(f, "  refactorisations (set)       = %ld\n", st->lin_setups);
+  }
   fprintf(f, "  last step                    = %.6g s\n", st->last_step);
   if (!fixed) fprintf(f, "  last order                   = %d\n", st->last_order);
 }

@@ -233,7 +233,11 @@ int xd_pass_run(const xd_params *params, const xd_beam *beam,
     XD_TRY(xd_beam_self_weight_line(beam, out->bed_buf, err));
     out->bed_ws = out->bed_buf;
     out->bed_gap = xd_beam_gap_c(beam);
-    out->bed_eps = xd_beam_bed_smoothing(beam);
+    /* the law the solver integrates (B3): the exact one (e = 0) for a
+     * solver with XD_SOLVER_EXACT_BED, else the case's bed_smoothing */
+    out->bed_eps = (type->caps & XD_SOLVER_EXACT_BED)
+                       ? 0.0
+                       : xd_beam_bed_smoothing(beam);
   }
   out->progress_x0 = params->vehicle.x_start;
   out->progress_x1 = params->vehicle.x_end;

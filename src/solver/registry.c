@@ -8,7 +8,10 @@
 /* The rows: name, capabilities, run function, summary. Adding a solver is
  * one line here (and its source file). */
 #define XD_SOLVER_ROWS(ROW)                                                   \
-  ROW("newmark-paper", XD_SOLVER_RIGID | XD_SOLVER_FIXED_STEP, xd_newmark_run, \
+  ROW("newmark-paper",                                                         \
+      XD_SOLVER_RIGID | XD_SOLVER_FIXED_STEP | XD_SOLVER_TENSIONLESS |         \
+          XD_SOLVER_EXACT_BED,                                                 \
+      xd_newmark_run,                                                          \
       "the paper's trapezoidal Newmark scheme, wheel snapped to the nearest "  \
       "node (S5-S7)")                                                          \
   ROW("ida",                                                                   \

@@ -10,13 +10,32 @@
  *   z_{k+1} = A^{-1} b_k + F_C A^{-1} e_j / dx,
  * with F_C from the wheel and sprung-mass equations at t_{k+1}, which are
  * scalar and linear. This is algebraically the corrected eq. (28) (S7: with
- * H_T and 4/dt), without refactorising anything at every step. */
+ * H_T and 4/dt), without refactorising anything at every step.
+ *
+ * On a tensionless bed (model-notes B1-B4) the scheme takes the exact law
+ * (e = 0: f = max(0, d), h = 1 for d >= 0, 0 below; B3) by an active set
+ * per step. The row of node p is the bilateral row plus r_p c_p, c = k (f(d)
+ * - d - g) + eta (h - 1) z_t, d = z + w_s - g (B2, B4), affine in z_{k+1}
+ * for a given contact set:
+ *   in contact:  c = -k g               (A as bilateral, b + r k g)
+ *   off it:      c = -k (z + w_s) - eta z_t
+ *                                       (A loses r k and a1 r eta on its
+ *                                        diagonal, b loses r eta (a1 z_k +
+ *                                        zd_k) and gains r k w_s)
+ * (r = 1: the scheme runs on a uniform grid only). Each step solves the
+ * set of the last step's end, recomputes every node's d from the new z
+ * and repeats until no node changes (at most XD_NM_ACTIVE_SET_MAX
+ * solves). A is refactorised only when the set differs from that of the
+ * factorisation held; with every node in contact the bilateral A is used,
+ * and over no gap b is the bilateral b, so that the step is the bilateral
+ * step bit for bit (B4). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "core/clock_impl.h"
 #include "beam/band_impl.h"
+#include "beam/bed_impl.h"
 #include "solver/solvers_impl.h"
 #include "crossdyn/vehicle.h"
 
@@ -32,11 +51,42 @@ typedef struct {
   double *u, *g;        /* interior solves, N - 1 (stored at node offset) */
   double *zE;           /* geometry error at the nodes */
   double z_S, zd_S, zdd_S; /* sprung mass */
+  /* the tensionless bed (B1-B4; NULL/0 on a bilateral one) */
+  int tensionless;
+  const double *k, *gap; /* N + 1 each: the bed's k, the gap g */
+  double *ws;            /* N + 1: the self-weight line (B2) */
+  double *zn;            /* N + 1: the trial z_{k+1} of the active set */
+  unsigned char *on;     /* N + 1: the contact set being solved (1: d >= 0) */
+  unsigned char *on_A;   /* N + 1: the set A_set was factorised for */
+  xd_band *A_set;        /* A of on_A (NULL: none yet) */
+  long resolves, refactors; /* the active set's repeated solves and the
+                               factorisations for a changed set */
 } nm_state;
+
+/* At most this many solves per step for the active set. */
+#define XD_NM_ACTIVE_SET_MAX 50
 
 static void nm_free(nm_state *s) {
   xd_band_destroy(&s->A);
+  xd_band_destroy(&s->A_set);
   free(s->z);
+  free(s->ws);
+  free(s->on);
+}
+
+/* B1-B4: the arrays of the active set and the self-weight line. */
+static int nm_setup_bed(nm_state *s, xd_error *err) {
+  const size_t nn = s->N + 1;
+  s->tensionless = 1;
+  s->k = xd_beam_stiffness_c(s->beam);
+  s->gap = xd_beam_gap_c(s->beam);
+  s->ws = xd_calloc(2 * nn, sizeof(double), err);
+  if (!s->ws) return XD_ERR_NOMEM;
+  s->zn = s->ws + nn;
+  s->on = xd_calloc(2 * nn, 1, err);
+  if (!s->on) return XD_ERR_NOMEM;
+  s->on_A = s->on + nn;
+  return xd_beam_self_weight_line(s->beam, s->ws, err);
 }
 
 static int nm_setup(nm_state *s, xd_error *err) {
@@ -53,11 +103,62 @@ static int nm_setup(nm_state *s, xd_error *err) {
   double *d = xd_calloc(3 * n, sizeof *d, err);
   if (!d) return XD_ERR_NOMEM;
   int rc = xd_beam_stiffness_diagonals(s->beam, d, d + n, d + 2 * n, err);
+  if (rc == XD_OK && xd_beam_is_tensionless(s->beam))
+    rc = nm_setup_bed(s, err);
   const double *m = xd_beam_mass_c(s->beam), *eta = xd_beam_viscosity_c(s->beam);
   for (size_t i = 0; i < n; ++i) d[i] += s->a0 * m[i + 1] + s->a1 * eta[i + 1];
   if (rc == XD_OK) rc = xd_band_create(n, d, d + n, d + 2 * n, &s->A, err);
   free(d);
   return rc;
+}
+
+/* B3 with e = 0: node p is in contact when d = z + w_s - g >= 0 (as
+ * xd_bed_f's d >= e). Returns how many of nodes 1..N-1 change in `on`
+ * (the first at *first), and sets them. */
+static size_t nm_contact_set(nm_state *s, const double *z, size_t *first) {
+  size_t changed = 0;
+  for (size_t p = 1; p < s->N; ++p) {
+    const double d = z[p] + s->ws[p] - s->gap[p];
+    const unsigned char st = d >= 0.0;
+    if (st == s->on[p]) continue;
+    if (!changed++) *first = p;
+    s->on[p] = st;
+  }
+  return changed;
+}
+
+/* The effective matrix of the set `on`: the bilateral A when every node is
+ * in contact, else A_set, refactorised only when `on` differs from the set
+ * it holds. Off contact a node's diagonal loses r k and a1 r eta (B1). */
+static int nm_matrix(nm_state *s, const xd_band **A, xd_error *err) {
+  const size_t N = s->N, n = N - 1;
+  size_t off = 0;
+  for (size_t p = 1; p < N; ++p) off += !s->on[p];
+  if (!off) {
+    *A = s->A;
+    return XD_OK;
+  }
+  if (s->A_set && memcmp(s->on + 1, s->on_A + 1, n) == 0) {
+    *A = s->A_set;
+    return XD_OK;
+  }
+  xd_band_destroy(&s->A_set);
+  double *d = xd_calloc(3 * n, sizeof *d, err);
+  if (!d) return XD_ERR_NOMEM;
+  int rc = xd_beam_stiffness_diagonals(s->beam, d, d + n, d + 2 * n, err);
+  const double *m = xd_beam_mass_c(s->beam), *eta = xd_beam_viscosity_c(s->beam);
+  for (size_t i = 0; i < n; ++i) {
+    const size_t p = i + 1;
+    d[i] = s->on[p] ? d[i] + (s->a0 * m[p] + s->a1 * eta[p])
+                    : (d[i] - s->k[p]) + s->a0 * m[p];
+  }
+  if (rc == XD_OK) rc = xd_band_create(n, d, d + n, d + 2 * n, &s->A_set, err);
+  free(d);
+  if (rc != XD_OK) return rc;
+  memcpy(s->on_A, s->on, N + 1);
+  ++s->refactors;
+  *A = s->A_set;
+  return XD_OK;
 }
 
 /* S6: derivatives of the geometry along the wheel path at node j. */
@@ -69,32 +170,55 @@ static void nm_geometry(const nm_state *s, size_t j, double *z, double *zd,
   *zdd = v * v * (s->zE[j + 1] - 2.0 * s->zE[j] + s->zE[j - 1]) / (dx * dx);
 }
 
-/* Initial state: static deflection under F_0 at x_start, or rest (29). */
+/* Initial state: static deflection under F_0 at x_start, or rest (29). On
+ * a tensionless bed the static state takes the scheme's exact law (B3, e =
+ * 0), and the contact set starts as that state's. */
 static int nm_initial(nm_state *s, size_t j, xd_error *err) {
   const size_t nn = s->N + 1;
   memset(s->z, 0, 3 * nn * sizeof(double));
   s->z_S = s->zd_S = s->zdd_S = 0.0;
   if (s->par->solver.initial_state == XD_INIT_STATIC) {
     const double w = 1.0;
-    XD_TRY(xd_beam_static(s->beam, 1, &j, &w, s->veh.F_0, s->z, err));
+    if (s->tensionless)
+      XD_TRY(xd_beam_static_bed(s->beam, 1, &j, &w, s->veh.F_0, 0.0, s->z,
+                                NULL, err));
+    else
+      XD_TRY(xd_beam_static(s->beam, 1, &j, &w, s->veh.F_0, s->z, err));
     s->z_S = s->z[j] + s->zE[j]; /* suspension at rest: z_S = z_U */
+  }
+  if (s->tensionless) {
+    size_t first = 0;
+    for (size_t p = 1; p < s->N; ++p) s->on[p] = 1;
+    (void)nm_contact_set(s, s->z, &first);
   }
   return XD_OK;
 }
 
-/* One step k -> k+1 with the wheel at node j; returns F_C at t_{k+1}. */
-static int nm_step(nm_state *s, size_t j, double *F_out, xd_error *err) {
+/* The step k -> k+1 with the wheel at node j, for the matrix A of the
+ * contact set `on` (on a bilateral bed: every node in contact): the
+ * interior solves u, g and the contact force F_C and sprung mass z_S at
+ * t_{k+1}, so that z_{k+1} = u + F g. Nothing of the state is changed. */
+static int nm_solve(nm_state *s, const xd_band *A, size_t j, double *F_out,
+                    double *S_out, xd_error *err) {
   const size_t N = s->N;
   const double *m = xd_beam_mass_c(s->beam), *eta = xd_beam_viscosity_c(s->beam);
   const double a0 = s->a0, a1 = s->a1, a2 = s->a2, dx = s->dx;
-  /* b_k = M (a0 z + a2 zd + zdd) + H (a1 z + zd), interior nodes */
+  /* b_k = M (a0 z + a2 zd + zdd) + H (a1 z + zd), interior nodes; on a
+   * tensionless bed less r c's constant part (B4): + r k g in contact
+   * (nothing over no gap), and off it without the bed's damping, + r k w_s */
   for (size_t p = 1; p < N; ++p) {
-    s->u[p] = m[p] * (a0 * s->z[p] + a2 * s->zd[p] + s->zdd[p]) +
-              eta[p] * (a1 * s->z[p] + s->zd[p]);
+    if (!s->tensionless || s->on[p]) {
+      s->u[p] = m[p] * (a0 * s->z[p] + a2 * s->zd[p] + s->zdd[p]) +
+                eta[p] * (a1 * s->z[p] + s->zd[p]);
+      if (s->tensionless && s->gap[p] != 0.0) s->u[p] += s->k[p] * s->gap[p];
+    } else {
+      s->u[p] = m[p] * (a0 * s->z[p] + a2 * s->zd[p] + s->zdd[p]) +
+                s->k[p] * s->ws[p];
+    }
     s->g[p] = 0.0;
   }
   s->g[j] = 1.0 / dx; /* the contact force as a line load on node j, (5) */
-  XD_TRY(xd_band_solve2(s->A, s->u + 1, s->g + 1, err));
+  XD_TRY(xd_band_solve2(A, s->u + 1, s->g + 1, err));
   /* node j: z_j = u_j + g_j F; Newmark velocity and acceleration, (25)-(27) */
   double gj = s->g[j];
   double zdd0 = a0 * (s->u[j] - s->z[j]) - a2 * s->zd[j] - s->zdd[j];
@@ -104,7 +228,7 @@ static int nm_step(nm_state *s, size_t j, double *F_out, xd_error *err) {
   /* wheel on the rail, S4: z_U = z_j + z_E; F_C = F_susp - m_U zdd_U.
    * Affine in the unknowns (F, S = z_S at k+1): q = q0 + qF F + qS S. */
   const xd_vehicle *veh = &s->veh;
-  double F;
+  double F, S = 0.0;
   if (!veh->sprung) {
     F = (veh->F_0 - veh->m_U * (zdd0 + zEdd)) / (1.0 + veh->m_U * a0 * gj);
   } else {
@@ -124,22 +248,67 @@ static int nm_step(nm_state *s, size_t j, double *F_out, xd_error *err) {
     double r20 = -veh->F_0 + veh->m_S * zddS0 + veh->m_U * zddU0;
     double det = r1F * r2S - r1S * r2F;
     F = (-r10 * r2S + r1S * r20) / det;
-    double S = (-r1F * r20 + r2F * r10) / det;
+    S = (-r1F * r20 + r2F * r10) / det;
+  }
+  *F_out = F;
+  *S_out = S;
+  return XD_OK;
+}
+
+/* The solved step into the state: z_{k+1} = u + F g, then (25)-(27). */
+static void nm_commit(nm_state *s, double F, double S) {
+  const double a0 = s->a0, a1 = s->a1, a2 = s->a2;
+  if (s->veh.sprung) {
     double zdd_S = a0 * (S - s->z_S) - a2 * s->zd_S - s->zdd_S;
     s->zd_S = a1 * (S - s->z_S) - s->zd_S;
     s->zdd_S = zdd_S;
     s->z_S = S;
   }
-  /* all nodes: z_{k+1} = u + F g, then (25)-(27) */
-  for (size_t p = 1; p < N; ++p) {
+  for (size_t p = 1; p < s->N; ++p) {
     double znew = s->u[p] + F * s->g[p];
     double zdd = a0 * (znew - s->z[p]) - a2 * s->zd[p] - s->zdd[p];
     s->zd[p] = a1 * (znew - s->z[p]) - s->zd[p];
     s->zdd[p] = zdd;
     s->z[p] = znew;
   }
-  *F_out = F;
-  return XD_OK;
+}
+
+/* One step k -> k+1 with the wheel at node j (t, x_c: t_{k+1} and the
+ * contact point, for the message); returns F_C at t_{k+1}. On a
+ * tensionless bed, the active set (B1, B3 with e = 0): from the set of
+ * z_k, solve, take each node's contact from the new z, and repeat until
+ * no node changes. */
+static int nm_step(nm_state *s, size_t j, double t, double x_c,
+                   double *F_out, xd_error *err) {
+  double F = 0.0, S = 0.0;
+  if (!s->tensionless) {
+    XD_TRY(nm_solve(s, s->A, j, &F, &S, err));
+    nm_commit(s, F, S);
+    *F_out = F;
+    return XD_OK;
+  }
+  size_t changed = 0, first = 0;
+  for (int it = 0; it < XD_NM_ACTIVE_SET_MAX; ++it) {
+    const xd_band *A = NULL;
+    if (it > 0) ++s->resolves; /* counted beyond the step's first solve */
+    XD_TRY(nm_matrix(s, &A, err));
+    XD_TRY(nm_solve(s, A, j, &F, &S, err));
+    s->zn[0] = s->zn[s->N] = 0.0;
+    for (size_t p = 1; p < s->N; ++p) s->zn[p] = s->u[p] + F * s->g[p];
+    changed = nm_contact_set(s, s->zn, &first);
+    if (!changed) {
+      nm_commit(s, F, S);
+      *F_out = F;
+      return XD_OK;
+    }
+  }
+  return xd_error_set(err, XD_ERR_SOLVER,
+                      "newmark-paper: the tensionless bed's contact set did "
+                      "not settle in %d solves at t = %.9g s, contact at x = "
+                      "%.6g m (%zu nodes still changing, the first at x = "
+                      "%.6g m)",
+                      XD_NM_ACTIVE_SET_MAX, t, x_c, changed,
+                      xd_beam_x(s->beam, first));
 }
 
 /* The wheel follows node j: z_U = z_j + z_E, and its acceleration is the
@@ -202,7 +371,7 @@ int xd_newmark_run(const xd_params *par, const xd_beam *beam,
   for (; rc == XD_OK && step <= n_steps; ++step) {
     double t = (double)step * s.dt, x_c = x0 + v * t, F = 0.0;
     j = xd_beam_nearest_node(beam, x_c);
-    rc = nm_step(&s, j, &F, err);
+    rc = nm_step(&s, j, t, x_c, &F, err);
     if (rc == XD_OK) rc = nm_fold(&s, sink, t, x_c, err);
     if (rc == XD_OK && !isfinite(F + s.z_S))
       rc = xd_error_set(err, XD_ERR_SOLVER,
@@ -217,6 +386,10 @@ int xd_newmark_run(const xd_params *par, const xd_beam *beam,
   memset(&st, 0, sizeof st);
   st.steps = n_steps;
   st.last_step = s.dt;
+  /* the active set (tensionless bed): its repeated solves and the
+   * factorisations of A for a changed set (0 on a bilateral bed) */
+  st.nonlin_iters = s.resolves;
+  st.lin_setups = s.refactors;
   nm_free(&s);
   sink->ops->finish(sink->ctx, &st, xd_wall_seconds() - t0);
   return rc;
