@@ -5,7 +5,9 @@
 usage: /usr/bin/python3 validation/table5_chain.py CROSSDYN OUTDIR
 
 For the laws `paper` and `paper-gradual`, on the default case
-(cases/reference.ini): the lifecycle to 2e6 cycles with snapshots at the
+(cases/reference.ini), on the bilateral bed and on the tensionless bed
+with the settlement as a gap (`settlement_in_geometry = gap`, model-notes
+B1-B5; TABLE5_BEDS=bilateral or =tensionless runs one): the lifecycle to 2e6 cycles with snapshots at the
 campaigns' cycles (the new track after its first axle, 1e4 axles, 0.15, 1,
 5, 15, 27.2 Mt at 22.5 t per axle), then at each campaign 4 runs of the
 virtual axle-box sensor with the main job's errors (noise 0.5 m/s^2, bias
@@ -61,7 +63,20 @@ def xd(exe, args, cwd):
     return p.stdout
 
 
-def chain(exe, d, law):
+# The tensionless bed with the settlement as a gap (model-notes B1-B5): the
+# adaptive jumps collapse to single cycles there once sleepers at the edges
+# of the gap switch between bearing and hanging from pass to pass (the
+# support load's envelope changes by its whole size at such a node), so its
+# lifecycle takes the calibration's fixed schedule (docs/longterm.md,
+# "Sleeper voids").
+BEDS = {"bilateral": [],
+        "tensionless": ["--set", "track.bed=tensionless", "--set",
+                        "settlement.settlement_in_geometry=gap", "--set",
+                        "longterm.cycle_jump=geometric", "--set",
+                        "longterm.jump_ratio=0.05"]}
+
+
+def chain(exe, d, law, bed):
     life = "life.h5"
     if os.environ.get("TABLE5_REUSE") and os.path.exists(
             os.path.join(d, "camp.h5")):  # the readings again, same files
@@ -69,7 +84,7 @@ def chain(exe, d, law):
     snaps = ",".join(str(c) for c in sorted(CYCLES)) + ",2000000"
     xd(exe, ["run", "--quiet", "--set", "settlement.law=" + law, "--set",
              "longterm.cycles=2e6", "--set", "longterm.snapshots=2", "--set",
-             "longterm.snapshot_cycles=" + snaps, "-o", life], d)
+             "longterm.snapshot_cycles=" + snaps, "-o", life] + BEDS[bed], d)
     trajs = []
     for i, c in enumerate(CYCLES):
         xd(exe, ["sensor", life, "--cycle", str(c), "--quiet",
@@ -148,10 +163,45 @@ def readings(x, g, mt):
     }
 
 
-def study(exe, out, law):
-    d = os.path.join(out, law)
+def over_life(life, zone):
+    """Per snapshot: the trough's depth at the nose (the settlement levelled
+    on the reference zone, relative to the new track), its extent before and
+    after the nose (where it exceeds 10 % of its largest within 20 m), and
+    the support-load envelope of the snapshot's pass at the nose and its
+    largest 3-8 m from the nose (the side zones)."""
+    with h5py.File(life, "r") as f:
+        P = lambda k: float(f["/input/parameters/" + k][()])  # noqa: E731
+        cyc = f["/longterm/cycle"][()]
+        x = f["/mesh/x"][()] - P("geometry/nose_position")
+        s = f["/longterm/settlement"][()]
+        q = f["/longterm/support_load_max"][()]
+    ref = (x >= zone[0]) & (x <= zone[1])
+    g = s - s[:, ref].mean(axis=1, keepdims=True)
+    g = g - g[0]
+    keep = np.abs(x) <= 20.0
+    side = (np.abs(x) >= 3.0) & (np.abs(x) <= 8.0)
+    j = int(np.argmin(np.abs(x)))
+    out = []
+    for i in range(len(cyc)):
+        gi = np.where(keep, g[i], -np.inf)
+        i_max = int(np.argmax(gi))
+        above = gi > 0.1 * gi[i_max]
+        a = b = i_max
+        while a > 0 and above[a - 1]:
+            a -= 1
+        while b + 1 < len(x) and above[b + 1]:
+            b += 1
+        grown = gi[i_max] > 0.0  # the first snapshot is the reference
+        out.append((cyc[i], cyc[i] * AXLE / 1e9, g[i, j] * 1e3,
+                    -x[a] if grown else np.nan, x[b] if grown else np.nan,
+                    q[i, j] * 1e-3, q[i, side].max() * 1e-3))
+    return out
+
+
+def study(exe, out, law, bed):
+    d = os.path.join(out, law if bed == "bilateral" else law + "-" + bed)
     os.makedirs(d, exist_ok=True)
-    life, camp = chain(exe, d, law)
+    life, camp = chain(exe, d, law, bed)
     with h5py.File(camp, "r") as f:
         xc = f["/campaign/x_from_nose"][()]
         meas = f["/campaign/growth"][()]
@@ -168,7 +218,7 @@ def study(exe, out, law):
             "wheel-path truth": readings(xl, wheel, mt),
             "in band": readings(xc, sim, mt),
             "through the chain": readings(xc, meas, mt)}
-    return cols, wear[-1]
+    return cols, wear[-1], over_life(life, zone)
 
 
 def main():
@@ -184,9 +234,11 @@ def main():
              "nose; paper: theory / measured (model-notes, Table 5 and "
              "section 4). The study's docstring defines every reading.", ""]
     rows = []
-    for law in ("paper", "paper-gradual"):
-        cols, wear = study(exe, out, law)
-        lines += ["## law = %s" % law, "",
+    beds = os.environ.get("TABLE5_BEDS", "bilateral,tensionless").split(",")
+    for law, bed in [(law, bed) for bed in beds
+                     for law in ("paper", "paper-gradual")]:
+        cols, wear, life_rows = study(exe, out, law, bed)
+        lines += ["## law = %s, bed = %s" % (law, bed), "",
                   "| quantity | paper | bed truth | wheel-path truth | in band "
                   "(3-40 m) | through the chain |", "|---|---|---|---|---|---|"]
         for q in PAPER:
@@ -194,7 +246,7 @@ def main():
                                       "in band", "through the chain")]
             lines.append("| %s | %s | %s |" % (q, PAPER[q], " | ".join(
                 "%.3g" % e for e in v)))
-            rows.append([law, q, PAPER[q]] + ["%.6g" % e for e in v])
+            rows.append([law, bed, q, PAPER[q]] + ["%.6g" % e for e in v])
         o_band = cols["in band"]["overall (mm/10 Mt)"]
         o_meas = cols["through the chain"]["overall (mm/10 Mt)"]
         ok = abs(o_meas - o_band) <= 0.1 * abs(o_band)
@@ -205,10 +257,21 @@ def main():
                   "bed's)." % (o_meas, o_band, 100 * (o_meas / o_band - 1),
                                "ok" if ok else "MISSED", wear * 1e3), ""]
         if not ok:
-            FAILS.append(law)
+            FAILS.append(law + ", " + bed)
+        lines += ["Over the life (the bed's settlement, levelled and relative "
+                  "to the new track; side zones 3-8 m from the nose):", "",
+                  "| cycle | Mt | depth at the nose (mm) | extent before (m) "
+                  "| extent after (m) | support load at the nose (kN/m) | "
+                  "largest 3-8 m from it (kN/m) |",
+                  "|---|---|---|---|---|---|---|"]
+        for r in life_rows:
+            lines.append("| %.0f | %.3g | %.3f | %.2f | %.2f | %.2f | %.2f |"
+                         % r)
+        lines.append("")
     with open(os.path.join(out, "table5.csv"), "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["law", "quantity", "paper", "bed_truth", "wheel_path_truth",
+        w.writerow(["law", "bed", "quantity", "paper", "bed_truth",
+                    "wheel_path_truth",
                     "in_band", "through_chain"])
         w.writerows(rows)
     with open(os.path.join(out, "report.md"), "w") as f:
