@@ -111,6 +111,25 @@ def levelled(x, rows, zone):
     return z - z[0]
 
 
+def held(f, x, s):
+    """The settlement line the model uses (K8): s held at the evaluated
+    window's edges [x_start + m/beta, x_end - m/beta] beyond them (the bed
+    outside the wheel's run carries no load in the model; the plain track
+    settles alike, which no axle-box sees). x from the nose."""
+    P = lambda k: float(f["/input/parameters/" + k][()])  # noqa: E731
+    nose = P("geometry/nose_position")
+    m_beta = P("settlement/window_margin") * (
+        4.0 * P("track/bending_stiffness") / P("track/bed_stiffness")) ** 0.25
+    lo = P("vehicle/x_start") + m_beta - nose
+    hi = P("vehicle/x_end") - m_beta - nose
+    inside = (x >= lo) & (x <= hi)
+    a, b = np.argmax(inside), len(x) - 1 - np.argmax(inside[::-1])
+    s = s.copy()
+    s[:, :a] = s[:, a:a + 1]
+    s[:, b + 1:] = s[:, b:b + 1]
+    return s
+
+
 def life_profiles(life, zone):
     with h5py.File(life, "r") as f:
         P = lambda k: float(f["/input/parameters/" + k][()])  # noqa: E731
@@ -118,21 +137,8 @@ def life_profiles(life, zone):
         nose = P("geometry/nose_position")
         x = f["/mesh/x"][()] - nose
         idx = [cyc.index(float(c)) for c in sorted(CYCLES)]
-        s = f["/longterm/settlement"][()][idx]
+        s = held(f, x, f["/longterm/settlement"][()][idx])
         w = f["/longterm/wheel_trajectory"][()][idx]
-        # the settlement line the model uses (K8): held at the evaluated
-        # window's edges [x_start + m/beta, x_end - m/beta] beyond them (the
-        # bed outside the wheel's run carries no load in the model; the
-        # plain track settles alike, which no axle-box sees)
-        m_beta = P("settlement/window_margin") * (
-            4.0 * P("track/bending_stiffness") / P("track/bed_stiffness")) \
-            ** 0.25
-        lo = P("vehicle/x_start") + m_beta - nose
-        hi = P("vehicle/x_end") - m_beta - nose
-        inside = (x >= lo) & (x <= hi)
-        a, b = np.argmax(inside), len(x) - 1 - np.argmax(inside[::-1])
-        s[:, :a] = s[:, a:a + 1]
-        s[:, b + 1:] = s[:, b:b + 1]
     keep = (x >= -20.0) & (x <= 20.0)
     return x[keep], levelled(x, s, zone)[:, keep], levelled(x, w, zone)[:, keep]
 
@@ -164,8 +170,9 @@ def readings(x, g, mt):
 
 
 def over_life(life, zone):
-    """Per snapshot: the trough's depth at the nose (the settlement levelled
-    on the reference zone, relative to the new track), its extent before and
+    """Per snapshot: the trough's depth at the nose (the settlement line,
+    held beyond the window's edges as the bed truth is, levelled on the
+    reference zone, relative to the new track), its extent before and
     after the nose (where it exceeds 10 % of its largest within 20 m), and
     the support-load envelope of the snapshot's pass at the nose and its
     largest 3-8 m from the nose (the side zones)."""
@@ -173,7 +180,7 @@ def over_life(life, zone):
         P = lambda k: float(f["/input/parameters/" + k][()])  # noqa: E731
         cyc = f["/longterm/cycle"][()]
         x = f["/mesh/x"][()] - P("geometry/nose_position")
-        s = f["/longterm/settlement"][()]
+        s = held(f, x, f["/longterm/settlement"][()])
         q = f["/longterm/support_load_max"][()]
     ref = (x >= zone[0]) & (x <= zone[1])
     g = s - s[:, ref].mean(axis=1, keepdims=True)
