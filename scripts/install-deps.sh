@@ -18,7 +18,8 @@ pkgs=(build-essential cmake pkg-config git
       libcmocka-dev libinih-dev libudunits2-dev libmd-dev libliquid-dev
       libopenmpi-dev openmpi-bin libcminpack-dev
       python3 python3-h5py python3-numpy python3-matplotlib \
-      python3-xarray python3-netcdf4 python3-h5netcdf netcdf-bin python3-pip
+      python3-xarray python3-netcdf4 python3-h5netcdf netcdf-bin python3-pip \
+      python3-venv
       help2man doxygen)
 pkgs+=("${extra[@]}")
 missing=()

@@ -187,6 +187,14 @@ add_test(NAME python_package
                  ${CMAKE_SOURCE_DIR}/python/tests/test_package.py
                  $<TARGET_FILE:crossdyn_cli> ${CMAKE_CURRENT_BINARY_DIR}/pypkg)
 set_tests_properties(python_package PROPERTIES LABELS unit TIMEOUT 300)
+# The documented install (docs/python.md, README): its lines verbatim in a
+# fresh venv with the system site packages, then import crossdyn from the
+# venv and crossdyn.open a pass of the CLI (fails without python3-venv).
+add_test(NAME python_install
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_python_install.py
+                 ${CMAKE_SOURCE_DIR} $<TARGET_FILE:crossdyn_cli>
+                 ${CMAKE_CURRENT_BINARY_DIR}/pyinstall)
+set_tests_properties(python_install PROPERTIES LABELS unit TIMEOUT 300)
 # The XDMF sidecars in ParaView's reader (pvpython offscreen; label slow,
 # skipped when python3-paraview is absent: scripts/install-deps.sh
 # --paraview; docs/output.md).
