@@ -459,8 +459,22 @@ def main():
               ds.attrs["group"] == "/" + h5group and
               np.array_equal(ds[var].values, ref))
     idx = crossdyn.open(os.path.dirname(files["sweep_index"]))
-    check("open(sweep dir): the index's cases", idx.attrs["group"] == "/cases"
-          and len(idx.data_vars) > 0)
+    with h5py.File(files["sweep_index"], "r") as f:
+        speed = f["/axes/vehicle.speed"][()]
+        peak = f["/metrics/peak_contact_force"][()]
+        ncase = len(f["/case"][()])
+    check("open(sweep dir): cases, metrics and axes over case",
+          idx.attrs["group"] == "/cases+/metrics+/axes"
+          and "status" in idx and list(idx["case"].values) == list(range(ncase))
+          and np.array_equal(idx["vehicle.speed"].values, speed)
+          and np.array_equal(idx["peak_contact_force"].values, peak))
+    cmp = crossdyn.open(files["compare"])
+    with h5py.File(files["compare"], "r") as f:
+        qs = [q for q in f["compare"] if isinstance(f["compare"][q], h5py.Group)]
+        l2 = [f["compare"][q]["l2"][()] for q in qs]
+    check("open(compare): the scalar metrics over quantity",
+          cmp.attrs["group"] == "/compare" and list(cmp["quantity"].values) == qs
+          and np.array_equal(cmp["l2"].values, l2) and "units" in cmp)
     check_data(crossdyn, files)
     check_writers(crossdyn, files, work)
     print("%d failed" % len(FAILS))
