@@ -21,6 +21,10 @@ Independent truths:
   hangs 0.29 mm under its weight, the wheel lifts it at most 0.09 mm) a
   tensionless pass and a static solve equal the bilateral ones to 1e-12 of
   each dataset's largest value (the law adds exactly 0.0 there).
+- convergence in dx of a pass over a 3 m void 30 mm deep (IDA, Hertz,
+  rtol 1e-8): the peak contact force's observed order from 20, 10, 5 mm
+  within 1..3 (measured 1.63: 338.61, 338.54, 338.52 kN) and its change
+  10 -> 5 mm at most 2e-4.
 - the regularised law's limit: a pass over a void with bed_smoothing 4 um
   and 0.25 um agree to 1e-5 in the peak force and 1e-4 in the support load
   (rtol 1e-8; measured 3e-8 and 2.7e-5).
@@ -357,6 +361,35 @@ def main():
         check(n > 0 and worst <= 1e-12,
               "%s: tensionless = bilateral with no gap and no lift-off, %d "
               "datasets, worst %.1e (tolerance 1e-12)" % (cmd[0], n, worst))
+
+    # convergence in dx of a pass over a void (IDA, Hertz; the default
+    # case at rtol 1e-8): a void 3 m long and 30 mm deep at the nose, over
+    # which the rail hangs through the wheel's impact at the nose (over a
+    # void the wheel closes there, the sampled peak scatters by 1e-3 with
+    # rtol and atol: docs/model.md); the peak contact force at dx 20, 10,
+    # 5 mm, its change 10 -> 5 mm, and the wheel's path's error norm
+    r = crossdyn(exe, ["converge", "--dx", "0.02,0.01,0.005", "--set",
+                       "track.bed=tensionless", "--set",
+                       "track.void_start=118.5m", "--set",
+                       "track.void_end=121.5m", "--set",
+                       "track.void_depth=30mm", "--set", "solver.rtol=1e-8",
+                       "-o", "conv"], d)
+    check(r.returncode == 0, "converge over the void runs (%s)"
+          % r.stderr.strip()[-200:])
+    import csv
+    with open(os.path.join(d, "conv.csv")) as f:
+        F = [float(row["peak_contact_force"]) for row in csv.DictReader(f)
+             if row["param"] == "dx"]
+    if len(F) == 3:
+        order = np.log2((F[0] - F[1]) / (F[1] - F[2]))
+        rel = abs(F[1] - F[2]) / F[2]
+        check(1.0 <= order <= 3.0 and rel <= 2e-4,
+              "pass over the void: peak contact force %.3f, %.3f, %.3f kN at "
+              "dx 20, 10, 5 mm, observed order %.2f (expected 1..3: the "
+              "differences near rtol), change 10 -> 5 mm %.1e (at most 2e-4)"
+              % (1e-3 * F[0], 1e-3 * F[1], 1e-3 * F[2], order, rel))
+    else:
+        check(False, "converge wrote three dx rows (%d)" % len(F))
 
     # the regularisation's limit (B3): a pass over a 6 m void 3 mm deep at
     # rtol 1e-8, bed_smoothing 4 um against 0.25 um (16 times narrower)
