@@ -244,8 +244,15 @@ def main():
     beds = os.environ.get("TABLE5_BEDS", "bilateral,tensionless").split(",")
     for law, bed in [(law, bed) for bed in beds
                      for law in ("paper", "paper-gradual")]:
-        cols, wear, life_rows = study(exe, out, law, bed)
-        lines += ["## law = %s, bed = %s" % (law, bed), "",
+        lines += ["## law = %s, bed = %s" % (law, bed), ""]
+        try:
+            cols, wear, life_rows = study(exe, out, law, bed)
+        except RuntimeError as e:  # reported, and the study exits 1
+            lines += ["The lifecycle failed: `%s`" % str(e).replace("\n", " "),
+                      ""]
+            FAILS.append("%s, %s: %s" % (law, bed, e))
+            continue
+        lines += [
                   "| quantity | paper | bed truth | wheel-path truth | in band "
                   "(3-40 m) | through the chain |", "|---|---|---|---|---|---|"]
         for q in PAPER:
