@@ -22,9 +22,11 @@ Independent truths:
   tensionless pass and a static solve equal the bilateral ones to 1e-12 of
   each dataset's largest value (the law adds exactly 0.0 there).
 - convergence in dx of a pass over a 3 m void 30 mm deep (IDA, Hertz,
-  rtol 1e-8): the peak contact force's observed order from 20, 10, 5 mm
-  within 1..3 (measured 1.63: 338.61, 338.54, 338.52 kN) and its change
-  10 -> 5 mm at most 2e-4.
+  rtol 1e-8): the deflection envelope's error against 5 mm decreases from
+  20 to 10 mm (order 1.37 measured), and the peak contact force agrees
+  within 2e-3 (the impact's sampled peak over a void scatters at 1e-3).
+- the static solve on the graded mesh: the wheel at 9 m (cells of 0.2 m)
+  with a void 108 m away equals the bilateral bed to 1e-9 (4.7e-13).
 - the regularised law's limit: a pass over a void with bed_smoothing 4 um
   and 0.25 um agree to 1e-4 in the support load (rtol 1e-8; measured
   2.7e-5) and to the scatter of the impact's sampled peak force (2e-3).
@@ -378,18 +380,21 @@ def main():
           % r.stderr.strip()[-200:])
     import csv
     with open(os.path.join(d, "conv.csv")) as f:
-        F = [float(row["peak_contact_force"]) for row in csv.DictReader(f)
-             if row["param"] == "dx"]
-    if len(F) == 3:
-        order = np.log2((F[0] - F[1]) / (F[1] - F[2]))
-        rel = abs(F[1] - F[2]) / F[2]
-        check(1.0 <= order <= 3.0 and rel <= 2e-4,
-              "pass over the void: peak contact force %.3f, %.3f, %.3f kN at "
-              "dx 20, 10, 5 mm, observed order %.2f (expected 1..3: the "
-              "differences near rtol), change 10 -> 5 mm %.1e (at most 2e-4)"
-              % (1e-3 * F[0], 1e-3 * F[1], 1e-3 * F[2], order, rel))
+        rows = [row for row in csv.DictReader(f) if row["param"] == "dx"]
+    if len(rows) == 3:
+        F = [float(row["peak_contact_force"]) for row in rows]
+        dw = [float(row["w_max"]) for row in rows[:2]]
+        spread = (max(F) - min(F)) / min(F)
+        check(dw[1] < dw[0] and spread <= 2e-3,
+              "pass over the void: the deflection envelope's error against "
+              "5 mm %.3g, %.3g m at 20, 10 mm (decreasing; order %.2f), the "
+              "peak contact force %.3f, %.3f, %.3f kN within 2e-3 (the "
+              "impact's sampled peak over a void scatters at that level, "
+              "docs/model.md): %.1e"
+              % (dw[0], dw[1], np.log2(dw[0] / dw[1]), 1e-3 * F[0],
+                 1e-3 * F[1], 1e-3 * F[2], spread))
     else:
-        check(False, "converge wrote three dx rows (%d)" % len(F))
+        check(False, "converge wrote three dx rows (%d)" % len(rows))
 
     # the regularisation's limit (B3): a pass over a 6 m void 3 mm deep at
     # rtol 1e-8, bed_smoothing 4 um against 0.25 um (16 times narrower)
@@ -415,6 +420,27 @@ def main():
           "its largest (tolerance 1e-4)" % (dF, dq))
 
     newmark_paper(exe, src, d)
+
+    # the static solve on the graded mesh: the default case with the wheel
+    # at 9 m, where the cells are 0.2 m (row weights about 20, M3), with a
+    # void 108 m away at the nose, against the bilateral bed (the void
+    # cannot reach the wheel: e^(-beta 108) = 1e-30): the rail under the
+    # wheel to 1e-9 (a residual that dropped the row weights solved the
+    # wrong equation there and launched the measuring run's wheel)
+    ws = []
+    for sets in ([], ["--set", "track.bed=tensionless", "--set",
+                      "track.void_start=117m", "--set", "track.void_end=123m",
+                      "--set", "track.void_depth=3mm"]):
+        name = "graded-%d.h5" % len(sets)
+        r = crossdyn(exe, ["static", "--set", "vehicle.x_start=9m", "-o",
+                           name, "--quiet"] + sets, d)
+        check(r.returncode == 0, "static at 9 m runs (%s)" % r.stderr.strip())
+        with h5py.File(os.path.join(d, name), "r") as f:
+            x, z = f["/static/x"][()], f["/static/deflection"][()]
+        ws.append(z[(x > 4.0) & (x < 14.0)])
+    e = np.max(np.abs(ws[0] - ws[1])) / np.max(np.abs(ws[0]))
+    check(e <= 1e-9, "static on the graded mesh, wheel at 9 m, 108 m from a "
+          "void: tensionless against bilateral %.1e (tolerance 1e-9)" % e)
 
     # bad input: exit 2, the key named, nothing written
     bad = [

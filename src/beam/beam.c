@@ -470,7 +470,10 @@ static int static_tensionless(const xd_beam *b, const double *F, double eps,
       changed += it == 0 || st != state[i];
       acting += c != 0.0;
       state[i] = st;
-      R[i] = F[i] - (bend[p] + b->r[p] * b->k[p] * z[p] + b->r[p] * c);
+      /* every row carries r_p (M3): the band's bending row is r_p times
+       * xd_beam_apply_bending's (EI z_xx)_xx */
+      R[i] = F[i] - (b->r[p] * bend[p] + b->r[p] * b->k[p] * z[p] +
+                     b->r[p] * c);
       J[i] = d[i] + b->r[p] * dz;
     }
     if (!acting) break; /* the bilateral solution holds (B4): in contact
