@@ -435,7 +435,8 @@ int xd_beam_self_weight_line(const xd_beam *b, double *ws, xd_error *err) {
 
 /* The static rail on the tensionless bed (B1-B4): Newton on
  *   R(z) = F - K_b z - r k z - r c(z) = 0,  J = K_b + diag(r k h),
- * from the bilateral solution. The residual takes the bending from the
+ * from the bilateral solution z (xd_beam_static's, given). The residual
+ * takes the bending from the
  * moments (xd_beam_apply_bending) and the bed apart: in the band matrix the
  * bending entries EI/dx^4 swamp k (at dx = 5 mm, k keeps 3 digits), so the
  * matrix only preconditions and the iteration refines to the accuracy of
@@ -451,10 +452,7 @@ static int static_tensionless(const xd_beam *b, const double *F, double eps,
   const size_t N = b->n_cells, n = N - 1;
   double *J = d + 3 * n, *R = J + n;
   xd_band *band = NULL;
-  int rc = xd_band_create(n, d, d + n, d + 2 * n, &band, err);
-  for (size_t i = 0; rc == XD_OK && i < n; ++i) z[i + 1] = F[i];
-  if (rc == XD_OK) rc = xd_band_solve(band, z + 1, err);
-  xd_band_destroy(&band);
+  int rc = XD_OK;
   double scale = 0.0, step = INFINITY, size = 0.0;
   for (size_t p = 0; p <= N; ++p) scale = fmax(scale, fabs(ws[p]));
   for (int it = 0; rc == XD_OK; ++it) {
@@ -524,7 +522,9 @@ int xd_beam_static_bed(const xd_beam *b, size_t n_load, const size_t *nodes,
       F[nodes[l] - 1] += P * w[l] / b->dx; /* line load, eq. (5) */
   int rc = xd_beam_self_weight_line(b, line, err);
   if (rc == XD_OK) rc = xd_beam_stiffness_diagonals(b, d, d + n, d + 2 * n, err);
-  for (size_t p = 0; p <= N; ++p) z[p] = 0.0;
+  /* the start: the bilateral solution, which holds as it is in contact
+   * over no gap (B4) */
+  if (rc == XD_OK) rc = xd_beam_static(b, n_load, nodes, w, P, z, err);
   if (rc == XD_OK) rc = static_tensionless(b, F, eps, z, line, d, state, bend,
                                             err);
   z[0] = z[N] = 0.0;
