@@ -17,6 +17,16 @@ Independent truths:
   and the ends of contact to one cell, within 12 m of the load (18 m from
   the pinned ends, where their own line has decayed to e^-11 of q/k). A rectangular void's edges lie on
   cell midpoints, where the lumped bed of each node is wholly in or out.
+- without the hanging mass (hanging_mass = 0) the rail lifts off beyond
+  the contact zone and the pinned ends 30 m away bring it back: the closed
+  form of that finite track (weightless_pinned), to 1e-4 of the largest
+  deflection, and its contact end to 1.5 cells.
+- [track] gap_table (B6): the rectangular void hanging under its weight,
+  given as a table whose steps lie within 1 um of the cell midpoints,
+  against the same closed form (1e-4); a pass with a table reruns from its
+  output alone, the table file moved away, bit for bit (the table is
+  embedded); a negative gap in the table and a table on a bilateral bed
+  exit 2 naming the key (and the table's line).
 - the bilateral bed: with no gap and no lift-off (the reference case's rail
   hangs 0.29 mm under its weight, the wheel lifts it at most 0.09 mm) a
   tensionless pass and a static solve equal the bilateral ones to 1e-12 of
@@ -314,6 +324,18 @@ def main():
           "b = %.4f m (tolerance 1.5 dx)" % (np.round(ends[:2], 4), sol.a,
                                              sol.b))
 
+    # no weight (hanging_mass = 0): only the load holds the rail down, it
+    # lifts off beyond a and the pinned ends bring it back to zero: the
+    # closed form of the whole 60 m track, pinned at both ends
+    P = 1e5
+    sol = cf.weightless_pinned(EI, K, P, L / 2)
+    x, w, f = static(exe, d, "weightless", 0, P)
+    compare("weightless rail, pinned ends 30 m away", x, w, sol.w, L / 2 + 1)
+    ends = contact_ends(x, f)
+    check(len(ends) >= 1 and abs(ends[0] - sol.a) <= 1.5 * DX,
+          "weightless: contact ends at %s m, closed form a = %.4f m "
+          "(tolerance 1.5 dx)" % (np.round(ends[:1], 4), sol.a))
+
     # a void of 2c = 4 m + dx, 5 mm deep, edges on cell midpoints
     c, g0 = 2.0 + DX / 2, 5e-3
     void = ("void_start = %.4f m\nvoid_end = %.4f m\nvoid_depth = %g m\n"
@@ -336,6 +358,74 @@ def main():
           "void closed: contact with the void's bottom ends at %s m, "
           "closed form a = %.4f m (tolerance 1.5 dx)"
           % (np.round(ends[:1], 4), sol.a))
+
+    # [track] gap_table (B6): the rectangular void above as a measured gap,
+    # its steps 2 um wide at the cell midpoints (linear between points, so
+    # every node sees 0 or g0), against the same closed form
+    table = os.path.join(d, "gap.txt")
+    with open(table, "w") as t:
+        t.write("# units: m mm\n0 0\n")
+        for xe, inside in ((X0 - c, False), (X0 + c, True)):
+            a, b = (0.0, g0 * 1e3) if not inside else (g0 * 1e3, 0.0)
+            t.write("%.6f %g\n%.6f %g\n" % (xe - 1e-6, a, xe + 1e-6, b))
+        t.write("%g 0\n" % L)
+    gap = "gap_table = %s\n" % table
+    x, w, f = static(exe, d, "gap_table", 480, 1.0, x0=5.0, void=gap)
+    compare("gap table: void hanging under its weight", x, w,
+            cf.void_hanging(EI, K, q, c, g0).w, 12.0)
+    # embedded: a pass made with the table reruns from its file alone,
+    # the table deleted, to the same datasets bit for bit
+    small = CASE % dict(L=20, dx=0.02, EI=EI, k=K, m=480, P=1e5, x0=5.0,
+                        x1=15.0, g=G,
+                        void="gap_table = %s\n" % table.replace(
+                            "gap.txt", "gap-small.txt"))
+    with open(os.path.join(d, "gap-small.txt"), "w") as t:
+        t.write("0 0\n9 0\n10 0.002\n11 0\n20 0\n")
+    with open(os.path.join(d, "gap-small.ini"), "w") as t:
+        t.write(small)
+    r = crossdyn(exe, ["run", "gap-small.ini", "-o", "gap-pass.h5",
+                       "--quiet"], d)
+    check(r.returncode == 0, "a pass with a gap table runs (%s)"
+          % r.stderr.strip()[-200:])
+    os.rename(os.path.join(d, "gap-small.txt"),
+              os.path.join(d, "gap-small.moved"))
+    r = crossdyn(exe, ["rerun", "gap-pass.h5", "-o", "gap-rerun.h5",
+                       "--quiet"], d)
+    same, n = r.returncode == 0, 0
+    if same:
+        with h5py.File(os.path.join(d, "gap-pass.h5"), "r") as a, \
+                h5py.File(os.path.join(d, "gap-rerun.h5"), "r") as b:
+            for k in ("rail_displacement", "contact_force", "support_load_max",
+                      "deflection_max"):
+                same = same and np.array_equal(a["/pass/" + k][()],
+                                               b["/pass/" + k][()])
+                n += 1
+            same = same and a["/input/gap_table"][()] == \
+                b["/input/gap_table"][()]
+    check(same and n == 4, "gap table embedded: rerun without the file "
+          "gives the pass bit for bit (exit %d, %s)"
+          % (r.returncode, r.stderr.strip()[-200:]))
+    os.rename(os.path.join(d, "gap-small.moved"),
+              os.path.join(d, "gap-small.txt"))
+    # a negative gap in the table, and a table on a bilateral bed: exit 2,
+    # one line naming the key (and the line of the table), nothing written
+    neg = os.path.join(d, "gap-neg.txt")
+    with open(neg, "w") as t:
+        t.write("0 0\n9 0\n10 -0.001\n11 0\n20 0\n")
+    for sets, want in ((["track.gap_table=" + neg], ["[track] gap_table",
+                                                      "line 3"]),
+                       (["track.gap_table=" + table, "track.bed=bilateral"],
+                        ["[track] gap_table", "tensionless"])):
+        args = ["run", "gap-small.ini", "-o", "bad.h5"]
+        for s in sets:
+            args += ["--set", s]
+        r = crossdyn(exe, args, d)
+        check(r.returncode == 2 and all(s in r.stderr for s in want) and
+              len(r.stderr.strip().splitlines()) == 1 and
+              not os.path.exists(os.path.join(d, "bad.h5")),
+              "bad input %s: exit %s, one line naming %s, no file (%s)"
+              % ([s.replace(d, "DIR") for s in sets], r.returncode, want,
+                 r.stderr.strip()[:200]))
 
     # no gap, no lift-off: the bilateral bed's results
     for cmd in (["static"], ["run"]):

@@ -37,6 +37,8 @@ bilateral_point(EI, k, q, P, x)     classical bilateral (pulling) bed
 weitsman(EI, k, q, P)               lift-off on either side of the load
 void_hanging(EI, k, q, c, g0, P)    void |x| < c of depth g0, rail hanging
 void_closed(EI, k, q, c, g0, P)     the same void closed by P for |x| < a
+weightless_pinned(EI, k, P, half)   q = 0: contact near the load only, the
+                                    rest lifted up to pinned ends at +-half
 
 The Weitsman root (Weitsman 1970, J. Appl. Mech. 37, "On foundations that
 react in compression only"), with p = P beta / q (lift-off exists only for
@@ -306,6 +308,70 @@ def weitsman(EI, k, q, P):
     s = Solution(EI, k, q, P, W, segs, c, [A, B], [0.0, 0.0, 0.0],
                  lifted=True, a=A / beta, b=B / beta)
     s.check([+1, -1, +1])
+    return s
+
+
+def _weightless_pinned_solution(A, H, Pb):
+    """Constants for the weightless rail on [0, H] (beta x): contact on
+    [0, A] (4 constants), free span on [A, H] (cubic, 4 constants),
+    u'(0) = 0, u'''(0+) = 2 Pb, u..u''' continuous at A, u = u'' = 0 at the
+    pinned end H; and u(A), the contact's end condition."""
+    segs = [_Exp(0.0, [_L_GROW, _L_DECAY], 0.0), _Poly(A, [0, 1, 2, 3], {})]
+    M = np.zeros((8, 8))
+    rhs = np.zeros(8)
+    for r, m, val in ((0, 1, 0.0), (1, 3, 2.0 * Pb)):
+        M[r, :4] = segs[0].row(0.0, m)[0]
+        rhs[r] = val
+    for m in range(4):
+        M[2 + m, :4] = segs[0].row(A, m)[0]
+        M[2 + m, 4:] = -segs[1].row(A, m)[0]
+    for r, m in ((6, 0), (7, 2)):
+        M[r, 4:] = segs[1].row(H, m)[0]
+    c = np.linalg.solve(M, rhs)
+    coefs = [c[:4], c[4:]]
+    return segs, coefs, float(segs[0].row(A, 0)[0] @ coefs[0])
+
+
+def weightless_pinned(EI, k, P, half):
+    """A weightless rail (q = 0) under P at the middle of a track 2 half
+    long, pinned at both ends (w = w'' = 0 at |x| = half), on a tensionless
+    bed: crossdyn's `simply-supported` track with hanging_mass = 0.  With no
+    weight nothing holds the rail down away from the load, so it lifts off
+    for a < |x| < half (Weitsman's weightless beam: contact only near the
+    load), the free span a cubic that the pinned end brings back to w = 0:
+
+      0 <= x < a    : contact, w = homogeneous (4 constants), w'(0) = 0,
+                      w'''(0+) = P / (2 EI), w >= 0;
+      a <  x < half : free span, EI w'''' = 0 (cubic), w <= 0,
+                      w(half) = w''(half) = 0.
+
+    w .. w''' continuous at a; w(a) = 0 (the contact's end) fixes a, by
+    bisection on [pi/4, pi] / beta to 1e-13.  Everything scales with P (the
+    problem is linear once a is fixed, and a does not depend on P).  As
+    half -> infinity the span's resistance to the contact zone's rotation
+    vanishes and beta a -> pi/2, the infinite weightless beam's contact end
+    (w = w'' = w''' = 0 there).  Diagnostics: a, w0 = w(0), lift = the
+    largest upward displacement (m, > 0) and where it is (x_lift)."""
+    beta = beta_of(EI, k)
+    if not (P > 0 and half * beta > np.pi):
+        raise ValueError("weightless_pinned: needs P > 0 and beta half > pi")
+    W, Pb, H = P * beta / k, 1.0, beta * half
+    A = _bisect(lambda t: _weightless_pinned_solution(t, H, Pb)[2],
+                0.25 * np.pi, np.pi)
+    segs, coefs, _ = _weightless_pinned_solution(A, H, Pb)
+    s = Solution(EI, k, 0.0, P, W, segs, coefs, [A], [0.0, 0.0], a=A / beta,
+                 half=half)
+    for lo, hi, sign, kind in ((0.0, A, 1, "contact"), (A, H, -1, "free span")):
+        xi = np.linspace(lo, hi, 8001)
+        d = sign * s.u(xi)
+        if d.min() < -_SLACK:
+            raise ValueError("weightless_pinned: %s, w has the wrong sign "
+                             "(%.3g W at beta x = %.4g)"
+                             % (kind, d.min(), xi[d.argmin()]))
+    xi = np.linspace(A, H, 20001)
+    u = s.u(xi)
+    s.w0, s.lift = float(s.w(0.0)), float(-W * u.min())
+    s.x_lift = float(xi[u.argmin()] / beta)
     return s
 
 

@@ -21,6 +21,9 @@ the bed law k max(0, w - g) are this file's own.
   limits    see the messages: bilateral case, Weitsman near 2 e^pi and for
             p -> infinity (weightless contact end beta a = pi/2), void with
             c -> 0, the clamped-clamped limit, the closure load.
+  weightless  weightless_pinned (q = 0, pinned ends): ode, cont, the shear
+            jump, w = w'' = 0 at the pinned end, equilibrium with the end
+            reactions, and beta a -> pi/2 as the track grows.
   fd        a brute-force finite-difference active-set solve (this file's
             own) converges to the module's w at O(h^2): max error <= 3e-4 W
             at h = 0.03/beta, error ratio 4 +- 1 on halving h.
@@ -267,10 +270,57 @@ def check_fd():
         check("FD %s: error ratio h -> h/2 (O(h^2): 4)" % name, err[0] / err[1] - 4, 1.0)
 
 
+def check_weightless():
+    """weightless_pinned: the ODE, continuity and the shear jump as for the
+    other solutions, the pinned end (w = w'' = 0 at half, one-sided
+    stencils), equilibrium with the end reactions (int k max(0, w) dx +
+    2 EI w'''(half-) = P, the span's shear the end's reaction), and the
+    limit beta a -> pi/2 as half -> infinity (|beta a - pi/2| falls like
+    1/half: below 3e-3 at 1 km, 3e-4 at 10 km)."""
+    P, half = 1e5, 30.0
+    s = T.weightless_pinned(EI, K, P, half)
+    W, a = P * BETA / K, s.a
+    h = 0.05 / BETA
+    x = np.linspace(-half + 5 * h, half - 5 * h, 6001)
+    x = x[np.min(np.abs(x[:, None] - np.array([0.0, a, -a])[None, :]), axis=1)
+          > 5 * h]
+    res = EI * deriv(s.w, x, 4, np.arange(-4, 5), h) + K * np.maximum(0.0, s.w(x))
+    check("weightless half=30: ode max|res|/(P beta)", np.max(np.abs(res)) / (P * BETA),
+          1e-6)
+    one = np.arange(10) + 0.5
+    hs = 0.02 / BETA
+    jump = max(abs(deriv(s.w, np.array([a]), m, one, hs)[0]
+                   - deriv(s.w, np.array([a]), m, -one, hs)[0]) / (W * BETA ** m)
+               for m in range(4))
+    check("weightless half=30: cont max|jump w^(m)|/(W beta^m)", jump, 1e-6)
+    d3 = [deriv(s.w, np.array([0.0]), 3, sg * one, hs)[0] for sg in (1, -1)]
+    check("weightless half=30: shear jump (w'''+ - w'''-)EI/P - 1",
+          (d3[0] - d3[1]) * EI / P - 1, 1e-6)
+    end = np.array([half])
+    check("weightless half=30: pinned end |w|/W", abs(s.w(end)[0]) / W, 1e-12)
+    check("weightless half=30: pinned end |w''|/(W beta^2)",
+          abs(deriv(s.w, end, 2, -one, hs)[0]) / (W * BETA ** 2), 1e-6)
+    # the span is a cubic: a wide stencil is exact but for rounding, which
+    # a narrow one amplifies (3.5e-8 of R at h = 0.02/beta)
+    R = EI * deriv(s.w, end, 3, -one, 0.5 / BETA)[0]   # the end's reaction
+    n = int(np.ceil(a * BETA / 2e-5)) + 1
+    xs = np.linspace(0.0, a, n)
+    f = K * np.maximum(0.0, s.w(xs))
+    bed = 2 * (xs[1] - xs[0]) * (f.sum() - 0.5 * (f[0] + f[-1]))
+    check("weightless half=30: equil (bed + 2 R - P)/P", (bed + 2 * R - P) / P, 1e-8)
+    prev = None
+    for hl, tol in ((1e3, 3e-3), (1e4, 3e-4)):
+        e = abs(T.weightless_pinned(EI, K, P, hl).a * BETA - np.pi / 2)
+        check("weightless half=%g: |beta a - pi/2|" % hl, e, tol,
+              ok=e <= tol and (prev is None or e < prev))
+        prev = e
+
+
 if __name__ == "__main__":
     for case in cases():
         check_solution(*case)
     check_limits()
+    check_weightless()
     check_fd()
     print("%d failed" % len(FAILED) if FAILED else "all checks passed")
     sys.exit(1 if FAILED else 0)

@@ -206,12 +206,32 @@ XD_API double xd_beam_bed_smoothing(const xd_beam *b);
 XD_API double *xd_beam_gap(xd_beam *b);
 /** @param b the beam @return the gap, read-only */
 XD_API const double *xd_beam_gap_c(const xd_beam *b);
-/** A prescribed void of [track] (void_start, void_end, void_depth,
- * void_shape; B5) at the beam's nodes.
+/** The prescribed gap at the beam's nodes: the void of [track]
+ * (void_start, void_end, void_depth, void_shape; B5) plus the measured gap
+ * table loaded by xd_beam_load_gap_table (B6), if any.
  * @param b the beam @param t the resolved [track] section
  * @param g N + 1 gap values (m) */
 XD_API void xd_beam_void_gap(const xd_beam *b, const xd_track_params *t,
                              double *g);
+/** Load [track] gap_table (B6) into a tensionless beam: the table (x, g >=
+ * 0, linear between its points, its end values held beyond) at the nodes,
+ * added by xd_beam_void_gap from now on, and the beam's gap reset to it.
+ * No-op when t names no table.
+ * @param b the beam @param t the resolved [track] section
+ * @param case_file names the case in messages
+ * @param text the table's bytes (e.g. embedded in an output file), or NULL
+ *        to read the file t->gap_table names
+ * @param len their number
+ * @param err set on failure
+ * @return XD_OK, XD_ERR_INPUT (the table cannot be read or is bad, naming
+ *         the case, the key and the line) or XD_ERR_NOMEM */
+XD_API int xd_beam_load_gap_table(xd_beam *b, const xd_track_params *t,
+                                  const char *case_file, const char *text,
+                                  size_t len, xd_error *err);
+/** The gap table's bytes as read (to embed in outputs).
+ * @param b the beam @param len receives their number (0 when none)
+ * @return the bytes (owned by b), or NULL when no table is loaded */
+XD_API const char *xd_beam_gap_table_text(const xd_beam *b, size_t *len);
 /** The bilateral self-weight line w_s, (K_b + diag(r k)) w_s = r q (B2):
  * the origin of the solvers' z on a tensionless bed (w = z + w_s).
  * @param b the beam @param ws N + 1 values (m, downward; zero ends)

@@ -158,6 +158,9 @@ typedef struct {
   char *table_text; /**< /input/geometry_table, or NULL */
   size_t table_len;      /**< bytes of table_text */
   char table_sha256[65]; /**< its SHA-256 (hexadecimal), "" when none */
+  char *gap_text;        /**< /input/gap_table ([track] gap_table), or NULL */
+  size_t gap_len;        /**< bytes of gap_text */
+  char gap_sha256[65];   /**< its SHA-256 (hexadecimal), "" when none */
   char case_name[XD_NAME_MAX]; /**< root attribute case_name */
   char *history;               /**< root attribute history, or NULL */
   double cycles_reached;       /**< last /longterm/cycle; -1: no snapshot */
@@ -174,17 +177,20 @@ XD_API int xd_input_read(const char *path, xd_input_record *in, xd_error *err);
  * @param in the struct whose arrays are freed */
 XD_API void xd_input_free(xd_input_record *in);
 
-/** /input/case_file (the case as given) and /input/geometry_table (the
- * table's bytes, attribute sha256). Flushes.
+/** /input/case_file (the case as given), /input/geometry_table and
+ * /input/gap_table (the tables' bytes, attribute sha256). Flushes.
  * @param o the output
  * @param case_file the case file's text, or NULL
- * @param table_text the table's bytes, or NULL
+ * @param table_text the [geometry] table's bytes, or NULL
  * @param table_len their number
+ * @param gap_text the [track] gap_table's bytes, or NULL
+ * @param gap_len their number
  * @param err set on failure
  * @return XD_OK, or XD_ERR_IO (err names the file and the system's
  *         reason) or another XD_ERR_* code */
 XD_API int xd_output_write_sources(xd_output *o, const char *case_file,
                                    const char *table_text, size_t table_len,
+                                   const char *gap_text, size_t gap_len,
                                    xd_error *err);
 /** Append "UTC: command_line" to the root attribute history. Flushes.
  * @param o the output

@@ -100,6 +100,8 @@ typedef struct {
   double void_start, void_end; /**< a prescribed void under the rail (m) */
   double void_depth;    /**< its depth (m; 0 = none), B5 */
   int void_shape;       /**< xd_void_shape */
+  char gap_table[XD_PATH_MAX]; /**< measured gap (x, g) file, added to the
+                                    void; "" = none, B6 */
   double hanging_load;  /**< resolved: hanging_mass times [vehicle] gravity
                              (N/m), the weight the tensionless bed carries */
 } xd_track_params;

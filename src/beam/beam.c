@@ -1,6 +1,7 @@
 /* crossdyn: the finite-difference beam on a viscoelastic bed, eq. (1)-(13). */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "beam/band_impl.h"
 #include "beam/bed_impl.h"
@@ -21,6 +22,9 @@ struct xd_beam {
   double q;        /* the hanging weight per length (N/m), B2 */
   double eps;      /* the regularisation width (m), B3 */
   double *gap;     /* N + 1: the gap g under the rail (m), B5 */
+  double *gap_table;    /* N + 1: the measured gap at the nodes, B6, or NULL */
+  char *gap_text;       /* its file's bytes as read (embedded in outputs) */
+  size_t gap_len;
 };
 
 /* The node arrays of a beam: x and the row weights r_p = ell_p / dx, ell_p
@@ -149,8 +153,55 @@ void xd_beam_void_gap(const xd_beam *b, const xd_track_params *t, double *g) {
       v = t->void_shape == XD_VOID_RECTANGULAR
               ? D
               : 0.5 * D * (1.0 - cos(2.0 * XD_PI * (x - x0) / (x1 - x0)));
-    g[p] = v;
+    g[p] = v + (b->gap_table ? b->gap_table[p] : 0.0);
   }
+}
+
+/* B6: the measured gap, linear between the table's points (a spline could
+ * undershoot zero between two points of a void's edge). */
+int xd_beam_load_gap_table(xd_beam *b, const xd_track_params *t,
+                           const char *case_file, const char *text,
+                           size_t len, xd_error *err) {
+  if (!t->gap_table[0]) return XD_OK;
+  xd_table *tab = NULL;
+  char *bytes = NULL;
+  int rc = XD_OK;
+  if (text) {
+    bytes = xd_calloc(len + 1, 1, err);
+    rc = bytes ? XD_OK : XD_ERR_NOMEM;
+    if (rc == XD_OK) {
+      memcpy(bytes, text, len);
+      rc = xd_table_parse_kind(&XD_TABLE_GAP, text, len, t->gap_table,
+                               case_file, &tab, err);
+    }
+  } else {
+    rc = xd_table_read_kind(&XD_TABLE_GAP, t->gap_table, case_file, &tab,
+                            &bytes, err);
+    len = bytes ? strlen(bytes) : 0;
+  }
+  const size_t n = b->n_cells + 1;
+  double *g = rc == XD_OK ? xd_calloc(n, sizeof *g, err) : NULL;
+  if (rc == XD_OK && !g) rc = XD_ERR_NOMEM;
+  for (size_t p = 0; rc == XD_OK && p < n; ++p) {
+    double dz, d2z;
+    xd_table_eval(tab, b->x[p], &g[p], &dz, &d2z);
+  }
+  xd_table_destroy(&tab);
+  if (rc != XD_OK) {
+    free(g);
+    free(bytes);
+    return rc;
+  }
+  free(b->gap_table);
+  free(b->gap_text);
+  b->gap_table = g, b->gap_text = bytes, b->gap_len = len;
+  xd_beam_void_gap(b, t, b->gap);
+  return XD_OK;
+}
+
+const char *xd_beam_gap_table_text(const xd_beam *b, size_t *len) {
+  if (len) *len = b && b->gap_text ? b->gap_len : 0;
+  return b ? b->gap_text : NULL;
 }
 
 void xd_beam_set_bed(xd_beam *b, int tensionless, double q, double eps) {
@@ -168,6 +219,8 @@ void xd_beam_destroy(xd_beam **b) {
   if (!b || !*b) return;
   free((*b)->m);
   free((*b)->gap);
+  free((*b)->gap_table);
+  free((*b)->gap_text);
   free((*b)->x);
   xd_table_destroy(&(*b)->map);
   free(*b);

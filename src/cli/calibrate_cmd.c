@@ -57,7 +57,7 @@ typedef struct {
 int xd_cli_fresh_runner(void *ctx, const xd_case *c, xd_params *p,
                         const char *path, const char *cmdline, xd_error *err) {
   (void)ctx;
-  xd_cli_case_run r = {c, NULL, NULL, 0, path, cmdline, NULL, NULL, 1, 0};
+  xd_cli_case_run r = {c, NULL, NULL, path, cmdline, NULL, NULL, 1, 0};
   return xd_cli_run_case(&r, p, err);
 }
 

@@ -166,12 +166,13 @@ int xd_cli_create_output(const char *path, const xd_case *c,
   XD_TRY(xd_case_resolved_text(c, p, &resolved, err));
   int rc = xd_output_create(path, resolved, p, beam, cmdline, out, err);
   free(resolved);
-  size_t len = 0;
+  size_t len = 0, gap_len = 0;
   const char *table = xd_geometry_table_text(g, &len);
+  const char *gap = xd_beam_gap_table_text(beam, &gap_len);
   if (rc == XD_OK)
     rc = xd_output_write_sources(*out, case_file ? case_file
                                                  : xd_case_verbatim(c),
-                                 table, len, err);
+                                 table, len, gap, gap_len, err);
   if (rc != XD_OK) xd_output_abort(out, 0);
   return rc;
 }

@@ -29,8 +29,8 @@ int xd_cli_run_longterm(const xd_cli_run *r, xd_error *err);
 typedef struct {
   const xd_case *c;
   const char *case_file;  /* the case file as given when not c's (rerun) */
-  const char *table_text; /* rerun: the file's geometry table, or NULL */
-  size_t table_len;
+  const xd_input_record *rec; /* rerun: what the file records (its
+                                 embedded tables), or NULL */
   const char *path;         /* the result (written as PATH.partial) */
   const char *cmdline;
   const char *restart_path; /* --restart FILE, or NULL */

@@ -244,6 +244,9 @@ static int run_one(const cv_args *a, const char *item, const xd_params *base,
   int rc = load_item(a, item, base, &c, &p, err);
   if (rc == XD_OK) rc = xd_beam_create_from_params(&p.track, &beam, err);
   if (rc == XD_OK)
+    rc = xd_beam_load_gap_table(beam, &p.track, xd_case_source(c), NULL, 0,
+                                err);
+  if (rc == XD_OK)
     rc = xd_geometry_create(&p.geometry, xd_case_source(c), &geom, err);
   if (rc == XD_OK) {
     xd_geometry_set_cycles(geom, p.geometry.wear_cycles);

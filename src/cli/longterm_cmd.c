@@ -112,10 +112,16 @@ static int copy_file(const char *src, const char *dst, xd_error *err) {
 }
 
 /* The keys a restart may change: the cycles (to more) and the snapshots;
- * the geometry table is compared by its content's hash. */
+ * the tables are compared by their content. */
 static const char *const restart_free_keys[] = {
     "longterm.cycles", "longterm.snapshot_cycles", "longterm.snapshots",
-    "output.file", "geometry.table", NULL};
+    "output.file", "geometry.table", "track.gap_table", NULL};
+
+/* Do a run's table bytes differ from the file's embedded ones? */
+static int text_differs(const char *a, size_t na, const char *b, size_t nb) {
+  return (a != NULL) != (b != NULL) ||
+         (a && (na != nb || memcmp(a, b, na) != 0));
+}
 
 /* The command's case against the one recorded in the file. */
 static int check_case(const xd_cli_run *r, const char *src,
@@ -132,21 +138,26 @@ static int check_case(const xd_cli_run *r, const char *src,
   char diff[XD_ERROR_MSG_MAX];
   size_t n = xd_params_diff(&fp, r->params, restart_free_keys, diff,
                             sizeof diff);
-  size_t len = 0;
+  size_t len = 0, gap_len = 0;
   const char *table = xd_geometry_table_text(r->geom, &len);
-  int table_differs = (table != NULL) != (rec->table_text != NULL) ||
-                      (table && (len != rec->table_len ||
-                                 memcmp(table, rec->table_text, len) != 0));
-  if (n == 0 && !table_differs) return XD_OK;
+  const char *gap = xd_beam_gap_table_text(r->beam, &gap_len);
+  const int table_differs =
+      text_differs(table, len, rec->table_text, rec->table_len);
+  const int gap_differs = text_differs(gap, gap_len, rec->gap_text,
+                                       rec->gap_len);
+  const size_t m = n + (size_t)table_differs + (size_t)gap_differs;
+  if (m == 0) return XD_OK;
   return xd_error_set(err, XD_ERR_INPUT,
                       "--restart %s: the case differs from the file's in %zu "
                       "key%s (file vs command); only a larger [longterm] "
-                      "cycles and the snapshots may change: %s%s",
-                      src, n + (size_t)table_differs,
-                      n + (size_t)table_differs == 1 ? "" : "s", diff,
+                      "cycles and the snapshots may change: %s%s%s",
+                      src, m, m == 1 ? "" : "s", diff,
                       table_differs ? "; [geometry] table: its content "
                                       "differs from /input/geometry_table"
-                                    : "");
+                                    : "",
+                      gap_differs ? "; [track] gap_table: its content "
+                                    "differs from /input/gap_table"
+                                  : "");
 }
 
 typedef enum { FRESH, CONTINUE, NOTHING } restart_kind;

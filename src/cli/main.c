@@ -252,6 +252,12 @@ typedef struct {
   char *cmdline;
 } cli_state;
 
+/* rerun: the record whose embedded tables the run takes; NULL otherwise
+ * (the tables are read from the files the case names). */
+static const xd_input_record *rerun_rec(const cli_state *s) {
+  return s->rec.case_text ? &s->rec : NULL;
+}
+
 /* load -> --set -> resolve (warnings to stderr); rerun: the file's case. */
 static int load_case(const cli_args *a, cli_state *s, xd_params *p,
                      xd_error *err) {
@@ -473,21 +479,27 @@ static int print_case(const cli_args *a) {
     printf("; [geometry] table: embedded as /input/geometry_table, sha256\n"
            "; %s\n",
            rec.table_sha256);
+  if (rec.gap_text)
+    printf("; [track] gap_table: embedded as /input/gap_table, sha256\n"
+           "; %s\n",
+           rec.gap_sha256);
   xd_input_free(&rec);
   return 0;
 }
 
-/* The table file the case names, for the output-path check. */
-static const char *table_path(const cli_args *a, const xd_params *p) {
-  return strcmp(a->command, "rerun") == 0 ? NULL : p->geometry.table;
-}
 
-static int build_run(const xd_case *c, const char *table_text,
-                     size_t table_len, xd_params *p, run_objs *o,
-                     xd_error *err) {
+/* The beam with its gap table and the geometry with its table: from the
+ * files the case names, or (rerun) from rec, the tables the file embeds. */
+static int build_run(const xd_case *c, const xd_input_record *rec,
+                     xd_params *p, run_objs *o, xd_error *err) {
+  const char *src = xd_case_source(c);
   XD_TRY(xd_beam_create_from_params(&p->track, &o->beam, err));
-  XD_TRY(xd_geometry_create_text(&p->geometry, xd_case_source(c), table_text,
-                                 table_len, &o->geom, err));
+  XD_TRY(xd_beam_load_gap_table(o->beam, &p->track, src,
+                                rec ? rec->gap_text : NULL,
+                                rec ? rec->gap_len : 0, err));
+  XD_TRY(xd_geometry_create_text(&p->geometry, src,
+                                 rec ? rec->table_text : NULL,
+                                 rec ? rec->table_len : 0, &o->geom, err));
   xd_geometry_set_cycles(o->geom, p->geometry.wear_cycles);
   return XD_OK;
 }
@@ -497,7 +509,7 @@ static int build_run(const xd_case *c, const char *table_text,
 int xd_cli_run_case(const xd_cli_case_run *r, xd_params *p, xd_error *err) {
   run_objs o;
   memset(&o, 0, sizeof o);
-  int rc = build_run(r->c, r->table_text, r->table_len, p, &o, err);
+  int rc = build_run(r->c, r->rec, p, &o, err);
   if (rc == XD_OK && (p->longterm.cycles > 0 || r->restart_path)) {
     xd_cli_run lt = {p,       o.beam,     o.geom,          r->c,
                      r->case_file, r->path, r->cmdline, r->restart_path,
@@ -520,7 +532,7 @@ static int do_command(const cli_args *a, int argc, char **argv) {
   /* check builds what run builds (the grid, the geometry and its table),
    * so that it refuses what run refuses */
   if (rc == XD_OK && strcmp(a->command, "check") == 0)
-    rc = build_run(s.c, s.rec.table_text, s.rec.table_len, &p, &s.o, &err);
+    rc = build_run(s.c, rerun_rec(&s), &p, &s.o, &err);
   if (rc == XD_OK && strcmp(a->command, "check") == 0) {
     if (!a->quiet) { /* --quiet: the exit status is the answer */
       printf("# source %s\n", xd_case_source(s.c));
@@ -539,21 +551,25 @@ static int do_command(const cli_args *a, int argc, char **argv) {
     else
       snprintf(label, sizeof label, "%s: [output] file = '%s'",
                xd_case_source(s.c), path);
-    rc = xd_cli_check_output_path(path, label, a->case_path,
-                                  table_path(a, &p), &err);
+    const int rerun = strcmp(a->command, "rerun") == 0;
+    const xd_cli_input in[] = {
+        {a->case_path, "is the case file itself"},
+        {rerun ? NULL : p.geometry.table, "is the [geometry] table file"},
+        {rerun ? NULL : p.track.gap_table, "is the [track] gap_table file"}};
+    rc = xd_cli_check_output_against(path, label, in, 3, &err);
   }
   if (rc == XD_OK && !(s.cmdline = xd_cli_join_args(argc, argv)))
     rc = xd_error_set(&err, XD_ERR_NOMEM, "out of memory");
   if (rc == XD_OK) {
     xd_cli_catch_signals();
     if (strcmp(a->command, "static") != 0) {
-      xd_cli_case_run r = {s.c,       s.rec.case_file, s.rec.table_text,
-                           s.rec.table_len, path,     s.cmdline,
+      xd_cli_case_run r = {s.c,       s.rec.case_file, rerun_rec(&s),
+                           path,      s.cmdline,
                            a->restart, a->case_path,   a->quiet,
                            a->stats};
       rc = xd_cli_run_case(&r, &p, &err);
     } else {
-      rc = build_run(s.c, s.rec.table_text, s.rec.table_len, &p, &s.o, &err);
+      rc = build_run(s.c, rerun_rec(&s), &p, &s.o, &err);
       if (rc == XD_OK) rc = run_static(&s, &p, path, a->quiet, &err);
     }
   }

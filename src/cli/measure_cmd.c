@@ -222,6 +222,8 @@ static int run_sensor(const xd_cli_measure_args *a, sensor_state *S,
   if (!fixed) p->solver.output_interval = 1.0 / p->sensor.sample_rate;
   XD_TRY(check_sensor_memory(sim, p, err));
   XD_TRY(xd_beam_create_from_params(&p->track, &S->beam, err));
+  XD_TRY(xd_beam_load_gap_table(S->beam, &p->track, sim, S->rec.gap_text,
+                                S->rec.gap_len, err));
   XD_TRY(xd_geometry_create_text(&p->geometry, sim, S->rec.table_text,
                                  S->rec.table_len, &S->geom, err));
   double cycle = p->geometry.wear_cycles;

@@ -91,7 +91,7 @@ static int runner(void *ctx, const xd_case *c, xd_params *p, const char *path,
   char partial[XD_PATH_MAX + 16];
   snprintf(partial, sizeof partial, "%s.partial", path);
   int resume = p->longterm.cycles > 0 && file_exists(partial);
-  xd_cli_case_run r = {c,       NULL, NULL, 0, path, cmdline,
+  xd_cli_case_run r = {c,       NULL, NULL, path, cmdline,
                        resume ? path : NULL, NULL, 1, 0};
   int rc = xd_cli_run_case(&r, p, err);
   /* a .partial it cannot continue (no snapshot yet, or torn by a killed

@@ -1,4 +1,5 @@
-/* crossdyn: a measured geometry error table, G4 (natural cubic spline). */
+/* crossdyn: a measured table along the track: the geometry error, G4
+ * (natural cubic spline), or the gap under the rail, B6 (piecewise linear). */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -25,22 +26,37 @@ static int unit_scale(const char *u, double *s) {
   return 0;
 }
 
-int xd_table_create(size_t n, const double *x, const double *z,
-                    xd_table **out, xd_error *err) {
-  *out = NULL;
+/* The knots, with m = 0 (calloc): piecewise linear until a spline is
+ * solved for m. */
+static xd_table *table_alloc(size_t n, const double *x, const double *z,
+                             xd_error *err) {
   xd_table *t = xd_calloc(1, sizeof *t, err);
-  if (!t) return XD_ERR_NOMEM;
+  if (!t) return NULL;
   t->n = n;
   t->x = xd_calloc(4 * n, sizeof(double), err);
   if (!t->x) {
     free(t);
-    return XD_ERR_NOMEM;
+    return NULL;
   }
   t->z = t->x + n;
   t->m = t->z + n;
-  double *c = t->m + n; /* scratch for the tridiagonal sweep */
   memcpy(t->x, x, n * sizeof *x);
   memcpy(t->z, z, n * sizeof *z);
+  return t;
+}
+
+int xd_table_create_linear(size_t n, const double *x, const double *z,
+                           xd_table **out, xd_error *err) {
+  *out = table_alloc(n, x, z, err);
+  return *out ? XD_OK : XD_ERR_NOMEM;
+}
+
+int xd_table_create(size_t n, const double *x, const double *z,
+                    xd_table **out, xd_error *err) {
+  *out = NULL;
+  xd_table *t = table_alloc(n, x, z, err);
+  if (!t) return XD_ERR_NOMEM;
+  double *c = t->m + n; /* scratch for the tridiagonal sweep */
   /* natural spline: m_0 = m_{n-1} = 0, tridiagonal system (Thomas) */
   t->m[0] = 0.0, c[0] = 0.0;
   for (size_t i = 1; i + 1 < n; ++i) {
@@ -87,15 +103,16 @@ void xd_table_eval(const xd_table *t, double x, double *z, double *dz,
 }
 
 /* Read a whole file into memory (NUL-terminated); refuses NUL bytes. */
-static int slurp(const char *path, const char *case_file, char **text,
-                 size_t *len, xd_error *err) {
+static int slurp(const xd_table_kind *kind, const char *path,
+                 const char *case_file, char **text, size_t *len,
+                 xd_error *err) {
   *text = NULL, *len = 0;
   FILE *f = fopen(path, "rb");
   if (!f)
     return xd_error_set(err, XD_ERR_INPUT,
-                        "%s: [geometry] table = '%s': cannot read the file "
+                        "%s: %s = '%s': cannot read the file "
                         "(%s)",
-                        case_file, path, strerror(errno));
+                        case_file, kind->key, path, strerror(errno));
   size_t cap = 4096, n = 0;
   char *buf = malloc(cap);
   int rc = buf ? XD_OK : XD_ERR_NOMEM;
@@ -104,8 +121,8 @@ static int slurp(const char *path, const char *case_file, char **text,
     if (n < cap - 1) break;
     if (cap > XD_TABLE_MAX_BYTES) {
       rc = xd_error_set(err, XD_ERR_INPUT,
-                        "%s: [geometry] table = '%s': larger than %d MiB",
-                        case_file, path, XD_TABLE_MAX_BYTES >> 20);
+                        "%s: %s = '%s': larger than %d MiB",
+                        case_file, kind->key, path, XD_TABLE_MAX_BYTES >> 20);
       break;
     }
     char *nb = realloc(buf, 2 * cap);
@@ -114,7 +131,7 @@ static int slurp(const char *path, const char *case_file, char **text,
   }
   if (rc == XD_OK && ferror(f))
     rc = xd_error_set(err, XD_ERR_INPUT,
-                      "%s: [geometry] table = '%s': read error", case_file,
+                      "%s: %s = '%s': read error", case_file, kind->key,
                       path);
   fclose(f);
   if (rc == XD_ERR_NOMEM)
@@ -123,9 +140,9 @@ static int slurp(const char *path, const char *case_file, char **text,
     buf[n] = '\0';
     if (strlen(buf) != n)
       rc = xd_error_set(err, XD_ERR_INPUT,
-                        "%s: [geometry] table = '%s': contains a NUL byte, "
+                        "%s: %s = '%s': contains a NUL byte, "
                         "not a text file",
-                        case_file, path);
+                        case_file, kind->key, path);
   }
   if (rc != XD_OK) {
     free(buf);
@@ -135,14 +152,30 @@ static int slurp(const char *path, const char *case_file, char **text,
   return XD_OK;
 }
 
+const xd_table_kind XD_TABLE_GEOMETRY = {"[geometry] table", -HUGE_VAL, 0};
+const xd_table_kind XD_TABLE_GAP = {"[track] gap_table", 0.0, 1};
+
 int xd_table_read(const char *path, const char *case_file, xd_table **out,
                   char **text, xd_error *err) {
+  return xd_table_read_kind(&XD_TABLE_GEOMETRY, path, case_file, out, text,
+                            err);
+}
+
+int xd_table_parse(const char *text, size_t len, const char *origin,
+                   const char *case_file, xd_table **out, xd_error *err) {
+  return xd_table_parse_kind(&XD_TABLE_GEOMETRY, text, len, origin, case_file,
+                             out, err);
+}
+
+int xd_table_read_kind(const xd_table_kind *kind, const char *path,
+                       const char *case_file, xd_table **out, char **text,
+                       xd_error *err) {
   *out = NULL;
   if (text) *text = NULL;
   char *buf = NULL;
   size_t len = 0;
-  XD_TRY(slurp(path, case_file, &buf, &len, err));
-  int rc = xd_table_parse(buf, len, path, case_file, out, err);
+  XD_TRY(slurp(kind, path, case_file, &buf, &len, err));
+  int rc = xd_table_parse_kind(kind, buf, len, path, case_file, out, err);
   if (rc == XD_OK && text) *text = buf;
   else free(buf);
   return rc;
@@ -197,7 +230,8 @@ static int push(pts *p, double x, double z, xd_error *err) {
 
 /* One line of the table; blank and comment lines and the units header are
  * handled here. */
-static int parse_line(const char *s, size_t line_no, const char *origin,
+static int parse_line(const xd_table_kind *kind, const char *s,
+                      size_t line_no, const char *origin,
                       const char *case_file, double *sx, double *sz, pts *p,
                       xd_error *err) {
   s += strspn(s, " \t");
@@ -207,43 +241,50 @@ static int parse_line(const char *s, size_t line_no, const char *origin,
     if (sscanf(s, "# units: %15s %15s", ux, uz) == 2 &&
         !(unit_scale(ux, sx) && unit_scale(uz, sz)))
       return xd_error_set(err, XD_ERR_INPUT,
-                          "%s: [geometry] table = '%s', line %zu: units "
+                          "%s: %s = '%s', line %zu: units "
                           "'%s %s' not understood: expected two of m, cm, "
                           "mm, um",
-                          case_file, origin, line_no, ux, uz);
+                          case_file, kind->key, origin, line_no, ux, uz);
     return XD_OK;
   }
   double a, b;
   if (!read_pair(s, &a, &b) || hex_number(s))
     return xd_error_set(err, XD_ERR_INPUT,
-                        "%s: [geometry] table = '%s', line %zu: expected two "
+                        "%s: %s = '%s', line %zu: expected two "
                         "decimal numbers 'x z', got '%.40s'",
-                        case_file, origin, line_no, s);
+                        case_file, kind->key, origin, line_no, s);
   double x = a * *sx, z = b * *sz;
   if (!isfinite(x) || !isfinite(z) || fabs(x) > XD_TABLE_MAX_ABS ||
       fabs(z) > XD_TABLE_MAX_ABS)
     return xd_error_set(err, XD_ERR_INPUT,
-                        "%s: [geometry] table = '%s', line %zu: x = %g, z = "
+                        "%s: %s = '%s', line %zu: x = %g, z = "
                         "%g: expected finite values within +-%g m",
-                        case_file, origin, line_no, a, b, XD_TABLE_MAX_ABS);
+                        case_file, kind->key, origin, line_no, a, b, XD_TABLE_MAX_ABS);
+  if (z < kind->z_min)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: %s = '%s', line %zu: the value %g m is below "
+                        "%g m, the least this table may hold",
+                        case_file, kind->key, origin, line_no, z,
+                        kind->z_min);
   if (p->n > 0 && x > p->x[p->n - 1] && x - p->x[p->n - 1] < XD_TABLE_MIN_DX)
     return xd_error_set(err, XD_ERR_INPUT,
-                        "%s: [geometry] table = '%s', line %zu: x = %g is "
+                        "%s: %s = '%s', line %zu: x = %g is "
                         "%.3g m after the previous point; expected points at "
                         "least %g m apart",
-                        case_file, origin, line_no, a, x - p->x[p->n - 1],
+                        case_file, kind->key, origin, line_no, a, x - p->x[p->n - 1],
                         XD_TABLE_MIN_DX);
   if (p->n > 0 && !(x > p->x[p->n - 1]))
     return xd_error_set(err, XD_ERR_INPUT,
-                        "%s: [geometry] table = '%s', line %zu: x = %g does "
+                        "%s: %s = '%s', line %zu: x = %g does "
                         "not increase (previous %g): the table must be "
                         "strictly monotonic in x",
-                        case_file, origin, line_no, a, p->x[p->n - 1] / *sx);
+                        case_file, kind->key, origin, line_no, a, p->x[p->n - 1] / *sx);
   return push(p, x, z, err);
 }
 
-int xd_table_parse(const char *text, size_t len, const char *origin,
-                   const char *case_file, xd_table **out, xd_error *err) {
+int xd_table_parse_kind(const xd_table_kind *kind, const char *text,
+                        size_t len, const char *origin, const char *case_file,
+                        xd_table **out, xd_error *err) {
   *out = NULL;
   double sx = 1.0, sz = 1.0;
   pts p = {0, 0, NULL, NULL};
@@ -256,30 +297,32 @@ int xd_table_parse(const char *text, size_t len, const char *origin,
     ++line_no;
     if (n >= sizeof line) {
       rc = xd_error_set(err, XD_ERR_INPUT,
-                        "%s: [geometry] table = '%s', line %zu: longer than "
+                        "%s: %s = '%s', line %zu: longer than "
                         "%zu characters",
-                        case_file, origin, line_no, sizeof line - 1);
+                        case_file, kind->key, origin, line_no, sizeof line - 1);
       break;
     }
     memcpy(line, text + pos, n);
     line[n] = '\0';
     if (n && line[n - 1] == '\r') line[n - 1] = '\0'; /* CRLF */
     pos += n + 1;
-    rc = parse_line(line, line_no, origin, case_file, &sx, &sz, &p, err);
+    rc = parse_line(kind, line, line_no, origin, case_file, &sx, &sz, &p, err);
   }
   if (rc == XD_OK && p.n < 4)
     rc = xd_error_set(err, XD_ERR_INPUT,
-                      "%s: [geometry] table = '%s': %zu points, expected at "
+                      "%s: %s = '%s': %zu points, expected at "
                       "least 4",
-                      case_file, origin, p.n);
-  if (rc == XD_OK) rc = xd_table_create(p.n, p.x, p.z, out, err);
+                      case_file, kind->key, origin, p.n);
+  if (rc == XD_OK)
+    rc = kind->linear ? xd_table_create_linear(p.n, p.x, p.z, out, err)
+                      : xd_table_create(p.n, p.x, p.z, out, err);
   for (size_t i = 0; rc == XD_OK && i < p.n; ++i)
     if (!isfinite((*out)->m[i])) {
       xd_table_destroy(out);
       rc = xd_error_set(err, XD_ERR_INPUT,
-                        "%s: [geometry] table = '%s': the spline through its "
+                        "%s: %s = '%s': the spline through its "
                         "points is not finite near x = %g m",
-                        case_file, origin, p.x[i]);
+                        case_file, kind->key, origin, p.x[i]);
     }
   free(p.x);
   free(p.z);

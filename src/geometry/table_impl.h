@@ -1,5 +1,6 @@
-/* crossdyn (private): a measured geometry table (x, z_E), G4, interpolated by
- * a natural cubic spline (C2). Outside its x range the end values hold. */
+/* crossdyn (private): a measured table along the track, (x, z_E) of G4
+ * interpolated by a natural cubic spline (C2), or (x, g) of B6 piecewise
+ * linear. Outside its x range the end values hold. */
 #ifndef CROSSDYN_TABLE_IMPL_H
 #define CROSSDYN_TABLE_IMPL_H
 
@@ -20,12 +21,32 @@ int xd_table_read(const char *path, const char *case_file, xd_table **out,
 int xd_table_parse(const char *text, size_t len, const char *origin,
                    const char *case_file, xd_table **out, xd_error *err);
 
+/* What a table holds: the key that names it in messages, the least value
+ * its second column may take, and its interpolation (0 natural cubic
+ * spline, 1 piecewise linear). */
+typedef struct {
+  const char *key;
+  double z_min;
+  int linear;
+} xd_table_kind;
+extern const xd_table_kind XD_TABLE_GEOMETRY; /* (x, z_E), G4: spline */
+extern const xd_table_kind XD_TABLE_GAP;      /* (x, g >= 0), B6: linear */
+int xd_table_read_kind(const xd_table_kind *kind, const char *path,
+                       const char *case_file, xd_table **out, char **text,
+                       xd_error *err);
+int xd_table_parse_kind(const xd_table_kind *kind, const char *text,
+                        size_t len, const char *origin, const char *case_file,
+                        xd_table **out, xd_error *err);
+
 #define XD_TABLE_MAX_ABS 1e6        /* m: beyond any track */
 #define XD_TABLE_MIN_DX 1e-6        /* m: the closest two points may be */
 #define XD_TABLE_MAX_BYTES (64 << 20) /* a table file's size */
 /* Build from arrays in SI (copied). */
 int xd_table_create(size_t n, const double *x, const double *z,
                     xd_table **out, xd_error *err);
+/* The same, piecewise linear between the points (no overshoot). */
+int xd_table_create_linear(size_t n, const double *x, const double *z,
+                           xd_table **out, xd_error *err);
 void xd_table_destroy(xd_table **t);
 void xd_table_eval(const xd_table *t, double x, double *z, double *dz,
                    double *d2z);

@@ -112,6 +112,13 @@ const xd_key xd_case_keys[] = {
       "cosine: g = depth (1 - cos 2 pi s)/2 over the void (C1); "
       "rectangular: the full depth at the nodes inside",
       "model-notes B5"),
+    {"track", "gap_table", XD_KIND_PATH, "", "", 0, XD_RANGE_ANY, 0.0, 0.0,
+     OFF(track.gap_table), SZ(track.gap_table), NULL,
+     "measured gap under the rail, a file (x, g >= 0) read as the "
+     "[geometry] table is, linear between its points and added to the "
+     "prescribed void, relative to the case file; empty = none (needs bed "
+     "= tensionless)",
+     "model-notes B6"},
     /* [vehicle] */
     Q("vehicle", "wheel_load", "N", NULL, XD_RANGE_POSITIVE, 0.0,
       vehicle.wheel_load, "static wheel force F_0", "Table 1; model-notes S3"),

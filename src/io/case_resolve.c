@@ -342,24 +342,27 @@ static int check_bed(const xd_case *c, xd_params *p, xd_error *err) {
   if (isnan(t->hanging_mass)) t->hanging_mass = t->mass_per_length;
   t->hanging_load = t->hanging_mass * p->vehicle.gravity;
   const int tensionless = t->bed == XD_BED_TENSIONLESS;
-  if (p->settlement.settlement_in_geometry == XD_SETTLEMENT_GEOMETRY_GAP &&
-      !tensionless) {
-    origin_of(c, "settlement", "settlement_in_geometry", o, sizeof o);
+  /* each of these opens a gap under the rail, which a bilateral bed has
+   * not: the key that asks for one is named */
+  char val[64];
+  const char *sec = NULL, *key = NULL, *shown = NULL;
+  if (p->settlement.settlement_in_geometry == XD_SETTLEMENT_GEOMETRY_GAP)
+    sec = "settlement", key = "settlement_in_geometry", shown = "gap";
+  else if (t->gap_table[0])
+    sec = "track", key = "gap_table", shown = t->gap_table;
+  else if (t->void_depth > 0.0) {
+    snprintf(val, sizeof val, "%.6g m", t->void_depth);
+    sec = "track", key = "void_depth", shown = val;
+  }
+  if (key && !tensionless) {
+    origin_of(c, sec, key, o, sizeof o);
     return xd_error_set(err, XD_ERR_INPUT,
-                        "%s: [settlement] settlement_in_geometry = gap opens "
-                        "a gap under a bed that carries no tension; expected "
-                        "[track] bed = tensionless (the bed is bilateral)",
-                        o);
+                        "%s: [%s] %s = '%s' opens a gap under the rail; "
+                        "expected [track] bed = tensionless (the bed is "
+                        "bilateral and carries tension)",
+                        o, sec, key, shown);
   }
   if (!(t->void_depth > 0.0)) return XD_OK;
-  if (!tensionless) {
-    origin_of(c, "track", "void_depth", o, sizeof o);
-    return xd_error_set(err, XD_ERR_INPUT,
-                        "%s: [track] void_depth = %.6g m is a gap under the "
-                        "rail; expected [track] bed = tensionless (the bed "
-                        "is bilateral)",
-                        o, t->void_depth);
-  }
   if (!(t->void_start < t->void_end) || t->void_end > t->length) {
     origin_of(c, "track", "void_end", o, sizeof o);
     return xd_error_set(err, XD_ERR_INPUT,

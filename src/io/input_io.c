@@ -1,8 +1,9 @@
 /* crossdyn: what an output file records of its run, so that the run can be
  * checked (--restart), printed (`crossdyn case`) and rebuilt (`crossdyn
  * rerun`) from the file alone: /input/case (the resolved case as INI),
- * /input/case_file (the case file as given), /input/geometry_table (the
- * measured table's bytes, with their SHA-256) and the root attribute
+ * /input/case_file (the case file as given), /input/geometry_table and
+ * /input/gap_table (the measured tables' bytes, with their SHA-256; the
+ * latter B6) and the root attribute
  * `history`, one line per command that wrote or extended the file. */
 #include <math.h>
 #include <stdlib.h>
@@ -106,8 +107,41 @@ void xd_input_free(xd_input_record *in) {
   free(in->case_text);
   free(in->case_file);
   free(in->table_text);
+  free(in->gap_text);
   free(in->history);
   memset(in, 0, sizeof *in);
+}
+
+/* /input/NAME, a table file's bytes embedded with their SHA-256 (64 hex
+ * digits, checked): *text NULL when the file has none. */
+static int read_embedded(hid_t f, const char *path, const char *name,
+                         char **text, size_t *len, char sha[65],
+                         xd_error *err) {
+  char ds[64];
+  snprintf(ds, sizeof ds, "/input/%s", name);
+  if (read_dataset_string(f, ds, text) < 0)
+    return xd_error_set(err, XD_ERR_INPUT, "%s: unreadable %s", path, ds);
+  if (!*text) return XD_OK;
+  *len = strlen(*text);
+  hid_t d = H5Dopen2(f, ds, H5P_DEFAULT);
+  char *h = NULL;
+  if (d >= 0 && read_attr_string(d, "sha256", &h) > 0)
+    snprintf(sha, 65, "%s", h);
+  free(h);
+  if (d >= 0) H5Dclose(d);
+  if (strlen(sha) != 64 || strspn(sha, "0123456789abcdef") != 64)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: %s has no sha256 attribute of 64 hex digits: "
+                        "the file is damaged",
+                        path, ds);
+  char actual[XD_SHA256_HEX];
+  xd_sha256_hex(*text, *len, actual);
+  if (strcmp(actual, sha) != 0)
+    return xd_error_set(err, XD_ERR_INPUT,
+                        "%s: %s does not match its sha256 attribute (%s, "
+                        "content %s): the file is damaged",
+                        path, ds, sha, actual);
+  return XD_OK;
 }
 
 static int read_record(hid_t f, const char *path, xd_input_record *in,
@@ -116,8 +150,7 @@ static int read_record(hid_t f, const char *path, xd_input_record *in,
   if (r <= 0)
     return xd_error_set(err, XD_ERR_INPUT,
                         "%s: no /input/case: not a crossdyn output file", path);
-  if (read_dataset_string(f, "/input/case_file", &in->case_file) < 0 ||
-      read_dataset_string(f, "/input/geometry_table", &in->table_text) < 0)
+  if (read_dataset_string(f, "/input/case_file", &in->case_file) < 0)
     return xd_error_set(err, XD_ERR_INPUT, "%s: unreadable /input", path);
   hid_t root = H5Gopen2(f, "/", H5P_DEFAULT);
   char *s = NULL;
@@ -126,29 +159,10 @@ static int read_record(hid_t f, const char *path, xd_input_record *in,
   free(s);
   if (root >= 0) read_attr_string(root, "history", &in->history);
   if (root >= 0) H5Gclose(root);
-  if (in->table_text) {
-    in->table_len = strlen(in->table_text);
-    hid_t d = H5Dopen2(f, "/input/geometry_table", H5P_DEFAULT);
-    char *h = NULL;
-    if (d >= 0 && read_attr_string(d, "sha256", &h) > 0)
-      snprintf(in->table_sha256, sizeof in->table_sha256, "%s", h);
-    free(h);
-    if (d >= 0) H5Dclose(d);
-    if (strlen(in->table_sha256) != 64 ||
-        strspn(in->table_sha256, "0123456789abcdef") != 64)
-      return xd_error_set(err, XD_ERR_INPUT,
-                          "%s: /input/geometry_table has no sha256 attribute "
-                          "of 64 hex digits: the file is damaged",
-                          path);
-    char actual[XD_SHA256_HEX];
-    xd_sha256_hex(in->table_text, in->table_len, actual);
-    if (strcmp(actual, in->table_sha256) != 0)
-      return xd_error_set(err, XD_ERR_INPUT,
-                          "%s: /input/geometry_table does not match its "
-                          "sha256 attribute (%s, content %s): the file is "
-                          "damaged",
-                          path, in->table_sha256, actual);
-  }
+  XD_TRY(read_embedded(f, path, "geometry_table", &in->table_text,
+                       &in->table_len, in->table_sha256, err));
+  XD_TRY(read_embedded(f, path, "gap_table", &in->gap_text, &in->gap_len,
+                       in->gap_sha256, err));
   in->cycles_reached = last_cycle(f);
   if (!isfinite(in->cycles_reached))
     return xd_error_set(err, XD_ERR_INPUT,
@@ -190,8 +204,25 @@ static int replace_string(xd_output *o, hid_t g, const char *gpath,
   return xd_h5_dataset_string(&c, g, gpath, name, text, long_name);
 }
 
+/* /input/NAME: a table file's bytes, verbatim, with attribute sha256. */
+static int write_embedded(xd_output *o, hid_t g, const char *name,
+                          const char *text, size_t len, const char *long_name,
+                          xd_error *err) {
+  xd_h5_ctx c = xd_output_ctx(o, err);
+  XD_TRY(replace_string(o, g, "/input", name, text, long_name, err));
+  char h[XD_SHA256_HEX], ds[64];
+  xd_sha256_hex(text, len, h);
+  snprintf(ds, sizeof ds, "/input/%s", name);
+  hid_t d = H5Dopen2(g, name, H5P_DEFAULT);
+  if (d < 0) return xd_h5_fail(&c, XD_ERR_IO, "open", "/input", name);
+  int rc = xd_h5_attr_string(&c, d, ds, "sha256", h);
+  H5Dclose(d);
+  return rc;
+}
+
 int xd_output_write_sources(xd_output *o, const char *case_file,
                             const char *table_text, size_t table_len,
+                            const char *gap_text, size_t gap_len,
                             xd_error *err) {
   xd_h5_quiet q;
   xd_h5_quiet_begin(&q);
@@ -202,20 +233,16 @@ int xd_output_write_sources(xd_output *o, const char *case_file,
   if (rc == XD_OK && case_file)
     rc = replace_string(o, g, "/input", "case_file", case_file,
                         "the case file as given (verbatim)", err);
-  if (rc == XD_OK && table_text) {
-    rc = replace_string(o, g, "/input", "geometry_table", table_text,
+  if (rc == XD_OK && table_text)
+    rc = write_embedded(o, g, "geometry_table", table_text, table_len,
                         "the measured geometry table's content ([geometry] "
                         "table), verbatim",
                         err);
-    char h[XD_SHA256_HEX];
-    xd_sha256_hex(table_text, table_len, h);
-    hid_t d = rc == XD_OK ? H5Dopen2(g, "geometry_table", H5P_DEFAULT) : -1;
-    if (rc == XD_OK && d < 0)
-      rc = xd_h5_fail(&c, XD_ERR_IO, "open", "/input", "geometry_table");
-    if (rc == XD_OK)
-      rc = xd_h5_attr_string(&c, d, "/input/geometry_table", "sha256", h);
-    if (d >= 0) H5Dclose(d);
-  }
+  if (rc == XD_OK && gap_text)
+    rc = write_embedded(o, g, "gap_table", gap_text, gap_len,
+                        "the measured gap table's content ([track] "
+                        "gap_table), verbatim",
+                        err);
   if (g >= 0) H5Gclose(g);
   if (rc == XD_OK) rc = xd_output_flush(o, err);
   else o->failed = 1;
