@@ -48,6 +48,9 @@ Independent truths:
   own difference, measured alike: at most 2x it plus 1e-3 of the largest
   value); its static initial state over the void is `crossdyn static`'s
   (the exact law) bit for bit.
+  A contact set that cycles (a lifecycle over a 2 mm void, whose pass at
+  cycle 40 used to stop with exit 3) runs, the cycling node held at the
+  bed's surface for the step and counted.
 - bad input: `gap` without `tensionless`, a negative hanging mass or void
   depth, a void outside the track, a void on a bilateral bed exit 2 naming
   the key and write nothing. (Every registered solver runs on the
@@ -183,6 +186,29 @@ def newmark_paper(exe, src, d):
     check(r.returncode == 0,
           "newmark-paper, paper-consistent.ini: tensionless = bilateral bit "
           "for bit (%s)" % r.stdout.strip().splitlines()[-1][:160])
+
+    # a contact set that cycles (damping in contact only makes the law jump
+    # at d = 0): in this lifecycle over a 2 mm void the pass at cycle 40
+    # had one node flip for 50 solves and the run stopped (exit 3); the
+    # node is now held at the bed's surface for that step: the lifecycle
+    # runs, every position finite, and the held node is counted
+    with open(os.path.join(d, "nm-void.txt"), "w") as t:
+        t.write("0 0\n16 0\n17 0.002\n18 0\n40 0\n")
+    r = crossdyn(exe, ["run", case, "-o", "nm-cycle.h5", "--quiet", "--set",
+                       "track.bed=tensionless", "--set",
+                       "track.gap_table=" + os.path.join(d, "nm-void.txt"),
+                       "--set", "longterm.cycles=40", "--stats"], d)
+    ok = r.returncode == 0
+    held = -1
+    for line in r.stdout.splitlines():
+        if line.strip().startswith("nodes held at the bed"):
+            held = int(line.split("=")[1])
+    if ok:
+        with h5py.File(os.path.join(d, "nm-cycle.h5"), "r") as f:
+            ok = bool(np.all(np.isfinite(f["/longterm/settlement"][()])))
+    check(ok and held >= 1, "newmark-paper, a cycling contact set: the "
+          "lifecycle runs (exit %d), finite, %d node(s) held at the bed in "
+          "its last pass (%s)" % (r.returncode, held, r.stderr.strip()[:160]))
 
     # newmark-paper takes the exact law (XD_SOLVER_EXACT_BED): the case's
     # bed_smoothing changes none of its results over a void, and the

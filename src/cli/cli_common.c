@@ -147,6 +147,7 @@ void xd_cli_print_stats(FILE *f, const char *title, const xd_solver_stats *st,
     /* newmark-paper's active set on a tensionless bed (B1-B4) */
     fprintf(f, "  active-set repeated solves   = %ld\n", st->nonlin_iters);
     fprintf(f, "  refactorisations (set)       = %ld\n", st->lin_setups);
+    fprintf(f, "  nodes held at the bed (set)  = %ld\n", st->nonlin_fails);
   }
   fprintf(f, "  last step                    = %.6g s\n", st->last_step);
   if (!fixed) fprintf(f, "  last order                   = %d\n", st->last_order);

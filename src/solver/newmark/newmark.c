@@ -25,8 +25,16 @@
  * (r = 1: the scheme runs on a uniform grid only). Each step solves the
  * set of the last step's end, recomputes every node's d from the new z
  * and repeats until no node changes (at most XD_NM_ACTIVE_SET_MAX
- * solves). A is refactorised only when the set differs from that of the
- * factorisation held; with every node in contact the bilateral A is used,
+ * solves). A node that flips a third time within a step has no consistent
+ * state: the damping in contact only makes the law jump at d = 0 (closing
+ * at speed z_t the force jumps from 0 to eta z_t, and the trapezoidal
+ * velocity rings), so the set can cycle on it. Such a node is held at
+ * the bed's surface for that step, d = 0 (a penalty 1e8 (a0 m + k) on its
+ * diagonal, z = g - w_s): the force between 0 and the contact's that the
+ * set-valued law allows there, and the step's only solution of it. It
+ * returns to the contact set at the next step; each such hold counts in
+ * the statistics' nonlin_fails. A is refactorised only when the set differs
+ * from that of the factorisation held; with every node in contact the bilateral A is used,
  * and over no gap b is the bilateral b, so that the step is the bilateral
  * step bit for bit (B4). */
 #include <math.h>
@@ -56,15 +64,23 @@ typedef struct {
   const double *k, *gap; /* N + 1 each: the bed's k, the gap g */
   double *ws;            /* N + 1: the self-weight line (B2) */
   double *zn;            /* N + 1: the trial z_{k+1} of the active set */
-  unsigned char *on;     /* N + 1: the contact set being solved (1: d >= 0) */
+  unsigned char *on;     /* N + 1: the contact set being solved (1: d >= 0,
+                            0: off, NM_HELD: held at d = 0 this step) */
+  unsigned char *flips;  /* N + 1: the step's changes of each node's state */
   unsigned char *on_A;   /* N + 1: the set A_set was factorised for */
   xd_band *A_set;        /* A of on_A (NULL: none yet) */
   long resolves, refactors; /* the active set's repeated solves and the
                                factorisations for a changed set */
+  long held;                /* nodes held at d = 0 (a cycling set) */
 } nm_state;
 
 /* At most this many solves per step for the active set. */
 #define XD_NM_ACTIVE_SET_MAX 50
+/* A node's state when held at the bed's surface, and the flips after
+ * which it is; the penalty of the hold, relative to a0 m + k. */
+#define NM_HELD 2
+#define NM_FLIPS_HOLD 3
+#define NM_HOLD_PENALTY 1e8
 
 static void nm_free(nm_state *s) {
   xd_band_destroy(&s->A);
@@ -83,9 +99,10 @@ static int nm_setup_bed(nm_state *s, xd_error *err) {
   s->ws = xd_calloc(2 * nn, sizeof(double), err);
   if (!s->ws) return XD_ERR_NOMEM;
   s->zn = s->ws + nn;
-  s->on = xd_calloc(2 * nn, 1, err);
+  s->on = xd_calloc(3 * nn, 1, err);
   if (!s->on) return XD_ERR_NOMEM;
   s->on_A = s->on + nn;
+  s->flips = s->on_A + nn;
   return xd_beam_self_weight_line(s->beam, s->ws, err);
 }
 
@@ -114,17 +131,29 @@ static int nm_setup(nm_state *s, xd_error *err) {
 
 /* B3 with e = 0: node p is in contact when d = z + w_s - g >= 0 (as
  * xd_bed_f's d >= e). Returns how many of nodes 1..N-1 change in `on`
- * (the first at *first), and sets them. */
+ * (the first at *first), and sets them; a node changing for the
+ * NM_FLIPS_HOLD-th time in the step is held (NM_HELD) instead. */
 static size_t nm_contact_set(nm_state *s, const double *z, size_t *first) {
   size_t changed = 0;
   for (size_t p = 1; p < s->N; ++p) {
+    if (s->on[p] == NM_HELD) continue;
     const double d = z[p] + s->ws[p] - s->gap[p];
     const unsigned char st = d >= 0.0;
     if (st == s->on[p]) continue;
     if (!changed++) *first = p;
-    s->on[p] = st;
+    if (++s->flips[p] >= NM_FLIPS_HOLD) {
+      s->on[p] = NM_HELD;
+      ++s->held;
+    } else {
+      s->on[p] = st;
+    }
   }
   return changed;
+}
+
+/* A held node's penalty stiffness (per node, as A's diagonal). */
+static double nm_hold_stiffness(const nm_state *s, const double *m, size_t p) {
+  return NM_HOLD_PENALTY * (s->a0 * m[p] + s->k[p]);
 }
 
 /* The effective matrix of the set `on`: the bilateral A when every node is
@@ -133,7 +162,7 @@ static size_t nm_contact_set(nm_state *s, const double *z, size_t *first) {
 static int nm_matrix(nm_state *s, const xd_band **A, xd_error *err) {
   const size_t N = s->N, n = N - 1;
   size_t off = 0;
-  for (size_t p = 1; p < N; ++p) off += !s->on[p];
+  for (size_t p = 1; p < N; ++p) off += s->on[p] != 1;
   if (!off) {
     *A = s->A;
     return XD_OK;
@@ -149,8 +178,9 @@ static int nm_matrix(nm_state *s, const xd_band **A, xd_error *err) {
   const double *m = xd_beam_mass_c(s->beam), *eta = xd_beam_viscosity_c(s->beam);
   for (size_t i = 0; i < n; ++i) {
     const size_t p = i + 1;
-    d[i] = s->on[p] ? d[i] + (s->a0 * m[p] + s->a1 * eta[p])
-                    : (d[i] - s->k[p]) + s->a0 * m[p];
+    d[i] = s->on[p] == 1 ? d[i] + (s->a0 * m[p] + s->a1 * eta[p])
+                         : (d[i] - s->k[p]) + s->a0 * m[p];
+    if (s->on[p] == NM_HELD) d[i] += nm_hold_stiffness(s, m, p);
   }
   if (rc == XD_OK) rc = xd_band_create(n, d, d + n, d + 2 * n, &s->A_set, err);
   free(d);
@@ -207,13 +237,15 @@ static int nm_solve(nm_state *s, const xd_band *A, size_t j, double *F_out,
    * tensionless bed less r c's constant part (B4): + r k g in contact
    * (nothing over no gap), and off it without the bed's damping, + r k w_s */
   for (size_t p = 1; p < N; ++p) {
-    if (!s->tensionless || s->on[p]) {
+    if (!s->tensionless || s->on[p] == 1) {
       s->u[p] = m[p] * (a0 * s->z[p] + a2 * s->zd[p] + s->zdd[p]) +
                 eta[p] * (a1 * s->z[p] + s->zd[p]);
       if (s->tensionless && s->gap[p] != 0.0) s->u[p] += s->k[p] * s->gap[p];
     } else {
       s->u[p] = m[p] * (a0 * s->z[p] + a2 * s->zd[p] + s->zdd[p]) +
                 s->k[p] * s->ws[p];
+      if (s->on[p] == NM_HELD) /* z_p = g - w_s: d = 0 */
+        s->u[p] += nm_hold_stiffness(s, m, p) * (s->gap[p] - s->ws[p]);
     }
     s->g[p] = 0.0;
   }
@@ -288,6 +320,10 @@ static int nm_step(nm_state *s, size_t j, double t, double x_c,
     return XD_OK;
   }
   size_t changed = 0, first = 0;
+  /* a node held in the last step starts this one in contact (d = 0) */
+  for (size_t p = 1; p < s->N; ++p)
+    if (s->on[p] == NM_HELD) s->on[p] = 1;
+  memset(s->flips, 0, s->N + 1);
   for (int it = 0; it < XD_NM_ACTIVE_SET_MAX; ++it) {
     const xd_band *A = NULL;
     if (it > 0) ++s->resolves; /* counted beyond the step's first solve */
@@ -390,6 +426,7 @@ int xd_newmark_run(const xd_params *par, const xd_beam *beam,
    * factorisations of A for a changed set (0 on a bilateral bed) */
   st.nonlin_iters = s.resolves;
   st.lin_setups = s.refactors;
+  st.nonlin_fails = s.held; /* nodes held at d = 0 for a step */
   nm_free(&s);
   sink->ops->finish(sink->ctx, &st, xd_wall_seconds() - t0);
   return rc;
