@@ -50,7 +50,8 @@ Independent truths:
   (the exact law) bit for bit.
   A contact set that cycles (a lifecycle over a 2 mm void, whose pass at
   cycle 40 used to stop with exit 3) runs, the cycling node held at the
-  bed's surface for the step and counted.
+  bed's surface for the step and counted; its --restart with another gap
+  table's content exits 2 naming the key.
 - bad input: `gap` without `tensionless`, a negative hanging mass or void
   depth, a void outside the track, a void on a bilateral bed exit 2 naming
   the key and write nothing. (Every registered solver runs on the
@@ -209,6 +210,22 @@ def newmark_paper(exe, src, d):
     check(ok and held >= 1, "newmark-paper, a cycling contact set: the "
           "lifecycle runs (exit %d), finite, %d node(s) held at the bed in "
           "its last pass (%s)" % (r.returncode, held, r.stderr.strip()[:160]))
+
+    # --restart compares the table's content: the same lifecycle continued
+    # with another gap table is refused (exit 2, naming the key), nothing
+    # written
+    with open(os.path.join(d, "nm-void.txt"), "w") as t:
+        t.write("0 0\n16 0\n17 0.003\n18 0\n40 0\n")
+    r = crossdyn(exe, ["run", case, "-o", "nm-cycle2.h5", "--quiet", "--set",
+                       "track.bed=tensionless", "--set",
+                       "track.gap_table=" + os.path.join(d, "nm-void.txt"),
+                       "--set", "longterm.cycles=50", "--restart",
+                       "nm-cycle.h5"], d)
+    check(r.returncode == 2 and "[track] gap_table" in r.stderr and
+          not os.path.exists(os.path.join(d, "nm-cycle2.h5")) and
+          not os.path.exists(os.path.join(d, "nm-cycle2.h5.partial")),
+          "--restart with another gap table's content: exit %d, naming the "
+          "key, nothing written (%s)" % (r.returncode, r.stderr.strip()[:200]))
 
     # newmark-paper takes the exact law (XD_SOLVER_EXACT_BED): the case's
     # bed_smoothing changes none of its results over a void, and the

@@ -147,17 +147,24 @@ static int check_case(const xd_cli_run *r, const char *src,
                                        rec->gap_len);
   const size_t m = n + (size_t)table_differs + (size_t)gap_differs;
   if (m == 0) return XD_OK;
+  const char *what[] = {
+      n ? diff : NULL,
+      table_differs ? "[geometry] table: its content differs from "
+                      "/input/geometry_table"
+                    : NULL,
+      gap_differs ? "[track] gap_table: its content differs from "
+                    "/input/gap_table"
+                  : NULL};
+  char all[XD_ERROR_MSG_MAX] = "";
+  for (size_t i = 0; i < sizeof what / sizeof what[0]; ++i)
+    if (what[i])
+      snprintf(all + strlen(all), sizeof all - strlen(all), "%s%s",
+               all[0] ? "; " : "", what[i]);
   return xd_error_set(err, XD_ERR_INPUT,
                       "--restart %s: the case differs from the file's in %zu "
                       "key%s (file vs command); only a larger [longterm] "
-                      "cycles and the snapshots may change: %s%s%s",
-                      src, m, m == 1 ? "" : "s", diff,
-                      table_differs ? "; [geometry] table: its content "
-                                      "differs from /input/geometry_table"
-                                    : "",
-                      gap_differs ? "; [track] gap_table: its content "
-                                    "differs from /input/gap_table"
-                                  : "");
+                      "cycles and the snapshots may change: %s",
+                      src, m, m == 1 ? "" : "s", all);
 }
 
 typedef enum { FRESH, CONTINUE, NOTHING } restart_kind;
