@@ -328,7 +328,7 @@ static int run_pass(const xd_cli_case_run *r, const xd_params *p,
   XD_TRY(xd_pass_set_field_interval(o->pass, p->output.field_interval, err));
   XD_TRY(xd_cli_create_output(r->path, r->c, r->case_file, p, o->beam,
                               o->geom, r->cmdline, &o->out, err));
-  double t0 = xd_wall_seconds();
+  double t0 = xd_wall_seconds(), c0 = xd_cpu_seconds();
   xd_cli_progress pr = {"pass", t0};
   if (xd_cli_progress_wanted(r->quiet)) {
     o->pass->progress = xd_cli_progress_line;
@@ -337,7 +337,7 @@ static int run_pass(const xd_cli_case_run *r, const xd_params *p,
   int rc = xd_pass_run(p, o->beam, o->geom, o->pass, err);
   if (o->pass->progress) xd_cli_progress_end();
   XD_TRY(rc);
-  double wall = xd_wall_seconds() - t0;
+  double wall = xd_wall_seconds() - t0, c1 = xd_cpu_seconds();
   xd_validity v; /* the range of validity: warned and flagged in the file */
   xd_validity_init(&v);
   xd_validity_check_pass(&v, p, o->beam, o->pass, 0.0);
@@ -346,8 +346,20 @@ static int run_pass(const xd_cli_case_run *r, const xd_params *p,
   XD_TRY(xd_output_write_validity(o->out, &v, err));
   XD_TRY(xd_output_close(&o->out, err));
   if (!r->quiet) print_summary(o->pass, o->beam, wall, r->path);
-  if (r->stats) xd_cli_print_stats(stdout, "solver statistics",
-                                   &o->pass->stats, xd_solver_of(p));
+  if (r->stats) {
+    xd_cli_print_stats(stdout, "solver statistics", &o->pass->stats,
+                       xd_solver_of(p));
+    /* where the process's CPU time went (the load of other processes
+     * does not enter it): before the solve (the loader, the case, the
+     * grid, the output's provenance), the solve, the output after it */
+    const double c2 = xd_cpu_seconds();
+    printf("process CPU time:\n"
+           "  before the solve             = %.4f s\n"
+           "  the solve                    = %.4f s\n"
+           "  the output after it          = %.4f s\n"
+           "  whole process / solve        = %.3f\n",
+           c0, c1 - c0, c2 - c1, c1 > c0 ? c2 / (c1 - c0) : 0.0);
+  }
   return XD_OK;
 }
 
