@@ -151,6 +151,42 @@ static void test_cholesky(void **state) {
               fabs(L[3] - 2) < 1e-15 && L[1] == 0.0);
 }
 
+/* The 3x3 second difference A = tridiag(-1, 2, -1): eigenvalues 2 - sqrt 2,
+ * 2, 2 + sqrt 2; inverse [[3,2,1],[2,4,2],[1,2,3]]/4; Cholesky factor
+ * rows (sqrt 2, 0, 0), (-1/sqrt 2, sqrt 3/2, 0), (0, -sqrt 2/3, sqrt 4/3)
+ * (by hand). The covariance of J = L^T is A^-1. An indefinite matrix and
+ * one with a pivot 2^-51 = 4.4e-16 (below 1e-14 a_jj, positive: LAPACK alone would
+ * factor it) are refused; a NaN entry has no eigenvalues. */
+static void test_spd3_closed_form(void **state) {
+  (void)state;
+  const double A[9] = {2, -1, 0, -1, 2, -1, 0, -1, 2};
+  const double Lx[9] = {sqrt(2.0), 0, 0, -1 / sqrt(2.0), sqrt(1.5), 0,
+                        0, -sqrt(2.0 / 3.0), sqrt(4.0 / 3.0)};
+  const double inv[9] = {0.75, 0.5, 0.25, 0.5, 1.0, 0.5, 0.25, 0.5, 0.75};
+  double L[9], l[3], cov[9], J[9];
+  xd_error err;
+  xd_error_clear(&err);
+  assert_int_equal(xd_calib_cholesky(A, 3, L, &err), XD_OK);
+  for (int i = 0; i < 9; ++i) assert_true(fabs(L[i] - Lx[i]) < 1e-15);
+  for (int i = 0; i < 3; ++i)
+    for (int k = i + 1; k < 3; ++k) assert_true(L[i * 3 + k] == 0.0);
+  xd_calib_eigen_sym(A, 3, l);
+  assert_true(fabs(l[0] - (2 - sqrt(2.0))) < 1e-14);
+  assert_true(fabs(l[1] - 2) < 1e-14 && fabs(l[2] - (2 + sqrt(2.0))) < 1e-14);
+  assert_true(fabs(xd_calib_condition(A, 3) - (3 + 2 * sqrt(2.0))) < 1e-13);
+  for (int j = 0; j < 3; ++j) /* column j of J = L^T is row j of L */
+    for (int k = 0; k < 3; ++k) J[j * 3 + k] = Lx[j * 3 + k];
+  assert_int_equal(xd_calib_covariance(J, 3, 3, 3, 2.0, cov, &err), XD_OK);
+  for (int i = 0; i < 9; ++i) assert_true(fabs(cov[i] - 2 * inv[i]) < 1e-14);
+  const double ind[4] = {1, 2, 2, 1}, tiny[4] = {1, 1, 1, 1 + ldexp(1.0, -51)};
+  assert_int_equal(xd_calib_cholesky(ind, 2, L, &err), XD_ERR_SOLVER);
+  assert_int_equal(xd_calib_cholesky(tiny, 2, L, &err), XD_ERR_SOLVER);
+  double nan3[9] = {2, -1, 0, -1, NAN, -1, 0, -1, 2};
+  xd_calib_eigen_sym(nan3, 3, l);
+  assert_true(isnan(l[0]) && isnan(l[2]));
+  assert_true(isinf(xd_calib_condition(nan3, 3)));
+}
+
 /* y = log10(x): the limit 2.5 is crossed at x = 10^2.5 exactly (linear in
  * log x); a limit above the series is not reached. */
 static void test_crossing(void **state) {
@@ -234,6 +270,7 @@ int main(void) {
       cmocka_unit_test(test_map),       cmocka_unit_test(test_covariance),
       cmocka_unit_test(test_whiten),    cmocka_unit_test(test_gauss_newton),
       cmocka_unit_test(test_eigen),     cmocka_unit_test(test_cholesky),
+      cmocka_unit_test(test_spd3_closed_form),
       cmocka_unit_test(test_crossing),  cmocka_unit_test(test_normal),
       cmocka_unit_test(test_band_ranks),
   };

@@ -72,14 +72,15 @@ XD_API int xd_calib_gauss_newton(const double *J, size_t m, size_t n,
                                  xd_error *err);
 /* corr_ij = cov_ij / sqrt(cov_ii cov_jj). */
 XD_API void xd_calib_correlation(const double *cov, size_t n, double *corr);
-/* Eigenvalues of the symmetric n x n matrix a (Jacobi rotations),
- * ascending. */
+/* Eigenvalues of the symmetric n x n matrix a (LAPACK dsyev), ascending;
+ * NaN when a has a non-finite entry. */
 XD_API void xd_calib_eigen_sym(const double *a, size_t n, double *lambda);
 /* The 2-norm condition number of the symmetric positive definite a
  * (largest over smallest eigenvalue; inf when singular). */
 XD_API double xd_calib_condition(const double *a, size_t n);
-/* Lower Cholesky factor L of the symmetric n x n a (L L^T = a); XD_ERR_SOLVER
- * when not positive definite. */
+/* Lower Cholesky factor L of the symmetric n x n a (L L^T = a; LAPACK
+ * dpotrf); XD_ERR_SOLVER when not positive definite, or when a pivot L_jj^2
+ * is below 1e-14 a_jj (numerically singular). */
 XD_API int xd_calib_cholesky(const double *a, size_t n, double *L, xd_error *err);
 
 /* The first crossing of limit by y(x) over n points (x increasing),

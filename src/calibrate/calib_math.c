@@ -32,40 +32,58 @@ double xd_calib_dtheta_du(const xd_calib_map *m, double u) {
   return m->log_scaled ? m->sign * exp(u) : m->scale;
 }
 
+/* LAPACK (Fortran): Cholesky factor, inverse from it, symmetric eigenvalues.
+ * The row-major symmetric matrices here are their own column-major
+ * transposes, so the upper factor U = L^T of LAPACK's column-major storage
+ * is the lower L of the row-major one. */
+extern void dpotrf_(const char *uplo, const int *n, double *a, const int *lda,
+                    int *info);
+extern void dpotri_(const char *uplo, const int *n, double *a, const int *lda,
+                    int *info);
+extern void dsyev_(const char *jobz, const char *uplo, const int *n, double *a,
+                   const int *lda, double *w, double *work, const int *lwork,
+                   int *info);
+
+/* dpotrf refuses only a pivot <= 0; a pivot d_j = L_jj^2 below 1e-14 a_jj
+ * (a numerically singular J^T J, identical columns included) is refused as
+ * well, so that no singular covariance is reported as a fit. */
 int xd_calib_cholesky(const double *a, size_t n, double *L, xd_error *err) {
-  memset(L, 0, n * n * sizeof *L);
-  for (size_t j = 0; j < n; ++j) {
-    double d = a[j * n + j];
-    for (size_t k = 0; k < j; ++k) d -= L[j * n + k] * L[j * n + k];
-    if (!(d > 1e-14 * fabs(a[j * n + j])) || !isfinite(d))
-      return xd_error_set(err, XD_ERR_SOLVER,
-                          "the matrix is not positive definite (pivot %zu)",
-                          j);
-    L[j * n + j] = sqrt(d);
-    for (size_t i = j + 1; i < n; ++i) {
-      double s = a[i * n + j];
-      for (size_t k = 0; k < j; ++k) s -= L[i * n + k] * L[j * n + k];
-      L[i * n + j] = s / L[j * n + j];
-    }
+  const int ni = (int)n;
+  int info = 0;
+  memcpy(L, a, n * n * sizeof *L);
+  dpotrf_("U", &ni, L, &ni, &info);
+  if (info < 0)
+    return xd_error_set(err, XD_ERR_LIB, "dpotrf: argument %d is invalid",
+                        -info);
+  size_t bad = info > 0 ? (size_t)info - 1 : n;
+  for (size_t j = 0; j < n && j < bad; ++j) {
+    double d = L[j * n + j] * L[j * n + j];
+    if (!(d > 1e-14 * fabs(a[j * n + j])) || !isfinite(d)) bad = j;
   }
+  if (bad < n)
+    return xd_error_set(err, XD_ERR_SOLVER,
+                        "the matrix is not positive definite (pivot %zu)",
+                        bad);
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = i + 1; j < n; ++j) L[i * n + j] = 0.0;
   return XD_OK;
 }
 
-/* Inverse of the SPD a from its Cholesky factor: column by column. */
-static void chol_inverse(const double *L, size_t n, double *inv) {
-  double y[XD_CALIB_MAX_PARAMS];
-  for (size_t c = 0; c < n; ++c) {
-    for (size_t i = 0; i < n; ++i) { /* L y = e_c */
-      double s = i == c ? 1.0 : 0.0;
-      for (size_t k = 0; k < i; ++k) s -= L[i * n + k] * y[k];
-      y[i] = s / L[i * n + i];
-    }
-    for (size_t i = n; i-- > 0;) { /* L^T x = y */
-      double s = y[i];
-      for (size_t k = i + 1; k < n; ++k) s -= L[k * n + i] * inv[k * n + c];
-      inv[i * n + c] = s / L[i * n + i];
-    }
-  }
+/* Inverse of the SPD a from its Cholesky factor L (dpotri), both halves. */
+static int chol_inverse(const double *L, size_t n, double *inv,
+                        xd_error *err) {
+  const int ni = (int)n;
+  int info = 0;
+  memcpy(inv, L, n * n * sizeof *inv);
+  dpotri_("U", &ni, inv, &ni, &info);
+  if (info != 0)
+    return xd_error_set(err, info < 0 ? XD_ERR_LIB : XD_ERR_SOLVER,
+                        "dpotri: %s %d",
+                        info < 0 ? "invalid argument" : "zero pivot",
+                        info < 0 ? -info : info);
+  for (size_t i = 0; i < n; ++i) /* the row-major lower half is complete */
+    for (size_t j = i + 1; j < n; ++j) inv[i * n + j] = inv[j * n + i];
+  return XD_OK;
 }
 
 void xd_calib_jtj(const double *J, size_t m, size_t n, size_t ldj,
@@ -87,7 +105,7 @@ int xd_calib_covariance(const double *J, size_t m, size_t n, size_t ldj,
                         XD_CALIB_MAX_PARAMS);
   xd_calib_jtj(J, m, n, ldj, A);
   XD_TRY(xd_calib_cholesky(A, n, L, err));
-  chol_inverse(L, n, cov);
+  XD_TRY(chol_inverse(L, n, cov, err));
   for (size_t i = 0; i < n * n; ++i) cov[i] *= s2;
   return XD_OK;
 }
@@ -114,43 +132,19 @@ void xd_calib_correlation(const double *cov, size_t n, double *corr) {
       corr[i * n + j] = cov[i * n + j] / sqrt(cov[i * n + i] * cov[j * n + j]);
 }
 
-static int cmp_double(const void *a, const void *b) {
-  double x = *(const double *)a, y = *(const double *)b;
-  return (x > y) - (x < y);
-}
-
-/* One Jacobi rotation zeroing a[p][q]. */
-static void jacobi_rotate(double *a, size_t n, size_t p, size_t q) {
-  double theta = (a[q * n + q] - a[p * n + p]) / (2.0 * a[p * n + q]);
-  double t = (theta >= 0 ? 1.0 : -1.0) /
-             (fabs(theta) + sqrt(theta * theta + 1.0));
-  double c = 1.0 / sqrt(t * t + 1.0), s = t * c;
-  for (size_t k = 0; k < n; ++k) { /* columns p, q */
-    double akp = a[k * n + p], akq = a[k * n + q];
-    a[k * n + p] = c * akp - s * akq, a[k * n + q] = s * akp + c * akq;
-  }
-  for (size_t k = 0; k < n; ++k) { /* rows p, q */
-    double apk = a[p * n + k], aqk = a[q * n + k];
-    a[p * n + k] = c * apk - s * aqk, a[q * n + k] = s * apk + c * aqk;
-  }
-}
-
+/* Eigenvalues by dsyev (ascending); NaN for a matrix with a non-finite
+ * entry or when dsyev does not converge. */
 void xd_calib_eigen_sym(const double *a0, size_t n, double *lambda) {
   double a[XD_CALIB_MAX_PARAMS * XD_CALIB_MAX_PARAMS];
+  double work[16 * XD_CALIB_MAX_PARAMS];
+  const int ni = (int)n, lwork = 16 * XD_CALIB_MAX_PARAMS;
+  int info = 0, finite = 1;
+  if (n == 0 || n > XD_CALIB_MAX_PARAMS) return;
   memcpy(a, a0, n * n * sizeof *a);
-  for (int sweep = 0; sweep < 100; ++sweep) {
-    double off = 0.0, diag = 0.0;
-    for (size_t i = 0; i < n; ++i)
-      for (size_t j = 0; j < n; ++j)
-        if (i != j) off += a[i * n + j] * a[i * n + j];
-        else diag += a[i * n + j] * a[i * n + j];
-    if (off <= 1e-30 * diag || off == 0.0) break;
-    for (size_t p = 0; p < n; ++p)
-      for (size_t q = p + 1; q < n; ++q)
-        if (a[p * n + q] != 0.0) jacobi_rotate(a, n, p, q);
-  }
-  for (size_t i = 0; i < n; ++i) lambda[i] = a[i * n + i];
-  qsort(lambda, n, sizeof *lambda, cmp_double);
+  for (size_t i = 0; i < n * n; ++i) finite &= isfinite(a[i]) != 0;
+  if (finite) dsyev_("N", "U", &ni, a, &ni, lambda, work, &lwork, &info);
+  if (!finite || info != 0)
+    for (size_t i = 0; i < n; ++i) lambda[i] = NAN;
 }
 
 double xd_calib_condition(const double *a, size_t n) {
