@@ -83,6 +83,60 @@ static void test_lag_gauss(void **state) {
   check_gauss_lag(0.0, 1.0, 0.0);
 }
 
+/* The lag against a second method: the cross-correlation c(k) = sum_i
+ * r_i o_{i+k} summed directly (O(n^2)) over |k| <= n/2 of the series minus
+ * their chords, its peak and the parabola through its neighbours; an
+ * irregular pulse (a Gaussian envelope on three incommensurate sines,
+ * OTHER a copy shifted by 41.3 samples, plus a ramp and an offset the chord
+ * removes). The two agree to 1e-9 of a sample, and the lag is within a
+ * tenth of a sample of the shift. */
+static double wavy(double t) {
+  return exp(-0.5 * (t - 700.0) * (t - 700.0) / (90.0 * 90.0)) *
+         (sin(0.11 * t) + 0.6 * sin(0.37 * t + 1.0) + 0.3 * sin(0.05 * t));
+}
+
+static void test_lag_direct(void **state) {
+  (void)state;
+  enum { N = 1401 };
+  const double shift = 41.3;
+  double *a = malloc(5 * N * sizeof *a), *r = a + N, *o = a + 2 * N;
+  double *dr = a + 3 * N, *dn = a + 4 * N;
+  assert_non_null(a);
+  for (int i = 0; i < N; ++i) {
+    a[i] = 2.0 * i; /* h = 2 */
+    r[i] = wavy(i) + 1e-3 * i + 4.0, o[i] = wavy(i - shift) - 7.0;
+  }
+  for (int i = 0; i < N; ++i) { /* minus the chords */
+    dr[i] = r[i] - (r[0] + (r[N - 1] - r[0]) * i / (N - 1.0));
+    dn[i] = o[i] - (o[0] + (o[N - 1] - o[0]) * i / (N - 1.0));
+  }
+  const int kmax = N / 2;
+  double cb = -INFINITY, cm = 0, cp = 0;
+  int best = 0;
+  for (int k = -kmax; k <= kmax; ++k) {
+    double c = 0.0;
+    for (int i = 0; i < N; ++i)
+      if (i + k >= 0 && i + k < N) c += dr[i] * dn[i + k];
+    if (c > cb) cb = c, best = k;
+  }
+  for (int i = 0; i < N; ++i) {
+    if (i + best - 1 >= 0 && i + best - 1 < N) cm += dr[i] * dn[i + best - 1];
+    if (i + best + 1 >= 0 && i + best + 1 < N) cp += dr[i] * dn[i + best + 1];
+  }
+  const double direct = best + 0.5 * (cm - cp) / (cm - 2.0 * cb + cp);
+  xd_error err;
+  xd_error_clear(&err);
+  double lag = NAN;
+  int resampled = -1;
+  assert_int_equal(xd_compare_lag(a, r, o, N, &lag, &resampled, &err), XD_OK);
+  assert_int_equal(resampled, 0);
+  if (!(fabs(lag / 2.0 - direct) <= 1e-9))
+    fail_msg("lag %.12f samples, direct %.12f samples", lag / 2.0, direct);
+  if (!(fabs(lag / 2.0 - shift) <= 0.1))
+    fail_msg("lag %.6f samples, shift %.6f samples", lag / 2.0, shift);
+  free(a);
+}
+
 /* A non-uniform axis is resampled for the lag; a flat pair has none. */
 static void test_lag_nonuniform_flat(void **state) {
   (void)state;
@@ -161,6 +215,7 @@ int main(void) {
       cmocka_unit_test(test_interp_line),
       cmocka_unit_test(test_l2_sin),
       cmocka_unit_test(test_lag_gauss),
+      cmocka_unit_test(test_lag_direct),
       cmocka_unit_test(test_lag_nonuniform_flat),
       cmocka_unit_test(test_peaks),
       cmocka_unit_test(test_ref_csv_refused),

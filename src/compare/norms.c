@@ -1,11 +1,13 @@
 /* crossdyn compare: the norm arithmetic (docs/compare.md): linear
  * interpolation, L2 and max norms, peaks, and the lag by cross-correlation
- * (a radix-2 FFT of the zero-padded series). */
+ * (liquid-dsp's FFT of the zero-padded series). */
+#include <complex.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "core/math_impl.h"
+#include <liquid/liquid.h>
+
 #include "crossdyn/compare.h"
 
 void xd_compare_interp(const double *xs, const double *ys, size_t ns,
@@ -23,54 +25,47 @@ void xd_compare_interp(const double *xs, const double *ys, size_t ns,
   }
 }
 
-/* ---- the FFT -------------------------------------------------------------- */
-
-/* In-place radix-2 transform of (re, im), n a power of 2; sign -1 forward,
- * +1 inverse (unscaled). */
-static void fft(double *re, double *im, size_t n, int sign) {
-  for (size_t i = 1, j = 0; i < n; ++i) {
-    size_t bit = n >> 1;
-    for (; j & bit; bit >>= 1) j ^= bit;
-    j |= bit;
-    if (i < j) {
-      double t = re[i]; re[i] = re[j]; re[j] = t;
-      t = im[i]; im[i] = im[j]; im[j] = t;
-    }
-  }
-  for (size_t len = 2; len <= n; len <<= 1) {
-    double ang = sign * 2.0 * XD_PI / (double)len;
-    for (size_t i = 0; i < n; i += len)
-      for (size_t k = 0; k < len / 2; ++k) {
-        double c = cos(ang * (double)k), s = sin(ang * (double)k);
-        size_t p = i + k, q = p + len / 2;
-        double xr = re[q] * c - im[q] * s, xi = re[q] * s + im[q] * c;
-        re[q] = re[p] - xr, im[q] = im[p] - xi;
-        re[p] += xr, im[p] += xi;
-      }
-  }
-}
+/* ---- the cross-correlation ------------------------------------------------ */
 
 /* c[m] = sum_i r[i] o[i + k], k = m for m < n, k = m - len otherwise
- * (len >= 2 n, a power of 2; c has len entries). */
+ * (len >= 2 n, a power of 2; c has len entries), by liquid-dsp's FFT of the
+ * zero-padded series (single precision: it locates the peak; peak_of
+ * refines it from direct sums in double). */
 static int xcorr(const double *r, const double *o, size_t n, size_t len,
                  double *c, xd_error *err) {
-  double *w = xd_calloc(3 * len, sizeof *w, err);
+  float complex *w = xd_calloc(3 * len, sizeof *w, err);
   if (!w) return XD_ERR_NOMEM;
-  double *ri = w, *or_ = w + len, *oi = w + 2 * len;
-  memcpy(c, r, n * sizeof *c);
-  memset(c + n, 0, (len - n) * sizeof *c);
-  memcpy(or_, o, n * sizeof *or_);
-  fft(c, ri, len, -1);
-  fft(or_, oi, len, -1);
-  for (size_t m = 0; m < len; ++m) { /* conj(R) O */
-    double a = c[m] * or_[m] + ri[m] * oi[m];
-    double b = c[m] * oi[m] - ri[m] * or_[m];
-    c[m] = a, ri[m] = b;
+  float complex *x = w, *y = w + len, *R = w + 2 * len;
+  const unsigned ln = (unsigned)len;
+  fftplan fwd = fft_create_plan(ln, x, y, LIQUID_FFT_FORWARD, 0);
+  fftplan bwd = fft_create_plan(ln, x, y, LIQUID_FFT_BACKWARD, 0);
+  int rc = XD_OK;
+  if (!fwd || !bwd) {
+    rc = xd_error_set(err, XD_ERR_LIB,
+                      "compare: liquid-dsp refused an FFT plan of %zu points",
+                      len);
+  } else {
+    for (size_t m = 0; m < n; ++m) x[m] = (float)r[m];
+    fft_execute(fwd);
+    memcpy(R, y, len * sizeof *R);
+    for (size_t m = 0; m < n; ++m) x[m] = (float)o[m];
+    fft_execute(fwd);
+    for (size_t m = 0; m < len; ++m) x[m] = conjf(R[m]) * y[m];
+    fft_execute(bwd);
+    for (size_t m = 0; m < len; ++m) c[m] = (double)crealf(y[m]) / (double)len;
   }
-  fft(c, ri, len, +1);
-  for (size_t m = 0; m < len; ++m) c[m] /= (double)len;
+  if (fwd) fft_destroy_plan(fwd);
+  if (bwd) fft_destroy_plan(bwd);
   free(w);
-  return XD_OK;
+  return rc;
+}
+
+/* sum_i r[i] o[i + k] directly, in double. */
+static double xcorr_at(const double *r, const double *o, size_t n, long k) {
+  double s = 0.0;
+  const size_t i0 = k < 0 ? (size_t)(-k) : 0, i1 = k > 0 ? n - (size_t)k : n;
+  for (size_t i = i0; i < i1; ++i) s += r[i] * o[(size_t)((long)i + k)];
+  return s;
 }
 
 /* ---- the lag -------------------------------------------------------------- */
@@ -95,18 +90,32 @@ static void detrend(const double *a, const double *v, size_t n, int uniform,
     out[i] -= v0 + (v1 - v0) * (double)i / (double)(n - 1);
 }
 
-/* The peak of c over |k| <= kmax, refined by a parabola (in samples). */
-static double peak_of(const double *c, size_t len, size_t kmax) {
+/* The peak of c (the FFT's) over |k| <= kmax, climbed to the local
+ * maximum of the direct sums in double and refined by the parabola through
+ * them (in samples). */
+static double peak_of(const double *c, size_t len, size_t kmax,
+                      const double *r, const double *o, size_t n) {
   long best = 0;
   double cb = c[0];
   for (long k = -(long)kmax; k <= (long)kmax; ++k) {
     double v = c[k >= 0 ? (size_t)k : len - (size_t)(-k)];
     if (v > cb) cb = v, best = k;
   }
-  if (best == -(long)kmax || best == (long)kmax) return (double)best;
-  size_t im = best - 1 >= 0 ? (size_t)(best - 1) : len - (size_t)(1 - best);
-  size_t ip = best + 1 >= 0 ? (size_t)(best + 1) : len - (size_t)(-1 - best);
-  double cm = c[im], cp = c[ip], den = cm - 2.0 * cb + cp;
+  const long lim = (long)kmax;
+  cb = xcorr_at(r, o, n, best);
+  double cm = best > -lim ? xcorr_at(r, o, n, best - 1) : -INFINITY;
+  double cp = best < lim ? xcorr_at(r, o, n, best + 1) : -INFINITY;
+  while (cm > cb || cp > cb) { /* the float search was off by rounding */
+    if (cp > cb) {
+      cm = cb, cb = cp, ++best;
+      cp = best < lim ? xcorr_at(r, o, n, best + 1) : -INFINITY;
+    } else {
+      cp = cb, cb = cm, --best;
+      cm = best > -lim ? xcorr_at(r, o, n, best - 1) : -INFINITY;
+    }
+  }
+  if (best == -lim || best == lim) return (double)best;
+  double den = cm - 2.0 * cb + cp;
   return (double)best + (den < 0.0 ? 0.5 * (cm - cp) / den : 0.0);
 }
 
@@ -129,7 +138,7 @@ int xd_compare_lag(const double *a, const double *ref, const double *other,
   for (size_t i = 0; i < n; ++i) er += r[i] * r[i], eo += o[i] * o[i];
   int rc = XD_OK;
   if (er > 0.0 && eo > 0.0 && (rc = xcorr(r, o, n, len, c, err)) == XD_OK) {
-    *lag = h * peak_of(c, len, n / 2);
+    *lag = h * peak_of(c, len, n / 2, r, o, n);
     *resampled = !uniform;
   }
   free(w);
