@@ -152,6 +152,65 @@ static void test_table_values(void **state) {
   xd_geometry_destroy(&g2);
 }
 
+/* The units header through udunits2: x in inches (0.0254 m exactly, by
+ * definition) and z in micrometres reproduce the table written in metres
+ * to rounding; cm and km likewise; a time unit, a reciprocal length and a
+ * word udunits does not know are refused with the file, key, line and the
+ * column named. */
+static void test_table_units(void **state) {
+  (void)state;
+  static const struct {
+    const char *ux, *uz;
+    double fx, fz;
+  } ok[] = {{"m", "mm", 1.0, 1e-3}, {"in", "um", 0.0254, 1e-6},
+            {"cm", "km", 1e-2, 1e3}, {"mm", "m", 1e-3, 1.0}};
+  const double xm[5] = {9.0, 9.5, 10.0, 10.5, 11.0};
+  const double zm[5] = {0.0, 1.25e-3, 2.5e-3, 1e-3, 0.0};
+  xd_table *ref = NULL;
+  assert_int_equal(xd_table_create(5, xm, zm, &ref, NULL), XD_OK);
+  for (size_t i = 0; i < sizeof ok / sizeof ok[0]; ++i) {
+    char text[512];
+    int len = snprintf(text, sizeof text, "# units: %s %s\n", ok[i].ux,
+                       ok[i].uz);
+    for (int k = 0; k < 5; ++k)
+      len += snprintf(text + len, sizeof text - (size_t)len, "%.17g %.17g\n",
+                      xm[k] / ok[i].fx, zm[k] / ok[i].fz);
+    xd_table *t = NULL;
+    xd_error err;
+    xd_error_clear(&err);
+    if (xd_table_parse(text, strlen(text), "g.txt", "case.ini", &t, &err))
+      fail_msg("units '%s %s': %s", ok[i].ux, ok[i].uz, err.msg);
+    for (double x = 8.9; x < 11.2; x += 0.0173) {
+      double z0, d0, c0, z1, d1, c1;
+      xd_table_eval(ref, x, &z0, &d0, &c0);
+      xd_table_eval(t, x, &z1, &d1, &c1);
+      XD_ASSERT_CLOSE(z1, z0, 1e-15);
+    }
+    xd_table_destroy(&t);
+  }
+  xd_table_destroy(&ref);
+  static const struct {
+    const char *header, *col;
+  } bad[] = {{"# units: s mm", "the x column unit 's'"},
+             {"# units: m 1/m", "the z column unit '1/m'"},
+             {"# units: furlongz mm", "the x column unit 'furlongz'"}};
+  for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+    char text[256];
+    snprintf(text, sizeof text, "# header\n%s\n10 0\n11 0\n12 0\n13 0\n",
+             bad[i].header);
+    xd_table *t = NULL;
+    xd_error err;
+    xd_error_clear(&err);
+    assert_int_equal(xd_table_parse(text, strlen(text), "g.txt", "case.ini",
+                                    &t, &err),
+                     XD_ERR_INPUT);
+    if (!strstr(err.msg, "case.ini: [geometry] table = 'g.txt', line 2") ||
+        !strstr(err.msg, bad[i].col) || !strstr(err.msg, "length units"))
+      fail_msg("'%s': %s", bad[i].header, err.msg);
+    assert_null(t);
+  }
+}
+
 /* Linear data is reproduced exactly by the spline. */
 static void test_spline_linear(void **state) {
   (void)state;
@@ -175,6 +234,7 @@ int main(void) {
       cmocka_unit_test(test_wear),
       cmocka_unit_test(test_table),
       cmocka_unit_test(test_table_values),
+      cmocka_unit_test(test_table_units),
       cmocka_unit_test(test_spline_linear),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);

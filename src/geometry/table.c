@@ -6,23 +6,20 @@
 #include <string.h>
 
 #include "geometry/table_impl.h"
+#include "io/units_impl.h"
 
 struct xd_table {
   size_t n;
   double *x, *z, *m; /* m: second derivatives at the knots */
 };
 
-static int unit_scale(const char *u, double *s) {
-  static const struct {
-    const char *name;
-    double scale;
-  } units[] = {{"m", 1.0}, {"cm", 1e-2}, {"mm", 1e-3}, {"um", 1e-6}};
-  for (size_t i = 0; i < sizeof units / sizeof units[0]; ++i)
-    if (strcmp(u, units[i].name) == 0) {
-      *s = units[i].scale;
-      return 1;
-    }
-  return 0;
+/* The factor to metres of a column's length unit, by udunits2 (io/units.c:
+ * any length unit it knows, "um", "in", "km" included); the unit system is
+ * read once per table, on its units header. */
+static int unit_scale(xd_units **u, const char *unit, double *s, char *why,
+                      size_t n, xd_error *err) {
+  if (!*u) XD_TRY(xd_units_create(u, err));
+  return xd_units_convert(*u, 1.0, unit, "m", s, why, n);
 }
 
 int xd_table_create(size_t n, const double *x, const double *z,
@@ -198,19 +195,27 @@ static int push(pts *p, double x, double z, xd_error *err) {
 /* One line of the table; blank and comment lines and the units header are
  * handled here. */
 static int parse_line(const char *s, size_t line_no, const char *origin,
-                      const char *case_file, double *sx, double *sz, pts *p,
-                      xd_error *err) {
+                      const char *case_file, xd_units **u, double *sx,
+                      double *sz, pts *p, xd_error *err) {
   s += strspn(s, " \t");
   if (*s == '\0' || *s == '\n' || *s == '\r') return XD_OK;
   if (*s == '#') {
-    char ux[16], uz[16];
-    if (sscanf(s, "# units: %15s %15s", ux, uz) == 2 &&
-        !(unit_scale(ux, sx) && unit_scale(uz, sz)))
+    char ux[16], uz[16], why[256] = "";
+    if (sscanf(s, "# units: %15s %15s", ux, uz) != 2) return XD_OK;
+    int rc = unit_scale(u, ux, sx, why, sizeof why, err);
+    const char *bad = ux;
+    if (rc == XD_OK) {
+      bad = uz;
+      rc = unit_scale(u, uz, sz, why, sizeof why, err);
+    }
+    if (rc != XD_OK && !*u) return rc; /* udunits2 itself failed */
+    if (rc != XD_OK)
       return xd_error_set(err, XD_ERR_INPUT,
                           "%s: [geometry] table = '%s', line %zu: units "
-                          "'%s %s' not understood: expected two of m, cm, "
-                          "mm, um",
-                          case_file, origin, line_no, ux, uz);
+                          "'%s %s' not understood: %s column unit '%s': %s; "
+                          "expected two length units such as m, cm, mm, um",
+                          case_file, origin, line_no, ux, uz,
+                          bad == ux ? "the x" : "the z", bad, why);
     return XD_OK;
   }
   double a, b;
@@ -246,6 +251,7 @@ int xd_table_parse(const char *text, size_t len, const char *origin,
                    const char *case_file, xd_table **out, xd_error *err) {
   *out = NULL;
   double sx = 1.0, sz = 1.0;
+  xd_units *u = NULL; /* read on a units header */
   pts p = {0, 0, NULL, NULL};
   char line[1024];
   size_t line_no = 0, pos = 0;
@@ -265,7 +271,7 @@ int xd_table_parse(const char *text, size_t len, const char *origin,
     line[n] = '\0';
     if (n && line[n - 1] == '\r') line[n - 1] = '\0'; /* CRLF */
     pos += n + 1;
-    rc = parse_line(line, line_no, origin, case_file, &sx, &sz, &p, err);
+    rc = parse_line(line, line_no, origin, case_file, &u, &sx, &sz, &p, err);
   }
   if (rc == XD_OK && p.n < 4)
     rc = xd_error_set(err, XD_ERR_INPUT,
@@ -281,6 +287,7 @@ int xd_table_parse(const char *text, size_t len, const char *origin,
                         "points is not finite near x = %g m",
                         case_file, origin, p.x[i]);
     }
+  xd_units_destroy(&u);
   free(p.x);
   free(p.z);
   return rc;

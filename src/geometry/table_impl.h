@@ -9,7 +9,8 @@ typedef struct xd_table xd_table;
 
 /* Read a two-column text file "x z" (blank lines and lines starting with
  * '#' skipped). An optional header line "# units: XU ZU" gives the units of
- * both columns (m, cm, mm, um); default m m. x must increase strictly and
+ * both columns (length units udunits2 knows: m, cm, mm, um, in, ...);
+ * default m m. x must increase strictly and
  * have at least 4 points. case_file names the origin in messages. */
 int xd_table_read(const char *path, const char *case_file, xd_table **out,
                   char **text, xd_error *err);
