@@ -513,7 +513,10 @@ ROWS = [
                                 GOOD_TABLE[5:])}),
     F("geometry table: bad units header", WITH_TABLE,
       ["[geometry]", "table", "table.txt"],
-      files={"table.txt": table(GOOD_TABLE, units="# units: ft mm\n")}),
+      files={"table.txt": table(GOOD_TABLE, units="# units: s mm\n")}),
+    F("geometry table: unknown unit in the header", WITH_TABLE,
+      ["[geometry]", "table", "table.txt"],
+      files={"table.txt": table(GOOD_TABLE, units="# units: m furlongz\n")}),
     F("geometry table: NUL byte", WITH_TABLE,
       ["[geometry]", "table", "table.txt"],
       files={"table.txt": table(GOOD_TABLE[:5] + ["4.5\0 0"] +
