@@ -1,15 +1,16 @@
 #!/usr/bin/env bash
 # Install the Debian 12 packages crossdyn needs, when they are missing.
 # Idempotent; runs `apt-get update` first when something must be installed.
-#   --paraview  also python3-paraview (pvpython, about 800 MB) for the slow
-#               CTest `paraview` (docs/output.md); CI does not install it,
-#               and the test is skipped without it.
+#   --paraview  also python3-paraview (pvpython, about 950 MB) and xvfb (an
+#               X server for its rendering) for the slow CTest `paraview`
+#               (docs/output.md); CI does not install them, and the test is
+#               skipped without them.
 set -euo pipefail
 extra=()
 for a in "$@"; do
   case "$a" in
-    --paraview) extra+=(python3-paraview) ;;
-    -h|--help) sed -n '2,6p' "$0"; exit 0 ;;
+    --paraview) extra+=(python3-paraview xvfb) ;;
+    -h|--help) sed -n '2,7p' "$0"; exit 0 ;;
     *) echo "install-deps: unknown option $a (--paraview)" >&2; exit 2 ;;
   esac
 done

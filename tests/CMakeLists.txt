@@ -195,9 +195,9 @@ add_test(NAME python_install
                  ${CMAKE_SOURCE_DIR} $<TARGET_FILE:crossdyn_cli>
                  ${CMAKE_CURRENT_BINARY_DIR}/pyinstall)
 set_tests_properties(python_install PROPERTIES LABELS unit TIMEOUT 300)
-# The XDMF sidecars in ParaView's reader (pvpython offscreen; label slow,
-# skipped when python3-paraview is absent: scripts/install-deps.sh
-# --paraview; docs/output.md).
+# The XDMF sidecars in ParaView's reader and renderer (pvpython under
+# xvfb-run; label slow, skipped when python3-paraview or xvfb is absent:
+# scripts/install-deps.sh --paraview; docs/output.md).
 add_test(NAME paraview
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_paraview.py
                  $<TARGET_FILE:crossdyn_cli> ${CMAKE_CURRENT_BINARY_DIR}/paraview)
