@@ -13,13 +13,14 @@
  * Each mesh (Topology and Geometry) and each (time, x) dataset is written
  * once at the top of the Domain and referenced from every grid (XDMF
  * `Reference`), so a child grid is its references and a row index per
- * array (about 0.6 KB for the three probe arrays).
+ * array (about 0.7 KB for the three probe arrays).
  *
  * One sidecar holds one time axis, as ParaView's reader takes the union of
  * the time values of all the grids of a file: FILE.xmf holds the profiles
  * (the static grids and the one time axis of the file: t_field, cycle or
- * tonnage; /campaign and /compare share theirs), FILE.probes.xmf the
- * probes over /pass/t. */
+ * tonnage; /campaign and /compare share theirs; no file has two of them,
+ * as a lifecycle writes no /pass), FILE.probes.xmf the probes over
+ * /pass/t. */
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
