@@ -2,9 +2,10 @@
 # Install the Debian 12 packages crossdyn needs, when they are missing.
 # Idempotent; runs `apt-get update` first when something must be installed.
 #   --paraview  also python3-paraview (pvpython, about 950 MB) and xvfb (an
-#               X server for its rendering) for the slow CTest `paraview`
-#               (docs/output.md); CI does not install them, and the test is
-#               skipped without them.
+#               X server for its rendering) for the CTest `paraview`
+#               (docs/output.md); the test command (scripts/test.sh) asks
+#               for them, the main job does not; the test is skipped
+#               without them.
 set -euo pipefail
 extra=()
 for a in "$@"; do

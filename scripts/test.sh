@@ -4,7 +4,8 @@
 # -fsanitize=address,undefined (unit tests).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-"$root/scripts/install-deps.sh"
+# --paraview: pvpython and xvfb for the ParaView test (about 2.5 min, once)
+"$root/scripts/install-deps.sh" --paraview
 jobs=$(nproc)
 cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build "$root/build" -j"$jobs"

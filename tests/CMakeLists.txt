@@ -196,12 +196,12 @@ add_test(NAME python_install
                  ${CMAKE_CURRENT_BINARY_DIR}/pyinstall)
 set_tests_properties(python_install PROPERTIES LABELS unit TIMEOUT 300)
 # The XDMF sidecars in ParaView's reader and renderer (pvpython under
-# xvfb-run; label slow, skipped when python3-paraview or xvfb is absent:
-# scripts/install-deps.sh --paraview; docs/output.md).
+# xvfb-run; scripts/test.sh installs both with install-deps.sh --paraview;
+# skipped, exit 77, when either is absent: docs/output.md).
 add_test(NAME paraview
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_paraview.py
                  $<TARGET_FILE:crossdyn_cli> ${CMAKE_CURRENT_BINARY_DIR}/paraview)
-set_tests_properties(paraview PROPERTIES LABELS slow TIMEOUT 900
+set_tests_properties(paraview PROPERTIES LABELS validation TIMEOUT 900
                      SKIP_RETURN_CODE 77)
 
 # The bash completion (scripts/bash-completion/crossdyn): COMPREPLY for
