@@ -413,16 +413,37 @@ static int fitted_ini(const xd_calibration *c, char **text, xd_error *err) {
  * _FillValue, never NaN or inf (docs/calibration.md). */
 static int vec_filled(hid_t f, const char *path, const double *v, size_t r,
                       size_t cols, const char *units, const char *long_name) {
+  /* cols 0: a vector of r; else an r x cols matrix (also 1 x 1) */
   double w[XD_CALIB_NMAX * XD_CALIB_NMAX], fv = XD_FILL_VALUE;
   int any = 0;
-  for (size_t i = 0; i < r * cols; ++i) {
+  const size_t nv = cols ? r * cols : r;
+  for (size_t i = 0; i < nv; ++i) {
     w[i] = isfinite(v[i]) ? v[i] : fv;
     any |= !isfinite(v[i]);
   }
-  int bad = (cols > 1 ? xd_calib_h5_mat(f, path, w, r, cols, units, long_name)
-                      : xd_calib_h5_vec(f, path, w, r, units, long_name)) < 0;
+  int bad = (cols ? xd_calib_h5_mat(f, path, w, r, cols, units, long_name)
+                  : xd_calib_h5_vec(f, path, w, r, units, long_name)) < 0;
   if (any) bad |= H5LTset_attribute_double(f, path, "_FillValue", &fv, 1) < 0;
   return bad ? -1 : 0;
+}
+
+/* The units of the covariance's entries, row by row, joined by ",": the
+ * products of the keys' SI units ("1" where both are dimensionless). */
+static void cov_units(const xd_calibration *c, char *buf, size_t size) {
+  buf[0] = '\0';
+  for (size_t i = 0; i < c->n; ++i)
+    for (size_t j = 0; j < c->n; ++j) {
+      const char *a = c->units[i][0] ? c->units[i] : "1";
+      const char *b = c->units[j][0] ? c->units[j] : "1";
+      const size_t k = strlen(buf);
+      const char *sep = i + j ? "," : "";
+      if (strcmp(a, "1") == 0 || strcmp(b, "1") == 0)
+        snprintf(buf + k, size - k, "%s%s", sep, strcmp(a, "1") ? a : b);
+      else if (strcmp(a, b) == 0)
+        snprintf(buf + k, size - k, "%s(%s)^2", sep, a);
+      else
+        snprintf(buf + k, size - k, "%s(%s)*(%s)", sep, a, b);
+    }
 }
 
 static int write_fit(const xd_calibration *c, hid_t f, const char *ini) {
@@ -463,7 +484,7 @@ static int write_fit(const xd_calibration *c, hid_t f, const char *ini) {
   bad |= H5LTset_attribute_double(f, "/fit", "relative_offset", &ro, 1) < 0;
   bad |= xd_calib_h5_vec(f, "/fit/value", c->theta, n, units, "fitted values (SI, units attribute of /fit per key)");
   bad |= xd_calib_h5_vec(f, "/fit/initial", t0, n, units, "starting values");
-  bad |= vec_filled(f, "/fit/standard_error", c->se, n, 1, units, "standard errors, sqrt(diag(s^2 (J^T J)^-1)) (_FillValue: singular)");
+  bad |= vec_filled(f, "/fit/standard_error", c->se, n, 0, units, "standard errors, sqrt(diag(s^2 (J^T J)^-1)) (_FillValue: singular)");
   bad |= xd_calib_h5_vec(f, "/fit/log_scaled", lg, n, "1", "1: fitted in log|value|");
   double fv = XD_FILL_VALUE; /* no bound: the _FillValue, never inf */
   for (size_t j = 0; j < n; ++j) {
@@ -476,7 +497,9 @@ static int write_fit(const xd_calibration *c, hid_t f, const char *ini) {
   bad |= H5LTset_attribute_double(f, "/fit/max", "_FillValue", &fv, 1) < 0;
   double corr[XD_CALIB_NMAX * XD_CALIB_NMAX];
   for (size_t i = 0; i < n * n; ++i) corr[i] = c->has_cov ? c->corr[i] : NAN;
-  bad |= vec_filled(f, "/fit/covariance", c->cov, n, n, "", "covariance of the values (SI units of the keys; _FillValue: singular)");
+  char cu[XD_CALIB_NMAX * XD_CALIB_NMAX * 140]; /* "(u_i)*(u_j)," each */
+  cov_units(c, cu, sizeof cu);
+  bad |= vec_filled(f, "/fit/covariance", c->cov, n, n, cu, "covariance of the values (units: the products of the keys' SI units, row by row; _FillValue: singular)");
   bad |= vec_filled(f, "/fit/correlation", corr, n, n, "1", "correlation matrix (_FillValue: singular)");
   bad |= H5LTmake_dataset_string(f, "/fit/case", ini) < 0;
   bad |= xd_calib_h5_vec(f, "/fit/tonnage", c->camp->tonnage, nc, "kg", "campaign tonnage");
@@ -494,7 +517,7 @@ static int write_fit(const xd_calibration *c, hid_t f, const char *ini) {
     bad |= xd_calib_h5_mat(f, "/history/value", c->hist_theta, c->n_hist, n, units, "parameters of each evaluation");
     bad |= xd_calib_h5_vec(f, "/history/ssr", c->hist_ssr, c->n_hist, "m^2", "sum of squared residuals");
   }
-  return bad ? -1 : 0;
+  return bad || xd_calib_fit_scales(f, c->n, c->m, c->n_hist, keys) < 0 ? -1 : 0;
 }
 
 /* FIT.ini: the command line as comment lines of at most 150 characters (a
@@ -531,9 +554,11 @@ static int write_h5_file(const xd_calibration *c, const char *partial,
     xd_h5_quiet_end(&q);
     return XD_ERR_IO;
   }
+  int bad = xd_h5_attr_cf(&hc, f, "crossdyn calibrate: case keys fitted to "
+                          "measured campaigns", cmdline) != XD_OK;
   H5LTset_attribute_string(f, "/", "command_line", cmdline ? cmdline : "");
   H5LTset_attribute_string(f, "/", "campaign_file", c->o.camp_path);
-  int bad = write_fit(c, f, ini) < 0;
+  bad |= write_fit(c, f, ini) < 0;
   bad |= H5Fclose(f) < 0;
   xd_h5_quiet_end(&q);
   if (!bad) return XD_OK;

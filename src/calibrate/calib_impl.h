@@ -21,6 +21,27 @@ int xd_calib_h5_mat(hid_t f, const char *path, const double *v, size_t r,
                     size_t c, const char *units, const char *long_name);
 int xd_calib_h5_meta(hid_t f, const char *path, const char *units,
                      const char *long_name);
+/* Dimension scales of FIT.h5 and PRED.h5 (-1 on failure): the dataset at
+ * path made the scale of dimension name; a new scale 0, 1, .. n-1 (int64,
+ * units "1"); a new scale of the n keys in joined ("a.b,c.d", variable-
+ * length UTF-8 text, long_name and no units); scale attached to dimension
+ * dim of the dataset at path. */
+int xd_calib_h5_set_scale(hid_t f, const char *path, const char *name);
+int xd_calib_h5_index_scale(hid_t f, const char *path, const char *name,
+                            size_t n, const char *long_name);
+int xd_calib_h5_keys_scale(hid_t f, const char *path, const char *name,
+                           const char *joined, size_t n,
+                           const char *long_name);
+int xd_calib_h5_attach(hid_t f, const char *path, unsigned dim,
+                       const char *scale);
+/* Every dataset's dimensions as named scales: FIT.h5 of n keys (joined
+ * by "," in keys), m residuals, n_hist evaluations (0: no /history);
+ * PRED.h5 of runs runs (the fit and its samples), n keys, n_camp
+ * campaigns, band: the band's curves exist (samples). */
+int xd_calib_fit_scales(hid_t f, size_t n, size_t m, size_t n_hist,
+                        const char *keys);
+int xd_calib_pred_scales(hid_t f, size_t runs, size_t n, size_t n_camp,
+                         int band, const char *keys);
 int xd_calib_h5_read_vec(hid_t f, const char *file, const char *path,
                          double *v, size_t n, xd_error *err);
 

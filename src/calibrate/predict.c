@@ -598,8 +598,8 @@ static int write_pred(const xd_prediction *p, hid_t f) {
                   "cycles at the limit (_FillValue: not reached); row 0 the fit");
   bad |= vec_fill(f, "/predict/tonnage_at_limit", tn, N, "kg",
                   "tonnage at the limit (_FillValue: not reached)");
+  char keys[1024] = "", units[1024] = "";
   if (n) {
-    char keys[1024] = "", units[1024] = "";
     for (size_t j = 0; j < n; ++j) {
       size_t a = strlen(keys), b = strlen(units);
       snprintf(keys + a, sizeof keys - a, "%s%s", j ? "," : "", p->keys[j]);
@@ -615,6 +615,7 @@ static int write_pred(const xd_prediction *p, hid_t f) {
     bad |= xd_calib_h5_vec(f, "/predict/campaign_nose_depth_fitted", p->camp_fitted, p->n_camp, "m", "fitted D_k");
   }
   free(t);
+  bad |= xd_calib_pred_scales(f, N, n, p->n_camp, p->samples > 0, keys) < 0;
   return bad ? -1 : 0;
 }
 
@@ -633,12 +634,11 @@ int xd_prediction_write(const xd_prediction *p, const char *path,
     xd_h5_quiet_end(&q);
     return xd_partial_end(&w, XD_ERR_IO, err);
   }
-  int rc = XD_OK;
-  H5LTset_attribute_string(f, "/", "Conventions", "CF-1.8");
-  H5LTset_attribute_string(f, "/", "title", "crossdyn prediction: cycles at a maintenance limit");
+  int rc = xd_h5_attr_cf(&hc, f, "crossdyn prediction: cycles at a "
+                         "maintenance limit", cmdline);
   H5LTset_attribute_string(f, "/", "command_line", cmdline ? cmdline : "");
   if (p->o.fit_path) H5LTset_attribute_string(f, "/", "fit_file", p->o.fit_path);
-  if (write_pred(p, f) < 0)
+  if (rc == XD_OK && write_pred(p, f) < 0)
     rc = xd_error_set(err, XD_ERR_IO, "%s: write failed", w.path);
   H5Fclose(f);
   xd_h5_quiet_end(&q);
