@@ -6,7 +6,10 @@ Conventions, title, source, history; every numeric dataset has a non-empty
 units ("1" when dimensionless) and no string dataset has one; the counts
 are integers; no NaN or inf except the documented _FillValue; the CF
 attributes cell_methods (the envelopes and other maxima), featureType
-(probes, records, trajectories) and one tonnage unit (kg) in every kind.
+(probes, records, trajectories) and one tonnage unit (kg) in every kind;
+no phony dimensions (every dataset's dimensions are named scales), and
+FIT.h5's and PRED.h5's variables on the dimensions docs/calibration.md
+names.
 
 usage: test_netcdf.py CROSSDYN WORKDIR"""
 import os
@@ -72,7 +75,7 @@ def check_file(kind, path):
                        text=True)
     check("%s: ncdump -h" % kind, p.returncode == 0 and
           "Conventions = \"CF-1.8\"" in p.stdout, p.stderr[-300:])
-    dims = {}
+    dims, var_dims = {}, {}
     for engine in ("netcdf4", "h5netcdf"):
         errs = []
         for g in groups:
@@ -81,13 +84,26 @@ def check_file(kind, path):
                 with xr.open_dataset(path, group=None if g == "/" else g,
                                      engine=engine) as ds:
                     ds.load()
-                    if kind == "sweep_index" and g != "/":
-                        dims[(engine, g)] = set(ds.sizes)
+                    dims[(engine, g)] = set(ds.sizes)
+                    var_dims.update({(engine, g, v): ds[v].dims
+                                     for v in ds.variables})
             except Exception as e:  # noqa: BLE001 (report any reader error)
                 errs.append((g, repr(e)[:200]))
         check("%s: xarray %s reads all %d groups" % (kind, engine,
                                                      len(groups)),
               not errs, errs[:3])
+    # netcdf4 names a dimension without a scale phony_dim_N
+    phony = sorted({(g, d) for (e, g), ds in dims.items() for d in ds
+                    if d.startswith("phony_dim")})
+    check("%s: no phony dimensions (netcdf4)" % kind, not phony, phony[:5])
+    if kind in WANT_DIMS:
+        want = WANT_DIMS[kind]
+        got = {(e, g, v): var_dims.get((e, g, v))
+               for e in ("netcdf4", "h5netcdf") for (g, v) in want}
+        check("%s: the named dimensions of %s with both engines"
+              % (kind, ", ".join(sorted({g for g, _ in want}))),
+              all(got[(e, g, v)] == want[(g, v)] for (e, g, v) in got),
+              {k: d for k, d in got.items() if d != want[k[1:]]})
     if kind == "sweep_index":  # one dimension over the cases, in every group
         want = {"/cases": {"case"}, "/axes": {"case"},
                 "/metrics": {"case", "snapshot_cycle"}}
@@ -95,6 +111,52 @@ def check_file(kind, path):
               "/cases, /axes, /metrics with both engines",
               all(dims.get((e, g)) == d for e in ("netcdf4", "h5netcdf")
                   for g, d in want.items()), dims)
+
+
+#: variables' dimensions as both engines must give them (docs/calibration.md)
+WANT_DIMS = {
+    "fit": {("/fit", "value"): ("parameter",),
+            ("/fit", "standard_error"): ("parameter",),
+            ("/fit", "covariance"): ("parameter", "parameter2"),
+            ("/fit", "correlation"): ("parameter", "parameter2"),
+            ("/fit", "nose_depth_measured"): ("tonnage",),
+            ("/fit", "rms"): ("tonnage",),
+            ("/fit", "residual"): ("residual_index",),
+            ("/history", "value"): ("evaluation", "parameter"),
+            ("/history", "ssr"): ("evaluation",)},
+    "predict": {("/predict", "nose_settlement"): ("run", "cycle"),
+                ("/predict", "nose_settlement_5"): ("cycle",),
+                ("/predict", "tonnage"): ("cycle",),
+                ("/predict", "cycles_at_limit"): ("run",),
+                ("/predict", "value"): ("run", "parameter"),
+                ("/predict", "campaign_nose_depth_fitted"):
+                    ("campaign_tonnage",)}}
+
+
+def check_fit_scales(files):
+    """The scales hold what they name: the keys of /fit's attribute keys
+    (FIT.h5 and PRED.h5), the run index 0..N-1 over the fit and its
+    predict.samples=2 samples; a 1 x 1 covariance of one key, in its unit
+    squared."""
+    with h5py.File(files["fit"], "r") as f:
+        txt = lambda v: v.decode() if isinstance(v, bytes) else v  # noqa
+        keys = txt(f["/fit"].attrs["keys"]).split(",")
+        units = txt(f["/fit"].attrs["units"])
+        cov = f["/fit/covariance"]
+        check("fit: /parameter holds the keys %s, /parameter2 the same"
+              % keys, list(f["/parameter"].asstr()[()]) == keys and
+              list(f["/parameter2"].asstr()[()]) == keys)
+        check("fit: the covariance of 1 key is 1 x 1 in (%s)^2" % units,
+              len(keys) == 1 and cov.shape == (1, 1) and
+              txt(cov.attrs["units"]) == "(%s)^2" % units,
+              (cov.shape, cov.attrs.get("units")))
+        check("fit: residual_index 0..m-1 over the residual vector",
+              np.array_equal(f["/fit/residual_index"][()],
+                             np.arange(f["/fit/residual"].shape[0])))
+    with h5py.File(files["predict"], "r") as f:
+        check("predict: /parameter holds the fit's keys, /predict/run 0, 1, 2",
+              list(f["/parameter"].asstr()[()]) == keys and
+              np.array_equal(f["/predict/run"][()], [0, 1, 2]))
 
 
 def check_integers(files):
@@ -192,8 +254,10 @@ def main():
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
     files = test_netcdf_files.make(xd, work)
+    files.update(test_netcdf_files.make_fit(xd, work))
     for kind, path in files.items():
         check_file(kind, path)
+    check_fit_scales(files)
     check_integers(files)
     check_cf(files)
     check_old_tonnage(xd, files, work)

@@ -1,5 +1,6 @@
 """Make one file of each kind crossdyn writes (a helper of test_netcdf.py,
-test_paraview.py and python/tests): make(XD, DIR) returns {kind: path}."""
+test_paraview.py and python/tests): make(XD, DIR) returns {kind: path};
+make_fit(XD, DIR) adds a calibration (FIT.h5) and a prediction (PRED.h5)."""
 import os
 import subprocess
 import sys
@@ -45,3 +46,47 @@ def make(xd, d):
             "record": j("rec0.h5"), "trajectory": j("traj0.h5"),
             "campaign": j("camp.h5"), "compare": j("cmp.h5"),
             "sweep_index": j("sweep/index.h5")}
+
+
+# the small crossing of tests/test_calibrate_cli.py: 40 m, dx 50 mm
+SMALL = ["--set", "track.length=40m", "--set", "vehicle.x_start=2m",
+         "--set", "vehicle.x_end=38m", "--set", "geometry.nose_position=20m",
+         "--set", "track.dx=50mm",
+         "--set", "settlement.settlement_in_geometry=rail"]
+
+
+def make_fit(xd, d):
+    """{"fit": FIT.h5, "predict": PRED.h5} in d, about 1 min: campaigns at
+    100 and 300 cycles of the small crossing, plastic_constant fitted from
+    0.1 mm^2/N, the prediction to 3000 cycles with 2 samples at the nose
+    settlement the campaign's lifecycle had at 300 cycles."""
+    import h5py
+    import numpy as np
+    j = lambda n: os.path.join(d, n)  # noqa: E731
+    _run([xd, "run"] + SMALL + ["--set", "longterm.cycles=300", "--set",
+                                "longterm.snapshots=1", "--set",
+                                "longterm.cycle_jump=geometric", "--set",
+                                "longterm.snapshot_cycles=100,300", "-q",
+                                "-o", j("fit_life.h5")], d)
+    for c in (100, 300):
+        _run([xd, "sensor", j("fit_life.h5"), "--cycle", str(c), "-q",
+              "-o", j("fit_rec%d.h5" % c)], d)
+        _run([xd, "trajectory", j("fit_rec%d.h5" % c), "-q",
+              "-o", j("fit_traj%d.h5" % c)], d)
+    _run([xd, "campaign", j("fit_traj100.h5"), j("fit_traj300.h5"), "-q",
+          "--set", "campaign.reference_start=-9m",
+          "--set", "campaign.reference_end=-6m", "-o", j("fit_camp.h5")], d)
+    _run([xd, "calibrate", "default", j("fit_camp.h5")] + SMALL +
+         ["--fit", "settlement.plastic_constant",
+          "--set", "settlement.plastic_constant=0.1 mm^2/N",
+          "-o", j("FIT.h5")], d)
+    with h5py.File(j("fit_life.h5"), "r") as f:
+        x = f["/longterm/x"][()]
+        nose = float(f["/input/parameters/geometry/nose_position"][()])
+        limit = f["/longterm/settlement"][-1, int(np.argmin(np.abs(
+            x - nose)))]
+    _run([xd, "predict", j("FIT.h5"), "--limit",
+          "nose_settlement=%.9g mm" % (limit * 1e3),
+          "--set", "predict.cycles=3000", "--set", "predict.samples=2",
+          "-o", j("PRED.h5")], d)
+    return {"fit": j("FIT.h5"), "predict": j("PRED.h5")}

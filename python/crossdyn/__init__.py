@@ -4,7 +4,8 @@
     ds = crossdyn.open("out.h5")              # /pass (or /longterm, ...)
     lt = crossdyn.open("life.h5", "longterm")  # one group as a Dataset
     idx = crossdyn.open("sweep-dir")          # a sweep: cases, metrics, axes
-    fit = crossdyn.open("FIT.h5")             # /fit (also PRED.h5: /predict)
+    fit = crossdyn.open("FIT.h5")             # /fit over parameter, tonnage
+    pred = crossdyn.open("PRED.h5")           # /predict over run, cycle
     cmp = crossdyn.open("CMP.h5")             # compare: metrics per quantity
     crossdyn.figures.plot_pass("out.h5", fmt="pdf")
 
@@ -47,10 +48,37 @@ def _file_attrs(path):
 def _group(path, group, engine):
     import xarray as xr
     engine = engine or _engine()
+    # phony_dims: files written before their writers named every dimension
     kw = {"phony_dims": "sort"} if engine == "h5netcdf" else {}
     with xr.open_dataset(path, group=group.strip("/"), engine=engine,
                          **kw) as ds:
-        return ds.load()
+        return _outer_coords(path, group, ds.load())
+
+
+def _outer_coords(path, group, ds):
+    """ds with the coordinates of its dimensions whose scale lives in a
+    group above (netCDF's scoping; xarray gives a group's own variables
+    only): FIT.h5's and PRED.h5's /parameter, a sweep's /case."""
+    import h5py
+    missing = [d for d in ds.dims if d not in ds.coords]
+    if not missing:
+        return ds
+    parts = [p for p in group.strip("/").split("/") if p]
+    with h5py.File(path, "r") as f:
+        for d in missing:
+            for k in range(len(parts) - 1, -1, -1):
+                name = "/" + "/".join(parts[:k] + [d])
+                o = f.get(name)
+                if not isinstance(o, h5py.Dataset) or o.ndim != 1 or \
+                        o.shape[0] != ds.sizes[d]:
+                    continue
+                v = o.asstr()[()] if o.dtype.kind in "OS" else o[()]
+                attrs = {a: (x.decode() if isinstance(x, bytes) else x)
+                         for a, x in o.attrs.items()
+                         if a in ("units", "long_name")}
+                ds = ds.assign_coords({d: (d, v, attrs)})
+                break
+    return ds
 
 
 def _done(out, path, group):
