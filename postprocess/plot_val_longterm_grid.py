@@ -216,7 +216,7 @@ def ripple_plot(d):
                              ms=5, label="%s smoothed, cycle %.0f" % (cfg, cy))
     axes[0].axhline(KAPPA0, color="k", ls="--", lw=0.7, label="kappa_0")
     axes[0].set_xlabel("dx (mm)")
-    axes[0].set_ylabel("1/m")
+    axes[0].set_ylabel("curvature (1/m)")
     axes[0].set_title("raw curvature against dx", fontsize=9)
     axes[1].set_xlabel("dx (mm)")
     axes[1].set_ylabel("window nodes voided (%)")

@@ -125,7 +125,7 @@ def _part2(d, name, out, title):
     axes[0].legend(fontsize=7)
     axes[0].grid(alpha=0.3, which="both")
     axes[1].set_xlabel("cycle N")
-    axes[1].set_ylabel("|s - reference| (um), floored at 1e-9")
+    axes[1].set_ylabel("|s - reference|, floored at 1e-9 um (um)")
     axes[1].grid(alpha=0.3, which="both")
     axes[1].legend(fontsize=7)
     fig.tight_layout()

@@ -46,7 +46,7 @@ def _profiles(d, tags, out, title, mark=False):
         row[0].set_ylabel("settlement s (mm)")
         row[1].set_ylabel("k_T (kN/mm^2)")
         for ax in row:
-            ax.set_xlabel("x (m), evaluated window")
+            ax.set_xlabel("x, evaluated window (m)")
             ax.set_title(f"longterm_straight: {t}", fontsize=9)
             ax.grid(alpha=0.3)
             ax.legend(fontsize=7)
@@ -78,7 +78,7 @@ def plot(d):
             ax.axhspan(2.0, 4.0, color="0.9", label="marginal [2, 4]")
             ax.set_ylim(1e-2, 200)
             ax.set_xlabel("ripple wavelength lambda = 2 pi/kap (m)")
-            ax.set_ylabel("gain G (-)")
+            ax.set_ylabel("gain G")
             ax.set_title(f"longterm_straight: G(lambda), paper-{pr}", fontsize=9)
             ax.grid(alpha=0.3, which="both")
             ax.legend(fontsize=7)

@@ -68,7 +68,7 @@ def moving_force(d):
                        label="x_end")
         ax.set_title(f"alpha = {a}, b = {b}", fontsize=9)
         ax.set_xlabel("x (m)")
-        ax.set_ylabel("deflection / w0 (-)")
+        ax.set_ylabel("deflection / w0")
     axes[0, 0].legend(fontsize=6, loc="upper right")
     fig.suptitle("moving_force: per-node deflection envelopes, dx = 20 mm")
     fig.tight_layout()
@@ -98,8 +98,8 @@ def moving_force(d):
             ax.plot(n["s_end"][idx], n["dmin"][idx], mk, color=col, ms=3)
         ax.set_xlim(-10, 10)
         ax.set_title(f"alpha = {a}, b = {b}", fontsize=9)
-        ax.set_xlabel("s = beta (x - v t) (-)")
-        ax.set_ylabel("w / w0 (-)")
+        ax.set_xlabel("s = beta (x - v t)")
+        ax.set_ylabel("w / w0")
         ax.grid(alpha=0.3)
     axes[0, 0].legend(fontsize=6, loc="lower left")
     fig.suptitle("moving_force: steady profile; solver envelopes ahead of the "
@@ -121,7 +121,7 @@ def moving_force(d):
     ax.loglog(dxs * 1e3, fd, "k:", lw=1.5, label="(beta dx)^2/4")
     ax.axhline(5e-3, color="r", lw=0.8, label="tolerance 0.5 % (at 20 mm)")
     ax.set_xlabel("dx (mm)")
-    ax.set_ylabel("|DAF error| (-)")
+    ax.set_ylabel("|DAF error|")
     ax.set_title("moving_force: DAF error against dx")
     ax.legend(fontsize=6)
     ax.grid(alpha=0.3, which="both")
@@ -146,12 +146,12 @@ def ss_beam(d):
                    label="IDA deflection_max at L/2")
         ax.axhline(m["newmark_max"][0], color="C3", ls=":", lw=1.2,
                    label="newmark-paper deflection_max at L/2")
-        ax.set_xlabel("v t / L (-)")
-        ax.set_ylabel("w(L/2, t) / (P L^3/(48 EI)) (-)")
+        ax.set_xlabel("v t / L")
+        ax.set_ylabel("w(L/2, t) / (P L^3/(48 EI))")
         ax.set_title(f"ss_beam: midspan history, alpha = {a}", fontsize=9)
         for ax, fname, xl, title in (
-                (row[1], "contact", "v t / L (-)", "under the load w(vt, t)"),
-                (row[2], "envelope", "x / L (-)", "envelope max_t w(x, t)")):
+                (row[1], "contact", "v t / L", "under the load w(vt, t)"),
+                (row[2], "envelope", "x / L", "envelope max_t w(x, t)")):
             c = read_csv(os.path.join(d, f"{fname}_a{a}.csv"))
             xcol = "vt_over_L" if fname == "contact" else "x_over_L"
             first = True
@@ -168,7 +168,7 @@ def ss_beam(d):
                 ax.plot(c[xcol][idx], c["solver_value"][idx], mk, color=col,
                         ms=3, label=name)
             ax.set_xlabel(xl)
-            ax.set_ylabel("w / (P L^3/(48 EI)) (-)")
+            ax.set_ylabel("w / (P L^3/(48 EI))")
             ax.set_title(f"ss_beam: {title}, alpha = {a}", fontsize=9)
         for ax in row:
             ax.grid(alpha=0.3)
@@ -191,7 +191,7 @@ def hetenyi_ida(d):
     ax.loglog(dx * 1e3, 0.25 * (0.6363 * dx) ** 2, "k:",
               label="(beta dx)^2/4")
     ax.set_xlabel("dx (mm)")
-    ax.set_ylabel("relative error / w0 (-)")
+    ax.set_ylabel("relative error / w0")
     ax.set_title("hetenyi_ida: static deflection with B-spline contact weights")
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=6)
@@ -205,7 +205,7 @@ def hetenyi_ida(d):
         ax.plot(c["x"], c["hetenyi_over_w0"], "k:", lw=1.0,
                 label="Hetenyi w0 (closed form)")
         ax.set_xlabel("x (m)")
-        ax.set_ylabel("deflection_max / w0 (-)")
+        ax.set_ylabel("deflection_max / w0")
         ax.set_title("hetenyi_ida: slow force (alpha = 0.01), IDA")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)

@@ -157,10 +157,10 @@ def longterm_figures(path, cycles=()):
     out = {}
 
     fig, (ax1, ax2) = P.figure(2, sharex=True)
-    for i in rows:
+    for i, st in zip(rows, P.profile_styles(len(rows), len(x))):
         lab = f"$N$ = {cyc[i]:.3g} ({mt[i]:.3g} {mt_u})"
-        ax1.plot(x, s[i], lw=1.1, label=lab)
-        ax2.plot(x, k[i], lw=1.1, label=lab)
+        ax1.plot(x, s[i], label=lab, **st)
+        ax2.plot(x, k[i], label=lab, **st)
     ax1.invert_yaxis()
     ax1.set_ylabel(P.label("settlement $s$, downward", s_u))
     ax2.set_ylabel(P.label("bed stiffness $k_T$", k_u))
@@ -168,7 +168,9 @@ def longterm_figures(path, cycles=()):
     for ax in (ax1, ax2):
         P.mark_nose(ax, x_nose)
         ax.grid(alpha=0.3)
-    ax1.legend(fontsize=7, ncol=2)
+    # one legend for both panels, beside them: it covers no curve
+    ax1.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0),
+               borderaxespad=0.0)
     ax1.set_title(f"{name}: settlement and stiffness profiles")
     out["profiles"] = fig
 
@@ -178,9 +180,13 @@ def longterm_figures(path, cycles=()):
         ax.plot(mt, s[:, p], "o-", ms=3, label=f"at the nose, x = {x[p]:.2f} m")
     ax.plot(mt, np.nanmax(s, axis=1), "s--", ms=3,
             label="largest along the track")
-    ax.set_xlabel(P.label("tonnage", mt_u))
+    # a log tonnage axis: the snapshots and the settlement's growth are
+    # logarithmic in N, so the first Mt (most of the growth) spreads over
+    # as many decades as it spans instead of a few pixels of a linear axis
+    ax.set_xscale("log")
+    ax.set_xlabel(P.label("tonnage, log scale", mt_u))
     ax.set_ylabel(P.label("settlement $s$", s_u))
-    ax.grid(alpha=0.3)
+    ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8)
     ax.set_title(f"{name}: settlement under the nose")
     out["nose"] = fig
@@ -433,16 +439,16 @@ def predict_figure(path):
         for t in ct:
             ax.axvline(t, color="0.6", lw=0.6, ls=":")
     ax.set_xscale("log")
-    ax.set_xlabel("tonnage [Mt]")
-    ax.set_ylabel("settlement at the nose [mm]")
+    ax.set_xlabel(P.label("tonnage, log scale", "Mt"))
+    ax.set_ylabel(P.label("settlement at the nose", "mm"))
     ax.legend(fontsize=8, loc="upper left")
     ax.grid(True, which="both", alpha=0.3)
     if camp:
         ax = axes[1][0]
         ax.plot(ct, cm, "o", color="k", ms=4, label="measured")
         ax.plot(ct, cf, "-", color="C0", label="fitted")
-        ax.set_xlabel("tonnage [Mt]")
-        ax.set_ylabel("in-band nose depth growth [mm]")
+        ax.set_xlabel(P.label("tonnage", "Mt"))
+        ax.set_ylabel(P.label("in-band nose depth growth", "mm"))
         ax.legend(fontsize=8)
         ax.grid(True, alpha=0.3)
     fig.tight_layout()

@@ -174,6 +174,33 @@ def label(what, unit):
     return f"{what} ({unit_text(unit)})" if unit and unit != "1" else what
 
 
+#: line styles and markers of the profiles of several snapshots, cycled
+PROFILE_STYLES = ("-", "--", "-.", ":")
+PROFILE_MARKERS = ("o", "s", "^", "v", "D", "P", "X")
+
+
+def profile_styles(n, npoints):
+    """plot() keywords for n profiles of npoints each (the snapshots of a
+    lifecycle, earliest first) that stay distinguishable where two lie on
+    each other: colours along viridis, a line style and a marker of their
+    own (about 12 per curve, evenly spaced on the page whatever the mesh's
+    grading, staggered between the curves), and the earlier curves wider
+    and beneath the later ones, so that a later curve over an earlier one
+    leaves it showing at both sides. npoints: unused, kept for callers."""
+    import matplotlib
+    cmap = matplotlib.colormaps["viridis"]
+    step = 1.0 / 12  # of the axes' diagonal, in display space
+    out = []
+    for i in range(n):
+        t = i / max(1, n - 1)
+        out.append({"color": cmap(0.92 * t), "lw": 2.8 - 1.8 * t,
+                    "ls": PROFILE_STYLES[i % len(PROFILE_STYLES)],
+                    "marker": PROFILE_MARKERS[i % len(PROFILE_MARKERS)],
+                    "ms": 4.5, "markevery": (step * i / max(1, n), step),
+                    "zorder": 2 + i})
+    return out
+
+
 def mark_nose(ax, x_nose):
     """A vertical dashed line at the crossing nose (when known)."""
     if x_nose is not None:

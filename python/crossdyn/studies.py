@@ -375,8 +375,8 @@ def settlement_laws_figure(runs, title=None, xlim=(-8.0, 14.0)):
     a1.legend(fontsize=8)
     if xlim:
         a2.set_xlim(*xlim)
-    a2.set_xlabel(P.label("position from the nose $x - x_{ED}$", "m")
-                  + ", travel ->")
+    a2.set_xlabel(P.label("position from the nose $x - x_{ED}$, travel ->",
+                          "m"))
     a2.set_ylabel(P.label("settlement at the last snapshot", s_u))
     a2.set_title("settlement profiles at %.3g Mt" % last_mt
                  if last_mt is not None else "settlement profiles")

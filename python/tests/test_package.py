@@ -11,6 +11,17 @@ laws):
   the display unit the figure's axis label names (kN, mm, N/mm^2, km/h),
   to 1e-12 relative; the long-term stiffness axis is N/mm^2 of the file's
   N/m^2 values (1 N/mm^2 = 1e6 N/m^2), never kN/mm^2;
+- every figure's data lines (Line2D data read back from the Figure; the
+  predict figure's band from its polygon) equal the file's datasets in the
+  unit the axis names, to 1e-12 relative; the lifecycle's tonnage axis is
+  logarithmic; the profiles' curves differ in line style, marker and
+  width, and their legend is outside the axes;
+- every axis label writes its unit as "(unit)" at its end: no [unit], no
+  qualifier inside the parentheses ("(mm, down)"), no "(-)", no bare
+  unit; in the figure objects and, read from the source, in every label
+  call of postprocess/ and python/crossdyn/;
+- crossdyn.open of FIT.h5 and PRED.h5: the values equal h5py's, over the
+  named dimensions (parameter with the keys, tonnage, run, cycle);
 - each plot_* function writes PNG and PDF, and its postprocess/ command
   line writes SVG (--format svg) and picks the format from -o's suffix;
   every file is valid and non-trivial: the PNG signature, a decodable
@@ -22,6 +33,7 @@ laws):
 usage: test_package.py CROSSDYN WORKDIR"""
 import csv
 import os
+import re
 import shutil
 import struct
 import subprocess
@@ -341,6 +353,352 @@ def check_data(crossdyn, files):
     plt.close(fig)
 
 
+# ---- axis labels: "(unit)" at the end -----------------------------------------
+
+_U = (r"(?:mm|m|um|kN|kN/m|N|N/m|[k]?N/mm(?:\^2|\$\^\{2\}\$)|Mt|t|s|"
+      r"km/h|m/s|mm/s|m/s(?:\^2|\$\^\{2\}\$)|1/m|Hz|%)")
+_BAD_ANY = ((re.compile(r"\[\s*" + _U + r"\s*\]"), "a unit in [ ]"),
+            (re.compile(r"\(\s*" + _U + r"\s*[,;]"),
+             "a qualifier inside the unit's ( )"),
+            (re.compile(r"\(-\)"), "(-) for a dimensionless number"))
+_UNIT_PAREN = re.compile(r"\(\s*" + _U + r"\s*\)")
+LABEL_CALLS = ("set_xlabel", "set_ylabel", "xlabel", "ylabel")
+
+
+def label_problem(text, is_label=True):
+    """Why an axis label (or any text, is_label False: the first three
+    rules) does not write its unit as "(unit)" at its end; None if it
+    does."""
+    for rx, why in _BAD_ANY:
+        if rx.search(text):
+            return why
+    if not is_label:
+        return None
+    if re.fullmatch(r"\s*" + _U + r"\s*", text):
+        return "a bare unit, no quantity"
+    for m in _UNIT_PAREN.finditer(text):
+        if text[m.end():].strip():
+            return "text after the unit's ( )"
+    return None
+
+
+def _literal(node):
+    """The text of a label argument as far as the source gives it (an
+    f-string's fields as {}, a % format's template, P.label(what, unit)
+    as label() writes it), or None."""
+    import ast
+    if isinstance(node, ast.Constant) and isinstance(node.value, str):
+        return node.value
+    if isinstance(node, ast.JoinedStr):
+        return "".join(v.value if isinstance(v, ast.Constant) else "{}"
+                       for v in node.values)
+    if isinstance(node, ast.BinOp) and isinstance(node.op, ast.Mod):
+        return _literal(node.left)
+    if isinstance(node, ast.BinOp) and isinstance(node.op, ast.Add):
+        a, b = _literal(node.left), _literal(node.right)
+        return None if a is None or b is None else a + b
+    name = getattr(node, "func", None)
+    if isinstance(node, ast.Call) and getattr(name, "attr", getattr(
+            name, "id", "")) == "label" and len(node.args) == 2:
+        w, u = _literal(node.args[0]), _literal(node.args[1])
+        if w is not None and u is not None:
+            return w + (" (%s)" % u if u and u != "1" else "")
+    return None
+
+
+def source_label_problems(paths):
+    """FILE:LINE: text: why, for every label call (set_xlabel, ...) of the
+    sources that breaks label_problem, and every other string (docstrings
+    aside) with a [unit], a "(unit, ...)" or a "(-)"."""
+    import ast
+    out = set()
+    for p in paths:
+        tree = ast.parse(open(p).read(), p)
+        docs = {id(n.body[0].value) for n in ast.walk(tree)
+                if isinstance(n, (ast.Module, ast.FunctionDef, ast.ClassDef))
+                and n.body and isinstance(n.body[0], ast.Expr)}
+        for node in ast.walk(tree):
+            f = getattr(node, "func", None)
+            if isinstance(node, ast.Call) and node.args and getattr(
+                    f, "attr", getattr(f, "id", "")) in LABEL_CALLS:
+                t = _literal(node.args[0])
+                why = t is not None and label_problem(t)
+            elif isinstance(node, ast.Constant) and \
+                    isinstance(node.value, str) and id(node) not in docs:
+                t, why = node.value, label_problem(node.value, False)
+            else:
+                continue
+            if why:
+                out.add("%s:%d: %r: %s" % (os.path.relpath(p, ROOT),
+                                           node.lineno, t, why))
+    return sorted(out)
+
+
+def figure_label_problems(fig):
+    """label_problem of every axis label of a Figure (twin axes and
+    colour bars included)."""
+    out = []
+    for ax in fig.axes:
+        for t in (ax.get_xlabel(), ax.get_ylabel()):
+            why = t and label_problem(t)
+            if why:
+                out.append((t, why))
+    return out
+
+
+def check_label_rules():
+    """The rules fail on the forms they forbid (so that passing means
+    something) and the static scan over postprocess/ and python/crossdyn/."""
+    import glob
+    bad = ["tonnage [Mt]", "settlement s (mm, down)", "x (m), travel ->",
+           "gain G (-)", "1/m", "k_T [kN/mm^2]"]
+    good = ["settlement s, downward (mm)", "tonnage, log scale (Mt)",
+            "bed stiffness $k_T$ (N/mm$^{2}$)", "s = beta (x - v t)",
+            "load cycle $N$ at the jump", "curvature (1/m)"]
+    check("label rules: refuse %s, accept %s" % (bad, good),
+          all(label_problem(b) for b in bad) and
+          not any(label_problem(g) for g in good),
+          {t: label_problem(t) for t in bad + good})
+    srcs = sorted(glob.glob(os.path.join(POST, "*.py")) +
+                  glob.glob(os.path.join(ROOT, "python", "crossdyn", "*.py")))
+    probs = source_label_problems(srcs)
+    check("every axis label in postprocess/ and python/crossdyn/ (%d files) "
+          "writes (unit) at its end" % len(srcs), len(srcs) > 10 and
+          not probs, probs[:8])
+
+
+# ---- the figures not covered above: every data line against h5py -------------
+
+def _lines_equal(lines, want):
+    """lines (Line2D) against want [(label or None, x, y)], in order."""
+    if len(lines) != len(want):
+        return False
+    return all((lab is None or ln.get_label() == lab) and
+               same(ln.get_xdata(), x) and same(ln.get_ydata(), y)
+               for ln, (lab, x, y) in zip(lines, want))
+
+
+def check_more_data(crossdyn, files):
+    import h5py
+    import numpy as np
+    import matplotlib.pyplot as plt
+    F = crossdyn.figures
+    problems = []
+
+    def labels_of(name, fig):
+        problems.extend((name,) + p for p in figure_label_problems(fig))
+
+    def fin(v):
+        v = np.array(v, dtype=float)
+        v[~np.isfinite(v)] = np.nan
+        return v
+
+    figs = F.pass_figures(files["pass"])
+    with h5py.File(files["pass"], "r") as f:
+        g = {k: f["/pass/" + k][()] for k in (
+            "x_contact", "wheel_displacement", "rail_displacement",
+            "support_load_max", "deflection_max", "deflection_min")}
+        units = {k: f["/pass/" + k].attrs["units"] for k in (
+            "wheel_displacement", "support_load_max", "deflection_max")}
+        x = f["/mesh/x"][()]
+    xc = g["x_contact"]
+    ax = figs["displacement"].axes[0]
+    check("pass displacement: z_U and z_T(x_c) in mm = h5py's m x 1e3 "
+          "over x_c", units["wheel_displacement"] in ("m", b"m") and
+          "(mm)" in ax.get_ylabel() and _lines_equal(data_lines(ax), [
+              (None, xc, g["wheel_displacement"] * 1e3),
+              (None, xc, g["rail_displacement"] * 1e3)]), ax.get_ylabel())
+    aq, az = figs["envelopes"].axes[:2]
+    check("pass envelopes: q0 in kN/m (N/m / 1e3), deflection max and min "
+          "in mm, over x", units["support_load_max"] in ("N/m", b"N/m") and
+          "(kN/m)" in aq.get_ylabel() and "(mm)" in az.get_ylabel() and
+          _lines_equal(data_lines(aq),
+                       [(None, x, fin(g["support_load_max"]) / 1e3)]) and
+          _lines_equal(data_lines(az), [
+              (None, x, fin(g["deflection_max"]) * 1e3),
+              (None, x, fin(g["deflection_min"]) * 1e3)]),
+          (aq.get_ylabel(), az.get_ylabel()))
+    for n, fig in figs.items():
+        labels_of("pass " + n, fig)
+        plt.close(fig)
+
+    figs = F.longterm_figures(files["lifecycle"], cycles=(1, 1000, 2000))
+    with h5py.File(files["lifecycle"], "r") as f:
+        x = f["/mesh/x"][()]
+        s = f["/longterm/settlement"][()]
+        mt = f["/longterm/tonnage"][()] / 1e9     # kg -> Mt
+        assert f["/longterm/tonnage"].attrs["units"] in ("kg", b"kg")
+        nose = float(f["/input/parameters/geometry/nose_position"][()])
+        j = f["/longterm/jumps"]
+        jc, dn = j["jump_cycle"][()], j["dN"][()]
+        acc = j["accepted"][()] > 0.5
+    p = int(np.argmin(np.abs(x - nose)))
+    ax = figs["nose"].axes[0]
+    check("longterm nose: s at the node nearest x_ED and the largest s (mm) "
+          "over tonnage (Mt, kg / 1e9) on a log axis",
+          ax.get_xscale() == "log" and "(Mt)" in ax.get_xlabel() and
+          "(mm)" in ax.get_ylabel() and _lines_equal(data_lines(ax), [
+              (None, mt, s[:, p] * 1e3),
+              (None, mt, np.nanmax(s, axis=1) * 1e3)]),
+          (ax.get_xscale(), ax.get_xlabel()))
+    ax = figs["jumps"].axes[0]
+    check("longterm jumps: accepted and rejected dN over the jump cycle + 1",
+          _lines_equal(ax.get_lines(), [
+              ("accepted", jc[acc] + 1, dn[acc]),
+              ("rejected", jc[~acc] + 1, dn[~acc])]) if dn.size else
+          not ax.get_lines(), [ln.get_label() for ln in ax.get_lines()])
+    ax1, ax2 = figs["profiles"].axes[:2]
+    pl = data_lines(ax1)
+    styles = [(ln.get_linestyle(), ln.get_marker(), ln.get_linewidth())
+              for ln in pl]
+    leg = ax1.get_legend()
+    fig = figs["profiles"]
+    fig.canvas.draw()
+    inside = leg is not None and ax1.get_window_extent().overlaps(
+        leg.get_window_extent())
+    check("longterm profiles: 3 snapshots, each its own line style, marker "
+          "and width, the earlier wider and beneath (zorder); the legend "
+          "outside the axes", len(pl) == 3 and len(set(styles)) == 3 and
+          len({st[0] for st in styles}) == 3 and
+          len({st[1] for st in styles}) == 3 and
+          all(pl[i].get_linewidth() > pl[i + 1].get_linewidth() and
+              pl[i].get_zorder() < pl[i + 1].get_zorder() for i in range(2))
+          and leg is not None and not inside, (styles, inside))
+    for n, f_ in figs.items():
+        labels_of("longterm " + n, f_)
+        plt.close(f_)
+
+    figs = F.campaign_figures(files["campaign"])
+    def unfilled(d):  # the dataset with its _FillValue as NaN
+        v = fin(d[()])
+        if "_FillValue" in d.attrs:
+            v[v == float(np.ravel(d.attrs["_FillValue"])[0])] = np.nan
+        return v
+    with h5py.File(files["campaign"], "r") as f:
+        mtc = f["/campaign/tonnage"][()] / 1e9
+        nd = unfilled(f["/campaign/nose_depth"])
+        nds = unfilled(f["/compare/nose_depth_sim"])
+    ax = figs["nose"].axes[0]
+    ln = ax.get_lines()
+    check("campaign nose: measured and simulated growth at the nose (mm) "
+          "over tonnage (Mt)", len(ln) >= 2 and "(mm)" in ax.get_ylabel()
+          and _lines_equal(ln[:2], [(None, mtc, nd * 1e3),
+                                    (None, mtc, nds * 1e3)]), len(ln))
+    for n, f_ in figs.items():
+        labels_of("campaign " + n, f_)
+        plt.close(f_)
+
+    fig = F.compare_figure(files["compare"])
+    with h5py.File(files["compare"], "r") as f:
+        c = f["/compare"]
+        names = [q for q in crossdyn.plot.text(
+            c.attrs["quantities"]).split(",") if q]
+        want, twins = [], []
+        for q in names:
+            u = crossdyn.plot.text(c[q].attrs["units"])
+            k = {"N": 1e-3, "N/m": 1e-3, "m": 1e3, "m/s": 1e3}[u]
+            a = c[q][crossdyn.plot.text(c[q].attrs["axis"])][()]
+            r, o = c[q]["reference"][()] * k, c[q]["other"][()] * k
+            want.append([(None, a, r), (None, a, o)])
+            twins.append([(None, a, o - r)])
+    ok = len(fig.axes) == 2 * len(names) and all(
+        _lines_equal(fig.axes[i].get_lines(), want[i]) and
+        _lines_equal(fig.axes[len(names) + i].get_lines(), twins[i])
+        for i in range(len(names)))
+    check("compare_figure: REF, OTHER and OTHER - REF of every quantity "
+          "(%s) in display units" % ", ".join(names), ok)
+    labels_of("compare", fig)
+    plt.close(fig)
+
+    fig = F.predict_figure(files["predict"])
+    with h5py.File(files["predict"], "r") as f:
+        g = f["/predict"]
+        mtp = g["tonnage"][()] / 1e9
+        sp = g["nose_settlement"][()] * 1e3
+        lo, hi = g["nose_settlement_5"][()] * 1e3, \
+            g["nose_settlement_95"][()] * 1e3
+        lim = float(g.attrs["limit"]) * 1e3
+        ct = g["campaign_tonnage"][()] / 1e9
+        cm = g["campaign_nose_depth_measured"][()] * 1e3
+        cf = g["campaign_nose_depth_fitted"][()] * 1e3
+    a0, a1 = fig.axes[:2]
+    curve = [ln for ln in a0.get_lines()
+             if ln.get_label() == "fitted parameters"]
+    limit = [ln for ln in a0.get_lines() if ln.get_label().startswith(
+        "limit")]
+    band = [pc for pc in a0.collections if "band" in pc.get_label()]
+    vert = band[0].get_paths()[0].vertices if band else np.zeros((0, 2))
+
+    def on(xs, ys):  # every (x, y) a vertex of the band's polygon
+        return all(np.any(np.isclose(vert[:, 0], xx, rtol=RTOL, atol=0) &
+                          np.isclose(vert[:, 1], yy, rtol=RTOL, atol=0))
+                   for xx, yy in zip(xs, ys))
+    check("predict_figure: the fit's nose settlement (mm) over tonnage (Mt, "
+          "kg / 1e9, log axis), the band's polygon through the 5 and 95 "
+          "curves, the limit; below, the campaigns measured and fitted",
+          len(curve) == 1 and same(curve[0].get_xdata(), mtp) and
+          same(curve[0].get_ydata(), sp[0]) and len(limit) == 1 and
+          same(limit[0].get_ydata(), [lim, lim]) and len(band) == 1 and
+          on(mtp, lo) and on(mtp, hi) and a0.get_xscale() == "log" and
+          _lines_equal(a1.get_lines(), [("measured", ct, cm),
+                                        ("fitted", ct, cf)]) and
+          "(mm)" in a0.get_ylabel() and "(Mt)" in a0.get_xlabel(),
+          (len(curve), len(band), a0.get_xlabel(), a0.get_ylabel()))
+    labels_of("predict", fig)
+    plt.close(fig)
+
+    for name, build in (
+            ("converge", lambda: F.converge_figure(files["converge"])),
+            ("workprecision",
+             lambda: F.workprecision_figure(files["workprecision"])),
+            ("sweep", lambda: F.sweep_figure(
+                os.path.dirname(files["sweep_index"]), "vehicle.speed",
+                "peak_contact_force")),
+            ("settlement_laws", lambda: F.settlement_laws_figure(
+                [("paper", files["lifecycle"]), ("sato", files["sato"])]))):
+        fig = build()
+        labels_of(name, fig)
+        plt.close(fig)
+    check("every figure's axis labels write (unit) at their end", not
+          problems, problems[:6])
+
+
+def check_open_fit(crossdyn, files):
+    import h5py
+    import numpy as np
+    fit = crossdyn.open(files["fit"])
+    pred = crossdyn.open(files["predict"])
+    with h5py.File(files["fit"], "r") as f:
+        keys = crossdyn.plot.text(f["/fit"].attrs["keys"]).split(",")
+        v, cov = f["/fit/value"][()], f["/fit/covariance"][()]
+        ton, dm = f["/fit/tonnage"][()], f["/fit/nose_depth_measured"][()]
+    with h5py.File(files["predict"], "r") as f:
+        ns, cyc = f["/predict/nose_settlement"][()], f["/predict/cycle"][()]
+        pv = f["/predict/value"][()]
+    check("open(FIT.h5): /fit over parameter (the keys), parameter2, "
+          "tonnage; values equal h5py's",
+          fit.attrs["group"] == "/fit" and
+          list(fit["parameter"].values) == keys and
+          fit["value"].dims == ("parameter",) and
+          np.array_equal(fit["value"].values, v) and
+          fit["covariance"].dims == ("parameter", "parameter2") and
+          np.array_equal(fit["covariance"].values, cov) and
+          np.array_equal(fit["tonnage"].values, ton) and
+          fit["nose_depth_measured"].dims == ("tonnage",) and
+          np.array_equal(fit["nose_depth_measured"].values, dm),
+          {k: fit[k].dims for k in fit.variables})
+    check("open(PRED.h5): /predict over run, cycle, parameter; values equal "
+          "h5py's",
+          pred.attrs["group"] == "/predict" and
+          pred["nose_settlement"].dims == ("run", "cycle") and
+          np.array_equal(pred["nose_settlement"].values, ns) and
+          np.array_equal(pred["cycle"].values, cyc) and
+          list(pred["run"].values) == list(range(ns.shape[0])) and
+          list(pred["parameter"].values) == keys and
+          np.array_equal(pred["value"].values, pv),
+          {k: pred[k].dims for k in pred.variables})
+
+
 # ---- writing every figure -----------------------------------------------------
 
 def check_writers(crossdyn, files, work):
@@ -364,7 +722,9 @@ def check_writers(crossdyn, files, work):
             "plot_sweep": [F.plot_sweep(sweep, "vehicle.speed",
                                         "peak_contact_force", o("sw"), fmt)],
             "plot_settlement_laws": [F.plot_settlement_laws(
-                runs, o("laws"), fmt)]}
+                runs, o("laws"), fmt)],
+            "plot_predict": [F.plot_predict(files["predict"], o("pred"),
+                                            fmt)]}
         counts = {"plot_pass": 3, "plot_longterm": 3, "plot_campaign": 2}
         for name, paths in written.items():
             bad = {p: valid(p, fmt) for p in paths}
@@ -401,6 +761,8 @@ def check_writers(crossdyn, files, work):
         ("plot_sweep.py", [sweep, "--x", "vehicle.speed", "--y",
                            "peak_contact_force", "-o", o("sw.svg")],
          [o("sw.svg")]),
+        ("plot_predict.py", [files["predict"], "-o", o("pred.svg")],
+         [o("pred.svg")]),
         ("plot_settlement_laws.py", [o("laws.svg"),
                                      "paper=" + files["lifecycle"],
                                      "sato=" + files["sato"]],
@@ -445,6 +807,7 @@ def main():
         target, "crossdyn", m)) for m in ("__init__.py", "plot.py",
                                           "figures.py", "studies.py")))
     files = test_netcdf_files.make(xd, work)
+    files.update(test_netcdf_files.make_fit(xd, work))
     make_more(xd, work, files)
     cases = [("pass", None, "pass", "contact_force"),
              ("pass", "pass/fields", "pass/fields", "z"),
@@ -475,7 +838,10 @@ def main():
     check("open(compare): the scalar metrics over quantity",
           cmp.attrs["group"] == "/compare" and list(cmp["quantity"].values) == qs
           and np.array_equal(cmp["l2"].values, l2) and "units" in cmp)
+    check_open_fit(crossdyn, files)
     check_data(crossdyn, files)
+    check_more_data(crossdyn, files)
+    check_label_rules()
     check_writers(crossdyn, files, work)
     print("%d failed" % len(FAILS))
     return 1 if FAILS else 0
