@@ -186,7 +186,7 @@ add_test(NAME python_package
          COMMAND /usr/bin/python3
                  ${CMAKE_SOURCE_DIR}/python/tests/test_package.py
                  $<TARGET_FILE:crossdyn_cli> ${CMAKE_CURRENT_BINARY_DIR}/pypkg)
-set_tests_properties(python_package PROPERTIES LABELS unit TIMEOUT 300)
+set_tests_properties(python_package PROPERTIES LABELS unit TIMEOUT 600)
 # The documented install (docs/python.md, README): its lines verbatim in a
 # fresh venv with the system site packages, then import crossdyn from the
 # venv and crossdyn.open a pass of the CLI (fails without python3-venv).

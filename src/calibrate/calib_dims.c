@@ -25,7 +25,8 @@ int xd_calib_h5_index_scale(hid_t f, const char *path, const char *name,
                             size_t n, const char *long_name) {
   long long *v = malloc((n ? n : 1) * sizeof *v);
   if (!v) return -1;
-  for (size_t i = 0; i < n; ++i) v[i] = (long long)i;
+  for (size_t i = 0; i < n; ++i)
+    v[i] = (long long)i;
   hsize_t d = n;
   int bad = H5LTmake_dataset(f, path, 1, &d, H5T_NATIVE_LLONG, v) < 0;
   free(v);
@@ -45,8 +46,10 @@ int xd_calib_h5_keys_scale(hid_t f, const char *path, const char *name,
     for (size_t i = 0; i < n; ++i) {
       key[i] = q;
       q = strchr(q, ',');
-      if (q) *q++ = '\0';
-      else q = copy + strlen(joined); /* fewer keys than n: "" */
+      if (q)
+        *q++ = '\0';
+      else
+        q = copy + strlen(joined); /* fewer keys than n: "" */
     }
   }
   hid_t t = H5Tcopy(H5T_C_S1);
@@ -57,8 +60,8 @@ int xd_calib_h5_keys_scale(hid_t f, const char *path, const char *name,
   hid_t ds = !bad && sp >= 0 ? H5Dcreate2(f, path, t, sp, H5P_DEFAULT,
                                           H5P_DEFAULT, H5P_DEFAULT)
                              : -1;
-  bad |= ds < 0 || (n && H5Dwrite(ds, t, H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                                  key) < 0);
+  bad |=
+      ds < 0 || (n && H5Dwrite(ds, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, key) < 0);
   if (ds >= 0) H5Dclose(ds);
   if (sp >= 0) H5Sclose(sp);
   if (t >= 0) H5Tclose(t);
@@ -91,10 +94,10 @@ int xd_calib_fit_scales(hid_t f, size_t n, size_t m, size_t n_hist,
   bad |= xd_calib_h5_keys_scale(f, "/parameter2", "parameter2", keys, n,
                                 "fitted case key (the matrices' columns)") < 0;
   bad |= xd_calib_h5_set_scale(f, "/fit/tonnage", "tonnage") < 0;
-  bad |= xd_calib_h5_index_scale(f, "/fit/residual_index", "residual_index",
-                                 m, "index into the residual vector") < 0;
-  static const char *const per_key[] = {"value", "initial", "standard_error",
-                                        "log_scaled", "min", "max"};
+  bad |= xd_calib_h5_index_scale(f, "/fit/residual_index", "residual_index", m,
+                                 "index into the residual vector") < 0;
+  static const char *const per_key[] = {
+      "value", "initial", "standard_error", "log_scaled", "min", "max"};
   static const char *const per_camp[] = {"nose_depth_measured",
                                          "nose_depth_fitted", "rms"};
   char p[64];
@@ -118,13 +121,12 @@ int xd_calib_fit_scales(hid_t f, size_t n, size_t m, size_t n_hist,
     bad |= xd_calib_h5_attach(f, "/history/iteration", 0,
                               "/history/evaluation") < 0;
     bad |= xd_calib_h5_attach(f, "/history/ssr", 0, "/history/evaluation") < 0;
-    bad |= xd_calib_h5_attach(f, "/history/value", 0,
-                              "/history/evaluation") < 0;
+    bad |=
+        xd_calib_h5_attach(f, "/history/value", 0, "/history/evaluation") < 0;
     bad |= xd_calib_h5_attach(f, "/history/value", 1, "/parameter") < 0;
   }
   return bad ? -1 : 0;
 }
-
 
 /* PRED.h5's scales (docs/calibration.md): /predict/cycle the snapshots',
  * /predict/run the runs' (0 the fit, 1.. the samples), the keys as
@@ -136,18 +138,19 @@ int xd_calib_pred_scales(hid_t f, size_t runs, size_t n, size_t n_camp,
   bad |= xd_calib_h5_index_scale(f, "/predict/run", "run", runs,
                                  "run: 0 the fit, 1.. the samples") < 0;
   bad |= xd_calib_h5_attach(f, "/predict/tonnage", 0, "/predict/cycle") < 0;
-  bad |= xd_calib_h5_attach(f, "/predict/nose_settlement", 0,
-                            "/predict/run") < 0;
+  bad |=
+      xd_calib_h5_attach(f, "/predict/nose_settlement", 0, "/predict/run") < 0;
   bad |= xd_calib_h5_attach(f, "/predict/nose_settlement", 1,
                             "/predict/cycle") < 0;
   for (int i = 0; band && i < 2; ++i)
-    bad |= xd_calib_h5_attach(f, i ? "/predict/nose_settlement_95"
-                                   : "/predict/nose_settlement_5",
+    bad |= xd_calib_h5_attach(f,
+                              i ? "/predict/nose_settlement_95"
+                                : "/predict/nose_settlement_5",
                               0, "/predict/cycle") < 0;
-  bad |= xd_calib_h5_attach(f, "/predict/cycles_at_limit", 0,
-                            "/predict/run") < 0;
-  bad |= xd_calib_h5_attach(f, "/predict/tonnage_at_limit", 0,
-                            "/predict/run") < 0;
+  bad |=
+      xd_calib_h5_attach(f, "/predict/cycles_at_limit", 0, "/predict/run") < 0;
+  bad |=
+      xd_calib_h5_attach(f, "/predict/tonnage_at_limit", 0, "/predict/run") < 0;
   if (n) {
     bad |= xd_calib_h5_keys_scale(f, "/parameter", "parameter", keys, n,
                                   "fitted case key") < 0;
