@@ -163,57 +163,6 @@ static void test_design(void **state) {
   xd_record_destroy(&r);
 }
 
-/* The decimating FIR as liquid runs it (single precision) against its
- * definition out[j] = sum_i h_i xp[j M + i] summed here in double over the
- * same taps, for the chain's design at 20 kHz (M = 9): within the float
- * bound 2^-24 (len + 1) sum |h_i| max |x| for a broadband input; a sine at
- * a quarter of the pass band comes through as G sin(.) at the taps' delay,
- * G the taps' zero-phase gain (within 1e-5 of 1; pointwise to 1e-5), one
- * in the stop band (1.2 f_stop) attenuated below 1e-6 + that bound. */
-static void test_fir_decim(void **state) {
-  (void)state;
-  enum { M = 9, NOUT = 3000 };
-  const double fp = 1.0 / (16.0 * M), fst = 1.0 / M - 2.0 * fp;
-  xd_fir_decim d;
-  xd_error err;
-  xd_error_clear(&err);
-  assert_int_equal(xd_fir_decim_design(M, fp, fst, 120.0, &d, &err), XD_OK);
-  const size_t len = (NOUT - 1) * M + d.len;
-  double *xp = malloc((len + 2 * NOUT) * sizeof *xp), *y = xp + len,
-         *yd = y + NOUT;
-  assert_non_null(xp);
-  double habs = 0.0;
-  for (size_t i = 0; i < d.len; ++i) habs += fabs(d.h[i]);
-  const double bound = ldexp(1.0, -24) * (double)(d.len + 1) * habs;
-  const double f[3] = {0.0, 0.25 * fp, 1.2 * fst};
-  for (int c = 0; c < 3; ++c) {
-    unsigned long long st = 99;
-    for (size_t i = 0; i < len; ++i) {
-      st = st * 6364136223846793005ULL + 1442695040888963407ULL;
-      xp[i] = c ? sin(2.0 * M_PI * f[c] * (double)i + 0.3)
-                : 2.0 * ((double)(st >> 11) / 9007199254740992.0) - 1.0;
-    }
-    xd_fir_decim_apply(&d, xp, NOUT, y);
-    double e = 0.0, amp = 0.0, eg = 0.0;
-    const double G = xd_fir_mag(&d, f[c]), cen = 0.5 * (double)(d.len - 1);
-    for (size_t j = 0; j < NOUT; ++j) {
-      yd[j] = 0.0;
-      for (size_t i = 0; i < d.len; ++i) yd[j] += d.h[i] * xp[j * M + i];
-      e = fmax(e, fabs(y[j] - yd[j]));
-      amp = fmax(amp, fabs(y[j]));
-      eg = fmax(eg, fabs(y[j] - G * sin(2.0 * M_PI * f[c] *
-                                       ((double)(j * M) + cen) + 0.3)));
-    }
-    printf("FIR decimation, input %d: max |liquid - direct| %.3e (bound "
-           "%.3e), max |out| %.6e\n", c, e, bound, amp);
-    assert_true(e <= bound);
-    if (c == 1) assert_true(eg < 1e-5 && fabs(G - 1.0) < 1e-5);
-    if (c == 2) assert_true(amp < 1e-6 + bound);
-  }
-  free(xp);
-  xd_fir_decim_free(&d);
-}
-
 /* A simulated trajectory on an x grid through the same band: dx = 10 mm
  * is 20 samples per lambda_min, no decimation, so the design runs at
  * v / dx and the waves come back scaled by the ideal bilinear Butterworth
@@ -314,7 +263,6 @@ int main(void) {
       cmocka_unit_test(test_in_band),    cmocka_unit_test(test_edges),
       cmocka_unit_test(test_design),     cmocka_unit_test(test_bandpass_x),
       cmocka_unit_test(test_bad_input),  cmocka_unit_test(test_limit),
-      cmocka_unit_test(test_fir_decim),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

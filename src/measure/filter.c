@@ -171,35 +171,20 @@ int xd_fir_decim_design(size_t M, double f_pass, double f_stop, double As,
                                 (float)As, 0.0f, hf);
   double sum = 0.0;
   for (unsigned k = 0; k < len; ++k) sum += (double)hf[k];
-  /* the taps liquid runs: normalised in double, rounded to float once */
-  for (unsigned k = 0; k < len; ++k) {
-    hf[k] = (float)((double)hf[k] / sum);
-    d->h[k] = (double)hf[k];
-  }
-  const int ok = rc == LIQUID_OK && sum > 0.0 && len >= M;
-  if (ok) d->q = firdecim_rrrf_create((unsigned)M, hf, len);
+  for (unsigned k = 0; k < len; ++k) d->h[k] = (double)hf[k] / sum;
   free(hf);
-  if (!d->q) {
+  if (rc != LIQUID_OK || !(sum > 0.0)) {
     xd_fir_decim_free(d);
     return xd_error_set(err, XD_ERR_LIB,
-                        "anti-alias filter: liquid-dsp refused %u taps for "
-                        "a decimation by %zu",
-                        len, M);
-  }
-  d->blk = xd_calloc(M, sizeof *d->blk, err);
-  if (!d->blk) {
-    xd_fir_decim_free(d);
-    return XD_ERR_NOMEM;
+                        "anti-alias filter: liquid_firdes_kaiser refused "
+                        "%u taps",
+                        len);
   }
   d->len = len;
   return XD_OK;
 }
 
 void xd_fir_decim_free(xd_fir_decim *d) {
-  if (d->q) firdecim_rrrf_destroy(d->q);
-  d->q = NULL;
-  free(d->blk);
-  d->blk = NULL;
   free(d->h);
   d->h = NULL;
   d->len = 0;
@@ -213,23 +198,23 @@ double xd_fir_mag(const xd_fir_decim *d, double f) {
   return fabs(h);
 }
 
-/* liquid's firdecim_rrrf, restarted: it forms an output as it takes the
- * first sample of each block of M, over the last len samples taken. So the
- * stream is `lead` zeros, then xp (zeros past its end): the output of
- * block j + skip is then over xp[j M .. j M + len - 1]. */
+/* The symmetric taps folded: out = h_c x_c + sum_k h_{c+k} (x_{c-k} +
+ * x_{c+k}), four partial sums to hide the add latency. */
 void xd_fir_decim_apply(const xd_fir_decim *d, const double *xp,
                         size_t n_out, double *out) {
-  const size_t M = d->M, len = d->len;
-  const size_t lead = (M - (len - 1) % M) % M, skip = (lead + len - 1) / M;
-  const size_t avail = (n_out - 1) * M + len;
-  firdecim_rrrf_reset(d->q);
-  for (size_t b = 0; b < n_out + skip; ++b) {
-    for (size_t i = 0; i < M; ++i) {
-      const size_t s = b * M + i;
-      d->blk[i] = s >= lead && s - lead < avail ? (float)xp[s - lead] : 0.0f;
+  const size_t c = (d->len - 1) / 2, M = d->M;
+  const double *h = d->h + c;
+  for (size_t j = 0; j < n_out; ++j) {
+    const double *x = xp + j * M + c;
+    double s0 = h[0] * x[0], s1 = 0.0, s2 = 0.0, s3 = 0.0;
+    size_t k = 1;
+    for (; k + 3 <= c; k += 4) {
+      s0 += h[k] * (x[-(ptrdiff_t)k] + x[k]);
+      s1 += h[k + 1] * (x[-(ptrdiff_t)k - 1] + x[k + 1]);
+      s2 += h[k + 2] * (x[-(ptrdiff_t)k - 2] + x[k + 2]);
+      s3 += h[k + 3] * (x[-(ptrdiff_t)k - 3] + x[k + 3]);
     }
-    float y = 0.0f;
-    firdecim_rrrf_execute(d->q, d->blk, &y);
-    if (b >= skip) out[b - skip] = (double)y;
+    for (; k <= c; ++k) s0 += h[k] * (x[-(ptrdiff_t)k] + x[k]);
+    out[j] = (s0 + s1) + (s2 + s3);
   }
 }

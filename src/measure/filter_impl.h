@@ -1,12 +1,11 @@
 /* crossdyn: the digital filters of the trajectory chain (private).
  *
  * Design by liquid-dsp (single precision: Butterworth second-order
- * sections, Kaiser-window FIR); the second-order sections applied here in
- * double precision, zero-phase (transposed direct form II, forward then
- * backward, odd reflection padding, steady-state initial conditions); the
- * decimating FIR (symmetric, odd length, zero-phase by its integer delay)
- * run by liquid's firdecim_rrrf (single precision), only every M-th output
- * computed. Every magnitude below is computed in double from the float
+ * sections, Kaiser-window FIR), application here in double precision:
+ * zero-phase second-order sections (transposed direct form II, forward then
+ * backward, odd reflection padding, steady-state initial conditions) and a
+ * zero-phase decimating FIR (symmetric, odd length, only every M-th output
+ * computed). Every magnitude below is computed in double from the float
  * coefficients actually used. Frequencies are normalised to the sample rate
  * of the signal the filter runs on (0 < f < 0.5). docs/trajectory.md. */
 #ifndef CROSSDYN_MEASURE_FILTER_IMPL_H
@@ -34,15 +33,11 @@ typedef struct {
   double f_lo, f_hi; /* normalised -3 dB edges of the two halves */
 } xd_bandpass;
 
-struct firdecim_rrrf_s; /* liquid-dsp's decimator (liquid/liquid.h) */
-
 /* The anti-alias FIR of the decimation: h[0..len-1], len odd, symmetric,
- * normalised to a DC gain of 1 (the float taps liquid runs, as doubles). */
+ * normalised to a DC gain of 1. */
 typedef struct {
   size_t len, M; /* taps, decimation factor */
   double *h;
-  struct firdecim_rrrf_s *q; /* firdecim_rrrf over the same taps */
-  float *blk;                /* M input samples */
 } xd_fir_decim;
 
 /* Design the band-pass with liquid_iirdes (LIQUID_IIRDES_BUTTER, SOS);
@@ -84,10 +79,9 @@ void xd_fir_decim_free(xd_fir_decim *d);
  * the input rate). */
 double xd_fir_mag(const xd_fir_decim *d, double f);
 
-/* out[j] = sum_i h[i] xp[j M + i], j < n_out, by liquid's firdecim_rrrf
- * (single precision): xp is the input padded with (len - 1)/2 samples
- * before its first sample (and as many after its last), so out[j] is the
- * filtered input at sample j M. */
+/* out[j] = sum_i h[i] xp[j M + i], j < n_out: xp is the input padded with
+ * (len - 1)/2 samples before its first sample (and as many after its
+ * last), so out[j] is the filtered input at sample j M. */
 void xd_fir_decim_apply(const xd_fir_decim *d, const double *xp,
                         size_t n_out, double *out);
 

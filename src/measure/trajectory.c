@@ -539,7 +539,7 @@ int xd_trajectory_bandpass_x(const double *z, size_t n, double dx,
   double Dr = floor(p->lambda_min / (XD_TRAJ_WORK_RATIO * dx));
   const size_t D = Dr >= 1.0 ? (size_t)Dr : 1;
   const size_t m = (n - 1) / D + 1;
-  xd_fir_decim aa = {0, 1, NULL, NULL, NULL};
+  xd_fir_decim aa = {0, 1, NULL};
   if (D > 1)
     XD_TRY(xd_fir_decim_design(
         D, dx / p->lambda_min,
