@@ -213,3 +213,22 @@ add_test(NAME completion
                  $<TARGET_FILE:crossdyn_cli>
                  ${CMAKE_CURRENT_BINARY_DIR}/completion)
 set_tests_properties(completion PROPERTIES LABELS unit TIMEOUT 60)
+
+# Every documented command runs (issue #28 item 1): the fenced shell blocks
+# of README.md and docs/*.md, file by file in a scratch copy of the tracked
+# tree, failing on the first command that fails, writes a tracked file or
+# overwrites an earlier command's file (tests/test_doc_commands.py; under a
+# minute). The blocks marked `<!-- doc-test: slow -->` (lifecycles, sweeps,
+# studies, the fuzz run: about an hour) run in doc_commands_slow. Not under
+# the sanitizers (label validation): the docs' commands are the plain build's.
+add_test(NAME doc_commands
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_doc_commands.py
+                 $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/doc_commands)
+set_tests_properties(doc_commands PROPERTIES LABELS validation TIMEOUT 600)
+add_test(NAME doc_commands_slow
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_doc_commands.py
+                 $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/doc_commands_slow --slow)
+set_tests_properties(doc_commands_slow PROPERTIES LABELS slow TIMEOUT 10800
+                     PROCESSORS 2 RUN_SERIAL TRUE)
