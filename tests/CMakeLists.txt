@@ -217,10 +217,11 @@ set_tests_properties(completion PROPERTIES LABELS unit TIMEOUT 60)
 # Every documented command runs (issue #28 item 1): the fenced shell blocks
 # of README.md and docs/*.md, file by file in a scratch copy of the tracked
 # tree, failing on the first command that fails, writes a tracked file or
-# overwrites an earlier command's file (tests/test_doc_commands.py; under a
-# minute). The blocks marked `<!-- doc-test: slow -->` (lifecycles, sweeps,
-# studies, the fuzz run: about an hour) run in doc_commands_slow. Not under
-# the sanitizers (label validation): the docs' commands are the plain build's.
+# overwrites an earlier command's file (tests/test_doc_commands.py; 73 s on
+# the loaded 2-core machine). The blocks marked `<!-- doc-test: slow -->`
+# (lifecycles, sweeps, studies, the fuzz run: about 46 min) run in
+# doc_commands_slow. Not under the sanitizers (label validation): the docs'
+# commands are the plain build's.
 add_test(NAME doc_commands
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_doc_commands.py
                  $<TARGET_FILE:crossdyn_cli> ${CMAKE_SOURCE_DIR}
