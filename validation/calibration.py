@@ -3,7 +3,7 @@
 docs/calibration.md; ctest validation_calibration, label slow).
 
 usage: /usr/bin/python3 validation/calibration.py CROSSDYN OUTDIR
-       [--parts A,A1,B,C,D,N] [--seeds-d 1-5] [--noise-seeds 1-200]
+       [--parts A,A1,W,B,C,D,N] [--seeds-d 1-5] [--noise-seeds 1-200]
        [--jobs N]
 
 A synthetic crossing: the 45 m beam of docs/calibration.md (nose at 25 m,
@@ -21,6 +21,11 @@ same chain (calibrate.model=sensor).
      5e5 (the measured chain only): the truth within two standard errors
      (s^2 from the residual) in at least four of five fits; and the noise
      level of one campaign's nose value, noisy minus noise-free;
+  W  the paper's campaign design over the whole life (issue #23 item 6):
+     the baseline after the first axle and 0.15, 1, 5, 15 and 27.2 Mt (22.5
+     t axles), both keys from the defaults: without noise within 3 % of the
+     truth; with sensor noise 0.5 m/s^2 (seed 1) the truth within two
+     standard errors;
   A1 one key where the lifecycle is well determined (campaigns up to 1e5
      cycles, viscoplastic_constant fixed at the truth): plastic_constant
      within 1 % of the truth from 0.16 mm^2/N;
@@ -209,6 +214,57 @@ def part_a(cx, out):
     check("A: viscoplastic_constant %.6g within 1 %% of -5e-6 (%+.2f %%)"
           % (r["value"][1], 100 * err[1]), abs(err[1]) < 0.01)
     return work, camp
+
+
+# W: the paper's campaign design, spread over the whole life (issue #23
+# item 6): the new track after its first axle (the baseline) and 0.15, 1,
+# 5, 15 and 27.2 Mt at 22.5 t per axle
+WHOLE_LIFE = [1, 6667, 44444, 222222, 666667, 1208889]
+
+
+def part_w(cx, out):
+    """Both keys from the defaults with campaigns over the whole life:
+    without noise each within 3 % of the truth (issue #23 item 6); with the
+    main job's sensor noise 0.5 m/s^2 (seed 1, one run per campaign) the
+    data do not fix viscoplastic_constant to 3 % (its standard error is
+    about a third of it), so there the check is that the truth lies within
+    two of the fit's standard errors."""
+    work = os.path.join(out, "whole_life")
+    truth = [TRUTH[k][0] for k in KEYS.split(",")]
+    rows = []
+    for noise in (0.0, 0.5):
+        camp = measured(cx, work, WHOLE_LIFE, noise=noise, seed=1)
+        r = fit(cx, work, camp, "fit_w_n%g.h5" % noise)
+        err = [r["value"][j] / truth[j] - 1 for j in range(2)]
+        rows.append((noise, r, err))
+        for j, (k, unit, scale) in enumerate(
+                (("plastic_constant", " mm^2/N", 1e6),
+                 ("viscoplastic_constant", "", 1.0))):
+            if noise == 0.0:
+                check("W: no noise: %s %.6g%s within 3 %% of the truth "
+                      "(%+.3f %%)" % (k, r["value"][j] * scale, unit,
+                                      100 * err[j]), abs(err[j]) < 0.03)
+            else:  # the fit's own uncertainty must cover its error
+                se = r["se"][j]
+                check("W: noise %g m/s^2: %s %.6g%s, the truth within two "
+                      "standard errors (%+.2f %%, standard error %.2g %%)"
+                      % (noise, k, r["value"][j] * scale, unit,
+                         100 * err[j], 100 * se / abs(truth[j])),
+                      np.isfinite(se) and
+                      abs(r["value"][j] - truth[j]) <= 2 * se)
+    REPORT.append("\n## W. The whole life (issue #23 item 6)\n\ncampaigns at "
+                  "%s cycles (the baseline after the first axle, then 0.15, 1, "
+                  "5, 15 and 27.2 Mt at 22.5 t), both keys from the defaults: "
+                  "without noise within 3 %% of the truth; with noise the "
+                  "truth within two standard errors\n\n| sensor noise (m/s^2) | "
+                  "plastic_constant (mm^2/N) | error | viscoplastic_constant | "
+                  "error | wall (s) |\n|---|---|---|---|---|---|\n%s\n"
+                  % (WHOLE_LIFE, "\n".join(
+                      "| %g | %.6g +- %.2g | %+.2f %% | %.6g +- %.2g | %+.2f %% "
+                      "| %.0f |" % (n, r["value"][0] * 1e6, r["se"][0] * 1e6,
+                                    100 * e[0], r["value"][1], r["se"][1],
+                                    100 * e[1], r["wall"])
+                      for n, r, e in rows)))
 
 
 def part_a1(cx, out):
@@ -468,7 +524,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("crossdyn")
     ap.add_argument("outdir")
-    ap.add_argument("--parts", default="A,A1,B,C,D,N")
+    ap.add_argument("--parts", default="A,A1,W,B,C,D,N")
     ap.add_argument("--seeds-d", default="1",
                     help="part D's noise seeds, e.g. 1-5 or 1,3 (1)")
     ap.add_argument("--noise-seeds", default="1-200",
@@ -490,6 +546,8 @@ def main():
     parts = a.parts.split(",")
     if "A" in parts:
         part_a(cx, out)
+    if "W" in parts:
+        part_w(cx, out)
     if "A1" in parts:
         part_a1(cx, out)
     if "B" in parts:
