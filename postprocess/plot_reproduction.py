@@ -3,7 +3,7 @@
 figures and Markdown tables from the runs of validation/reproduction/run.sh.
 
 usage: /usr/bin/python3 postprocess/plot_reproduction.py [DIR]
-       [--imgdir docs/img] [--mdout DIR/tables]
+       [--imgdir docs/img] [--mdout DIR/tables] [--presets A,B]
 
 DIR (default build/reproduction) holds <preset>_<variant>.h5 and runs.csv.
 Only runs listed in runs.csv (finished, whatever their exit code) are read,
@@ -39,6 +39,7 @@ import xdplot  # noqa: E402
 from xdplot import plt  # noqa: E402
 
 PRESETS = ["paper-consistent", "paper-literal"]
+SUFFIX = ""  # image names: "" for PRESETS, "_" + the presets for --presets
 FIG_N = [1, 3e3, 1e4, 1e5, 1e6, 2e6]
 AXLES = {"22.5 t": 22.5e3, "15 t": 15e3}
 FAR = (-8.0, -6.0)
@@ -200,7 +201,7 @@ def colors(n):
 
 
 def fig10(base, img):
-    fig, axes = plt.subplots(2, 2, figsize=(12, 7))
+    fig, axes = plt.subplots(2, len(PRESETS), figsize=(6 * len(PRESETS), 7), squeeze=False)
     for col, pre in enumerate(PRESETS):
         r = base.get(pre)
         if r is None:
@@ -226,11 +227,11 @@ def fig10(base, img):
             a.axvline(0, color="0.3", ls="--", lw=0.8)
             a.grid(alpha=0.3)
         ax1.legend(fontsize=7)
-    xdplot.save(fig, os.path.join(img, "reproduction_fig10.png"))
+    xdplot.save(fig, os.path.join(img, "reproduction_fig10%s.png" % SUFFIX))
 
 
 def fig11(base, img):
-    fig, axes = plt.subplots(2, 2, figsize=(12, 7), sharex=True)
+    fig, axes = plt.subplots(2, len(PRESETS), figsize=(6 * len(PRESETS), 7), squeeze=False, sharex=True)
     for col, pre in enumerate(PRESETS):
         r = base.get(pre)
         if r is None:
@@ -260,11 +261,11 @@ def fig11(base, img):
         ax2.set_title(f"{pre}: stiffness")
         ax1.legend(fontsize=7)
         ax1.set_xlim(-10, 16)
-    xdplot.save(fig, os.path.join(img, "reproduction_fig11.png"))
+    xdplot.save(fig, os.path.join(img, "reproduction_fig11%s.png" % SUFFIX))
 
 
 def fig_parts(base, img):
-    fig, axes = plt.subplots(2, 2, figsize=(12, 7), sharex=True)
+    fig, axes = plt.subplots(2, len(PRESETS), figsize=(6 * len(PRESETS), 7), squeeze=False, sharex=True)
     for col, pre in enumerate(PRESETS):
         r = base.get(pre)
         if r is None:
@@ -296,12 +297,12 @@ def fig_parts(base, img):
         ax1.legend(fontsize=7)
         ax2.legend(fontsize=7)
         ax1.set_xlim(-10, 16)
-    xdplot.save(fig, os.path.join(img, "reproduction_parts.png"))
+    xdplot.save(fig, os.path.join(img, "reproduction_parts%s.png" % SUFFIX))
 
 
 def fig_nose(base, img):
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 4.2))
-    for pre, c in zip(PRESETS, ("C0", "C3")):
+    for pre, c in zip(PRESETS, ("C0", "C3", "C2")):
         r = base.get(pre)
         if r is None:
             continue
@@ -323,11 +324,11 @@ def fig_nose(base, img):
         a.grid(alpha=0.3, which="both")
         a.legend(fontsize=7)
     ax2.axvline(1e4, color="0.5", lw=0.8, ls="--")
-    xdplot.save(fig, os.path.join(img, "reproduction_nose.png"))
+    xdplot.save(fig, os.path.join(img, "reproduction_nose%s.png" % SUFFIX))
 
 
 def fig_sens(runs, img):
-    fig, axes = plt.subplots(2, 2, figsize=(12, 8))
+    fig, axes = plt.subplots(2, len(PRESETS), figsize=(6 * len(PRESETS), 8), squeeze=False)
     for col, pre in enumerate(PRESETS):
         ax, bx = axes[0, col], axes[1, col]
         rs = [r for r in runs.values() if r.preset == pre]
@@ -356,7 +357,7 @@ def fig_sens(runs, img):
             a.grid(alpha=0.3, which="both")
         ax.legend(fontsize=7, ncol=2)
     fig.tight_layout()
-    xdplot.save(fig, os.path.join(img, "reproduction_sensitivity.png"))
+    xdplot.save(fig, os.path.join(img, "reproduction_sensitivity%s.png" % SUFFIX))
 
 
 # --- tables ----------------------------------------------------------------
@@ -549,6 +550,7 @@ def write_csv(runs, path):
 
 
 def main():
+    global PRESETS, SUFFIX
     here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawTextHelpFormatter)
@@ -556,7 +558,15 @@ def main():
                     default=os.path.join(here, "build", "reproduction"))
     ap.add_argument("--imgdir", default=os.path.join(here, "docs", "img"))
     ap.add_argument("--mdout", default=None)
+    ap.add_argument("--presets", default=",".join(PRESETS),
+                    help="the presets drawn and tabled, one column each "
+                    "(default %(default)s); another list names the images "
+                    "reproduction_*_<presets>.png")
     a = ap.parse_args()
+    presets = a.presets.split(",")
+    if presets != PRESETS:
+        SUFFIX = "_" + "_".join(presets)
+    PRESETS = presets
     md = a.mdout or os.path.join(a.dir, "tables")
     os.makedirs(md, exist_ok=True)
     os.makedirs(a.imgdir, exist_ok=True)

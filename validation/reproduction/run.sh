@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Reproduction of the seed paper's section 4 (Fig. 10-12, Table 5) for both
-# presets, paper-consistent and paper-literal: every lifecycle run to 2e6
-# cycles, one at a time, under `nice` (docs/reproduction.md).
+# presets, paper-consistent and paper-literal, and the base run of the
+# default case, reference: every lifecycle run to 2e6 cycles, one at a
+# time, under `nice` (docs/reproduction.md).
 #
 #   bash validation/reproduction/run.sh [DIR]      (default build/reproduction)
 #   /usr/bin/python3 postprocess/plot_reproduction.py DIR
@@ -45,6 +46,9 @@ runs=()
 for p in paper-consistent paper-literal; do
   runs+=("base $p 100 10 4")
 done
+# the default case (ida, Hertz, `rail`, the 240 m graded track: issue #23),
+# its base run with the same controller
+runs+=("base reference 100 10 4")
 for p in paper-consistent paper-literal; do
   for v in 80 120 160; do runs+=("v$v $p $v 10 4"); done
   for d in 20 40; do runs+=("dx$d $p 100 $d 4"); done
