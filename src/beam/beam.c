@@ -165,20 +165,8 @@ int xd_beam_load_gap_table(xd_beam *b, const xd_track_params *t,
   if (!t->gap_table[0]) return XD_OK;
   xd_table *tab = NULL;
   char *bytes = NULL;
-  int rc = XD_OK;
-  if (text) {
-    bytes = xd_calloc(len + 1, 1, err);
-    rc = bytes ? XD_OK : XD_ERR_NOMEM;
-    if (rc == XD_OK) {
-      memcpy(bytes, text, len);
-      rc = xd_table_parse_kind(&XD_TABLE_GAP, text, len, t->gap_table,
-                               case_file, &tab, err);
-    }
-  } else {
-    rc = xd_table_read_kind(&XD_TABLE_GAP, t->gap_table, case_file, &tab,
-                            &bytes, err);
-    len = bytes ? strlen(bytes) : 0;
-  }
+  int rc = xd_table_load_kind(&XD_TABLE_GAP, t->gap_table, case_file, text,
+                              len, &tab, &bytes, &len, err);
   const size_t n = b->n_cells + 1;
   double *g = rc == XD_OK ? xd_calloc(n, sizeof *g, err) : NULL;
   if (rc == XD_OK && !g) rc = XD_ERR_NOMEM;

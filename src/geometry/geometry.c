@@ -26,21 +26,10 @@ int xd_geometry_create_text(const xd_geometry_params *g, const char *case_file,
   geo->p = *g;
   geo->n = g->wear_cycles;
   int rc = XD_OK;
-  if (table_text) {
-    geo->table_text = xd_calloc(table_len + 1, 1, err);
-    rc = geo->table_text ? XD_OK : XD_ERR_NOMEM;
-    if (rc == XD_OK) {
-      memcpy(geo->table_text, table_text, table_len);
-      geo->table_len = table_len;
-      rc = xd_table_parse(table_text, table_len,
-                          g->table[0] ? g->table : "(embedded)", case_file,
-                          &geo->table, err);
-    }
-  } else if (g->table[0] != '\0') {
-    rc = xd_table_read(g->table, case_file, &geo->table, &geo->table_text,
-                       err);
-    if (rc == XD_OK) geo->table_len = strlen(geo->table_text);
-  }
+  if (table_text || g->table[0] != '\0')
+    rc = xd_table_load_kind(&XD_TABLE_GEOMETRY, g->table, case_file,
+                            table_text, table_len, &geo->table,
+                            &geo->table_text, &geo->table_len, err);
   if (rc != XD_OK) {
     xd_geometry_destroy(&geo);
     return rc;

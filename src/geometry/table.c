@@ -164,6 +164,29 @@ int xd_table_parse(const char *text, size_t len, const char *origin,
                              out, err);
 }
 
+int xd_table_load_kind(const xd_table_kind *kind, const char *path,
+                       const char *case_file, const char *text, size_t len,
+                       xd_table **out, char **bytes, size_t *nbytes,
+                       xd_error *err) {
+  *out = NULL, *bytes = NULL, *nbytes = 0;
+  if (!text) {
+    XD_TRY(xd_table_read_kind(kind, path, case_file, out, bytes, err));
+    *nbytes = strlen(*bytes);
+    return XD_OK;
+  }
+  char *copy = xd_calloc(len + 1, 1, err);
+  if (!copy) return XD_ERR_NOMEM;
+  memcpy(copy, text, len);
+  int rc = xd_table_parse_kind(kind, text, len, path[0] ? path : "(embedded)",
+                               case_file, out, err);
+  if (rc != XD_OK) {
+    free(copy);
+    return rc;
+  }
+  *bytes = copy, *nbytes = len;
+  return XD_OK;
+}
+
 int xd_table_read_kind(const xd_table_kind *kind, const char *path,
                        const char *case_file, xd_table **out, char **text,
                        xd_error *err) {

@@ -38,6 +38,15 @@ int xd_table_read_kind(const xd_table_kind *kind, const char *path,
 int xd_table_parse_kind(const xd_table_kind *kind, const char *text,
                         size_t len, const char *origin, const char *case_file,
                         xd_table **out, xd_error *err);
+/* The table a case names (path) from its bytes when given (text, len:
+ * e.g. embedded in an output file; no file is read, messages name path or
+ * "(embedded)"), else from the file. *bytes receives a copy of the bytes
+ * (malloc'ed, NUL-terminated; to embed in outputs) and *nbytes their
+ * number. */
+int xd_table_load_kind(const xd_table_kind *kind, const char *path,
+                       const char *case_file, const char *text, size_t len,
+                       xd_table **out, char **bytes, size_t *nbytes,
+                       xd_error *err);
 
 #define XD_TABLE_MAX_ABS 1e6        /* m: beyond any track */
 #define XD_TABLE_MIN_DX 1e-6        /* m: the closest two points may be */
