@@ -72,6 +72,7 @@ typedef struct {
   long resolves, refactors; /* the active set's repeated solves and the
                                factorisations for a changed set */
   long held;                /* nodes held at d = 0 (a cycling set) */
+  int flipped, holding;     /* this step: some node changed; some is held */
 } nm_state;
 
 /* At most this many solves per step for the active set. */
@@ -141,8 +142,10 @@ static size_t nm_contact_set(nm_state *s, const double *z, size_t *first) {
     const unsigned char st = d >= 0.0;
     if (st == s->on[p]) continue;
     if (!changed++) *first = p;
+    s->flipped = 1;
     if (++s->flips[p] >= NM_FLIPS_HOLD) {
       s->on[p] = NM_HELD;
+      s->holding = 1;
       ++s->held;
     } else {
       s->on[p] = st;
@@ -320,10 +323,13 @@ static int nm_step(nm_state *s, size_t j, double t, double x_c,
     return XD_OK;
   }
   size_t changed = 0, first = 0;
-  /* a node held in the last step starts this one in contact (d = 0) */
-  for (size_t p = 1; p < s->N; ++p)
-    if (s->on[p] == NM_HELD) s->on[p] = 1;
-  memset(s->flips, 0, s->N + 1);
+  /* a node held in the last step starts this one in contact (d = 0); the
+   * flips restart (both sweeps only after a step that needs them) */
+  if (s->holding)
+    for (size_t p = 1; p < s->N; ++p)
+      if (s->on[p] == NM_HELD) s->on[p] = 1;
+  if (s->flipped) memset(s->flips, 0, s->N + 1);
+  s->holding = s->flipped = 0;
   for (int it = 0; it < XD_NM_ACTIVE_SET_MAX; ++it) {
     const xd_band *A = NULL;
     if (it > 0) ++s->resolves; /* counted beyond the step's first solve */
