@@ -177,6 +177,17 @@ def tolerances(exe, d):
     check(rc == 0 and len(made) == 3 and not partial,
           "-o fig.h5 writes fig.h5, fig.md, fig.png and no .partial (%s)"
           % made)
+    # -o naming an input: exit 2 naming it, the input untouched
+    import hashlib
+    digest = lambda: hashlib.sha256(open(os.path.join(d, "ref.h5"),  # noqa
+                                         "rb").read()).hexdigest()
+    before = digest()
+    rc, so, se = run([exe, "compare", "ref.h5", "f101.csv", "-o", "ref.h5"],
+                     d)
+    check(rc == 2 and "-o ref.h5" in se and "reference input" in se and
+          digest() == before,
+          "-o the reference itself: exit 2 naming it, ref.h5 unchanged "
+          "(got %d: %s)" % (rc, se.strip()))
     rc, so, se = run([exe, "compare", "--help"], d)
     check(rc == 0 and "--tolerance" in so, "compare --help: exit 0")
 

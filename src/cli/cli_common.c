@@ -212,14 +212,6 @@ int xd_cli_check_output_against(const char *path, const char *label,
                       label, sep, shown, why);
 }
 
-int xd_cli_check_output_path(const char *path, const char *label,
-                             const char *case_path, const char *table_path,
-                             xd_error *err) {
-  const xd_cli_input in[] = {{case_path, "is the case file itself"},
-                             {table_path, "is the [geometry] table file"}};
-  return xd_cli_check_output_against(path, label, in, 2, err);
-}
-
 char *xd_cli_join_args(int argc, char **argv) {
   size_t n = 1;
   for (int i = 0; i < argc; ++i) n += strlen(argv[i]) + 1;

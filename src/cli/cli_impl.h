@@ -97,15 +97,11 @@ int xd_cli_create_output(const char *path, const xd_case *c,
                          const char *case_file, const xd_params *p,
                          const xd_beam *beam, const xd_geometry *g,
                          const char *cmdline, xd_output **out, xd_error *err);
-/* An output path that is a directory, the case file or the geometry table
- * (or not a regular file) is bad input; label names where the path came
- * from in the message ("-o x.h5", "case.ini: [output] file = 'x.h5'"). */
-int xd_cli_check_output_path(const char *path, const char *label,
-                             const char *case_path, const char *table_path,
-                             xd_error *err);
-/* The same against the command's inputs, each with what the message says
- * of it ("is the campaign file"); a NULL path is skipped. The message
- * names the path. */
+/* An output path that is a directory (or not a regular file) or one of
+ * the command's inputs is bad input; each input with what the message says
+ * of it ("is the campaign file"), a NULL path skipped; label names where
+ * the path came from ("-o x.h5", "case.ini: [output] file = 'x.h5'"), and
+ * the message names the path. */
 typedef struct {
   const char *path, *what;
 } xd_cli_input;

@@ -10,7 +10,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -112,16 +111,9 @@ static int parse_window(const char *text, xd_compare_options *o,
 static int check_out(const cmp_args *a, xd_error *err) {
   char label[XD_PATH_MAX + 8];
   snprintf(label, sizeof label, "-o %s", a->out);
-  XD_TRY(xd_cli_check_output_path(a->out, label, NULL, NULL, err));
-  struct stat so, si;
-  const char *in[2] = {a->ref, a->other};
-  for (int k = 0; k < 2; ++k)
-    if (stat(a->out, &so) == 0 && stat(in[k], &si) == 0 &&
-        so.st_dev == si.st_dev && so.st_ino == si.st_ino)
-      return xd_error_set(err, XD_ERR_INPUT,
-                          "%s: is the input %s itself; expected another name",
-                          label, in[k]);
-  return XD_OK;
+  const xd_cli_input in[] = {{a->ref, "is the reference input itself"},
+                             {a->other, "is the compared input itself"}};
+  return xd_cli_check_output_against(a->out, label, in, 2, err);
 }
 
 /* CMP.h5 -> CMP<ext> */
