@@ -38,10 +38,15 @@ const char *const xd_case_sections[] = {
 #define OFF(member) offsetof(xd_params, member)
 #define SZ(member) sizeof(((xd_params *)0)->member)
 
-/* Shorthands: Q = quantity, field order as in xd_key. */
+/* Shorthands: Q = quantity, T = text (a string or a file name, the
+ * buffer's size from the member), E = one of words; field order as in
+ * xd_key. */
 #define Q(sec, key, unit, def, range, lo, member, meaning, ref)               \
   {sec, key, XD_KIND_QUANTITY, unit, def, 0, range, lo, 0.0, OFF(member), 0,   \
    NULL, meaning, ref}
+#define T(sec, key, kind, member, meaning, ref)                               \
+  {sec, key, XD_KIND_##kind, "", "", 0, XD_RANGE_ANY, 0.0, 0.0, OFF(member),    \
+   SZ(member), NULL, meaning, ref}
 #define E(sec, key, words, def, member, meaning, ref)                         \
   {sec, key, XD_KIND_ENUM, "", def, 0, XD_RANGE_ANY, 0.0, 0.0, OFF(member), 0, \
    words, meaning, ref}
@@ -73,11 +78,10 @@ const xd_key xd_case_keys[] = {
      "coarsest spacing of a graded mesh, reached outside fine_zone (auto = "
      "dx: the uniform grid)",
      "docs/model.md, graded mesh (M1)"},
-    {"track", "fine_zone", XD_KIND_STRING, "", "", 0, XD_RANGE_ANY, 0.0, 0.0,
-     OFF(track.fine_zone), SZ(track.fine_zone), NULL,
-     "the interval X0, X1 held at dx on a graded mesh, e.g. 2 m, 32 m; it "
-     "must hold the crossing's nose (empty = the whole track)",
-     "docs/model.md, graded mesh (M1)"},
+    T("track", "fine_zone", STRING, track.fine_zone,
+      "the interval X0, X1 held at dx on a graded mesh, e.g. 2 m, 32 m; it "
+      "must hold the crossing's nose (empty = the whole track)",
+      "docs/model.md, graded mesh (M1)"),
     {"track", "grading", XD_KIND_REAL, "", "1.05", 0, XD_RANGE_CLOSED, 1.0,
      1.5, OFF(track.grading), 0, NULL,
      "largest ratio of neighbouring cell lengths where the mesh grades, "
@@ -112,13 +116,12 @@ const xd_key xd_case_keys[] = {
       "cosine: g = depth (1 - cos 2 pi s)/2 over the void (C1); "
       "rectangular: the full depth at the nodes inside",
       "model-notes B5"),
-    {"track", "gap_table", XD_KIND_PATH, "", "", 0, XD_RANGE_ANY, 0.0, 0.0,
-     OFF(track.gap_table), SZ(track.gap_table), NULL,
-     "measured gap under the rail, a file (x, g >= 0) read as the "
-     "[geometry] table is, linear between its points and added to the "
-     "prescribed void, relative to the case file; empty = none (needs bed "
-     "= tensionless)",
-     "model-notes B6"},
+    T("track", "gap_table", PATH, track.gap_table,
+      "measured gap under the rail, a file (x, g >= 0) read as the "
+      "[geometry] table is, linear between its points and added to the "
+      "prescribed void, relative to the case file; empty = none (needs bed "
+      "= tensionless)",
+      "model-notes B6"),
     /* [vehicle] */
     Q("vehicle", "wheel_load", "N", NULL, XD_RANGE_POSITIVE, 0.0,
       vehicle.wheel_load, "static wheel force F_0", "Table 1; model-notes S3"),
@@ -183,11 +186,10 @@ const xd_key xd_case_keys[] = {
      0.0, 0.0, OFF(geometry.wear_cycles), 0, NULL,
      "load cycles n for the wear depth zhat_EW = f_EW n",
      "eq. (33), model-notes G3"},
-    {"geometry", "table", XD_KIND_PATH, "", "", 0, XD_RANGE_ANY, 0.0, 0.0,
-     OFF(geometry.table), SZ(geometry.table), NULL,
-     "measured geometry file (x, z_E), relative to the case file; "
-     "empty = none",
-     "model-notes G4"},
+    T("geometry", "table", PATH, geometry.table,
+      "measured geometry file (x, z_E), relative to the case file; "
+      "empty = none",
+      "model-notes G4"),
     /* [solver] */
     E("solver", "method", method_words, "newmark-paper", solver.method,
       "time integration, a row of the solver registry: the paper's "
@@ -234,20 +236,18 @@ const xd_key xd_case_keys[] = {
       "stages, order 4), sdirk4 (5 stages, order 4), all L-stable",
       "docs/model.md, ARKODE"),
     /* [output] */
-    {"output", "file", XD_KIND_STRING, "", "", 0, XD_RANGE_ANY, 0.0, 0.0,
-     OFF(output.file), SZ(output.file), NULL,
-     "HDF5 output file, relative to the current directory; empty = "
-     "`<case name>.h5` (-o overrides)",
-     "docs/output.md"},
+    T("output", "file", STRING, output.file,
+      "HDF5 output file, relative to the current directory; empty = "
+      "`<case name>.h5` (-o overrides)",
+      "docs/output.md"),
     {"output", "every", XD_KIND_INT, "", "1", 0, XD_RANGE_AT_LEAST, 1.0, 0.0,
      OFF(output.every), 0, NULL, "record every n-th time step in /pass",
      "docs/output.md"},
-    {"output", "probes", XD_KIND_STRING, "", "", 0, XD_RANGE_ANY, 0.0, 0.0,
-     OFF(output.probes), SZ(output.probes), NULL,
-     "positions x of time-history probes of z, z_t and the support load "
-     "(/pass/probes), comma-separated quantities, e.g. 15 m, 17 m; empty = "
-     "none",
-     "docs/output.md, probes"},
+    T("output", "probes", STRING, output.probes,
+      "positions x of time-history probes of z, z_t and the support load "
+      "(/pass/probes), comma-separated quantities, e.g. 15 m, 17 m; empty = "
+      "none",
+      "docs/output.md, probes"),
     Q("output", "field_interval", "s", "0 s", XD_RANGE_NONNEG, 0.0,
       output.field_interval,
       "interval of the snapshots of z and the support load over x "
@@ -435,11 +435,9 @@ const xd_key xd_case_keys[] = {
      "cycle_jump = geometric: each jump's dN / N (the first jump when N >= "
      "1/jump_ratio; plain passes before)",
      "docs/longterm.md"},
-    {"longterm", "snapshot_cycles", XD_KIND_STRING, "", "", 0, XD_RANGE_ANY,
-     0.0, 0.0, OFF(longterm.snapshot_cycles), SZ(longterm.snapshot_cycles),
-     NULL,
-     "extra snapshot cycles, comma-separated (e.g. 3e3,1e4,1e5,1e6,2e6)",
-     "docs/longterm.md; the paper's Fig. 10, 11"},
+    T("longterm", "snapshot_cycles", STRING, longterm.snapshot_cycles,
+      "extra snapshot cycles, comma-separated (e.g. 3e3,1e4,1e5,1e6,2e6)",
+      "docs/longterm.md; the paper's Fig. 10, 11"),
     {"longterm", "snapshots", XD_KIND_INT, "", "40", 0, XD_RANGE_AT_LEAST, 1.0,
      0.0, OFF(longterm.snapshots), 0, NULL,
      "number of snapshot cycles, log-spaced from 1 to cycles",
@@ -493,13 +491,12 @@ const xd_key xd_case_keys[] = {
       trajectory.lambda_max,
       "longest wavelength of the band: f_lo = v / lambda_max",
       "docs/measurements.md"),
-    {"trajectory", "band", XD_KIND_STRING, "", "", 0, XD_RANGE_ANY, 0.0, 0.0,
-     OFF(trajectory.band), SZ(trajectory.band), NULL,
-     "a named band instead of lambda_min and lambda_max: short (0.2-3 m, "
-     "the crossing's dip and wear), D1 (3-25 m) or D2 (25-70 m) of EN "
-     "13848-1, or settlement (3-40 m: D1 and the settlement wave's long "
-     "tails, docs/measurements.md) (empty = the two keys)",
-     "docs/measurements.md"},
+    T("trajectory", "band", STRING, trajectory.band,
+      "a named band instead of lambda_min and lambda_max: short (0.2-3 m, "
+      "the crossing's dip and wear), D1 (3-25 m) or D2 (25-70 m) of EN "
+      "13848-1, or settlement (3-40 m: D1 and the settlement wave's long "
+      "tails, docs/measurements.md) (empty = the two keys)",
+      "docs/measurements.md"),
     {"trajectory", "order", XD_KIND_INT, "", "4", 0, XD_RANGE_CLOSED, 1.0,
      8.0, OFF(trajectory.order), 0, NULL,
      "Butterworth order of each band-pass stage (applied forward and "
@@ -513,19 +510,17 @@ const xd_key xd_case_keys[] = {
       trajectory.dx, "spacing of the trajectory's x grid",
       "docs/measurements.md"),
     /* [record] (issue #9): a record's attributes from the command line */
-    {"record", "crossing", XD_KIND_STRING, "", "", 0, XD_RANGE_ANY, 0.0, 0.0,
-     OFF(record.crossing), SZ(record.crossing), NULL,
-     "name of the crossing (CSV import; overrides the file's)",
-     "docs/measurements.md"},
+    T("record", "crossing", STRING, record.crossing,
+      "name of the crossing (CSV import; overrides the file's)",
+      "docs/measurements.md"),
     {"record", "tonnage", XD_KIND_QUANTITY, "kg", "auto", 1, XD_RANGE_NONNEG,
      0.0, 0.0, OFF(record.tonnage), 0, NULL,
      "traffic carried by the crossing when recorded, e.g. `12.4 Mt` (auto = "
      "the file's)",
      "docs/measurements.md"},
-    {"record", "date", XD_KIND_STRING, "", "", 0, XD_RANGE_ANY, 0.0, 0.0,
-     OFF(record.date), SZ(record.date), NULL,
-     "date of the record, ISO 8601 (overrides the file's)",
-     "docs/measurements.md"},
+    T("record", "date", STRING, record.date,
+      "date of the record, ISO 8601 (overrides the file's)",
+      "docs/measurements.md"),
     {"record", "nose_position", XD_KIND_QUANTITY, "m", "auto", 1,
      XD_RANGE_ANY, 0.0, 0.0, OFF(record.nose_position), 0, NULL,
      "position of the crossing nose in the record's x (auto = the file's, "
