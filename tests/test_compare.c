@@ -48,6 +48,19 @@ static void test_l2_sin(void **state) {
   free(a);
 }
 
+/* xd_compare_lag of (a, r, o), which must succeed and resample as
+ * `resample` says. */
+static double lag_of(const double *a, const double *r, const double *o,
+                     size_t n, int resample) {
+  xd_error err;
+  xd_error_clear(&err);
+  double lag = NAN;
+  int resampled = -1;
+  assert_int_equal(xd_compare_lag(a, r, o, n, &lag, &resampled, &err), XD_OK);
+  assert_int_equal(resampled, resample);
+  return lag;
+}
+
 static double gauss(double t, double c, double s) {
   return exp(-0.5 * (t - c) * (t - c) / (s * s));
 }
@@ -64,12 +77,7 @@ static void check_gauss_lag(double shift, double h, double offset) {
     r[i] = 3.0 + gauss(a[i], offset + c, sigma);
     o[i] = 3.0 + gauss(a[i], offset + c + shift * h, sigma);
   }
-  xd_error err;
-  xd_error_clear(&err);
-  double lag = NAN;
-  int resampled = -1;
-  assert_int_equal(xd_compare_lag(a, r, o, N, &lag, &resampled, &err), XD_OK);
-  assert_int_equal(resampled, 0);
+  const double lag = lag_of(a, r, o, N, 0);
   if (!(fabs(lag / h - shift) <= 1e-3))
     fail_msg("lag %.6f samples, shift %.6f samples", lag / h, shift);
   free(a);
@@ -124,12 +132,7 @@ static void test_lag_direct(void **state) {
     if (i + best + 1 >= 0 && i + best + 1 < N) cp += dr[i] * dn[i + best + 1];
   }
   const double direct = best + 0.5 * (cm - cp) / (cm - 2.0 * cb + cp);
-  xd_error err;
-  xd_error_clear(&err);
-  double lag = NAN;
-  int resampled = -1;
-  assert_int_equal(xd_compare_lag(a, r, o, N, &lag, &resampled, &err), XD_OK);
-  assert_int_equal(resampled, 0);
+  const double lag = lag_of(a, r, o, N, 0);
   if (!(fabs(lag / 2.0 - direct) <= 1e-9))
     fail_msg("lag %.12f samples, direct %.12f samples", lag / 2.0, direct);
   if (!(fabs(lag / 2.0 - shift) <= 0.1))
@@ -147,14 +150,13 @@ static void test_lag_nonuniform_flat(void **state) {
     a[i] = i + 0.3 * sin(0.01 * i); /* increasing, not uniform */
     r[i] = gauss(a[i], 1500.0, 40.0), o[i] = gauss(a[i], 1502.25, 40.0);
   }
+  XD_ASSERT_CLOSE(lag_of(a, r, o, N, 1), 2.25,
+                  1e-2); /* the resampling's linear error */
+  for (int i = 0; i < N; ++i) r[i] = o[i] = 2.0;
   xd_error err;
   xd_error_clear(&err);
-  double lag = NAN;
-  int resampled = 0;
-  assert_int_equal(xd_compare_lag(a, r, o, N, &lag, &resampled, &err), XD_OK);
-  assert_int_equal(resampled, 1);
-  XD_ASSERT_CLOSE(lag, 2.25, 1e-2); /* the resampling's linear error */
-  for (int i = 0; i < N; ++i) r[i] = o[i] = 2.0;
+  double lag = 0.0;
+  int resampled = -1;
   assert_int_equal(xd_compare_lag(a, r, o, N, &lag, &resampled, &err), XD_OK);
   assert_true(isnan(lag));
   free(a);

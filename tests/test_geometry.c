@@ -102,6 +102,17 @@ static void test_table(void **state) {
   assert_null(g);
 }
 
+/* The table text (as g.txt of case.ini) must be refused, building none;
+ * err holds the message. */
+static void refused_table(const char *text, xd_error *err) {
+  xd_table *t = NULL;
+  xd_error_clear(err);
+  assert_int_equal(
+      xd_table_parse(text, strlen(text), "g.txt", "case.ini", &t, err),
+      XD_ERR_INPUT);
+  assert_null(t);
+}
+
 /* A table is refused unless every value is a finite decimal number within
  * the limits; the same bytes given as text build the same geometry as the
  * file. */
@@ -116,16 +127,11 @@ static void test_table_values(void **state) {
   for (size_t i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
     char text[256];
     snprintf(text, sizeof text, "10 0\n11 0\n%s\n13 0\n14 0\n", bad[i].line);
-    xd_table *t = NULL;
     xd_error err;
-    xd_error_clear(&err);
-    assert_int_equal(xd_table_parse(text, strlen(text), "g.txt", "case.ini",
-                                    &t, &err),
-                     XD_ERR_INPUT);
+    refused_table(text, &err);
     if (!strstr(err.msg, bad[i].want) || !strstr(err.msg, "line 3") ||
         !strstr(err.msg, "[geometry] table = 'g.txt'"))
       fail_msg("'%s': %s", bad[i].line, err.msg);
-    assert_null(t);
   }
   const char *path = XD_TEST_TMPDIR "/table-text.txt";
   const char *good = "# units: m mm\n9 0\n9.5 1.25\n10 2.5; \n10.5,1\n11 0\n";
@@ -198,16 +204,11 @@ static void test_table_units(void **state) {
     char text[256];
     snprintf(text, sizeof text, "# header\n%s\n10 0\n11 0\n12 0\n13 0\n",
              bad[i].header);
-    xd_table *t = NULL;
     xd_error err;
-    xd_error_clear(&err);
-    assert_int_equal(xd_table_parse(text, strlen(text), "g.txt", "case.ini",
-                                    &t, &err),
-                     XD_ERR_INPUT);
+    refused_table(text, &err);
     if (!strstr(err.msg, "case.ini: [geometry] table = 'g.txt', line 2") ||
         !strstr(err.msg, bad[i].col) || !strstr(err.msg, "length units"))
       fail_msg("'%s': %s", bad[i].header, err.msg);
-    assert_null(t);
   }
 }
 
